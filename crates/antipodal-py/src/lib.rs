@@ -1,0 +1,8 @@
+//! Thin pyo3 bindings: the native module `antipodal._native`. No logic lives here.
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

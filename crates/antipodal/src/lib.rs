@@ -1,0 +1,1 @@
+//! antipodal: every two-finger antipodal point grasp on a smooth object.

@@ -1,0 +1,1 @@
+//! tactile: an LC-resonance tactile skin on one signal line.
