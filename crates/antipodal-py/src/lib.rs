@@ -1,8 +1,21 @@
-//! Thin pyo3 bindings: the native module `antipodal._native`. No logic lives here.
+//! Thin pyo3 bindings: the native module `antipodal._native`. No logic lives here: every function
+//! converts its arguments, calls the Rust crates with the GIL released, and converts the result.
 use pyo3::prelude::*;
+
+mod tactile;
+
+/// Base class of every error raised by the native module; a subclass of `ValueError`.
+pyo3::create_exception!(_native, AntipodalError, pyo3::exceptions::PyValueError);
+
+/// Converts any Rust error into an `AntipodalError` carrying its message.
+pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {
+    AntipodalError::new_err(e.to_string())
+}
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("AntipodalError", m.py().get_type::<AntipodalError>())?;
+    tactile::register(m)?;
     Ok(())
 }
