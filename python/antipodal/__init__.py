@@ -1,0 +1,46 @@
+"""antipodal: every two-finger antipodal point grasp on a smooth planar object, certified.
+
+    import antipodal as ap
+    curve = ap.BSplineCurve(points, closed=True)      # (n, 2) control points
+    res = ap.find_grasps(curve, mu=0.3, kappa=1.0)
+    res.critical_points, res.grasps, res.families, res.certified, res.morse_sum
+
+Objects can be read from and written to JSON files (:func:`load`, :func:`save`); the
+``antipodal`` command line tool and :mod:`antipodal.plotting` draw the paper's figures.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from ._curve import BSplineCurve
+from ._native import AntipodalError, __version__
+from .formats import FormatError, dumps, load, loads, parse, save, to_spec
+from .results import CriticalPoint, Family, GraspResult, TrustResult
+from .solve import find_grasps, trust
+
+__all__ = [
+    "AntipodalError",
+    "BSplineCurve",
+    "CriticalPoint",
+    "Family",
+    "FormatError",
+    "GraspResult",
+    "TrustResult",
+    "__version__",
+    "dumps",
+    "example_path",
+    "find_grasps",
+    "load",
+    "loads",
+    "parse",
+    "save",
+    "to_spec",
+    "trust",
+]
+
+
+def example_path() -> Path:
+    """The path of the built-in object: the paper's Example 1 (an 8-segment closed B-spline)."""
+    return Path(str(resources.files(__package__).joinpath("data", "paper_example1.json")))

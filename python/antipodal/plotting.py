@@ -1,0 +1,259 @@
+"""The paper's figures (matplotlib, Agg backend; imported only when a figure is drawn).
+
+- :func:`draw_object` (Fig. 4): the object with every critical chord, coloured by kind, dashed
+  when expanding, contact points marked, outward normals as arrows, families as shaded bands;
+- :func:`draw_regions` (Fig. 5): the force-closure regions F- and F+ in the contact space at mu,
+  from the exact box classification ``curve.region_boxes(mu, depth)``, critical points marked;
+- :func:`draw_energy` (Fig. 6): the energy landscape E(u1, u2) with the critical points.
+
+:func:`write_figures` writes all three for an object and its :class:`GraspResult`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Union
+
+import numpy as np
+
+from ._curve import BSplineCurve
+from .results import GraspResult
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "KIND_COLORS",
+    "draw_object",
+    "draw_regions",
+    "draw_energy",
+    "save_object_figure",
+    "save_regions_figure",
+    "save_energy_figure",
+    "write_figures",
+]
+
+KIND_COLORS = {"max": "#d62728", "saddle": "#2ca02c", "min": "#1f77b4", "degenerate": "#7f7f7f"}
+KIND_MARKERS = {"max": "^", "saddle": "X", "min": "o", "degenerate": "s"}
+KIND_ORDER = ("max", "saddle", "min", "degenerate")
+# F- (squeezing) blues, F+ (expanding) oranges: (inside, straddling)
+REGION_COLORS = {"squeezing": ("#4a7fb5", "#b9d3ea"), "expanding": ("#e08a3c", "#f8d6b3")}
+
+Obj = Union[BSplineCurve, Sequence[BSplineCurve]]
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _pieces(obj: Obj) -> list[BSplineCurve]:
+    return [obj] if isinstance(obj, BSplineCurve) else list(obj)
+
+
+def _sample(curve: BSplineCurve, per_segment: int = 64) -> np.ndarray:
+    lo, hi = curve.domain
+    u = np.linspace(lo, hi, curve.n_segments * per_segment + 1)
+    if curve.closed:
+        u[-1] = lo  # close the loop exactly
+    return curve.evaluate(u)
+
+
+def _scale(pieces: list[BSplineCurve]) -> float:
+    pts = np.vstack([_sample(p, 8) for p in pieces])
+    return float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0)))
+
+
+def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> None:
+    """Fig. 4: the object, its critical chords, contact points, normals and families."""
+    pieces = _pieces(obj)
+    scale = _scale(pieces)
+    for k, p in enumerate(pieces):
+        xy = _sample(p)
+        ax.plot(xy[:, 0], xy[:, 1], color="black", lw=1.6, zorder=2, label="object" if k == 0 else None)
+        cp = p.control_points
+        cp = np.vstack([cp, cp[:1]]) if p.closed else cp
+        ax.plot(cp[:, 0], cp[:, 1], color="0.65", lw=0.7, ls=":", marker=".", ms=3, zorder=1,
+                label="control polygon" if k == 0 else None)
+        if not p.closed:
+            ends = p.evaluate(np.array(p.domain))
+            ax.plot(ends[:, 0], ends[:, 1], "|", color="black", ms=9, zorder=2)
+
+    for k, f in enumerate(res.families):
+        s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
+        a = pieces[f.pieces[0]].evaluate(s[:, 0])
+        b = pieces[f.pieces[1]].evaluate(s[:, 1])
+        band = np.vstack([a, b[::-1]])
+        ax.fill(band[:, 0], band[:, 1], color="#9467bd", alpha=0.25, lw=0, zorder=1.5,
+                label="family (arc of critical chords)" if k == 0 else None)
+        for ends in (f.start_points, f.end_points):
+            ax.plot(ends[:, 0], ends[:, 1], color="#9467bd", lw=1.0, zorder=1.6)
+
+    seen: set[str] = set()
+    for c in res.critical_points:
+        color = KIND_COLORS.get(c.kind, "black")
+        style = "--" if c.grasp == "expanding" else (":" if c.grasp is None else "-")
+        fc = c.force_closure and not c.excluded
+        label = None
+        if c.kind not in seen:
+            seen.add(c.kind)
+            label = c.kind
+        ax.plot(c.points[:, 0], c.points[:, 1], ls=style, color=color, lw=1.8 if fc else 1.0,
+                alpha=1.0 if fc else 0.5, zorder=3, label=label)
+        ax.plot(c.points[:, 0], c.points[:, 1], ls="none", marker=KIND_MARKERS.get(c.kind, "o"), color=color,
+                mec="black", mew=0.5, ms=7, zorder=4)
+        if normals:
+            ax.quiver(c.points[:, 0], c.points[:, 1], c.normals[:, 0], c.normals[:, 1], color=color,
+                      angles="xy", scale_units="xy", scale=1.0 / (0.07 * scale), width=0.004, zorder=3.5)
+    gmax, gmin = res.global_max, res.global_min
+    for c, text in ((gmax, "global max"), (gmin, "global min")):
+        if c is not None:
+            mid = c.points.mean(axis=0)
+            ax.annotate(text, mid, xytext=(6, 6), textcoords="offset points", fontsize=8,
+                        color=KIND_COLORS.get(c.kind, "black"), zorder=5)
+    if any(c.grasp == "expanding" for c in res.critical_points):
+        ax.plot([], [], color="0.3", ls="--", label="expanding grasp")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.08)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(loc="best", fontsize=8, framealpha=0.85)
+
+
+def _mark_contact_space(ax: Axes, res: GraspResult) -> None:
+    """Critical points at (u1, u2) (filled) and at the swapped (u2, u1) (hollow)."""
+    for kind in KIND_ORDER:
+        pts = np.array([c.params for c in res.critical_points if c.kind == kind]).reshape(-1, 2)
+        if not len(pts):
+            continue
+        color, marker = KIND_COLORS[kind], KIND_MARKERS[kind]
+        ax.scatter(pts[:, 0], pts[:, 1], marker=marker, s=60, c=color, edgecolors="black", linewidths=0.6,
+                   zorder=5, clip_on=False, label=f"{kind} ({len(pts)})")
+        ax.scatter(pts[:, 1], pts[:, 0], marker=marker, s=60, facecolors=(1.0, 1.0, 1.0, 0.75), edgecolors=color,
+                   linewidths=1.5, zorder=5, clip_on=False)
+    for f in res.families:
+        s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
+        ax.plot(s[:, 0], s[:, 1], color="#9467bd", lw=2.5, zorder=4)
+        ax.plot(s[:, 1], s[:, 0], color="#9467bd", lw=2.5, alpha=0.5, zorder=4)
+
+
+def _contact_axes(ax: Axes, n: float) -> None:
+    ax.plot([0, n], [0, n], color="0.4", lw=0.8, ls="--", zorder=4)
+    ax.set_xlim(0, n)
+    ax.set_ylim(0, n)
+    ax.set_xticks(np.arange(0, n + 1))
+    ax.set_yticks(np.arange(0, n + 1))
+    ax.set_aspect("equal")
+    ax.set_xlabel("$u_1$")
+    ax.set_ylabel("$u_2$")
+
+
+def _closed_single(obj: Obj) -> BSplineCurve:
+    pieces = _pieces(obj)
+    if len(pieces) != 1 or not pieces[0].closed:
+        raise ValueError("contact-space figures need one closed curve")
+    return pieces[0]
+
+
+def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, depth: int = 7) -> None:
+    """Fig. 5: force-closure regions F- (squeezing) and F+ (expanding) at mu, exact boxes."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+
+    boxes = curve.region_boxes(mu, depth)
+    handles = []
+    for col, sense, sym in ((4, "squeezing", "$F^-$"), (5, "expanding", "$F^+$")):
+        inside, straddle = REGION_COLORS[sense]
+        for state, color, what in ((1.0, inside, "inside"), (0.5, straddle, "boundary (straddling boxes)")):
+            sel = boxes[boxes[:, col] == state]
+            if len(sel):
+                x0, x1, y0, y1 = sel[:, 0], sel[:, 1], sel[:, 2], sel[:, 3]
+                verts = np.stack([np.c_[x0, y0], np.c_[x1, y0], np.c_[x1, y1], np.c_[x0, y1]], axis=1)
+                ax.add_collection(PolyCollection(verts, facecolors=color, edgecolors="none", zorder=1))
+            handles.append(Patch(color=color, label=f"{sym} {sense}: {what}"))
+    n = float(curve.n_segments)
+    _contact_axes(ax, n)
+    ax.grid(True, lw=0.3, color="0.5", alpha=0.4)
+    _mark_contact_space(ax, res)
+    pts, labels = ax.get_legend_handles_labels()
+    ax.legend(handles + pts, [str(h.get_label()) for h in handles] + labels, loc="upper left",
+              bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
+    ax.set_title(f"Force-closure regions, $\\mu$ = {mu:g} (filled: critical points $u_1 > u_2$, hollow: swapped)",
+                 fontsize=9)
+
+
+def draw_energy(fig: Figure, ax: Axes, curve: BSplineCurve, res: GraspResult, kappa: float = 1.0,
+                resolution: int = 241) -> None:
+    """Fig. 6: the grasping energy E(u1, u2) on the contact space, with the critical points."""
+    n = float(curve.n_segments)
+    u = np.linspace(0.0, n, resolution)
+    g1, g2 = np.meshgrid(u, u)
+    e = curve.energy(g1.ravel(), g2.ravel(), kappa).reshape(g1.shape)
+    cs = ax.contourf(g1, g2, e, levels=24, cmap="viridis", zorder=0)
+    ax.contour(g1, g2, e, levels=cs.levels, colors="white", linewidths=0.3, alpha=0.5, zorder=0.5)
+    fig.colorbar(cs, ax=ax, label=f"E = $\\kappa$/2 |p($u_1$) - p($u_2$)|$^2$,  $\\kappa$ = {kappa:g}", shrink=0.85)
+    _contact_axes(ax, n)
+    _mark_contact_space(ax, res)
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+    ax.set_title("Grasping energy (filled: critical points $u_1 > u_2$, hollow: swapped)", fontsize=9)
+
+
+def _save(fig: Figure, path: Union[str, os.PathLike[str]]) -> Path:
+    out = Path(path)
+    if out.parent and not out.parent.exists():
+        out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=130, bbox_inches="tight")
+    _pyplot().close(fig)
+    return out
+
+
+def _subtitle(res: GraspResult) -> str:
+    cert = "certified" if res.certified else "NOT certified"
+    return (f"{len(res.critical_points)} critical points ({res.count('max')} max, {res.count('saddle')} saddle, "
+            f"{res.count('min')} min), {len(res.families)} families, {len(res.grasps)} force-closure at "
+            f"$\\mu$ = {res.mu:g}; {cert}, Morse sum {res.morse_sum}")
+
+
+def save_object_figure(obj: Obj, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
+    """Writes Fig. 4 (the object with its grasps) to `path`."""
+    fig, ax = _pyplot().subplots(figsize=(7.5, 7.0))
+    draw_object(ax, obj, res)
+    ax.set_title("Antipodal grasps (solid: squeezing, dashed: expanding, dotted: neither)\n" + _subtitle(res),
+                 fontsize=9)
+    return _save(fig, path)
+
+
+def save_regions_figure(curve: BSplineCurve, res: GraspResult, path: Union[str, os.PathLike[str]],
+                        depth: int = 7) -> Path:
+    """Writes Fig. 5 (force-closure regions at the result's mu) to `path`."""
+    fig, ax = _pyplot().subplots(figsize=(9.5, 6.5))
+    draw_regions(ax, curve, res, res.mu, depth)
+    return _save(fig, path)
+
+
+def save_energy_figure(curve: BSplineCurve, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
+    """Writes Fig. 6 (the energy landscape) to `path`."""
+    fig, ax = _pyplot().subplots(figsize=(8.0, 6.5))
+    draw_energy(fig, ax, curve, res, res.kappa)
+    return _save(fig, path)
+
+
+def write_figures(obj: Obj, res: GraspResult, out_dir: Union[str, os.PathLike[str]]) -> list[Path]:
+    """Writes the object figure, and for one closed curve the region and energy figures too."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [save_object_figure(obj, res, out / "fig4_grasps.png")]
+    pieces = _pieces(obj)
+    if len(pieces) == 1 and pieces[0].closed:
+        curve = _closed_single(obj)
+        paths.append(save_regions_figure(curve, res, out / "fig5_regions.png"))
+        paths.append(save_energy_figure(curve, res, out / "fig6_energy.png"))
+    return paths

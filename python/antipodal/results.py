@@ -1,0 +1,260 @@
+"""Result objects of the grasp search: critical points, families, and the whole result."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["CriticalPoint", "Family", "GraspResult", "TrustResult"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def _arr(value: Any, shape: tuple[int, ...]) -> FloatArray:
+    return np.asarray(value, dtype=np.float64).reshape(shape)
+
+
+def _opt_float(value: Any) -> Optional[float]:
+    return None if value is None else float(value)
+
+
+@dataclass(frozen=True, eq=False)
+class CriticalPoint:
+    """One critical point of the grasping energy off the diagonal: an antipodal point grasp.
+
+    ``params`` (u1, u2) with u1 > u2 on one closed curve; ``points`` and ``normals`` (2, 2), row k
+    for finger k; ``index`` the Morse index (number of negative Hessian eigenvalues); ``kind``
+    'min' | 'saddle' | 'max' | 'degenerate'; ``grasp`` 'squeezing' | 'expanding' | None (normals
+    pointing the same way); ``min_friction`` the smallest mu making it force closure;
+    ``force_closure`` at the mu of the search; ``excluded`` when a width or interval filter
+    removed it from the grasps; ``certified`` when proved unique in its box.
+    """
+
+    params: FloatArray
+    points: FloatArray
+    normals: FloatArray
+    energy: float
+    width: float
+    index: int
+    kind: str
+    grasp: Optional[str]
+    min_friction: float
+    force_closure: bool
+    pieces: tuple[int, int] = (0, 0)
+    certified: bool = True
+    excluded: bool = False
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> CriticalPoint:
+        pieces = d.get("pieces", (0, 0))
+        return cls(
+            params=_arr(d["params"], (2,)),
+            points=_arr(d["points"], (2, 2)),
+            normals=_arr(d["normals"], (2, 2)),
+            energy=float(d["energy"]),
+            width=float(d["width"]),
+            index=int(d["index"]),
+            kind=str(d["kind"]),
+            grasp=None if d["grasp"] is None else str(d["grasp"]),
+            min_friction=float(d["min_friction"]),
+            force_closure=bool(d["force_closure"]),
+            pieces=(int(pieces[0]), int(pieces[1])),
+            certified=bool(d.get("certified", True)),
+            excluded=bool(d.get("excluded", False)),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        mf = self.min_friction
+        return {
+            "params": self.params.tolist(),
+            "pieces": list(self.pieces),
+            "points": self.points.tolist(),
+            "normals": self.normals.tolist(),
+            "energy": self.energy,
+            "width": self.width,
+            "index": self.index,
+            "kind": self.kind,
+            "grasp": self.grasp,
+            # JSON has no infinity: a grasp that is never force closure has min_friction null
+            "min_friction": mf if np.isfinite(mf) else None,
+            "force_closure": self.force_closure,
+            "certified": self.certified,
+            "excluded": self.excluded,
+        }
+
+    def __repr__(self) -> str:
+        u1, u2 = self.params
+        return (
+            f"CriticalPoint({self.kind}, {self.grasp}, params=({u1:.4f}, {u2:.4f}), "
+            f"energy={self.energy:.4g}, width={self.width:.4g}, force_closure={self.force_closure})"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Family:
+    """A non-isolated set of critical chords (an arc in contact space, e.g. between parallel edges)."""
+
+    kind: str
+    pieces: tuple[int, int]
+    start_params: FloatArray
+    start_points: FloatArray
+    end_params: FloatArray
+    end_points: FloatArray
+    length: float
+    width_min: float
+    width_max: float
+    grasp: Optional[str]
+    force_closure: bool
+    samples: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Family:
+        pieces = d.get("pieces", (0, 0))
+        samples = np.asarray(d.get("samples", []), dtype=np.float64).reshape(-1, 2)
+        return cls(
+            kind=str(d.get("kind", "arc")),
+            pieces=(int(pieces[0]), int(pieces[1])),
+            start_params=_arr(d["start"]["params"], (2,)),
+            start_points=_arr(d["start"]["points"], (2, 2)),
+            end_params=_arr(d["end"]["params"], (2,)),
+            end_points=_arr(d["end"]["points"], (2, 2)),
+            length=float(d["length"]),
+            width_min=float(d["width_min"]),
+            width_max=float(d["width_max"]),
+            grasp=None if d.get("grasp") is None else str(d["grasp"]),
+            force_closure=bool(d.get("force_closure", False)),
+            samples=samples,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind,
+            "pieces": list(self.pieces),
+            "start": {"params": self.start_params.tolist(), "points": self.start_points.tolist()},
+            "end": {"params": self.end_params.tolist(), "points": self.end_points.tolist()},
+            "length": self.length,
+            "width_min": self.width_min,
+            "width_max": self.width_max,
+            "grasp": self.grasp,
+            "force_closure": self.force_closure,
+            "samples": self.samples.tolist(),
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class GraspResult:
+    """Every critical point of E found on an object, with the completeness certificate.
+
+    ``certified`` is True only when every subdivision box was resolved and the Morse identity
+    holds; ``morse_sum`` is the sum of (-1)^index either way. ``global_max`` / ``global_min`` are
+    the force-closure critical points of largest / smallest energy that no filter excluded.
+    """
+
+    critical_points: list[CriticalPoint]
+    families: list[Family]
+    certified: bool
+    morse_sum: int
+    mu: float
+    kappa: float
+    object: dict[str, Any]
+    global_max_index: Optional[int] = None
+    global_min_index: Optional[int] = None
+    unresolved_boxes: int = 0
+    boxes_examined: int = 0
+    elapsed_s: float = 0.0
+    threads: int = 1
+
+    @classmethod
+    def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
+        """Builds the result from the dict that :func:`antipodal._native.find_grasps_2d` returns."""
+        gmax, gmin = d.get("global_max"), d.get("global_min")
+        return cls(
+            critical_points=[CriticalPoint.from_dict(c) for c in d["critical_points"]],
+            families=[Family.from_dict(f) for f in d.get("families", [])],
+            certified=bool(d["certified"]),
+            morse_sum=int(d["morse_sum"]),
+            mu=float(mu),
+            kappa=float(kappa),
+            object=obj,
+            global_max_index=None if gmax is None else int(gmax),
+            global_min_index=None if gmin is None else int(gmin),
+            unresolved_boxes=int(d.get("unresolved_boxes", 0)),
+            boxes_examined=int(d.get("boxes_examined", 0)),
+            elapsed_s=float(d.get("elapsed_s", 0.0)),
+            threads=int(d.get("threads", 1)),
+        )
+
+    @property
+    def grasps(self) -> list[CriticalPoint]:
+        """The force-closure critical points at mu that no width or interval filter excluded."""
+        return [c for c in self.critical_points if c.force_closure and not c.excluded]
+
+    @property
+    def global_max(self) -> Optional[CriticalPoint]:
+        i = self.global_max_index
+        return None if i is None else self.critical_points[i]
+
+    @property
+    def global_min(self) -> Optional[CriticalPoint]:
+        i = self.global_min_index
+        return None if i is None else self.critical_points[i]
+
+    def count(self, kind: str) -> int:
+        """How many critical points are of this kind ('min', 'saddle', 'max', 'degenerate')."""
+        return sum(1 for c in self.critical_points if c.kind == kind)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON document of the result (the shape ``antipodal grasps --json`` prints)."""
+        return {
+            "object": self.object,
+            "mu": self.mu,
+            "kappa": self.kappa,
+            "certified": self.certified,
+            "morse_sum": self.morse_sum,
+            "unresolved_boxes": self.unresolved_boxes,
+            "boxes_examined": self.boxes_examined,
+            "critical_points": [c.to_dict() for c in self.critical_points],
+            "families": [f.to_dict() for f in self.families],
+            "global_max": self.global_max_index,
+            "global_min": self.global_min_index,
+            "elapsed_s": self.elapsed_s,
+            "threads": self.threads,
+        }
+
+    def to_json(self, indent: Optional[int] = 1) -> str:
+        return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
+
+    def __repr__(self) -> str:
+        return (
+            f"GraspResult({len(self.critical_points)} critical points: {self.count('min')} min, "
+            f"{self.count('saddle')} saddle, {self.count('max')} max, {self.count('degenerate')} degenerate; "
+            f"{len(self.families)} families; certified={self.certified}, morse_sum={self.morse_sum})"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class TrustResult:
+    """The outcome of the paper's TRUST optimiser: one global extremum and the path to it."""
+
+    params: FloatArray
+    points: FloatArray
+    energy: float
+    visited: list[tuple[FloatArray, float]]
+    evaluations: int
+    elapsed_s: float
+
+    @classmethod
+    def from_native(cls, d: Mapping[str, Any]) -> TrustResult:
+        return cls(
+            params=_arr(d["params"], (2,)),
+            points=_arr(d["points"], (2, 2)),
+            energy=float(d["energy"]),
+            visited=[(_arr(v["params"], (2,)), float(v["energy"])) for v in d.get("visited", [])],
+            evaluations=int(d.get("evaluations", 0)),
+            elapsed_s=float(d.get("elapsed_s", 0.0)),
+        )

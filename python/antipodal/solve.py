@@ -1,0 +1,136 @@
+"""``find_grasps`` and ``trust``: argument checks, then one call into the native solver."""
+
+from __future__ import annotations
+
+import math
+import operator
+from collections.abc import Sequence
+from typing import Optional, Union
+
+from . import _native
+from ._curve import BSplineCurve, positive
+from .formats import Object2D, to_spec
+from .results import GraspResult, TrustResult
+
+__all__ = ["find_grasps", "trust"]
+
+Interval = tuple[int, float, float]
+
+
+def _pieces(obj: Union[Object2D, Sequence[BSplineCurve]]) -> list[BSplineCurve]:
+    if isinstance(obj, BSplineCurve):
+        return [obj]
+    if isinstance(obj, Sequence) and not isinstance(obj, (str, bytes)):
+        pieces = list(obj)
+        if not pieces:
+            raise ValueError("find_grasps: the list of pieces is empty")
+        for k, p in enumerate(pieces):
+            if not isinstance(p, BSplineCurve):
+                raise ValueError(f"find_grasps: piece {k} is a {type(p).__name__}, not a BSplineCurve")
+        if len(pieces) > 1 and any(p.closed for p in pieces):
+            raise ValueError("find_grasps: several pieces must all be open curves (closed=False)")
+        return pieces
+    raise ValueError(f"find_grasps: expected a BSplineCurve or a list of open ones, got {type(obj).__name__}")
+
+
+def _width(value: Optional[float], name: str) -> Optional[float]:
+    if value is None:
+        return None
+    try:
+        w = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(w) or w < 0:
+        raise ValueError(f"{name} must be finite and >= 0, got {w}")
+    return w
+
+
+def _threads(value: Optional[int]) -> Optional[int]:
+    if value is None:
+        return None
+    try:
+        t = operator.index(value)
+    except TypeError:
+        raise ValueError(f"threads must be a positive integer, got {value!r}") from None
+    if t < 1:
+        raise ValueError(f"threads must be a positive integer, got {t}")
+    return t
+
+
+def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -> Optional[list[Interval]]:
+    if value is None:
+        return None
+    out: list[Interval] = []
+    for k, item in enumerate(value):
+        try:
+            piece, lo, hi = item
+            piece_i = operator.index(piece)
+            lo_f, hi_f = float(lo), float(hi)
+        except (TypeError, ValueError):
+            raise ValueError(f"excluded[{k}] must be (piece, u_lo, u_hi), got {item!r}") from None
+        if not 0 <= piece_i < len(pieces):
+            raise ValueError(f"excluded[{k}]: piece {piece_i} does not exist ({len(pieces)} pieces)")
+        a, b = pieces[piece_i].domain
+        if not (math.isfinite(lo_f) and math.isfinite(hi_f)) or not (a <= lo_f < hi_f <= b):
+            raise ValueError(f"excluded[{k}]: need {a:g} <= u_lo < u_hi <= {b:g}, got ({lo_f}, {hi_f})")
+        out.append((piece_i, lo_f, hi_f))
+    return out
+
+
+def find_grasps(
+    obj: Union[Object2D, Sequence[BSplineCurve]],
+    mu: float = 0.3,
+    kappa: float = 1.0,
+    *,
+    threads: Optional[int] = None,
+    min_width: Optional[float] = None,
+    max_width: Optional[float] = None,
+    excluded: Optional[Sequence[Interval]] = None,
+) -> GraspResult:
+    """Every critical point of the grasping energy E = kappa/2 |p(u1) - p(u2)|^2, certified.
+
+    ``obj``: a closed :class:`BSplineCurve`, or a list of open pieces (an occluded object; every
+    pair of pieces is searched). ``mu``: friction coefficient of the force-closure test.
+    ``threads``: worker threads (None: all cores); the result does not depend on it.
+    ``min_width`` / ``max_width``: gripper opening; ``excluded``: (piece, u_lo, u_hi) intervals
+    no finger may touch. Filtered points stay in ``critical_points`` (marked ``excluded``) but
+    leave ``grasps`` and the global max / min.
+    """
+    pieces = _pieces(obj)
+    mu_f = positive(mu, "mu")
+    kappa_f = positive(kappa, "kappa")
+    lo, hi = _width(min_width, "min_width"), _width(max_width, "max_width")
+    if lo is not None and hi is not None and lo > hi:
+        raise ValueError(f"min_width ({lo}) must not exceed max_width ({hi})")
+    native = _native.find_grasps_2d(
+        [p.native for p in pieces],
+        mu_f,
+        kappa_f,
+        threads=_threads(threads),
+        min_width=lo,
+        max_width=hi,
+        excluded=_excluded(excluded, pieces),
+    )
+    single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
+    spec = to_spec(pieces[0] if single else pieces)
+    return GraspResult.from_native(native, mu_f, kappa_f, spec)
+
+
+def trust(curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: int = 0) -> TrustResult:
+    """The paper's TRUST global optimiser (subenergy tunnelling): one global max or min of E.
+
+    TRUST only climbs through lower extrema: it reports no saddle and misses most local
+    extrema; :func:`find_grasps` finds them all. Provided so the two can be compared.
+    """
+    if not isinstance(curve, BSplineCurve):
+        raise ValueError(f"trust: expected a BSplineCurve, got {type(curve).__name__}")
+    if not curve.closed:
+        raise ValueError("trust: the curve must be closed")
+    try:
+        seed_i = operator.index(seed)
+    except TypeError:
+        raise ValueError(f"seed must be an integer, got {seed!r}") from None
+    if seed_i < 0:
+        raise ValueError(f"seed must be >= 0, got {seed_i}")
+    d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i)
+    return TrustResult.from_native(d)
