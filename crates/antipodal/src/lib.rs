@@ -1,1 +1,20 @@
-//! antipodal: every two-finger antipodal point grasp on a smooth object.
+//! # antipodal
+//!
+//! Every two-finger antipodal point grasp on a smooth object (Chen & Burdick 1993), found
+//! completely and certified.
+//!
+//! The grasping energy `E(u1, u2) = ½ κ |p(u1) − p(u2)|²` (paper eq. 11) has its critical points
+//! exactly where the chord is normal to the curve at both ends (eqs. 14–15); those inside the
+//! force-closure regions (eqs. 7–10) are the antipodal grasps (Proposition 1). This crate finds
+//! all of them on uniform cubic B-spline objects by Bernstein subdivision and a Krawczyk
+//! test, classifies them (Morse index, grasp sense, minimal friction) and checks the result
+//! against the Morse identity of the contact space.
+#![warn(missing_docs)]
+
+pub mod bernstein;
+pub mod bspline;
+pub mod error;
+pub mod interval;
+
+pub use bspline::{BSplineCurve, Segment};
+pub use error::{GraspError, Result};

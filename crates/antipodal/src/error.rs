@@ -1,0 +1,115 @@
+//! The one error type of the core crate.
+use thiserror::Error;
+
+/// Everything that can be wrong with an input to the core crate.
+///
+/// Every variant names the problem and, where there is one, the place (control point index or
+/// curve parameter) so that the message alone tells a user what to change.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GraspError {
+    /// A coordinate is NaN or infinite.
+    #[error("control point {index} has a non-finite coordinate ({value})")]
+    NonFinite {
+        /// Index of the offending control point.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// Fewer control points than the curve type needs.
+    #[error("a {kind} uniform cubic B-spline needs at least {needed} control points, got {got}")]
+    TooFewPoints {
+        /// "closed" or "open".
+        kind: &'static str,
+        /// The minimum number.
+        needed: usize,
+        /// The number given.
+        got: usize,
+    },
+    /// The control points have the wrong number of coordinates.
+    #[error("control points must have {expected} coordinates each, got {got}")]
+    WrongDimension {
+        /// Expected number of coordinates.
+        expected: usize,
+        /// Number given.
+        got: usize,
+    },
+    /// p'(u) = 0 somewhere (or could not be proved non-zero): the curve is not regular.
+    #[error("the curve is not regular: p'(u) vanishes (|p'| <= {speed:.3e}) near u = {u:.6} in segment {segment}")]
+    Irregular {
+        /// Segment index.
+        segment: usize,
+        /// Approximate global parameter of the stationary point.
+        u: f64,
+        /// The smallest speed seen there.
+        speed: f64,
+    },
+    /// A closed curve crosses or touches itself.
+    #[error("the closed curve intersects itself: p({u1:.6}) = p({u2:.6}) = ({x:.6}, {y:.6})")]
+    SelfIntersecting {
+        /// First parameter.
+        u1: f64,
+        /// Second parameter.
+        u2: f64,
+        /// x of the crossing.
+        x: f64,
+        /// y of the crossing.
+        y: f64,
+    },
+    /// A closed curve that encloses no area (all points collinear, or a curve folded onto itself).
+    #[error("the closed curve encloses zero area (signed area {area:.3e}): its orientation cannot be decided")]
+    ZeroArea {
+        /// The signed area found.
+        area: f64,
+    },
+    /// The friction coefficient is not a positive finite number.
+    #[error("the friction coefficient mu must be finite and > 0, got {0}")]
+    InvalidFriction(f64),
+    /// The torsional friction coefficient is not a non-negative finite number.
+    #[error("the torsional friction coefficient gamma must be finite and >= 0, got {0}")]
+    InvalidTorsion(f64),
+    /// The spring constant is not a positive finite number.
+    #[error("the spring constant kappa must be finite and > 0, got {0}")]
+    InvalidKappa(f64),
+    /// A parameter outside the curve's domain.
+    #[error("parameter {value} is outside the domain [{lo}, {hi}] of the curve")]
+    ParameterOutOfRange {
+        /// The value given.
+        value: f64,
+        /// Lower end of the domain.
+        lo: f64,
+        /// Upper end of the domain.
+        hi: f64,
+    },
+    /// A malformed option (width filter, excluded interval, thread count, depth...).
+    #[error("invalid option {name}: {reason}")]
+    InvalidOption {
+        /// The option's name.
+        name: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The object has no piece, or pieces of mixed kinds.
+    #[error("invalid object: {0}")]
+    InvalidObject(String),
+}
+
+/// Result alias of the core crate.
+pub type Result<T> = std::result::Result<T, GraspError>;
+
+/// Checks a friction coefficient (finite, > 0).
+pub fn check_mu(mu: f64) -> Result<()> {
+    if mu.is_finite() && mu > 0.0 {
+        Ok(())
+    } else {
+        Err(GraspError::InvalidFriction(mu))
+    }
+}
+
+/// Checks a spring constant (finite, > 0).
+pub fn check_kappa(kappa: f64) -> Result<()> {
+    if kappa.is_finite() && kappa > 0.0 {
+        Ok(())
+    } else {
+        Err(GraspError::InvalidKappa(kappa))
+    }
+}
