@@ -18,3 +18,7 @@ pub mod interval;
 
 pub use bspline::{BSplineCurve, Segment};
 pub use error::{GraspError, Result};
+pub mod energy;
+pub mod force_closure;
+pub mod pair_system;
+pub mod subdivision;
