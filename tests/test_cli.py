@@ -1,0 +1,167 @@
+"""The command line tool, run as a subprocess (``python -m antipodal``)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import antipodal as ap
+from conftest import ellipse_points, lemniscate_points, run_cli, write_json
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def _one_line_error(proc, code: int = 2) -> str:  # type: ignore[no-untyped-def]
+    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("antipodal")
+    return lines[0]
+
+
+def test_version() -> None:
+    proc = run_cli(["--version"])
+    assert proc.returncode == 0 and ap.__version__ in proc.stdout
+
+
+def test_grasps_table(example_path: Path) -> None:
+    proc = run_cli(["grasps", str(example_path), "--mu", "0.3"])
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert "certified: yes" in out and "Morse sum: 0" in out
+    rows = [line for line in out.splitlines() if line[:3].strip().isdigit()]
+    assert len(rows) == 8
+    assert sum(" saddle " in r for r in rows) == 4
+    assert all("squeezing" in r for r in rows)
+    assert "(3.999, 0.07" in out  # Table I's global max
+    assert "global max" in out and "families (non-isolated critical sets): none" in out
+
+
+def test_grasps_json_validates(example_path: Path, example_spec: dict, result_schema: dict) -> None:
+    import jsonschema
+
+    proc = run_cli(["grasps", str(example_path), "--json", "--threads", "1", "--kappa", "2"])
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    jsonschema.validate(doc, result_schema)
+    assert doc["mu"] == 0.3 and doc["kappa"] == 2.0
+    assert doc["certified"] is True and doc["morse_sum"] == 0
+    assert len(doc["critical_points"]) == 8
+    assert doc["object"]["control_points"] == example_spec["control_points"]
+    energies = sorted(c["energy"] for c in doc["critical_points"])
+    widths = sorted(c["width"] for c in doc["critical_points"])
+    assert np.allclose(energies, [w * w for w in widths])  # kappa = 2: E = |d|^2
+    assert doc["elapsed_s"] > 0
+
+
+def test_grasps_json_matches_the_api(example_path: Path, example_result: ap.GraspResult) -> None:
+    proc = run_cli(["grasps", str(example_path), "--json"])
+    doc = json.loads(proc.stdout)
+    api = example_result.to_dict()
+    for a, b in zip(doc["critical_points"], api["critical_points"]):
+        assert a == b
+
+
+def test_grasps_width_filter(tmp_path: Path) -> None:
+    path = tmp_path / "ellipse.json"
+    ap.save(ap.BSplineCurve(ellipse_points()), path)
+    proc = run_cli(["grasps", str(path), "--json", "--max-width", "3"])
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    assert sorted((c["kind"], c["excluded"]) for c in doc["critical_points"]) == [("max", True), ("saddle", False)]
+
+
+def test_grasps_plot(example_path: Path, tmp_path: Path) -> None:
+    out = tmp_path / "sub" / "grasps.png"
+    proc = run_cli(["grasps", str(example_path), "--plot", str(out)])
+    assert proc.returncode == 0, proc.stderr
+    assert out.read_bytes()[:8] == PNG_MAGIC
+    assert str(out) in proc.stdout
+
+
+def test_pieces_file(tmp_path: Path) -> None:
+    pts = ellipse_points()
+    spec = {"type": "bspline_pieces", "pieces": [
+        {"control_points": [pts[(12 + k) % 16].tolist() for k in range(11)]},
+        {"control_points": [pts[(4 + k) % 16].tolist() for k in range(11)]},
+    ]}
+    proc = run_cli(["grasps", str(write_json(tmp_path / "p.json", spec)), "--json"])
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    assert doc["object"]["type"] == "bspline_pieces"
+    assert len(doc["critical_points"]) == 2
+
+
+def test_example_writes_the_figures(tmp_path: Path) -> None:
+    proc = run_cli(["example", "--out", str(tmp_path / "figs")])
+    assert proc.returncode == 0, proc.stderr
+    assert "certified: yes" in proc.stdout
+    written = [Path(line.split(" ", 1)[1]) for line in proc.stdout.splitlines() if line.startswith("wrote ")]
+    assert sorted(p.name for p in written) == ["fig4_grasps.png", "fig5_regions.png", "fig6_energy.png"]
+    for p in written:
+        assert p.parent == tmp_path / "figs"
+        assert p.read_bytes()[:8] == PNG_MAGIC
+
+
+def test_example_default_directory(tmp_path: Path) -> None:
+    proc = run_cli(["example"], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "antipodal-example" / "fig4_grasps.png").exists()
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ('{"type": "bspline_curve", ', "not valid JSON"),
+        ('{"type": "bspline_curve", "control_points": [[0, 0], [1, 0], [1, 1], [0, 1]], "colour": 1}',
+         "unknown field 'colour'"),
+        ('{"type": "blob"}', "unknown type 'blob'"),
+        ('{"type": "superquadric", "radii": [3, 2, 1], "exponents": [1, 1]}', "not supported yet"),
+        ('{"type": "bspline_curve", "control_points": [[0, 0], [1, 0], [0, 1]]}', ""),
+        ('{"type": "bspline_curve", "control_points": ' + json.dumps(lemniscate_points().tolist()) + "}", ""),
+        ('{"type": "bspline_curve", "control_points": [[0, 0], [1, NaN], [1, 1], [0, 1]]}', "non-finite"),
+    ],
+)
+def test_bad_files_exit_2(tmp_path: Path, content: str, match: str) -> None:
+    path = tmp_path / "bad.json"
+    path.write_text(content)
+    line = _one_line_error(run_cli(["grasps", str(path)]))
+    assert match in line
+
+
+def test_missing_file_exits_2(tmp_path: Path) -> None:
+    line = _one_line_error(run_cli(["grasps", str(tmp_path / "nowhere.json")]))
+    assert "nowhere.json" in line
+
+
+@pytest.mark.parametrize(
+    "options",
+    [["--mu", "0"], ["--mu", "-1"], ["--mu", "nan"], ["--mu", "abc"], ["--kappa", "0"], ["--threads", "0"],
+     ["--min-width", "-2"], ["--bogus"]],
+)
+def test_bad_options_exit_2(example_path: Path, options: list[str]) -> None:
+    _one_line_error(run_cli(["grasps", str(example_path), *options]))
+
+
+def test_min_above_max_width_exits_2(example_path: Path) -> None:
+    line = _one_line_error(run_cli(["grasps", str(example_path), "--min-width", "2", "--max-width", "1"]))
+    assert "min_width" in line
+
+
+def test_no_command_exits_2() -> None:
+    _one_line_error(run_cli([]))
+
+
+def test_tactile_demo_is_registered() -> None:
+    if importlib.util.find_spec("antipodal.tactile_cli") is None:
+        line = _one_line_error(run_cli(["tactile-demo"]))
+        assert "tactile" in line
+    else:
+        proc = run_cli(["tactile-demo", "--help"])
+        assert proc.returncode == 0, proc.stderr
+        assert "tactile" in proc.stdout.lower()
