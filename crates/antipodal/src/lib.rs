@@ -21,4 +21,5 @@ pub use error::{GraspError, Result};
 pub mod energy;
 pub mod force_closure;
 pub mod pair_system;
+pub mod planar;
 pub mod subdivision;
