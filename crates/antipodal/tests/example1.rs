@@ -1,0 +1,39 @@
+mod common;
+
+use antipodal::force_closure::GraspSense;
+use antipodal::grasps2d::{find_grasps, FindOptions, Kind};
+
+#[test]
+fn paper_example1_table_one_and_four_saddles() {
+    let obj = common::example1();
+    let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
+    for c in &res.critical_points {
+        eprintln!(
+            "{:?} {:?} {:.4} {:.4} {:?} idx {} res {:.1e}",
+            c.kind, c.grasp, c.params[0], c.params[1], c.points, c.index, c.residual
+        );
+    }
+    assert_eq!(res.critical_points.len(), 8);
+    assert!(res.certified, "{res:?}");
+    assert_eq!(res.morse_sum, 0);
+    let table = [
+        (Kind::Max, 3.999, 0.071, (-0.100, -0.900), (0.020, 0.801)),
+        (Kind::Max, 6.070, 2.003, (-0.704, 0.023), (0.700, 0.098)),
+        (Kind::Min, 5.245, 1.027, (-0.407, -0.272), (0.312, 0.488)),
+        (Kind::Min, 7.005, 2.875, (-0.398, 0.403), (0.370, -0.322)),
+    ];
+    for (kind, u1, u2, p1, p2) in table {
+        let c = res
+            .critical_points
+            .iter()
+            .find(|c| (c.params[0] - u1).abs() < 2e-3 && (c.params[1] - u2).abs() < 2e-3)
+            .unwrap_or_else(|| panic!("missing ({u1}, {u2})"));
+        assert_eq!(c.kind, kind);
+        assert!((c.points[0].x - p1.0).abs() < 2e-3 && (c.points[0].y - p1.1).abs() < 2e-3);
+        assert!((c.points[1].x - p2.0).abs() < 2e-3 && (c.points[1].y - p2.1).abs() < 2e-3);
+    }
+    assert_eq!(res.critical_points.iter().filter(|c| c.kind == Kind::Saddle).count(), 4);
+    assert!(res.critical_points.iter().all(|c| c.grasp == Some(GraspSense::Squeezing) && c.force_closure));
+    let gmax = &res.critical_points[res.global_max.unwrap()];
+    assert!((gmax.params[0] - 3.999).abs() < 2e-3);
+}
