@@ -12,7 +12,6 @@ import pytest
 import antipodal as ap
 from conftest import ellipse_points, lemniscate_points, stadium_points
 
-
 # ---------------------------------------------------------------- curves
 
 

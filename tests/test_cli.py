@@ -63,7 +63,7 @@ def test_grasps_json_matches_the_api(example_path: Path, example_result: ap.Gras
     proc = run_cli(["grasps", str(example_path), "--json"])
     doc = json.loads(proc.stdout)
     api = example_result.to_dict()
-    for a, b in zip(doc["critical_points"], api["critical_points"]):
+    for a, b in zip(doc["critical_points"], api["critical_points"], strict=True):
         assert a == b
 
 

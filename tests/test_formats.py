@@ -60,7 +60,7 @@ def test_pieces_round_trip(tmp_path: Path) -> None:
     assert spec["type"] == "bspline_pieces" and len(spec["pieces"]) == 2
     back = ap.load(tmp_path / "pieces.json")
     assert isinstance(back, list) and len(back) == 2
-    for a, b in zip(back, pieces):
+    for a, b in zip(back, pieces, strict=True):
         assert not a.closed and np.array_equal(a.control_points, b.control_points)
 
 
@@ -145,7 +145,8 @@ def test_missing_file(tmp_path: Path) -> None:
 
 
 def test_invalid_curve_in_a_valid_file(tmp_path: Path) -> None:
-    path = write_json(tmp_path / "eight.json", {"type": "bspline_curve", "control_points": lemniscate_points().tolist()})
+    spec = {"type": "bspline_curve", "control_points": lemniscate_points().tolist()}
+    path = write_json(tmp_path / "eight.json", spec)
     with pytest.raises(ap.AntipodalError):
         ap.load(path)
     path = write_json(tmp_path / "few.json", {"type": "bspline_curve", "control_points": [[0, 0], [1, 0], [0, 1]]})

@@ -19,7 +19,9 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import NoReturn, Optional
+from typing import NoReturn, Optional, Union
+
+import numpy as np
 
 from . import __version__, example_path, find_grasps, load
 from .formats import Object2D, to_spec
@@ -81,7 +83,9 @@ def _tactile_cli() -> Optional[ModuleType]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="antipodal", description="Every antipodal point grasp on a planar B-spline object, certified.")
+    parser = _Parser(
+        prog="antipodal", description="Every antipodal point grasp on a planar B-spline object, certified."
+    )
     parser.add_argument("--version", action="version", version=f"antipodal {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
@@ -114,7 +118,7 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-width", type=_nonneg, default=None, metavar="W", help="largest gripper opening")
 
 
-def _pt(x: Sequence[float]) -> str:
+def _pt(x: Union[Sequence[float], np.ndarray]) -> str:
     return "(" + ", ".join(f"{v:.3f}" for v in x) + ")"
 
 

@@ -157,7 +157,9 @@ def parse(spec: Any, source: str = "") -> Object2D:
     else:
         _numbers(spec["radii"], "radii", 3, where)
         _numbers(spec["exponents"], "exponents", 2, where)
-    raise FormatError(f"{where}3-D objects (type {kind!r}) are not supported yet: only 2-D B-spline objects can be solved")
+    raise FormatError(
+        f"{where}3-D objects (type {kind!r}) are not supported yet: only 2-D B-spline objects can be solved"
+    )
 
 
 def loads(text: str, source: str = "") -> Object2D:

@@ -113,11 +113,12 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
             ax.quiver(c.points[:, 0], c.points[:, 1], c.normals[:, 0], c.normals[:, 1], color=color,
                       angles="xy", scale_units="xy", scale=1.0 / (0.07 * scale), width=0.004, zorder=3.5)
     gmax, gmin = res.global_max, res.global_min
-    for c, text in ((gmax, "global max"), (gmin, "global min")):
-        if c is not None:
-            mid = c.points.mean(axis=0)
-            ax.annotate(text, mid, xytext=(6, 6), textcoords="offset points", fontsize=8,
-                        color=KIND_COLORS.get(c.kind, "black"), zorder=5)
+    for best, text in ((gmax, "global max"), (gmin, "global min")):
+        if best is not None:  # the label sits beyond the arrow at finger 1
+            at = best.points[0] + 0.1 * scale * best.normals[0]
+            ax.annotate(text, tuple(at), ha="center", va="center", fontsize=8, zorder=5,
+                        color=KIND_COLORS.get(best.kind, "black"),
+                        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8})
     if any(c.grasp == "expanding" for c in res.critical_points):
         ax.plot([], [], color="0.3", ls="--", label="expanding grasp")
     ax.set_aspect("equal", adjustable="datalim")
@@ -169,7 +170,7 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
     from matplotlib.patches import Patch
 
     boxes = curve.region_boxes(mu, depth)
-    handles = []
+    handles: list[Any] = []
     for col, sense, sym in ((4, "squeezing", "$F^-$"), (5, "expanding", "$F^+$")):
         inside, straddle = REGION_COLORS[sense]
         for state, color, what in ((1.0, inside, "inside"), (0.5, straddle, "boundary (straddling boxes)")):
@@ -177,14 +178,15 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
             if len(sel):
                 x0, x1, y0, y1 = sel[:, 0], sel[:, 1], sel[:, 2], sel[:, 3]
                 verts = np.stack([np.c_[x0, y0], np.c_[x1, y0], np.c_[x1, y1], np.c_[x0, y1]], axis=1)
-                ax.add_collection(PolyCollection(verts, facecolors=color, edgecolors="none", zorder=1))
+                ax.add_collection(PolyCollection(list(verts), facecolors=color, edgecolors="none", zorder=1))
             handles.append(Patch(color=color, label=f"{sym} {sense}: {what}"))
     n = float(curve.n_segments)
     _contact_axes(ax, n)
     ax.grid(True, lw=0.3, color="0.5", alpha=0.4)
     _mark_contact_space(ax, res)
     pts, labels = ax.get_legend_handles_labels()
-    ax.legend(handles + pts, [str(h.get_label()) for h in handles] + labels, loc="upper left",
+    handles += pts
+    ax.legend(handles, [str(h.get_label()) for h in handles[: len(handles) - len(pts)]] + labels, loc="upper left",
               bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     ax.set_title(f"Force-closure regions, $\\mu$ = {mu:g} (filled: critical points $u_1 > u_2$, hollow: swapped)",
                  fontsize=9)
