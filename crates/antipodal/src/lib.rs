@@ -24,4 +24,6 @@ pub mod force_closure;
 pub mod grasps2d;
 pub mod pair_system;
 pub mod planar;
+pub mod regions;
 pub mod subdivision;
+pub mod trust;

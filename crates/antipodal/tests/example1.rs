@@ -37,3 +37,18 @@ fn paper_example1_table_one_and_four_saddles() {
     let gmax = &res.critical_points[res.global_max.unwrap()];
     assert!((gmax.params[0] - 3.999).abs() < 2e-3);
 }
+
+#[test]
+fn trust_reaches_the_global_max_of_example1_but_not_the_saddles() {
+    let obj = common::example1();
+    let mut best = 0.0f64;
+    for seed in 0..4 {
+        let r = antipodal::trust::trust(&obj, &antipodal::trust::TrustOptions { seed, ..Default::default() }).unwrap();
+        eprintln!("seed {seed}: {:?} E {:.4} visited {} evals {}", r.params, r.energy, r.visited.len(), r.evaluations);
+        best = best.max(r.energy);
+        assert!(r.visited.len() <= 4);
+    }
+    let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
+    let gmax = &res.critical_points[res.global_max.unwrap()];
+    assert!((best - gmax.energy).abs() < 1e-9 * gmax.energy, "TRUST best {best} vs {}", gmax.energy);
+}

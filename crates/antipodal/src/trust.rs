@@ -1,0 +1,253 @@
+//! TRUST, the paper's global optimiser (its ref. [4]: Cetin, Barhen & Burdick, subenergy
+//! tunnelling with a terminal repeller), on the contact torus of a closed curve, so that the
+//! paper's own method can be compared with the complete enumeration on the same object.
+//!
+//! For `f` to minimise (`f = −E/(κ s²)` for the maximal grasp, `s` the object's scale) and the
+//! current best local minimiser `x*`, TRUST follows
+//! `ẋ = −∇f / (1 + exp(f − f* + a)) + ρ ∛(x − x*)` while `f(x) ≥ f*` (the subenergy flattens
+//! everything above `f*`, the non-Lipschitz repeller pushes away from `x*` in finite time), and
+//! restarts a local descent as soon as it enters a lower basin (`f < f*`). On the torus the
+//! repeller drives the path along a winding line of slope (√5 − 1)/2 (a "hyperspiral"), and the
+//! sweep ends after a fixed number of windings.
+//!
+//! **Where it stops short** (measured in the tests and the benchmark script): TRUST only records
+//! the chain of ever lower minima it passes; it never reports saddles, and it misses every local
+//! extremum whose basin its path does not cross. For the minimal grasp it needs a barrier around
+//! the diagonal (`E = 0` there), which shifts minima close to the diagonal; its result is then
+//! polished by Newton's method on the true ∇E.
+
+use nalgebra::Vector2;
+
+use crate::error::{check_kappa, GraspError, Result};
+use crate::grasps2d::{energy_at, gradient_at, hessian_at};
+use crate::planar::PlanarObject;
+
+/// Options of [`trust`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrustOptions {
+    /// Spring constant κ.
+    pub kappa: f64,
+    /// Search the maximal grasp (true) or the minimal one (false).
+    pub maximize: bool,
+    /// Seed of the starting point.
+    pub seed: u64,
+    /// Largest number of tunnelling phases (local descents after the first).
+    pub max_tunnels: usize,
+    /// Repeller strength ρ.
+    pub rho: f64,
+    /// Subenergy shift a.
+    pub a: f64,
+    /// Euler step of the tunnelling flow.
+    pub dt: f64,
+    /// Number of windings of the sweep around the torus.
+    pub windings: f64,
+}
+
+impl Default for TrustOptions {
+    fn default() -> Self {
+        Self {
+            kappa: 1.0,
+            maximize: true,
+            seed: 0,
+            max_tunnels: 200,
+            rho: 8.0,
+            a: 2.0,
+            dt: 0.01,
+            windings: 6.0,
+        }
+    }
+}
+
+/// The outcome of [`trust`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrustResult {
+    /// The best configuration found, `u1 > u2`.
+    pub params: [f64; 2],
+    /// Its contact points.
+    pub points: [Vector2<f64>; 2],
+    /// Its energy.
+    pub energy: f64,
+    /// The chain of local extrema visited, in order: (params, energy).
+    pub visited: Vec<([f64; 2], f64)>,
+    /// Number of evaluations of f or ∇f.
+    pub evaluations: usize,
+}
+
+struct Objective<'a> {
+    obj: &'a PlanarObject,
+    o: TrustOptions,
+    norm: f64,
+    h: f64,
+    n: f64,
+    evals: std::cell::Cell<usize>,
+}
+
+impl Objective<'_> {
+    fn dist(&self, x: &Vector2<f64>) -> f64 {
+        self.obj.piece(0).param_distance(x.x, x.y)
+    }
+
+    fn f(&self, x: &Vector2<f64>) -> f64 {
+        self.evals.set(self.evals.get() + 1);
+        let e = energy_at(self.obj, 0, x.x, 0, x.y, self.o.kappa) / self.norm;
+        if self.o.maximize {
+            -e
+        } else {
+            let d = self.dist(x).max(1e-9);
+            e + (self.h / d).powi(2) * 1e-2
+        }
+    }
+
+    fn grad(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        self.evals.set(self.evals.get() + 1);
+        let g = gradient_at(self.obj, 0, x.x, 0, x.y, self.o.kappa) / self.norm;
+        if self.o.maximize {
+            -g
+        } else {
+            // derivative of the barrier (h/d)² · 1e-2 with d the circular distance
+            let mut diff = x.x - x.y;
+            diff -= self.n * (diff / self.n).round();
+            let d = diff.abs().max(1e-9);
+            let db = -2.0 * 1e-2 * self.h * self.h / d.powi(3) * diff.signum();
+            g + Vector2::new(db, -db)
+        }
+    }
+
+    /// Backtracking descent to a local minimiser (Newton steps where the Hessian of E helps).
+    fn local_min(&self, mut x: Vector2<f64>) -> Vector2<f64> {
+        let mut fx = self.f(&x);
+        for _ in 0..500 {
+            let g = self.grad(&x);
+            if g.norm() < 1e-12 {
+                break;
+            }
+            let mut dir = -g;
+            if self.o.maximize {
+                let h = -hessian_at(self.obj, 0, x.x, 0, x.y, self.o.kappa) / self.norm;
+                if let Some(c) = h.cholesky() {
+                    dir = -c.solve(&g);
+                }
+            }
+            let mut step = 1.0f64.min(0.5 / dir.norm().max(1e-300));
+            let mut moved = false;
+            while step > 1e-14 {
+                let y = x + dir * step;
+                let fy = self.f(&y);
+                if fy < fx - 1e-4 * step * g.dot(&-dir).max(0.0) {
+                    x = y;
+                    fx = fy;
+                    moved = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !moved {
+                break;
+            }
+        }
+        x
+    }
+}
+
+/// Runs TRUST on a closed curve; see the module documentation.
+pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
+    check_kappa(o.kappa)?;
+    if !obj.is_closed() {
+        return Err(GraspError::InvalidObject("TRUST runs on one closed curve".into()));
+    }
+    for (name, v) in [("rho", o.rho), ("dt", o.dt), ("windings", o.windings)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(GraspError::InvalidOption {
+                name,
+                reason: format!("must be finite and > 0, got {v}"),
+            });
+        }
+    }
+    let c = obj.piece(0);
+    let n = c.n_segments() as f64;
+    let s = obj.scale();
+    let h0 = (0..c.n_segments())
+        .map(|i| c.min_speed_lower_bound(i) / c.max_curvature_vector(i).max(1e-300))
+        .fold(f64::INFINITY, f64::min)
+        .min(1.0);
+    let ob = Objective {
+        obj,
+        o: *o,
+        norm: o.kappa * s * s,
+        h: h0,
+        n,
+        evals: std::cell::Cell::new(0),
+    };
+    // seeded start away from the diagonal
+    let mut st = o.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x2545_F491_4F6C_DD1D);
+    let mut rnd = || {
+        st ^= st << 13;
+        st ^= st >> 7;
+        st ^= st << 17;
+        (st >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let u2 = rnd() * n;
+    let x0 = Vector2::new(u2 + n * (0.25 + 0.5 * rnd()), u2);
+    let mut best = ob.local_min(x0);
+    let mut fbest = ob.f(&best);
+    let mut visited = vec![(best, fbest)];
+    let phi = (5f64.sqrt() - 1.0) / 2.0;
+    let dir = Vector2::new(1.0, phi).normalize();
+    let sweep = o.windings * n;
+    let mut travelled = 0.0;
+    let mut x = best + dir * 1e-3;
+    let mut tunnels = 0;
+    while travelled < sweep && tunnels < o.max_tunnels {
+        let fx = ob.f(&x);
+        if fx < fbest - 1e-12 {
+            best = ob.local_min(x);
+            fbest = ob.f(&best);
+            visited.push((best, fbest));
+            tunnels += 1;
+            x = best + dir * 1e-3;
+            continue;
+        }
+        let g = ob.grad(&x);
+        let damp = 1.0 / (1.0 + (fx - fbest + o.a).exp());
+        let disp = x - best;
+        // repeller along the sweep direction (its component along dir), cube-root strength
+        let along = disp.dot(&dir);
+        let rep = dir * (o.rho * along.cbrt().abs().max(1e-3));
+        let v = -g * damp + rep;
+        let step = v * o.dt;
+        travelled += step.dot(&dir).abs();
+        x += step;
+    }
+    // polish on the true gradient (removes the barrier's bias) when that converges nearby
+    let mut p = best;
+    for _ in 0..30 {
+        let g = gradient_at(obj, 0, p.x, 0, p.y, o.kappa);
+        let h = hessian_at(obj, 0, p.x, 0, p.y, o.kappa);
+        match h.try_inverse() {
+            Some(hi) => p -= hi * g,
+            None => break,
+        }
+    }
+    if (p - best).norm() < 0.05 && c.param_distance(p.x, p.y) > 0.5 * h0 {
+        best = p;
+    }
+    let norm = |v: Vector2<f64>| {
+        let (a, b) = (c.wrap(v.x), c.wrap(v.y));
+        if a >= b {
+            [a, b]
+        } else {
+            [b, a]
+        }
+    };
+    let params = norm(best);
+    Ok(TrustResult {
+        params,
+        points: [c.eval(params[0]), c.eval(params[1])],
+        energy: energy_at(obj, 0, params[0], 0, params[1], o.kappa),
+        visited: visited
+            .into_iter()
+            .map(|(v, f)| (norm(v), if o.maximize { -f * ob.norm } else { f * ob.norm }))
+            .collect(),
+        evaluations: ob.evals.get(),
+    })
+}
