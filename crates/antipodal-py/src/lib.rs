@@ -2,9 +2,10 @@
 //! converts its arguments, calls the Rust crates with the GIL released, and converts the result.
 use pyo3::prelude::*;
 
+mod curve;
 mod tactile;
 
-/// Base class of every error raised by the native module; a subclass of `ValueError`.
+// Base class of every error raised by the native module; a subclass of `ValueError`.
 pyo3::create_exception!(_native, AntipodalError, pyo3::exceptions::PyValueError);
 
 /// Converts any Rust error into an `AntipodalError` carrying its message.
@@ -16,6 +17,7 @@ pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("AntipodalError", m.py().get_type::<AntipodalError>())?;
+    curve::register(m)?;
     tactile::register(m)?;
     Ok(())
 }

@@ -1,0 +1,387 @@
+//! Bindings of the 2-D core: `BSplineCurve`, `find_grasps_2d`, `trust_2d`.
+use antipodal::grasps2d::{self, CriticalPoint, Excluded, FindOptions, GraspResult};
+use antipodal::planar::{Curve2, PlanarObject};
+use antipodal::regions::{region_map, Region};
+use antipodal::trust::{trust, TrustOptions};
+use antipodal::GraspError;
+use nalgebra::Vector2;
+use numpy::ndarray::{Array1, Array2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::to_py_err;
+
+/// A uniform cubic B-spline curve in the plane (see `_native.pyi`).
+#[pyclass(module = "antipodal._native", name = "BSplineCurve", frozen)]
+pub struct PyBSplineCurve {
+    pub(crate) obj: PlanarObject,
+}
+
+fn points_from_py(points: &Bound<'_, PyAny>) -> PyResult<Vec<Vector2<f64>>> {
+    let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
+        .extract()
+        .map_err(|_| to_py_err("control points must be an (n, 2) array of floats"))?;
+    let shape = arr.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 2 {
+        return Err(to_py_err(format!("control points must have shape (n, 2), got {shape:?}")));
+    }
+    let a = arr.as_array();
+    Ok((0..shape[0]).map(|i| Vector2::new(a[[i, 0]], a[[i, 1]])).collect())
+}
+
+fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = u.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    let arr: PyReadonlyArray1<'_, f64> = u
+        .extract()
+        .map_err(|_| to_py_err("parameters must be a float or a 1-D array of floats"))?;
+    Ok(arr.as_array().to_vec())
+}
+
+fn to_array2<'py>(py: Python<'py>, rows: &[Vector2<f64>]) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((rows.len(), 2));
+    for (i, r) in rows.iter().enumerate() {
+        a[[i, 0]] = r.x;
+        a[[i, 1]] = r.y;
+    }
+    a.into_pyarray(py)
+}
+
+impl PyBSplineCurve {
+    fn curve(&self) -> &Curve2 {
+        self.obj.piece(0)
+    }
+
+    fn check_param(&self, u: f64) -> PyResult<f64> {
+        let (lo, hi) = self.curve().domain();
+        if !u.is_finite() || (!self.curve().is_closed() && !(lo..=hi).contains(&u)) {
+            return Err(to_py_err(GraspError::ParameterOutOfRange { value: u, lo, hi }));
+        }
+        Ok(u)
+    }
+
+    fn map<F: Fn(f64) -> Vector2<f64>>(&self, py: Python<'_>, u: &Bound<'_, PyAny>, f: F) -> PyResult<Py<PyArray2<f64>>> {
+        let us = params(u)?;
+        let rows = us
+            .iter()
+            .map(|&u| self.check_param(u).map(&f))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(to_array2(py, &rows).unbind())
+    }
+}
+
+#[pymethods]
+impl PyBSplineCurve {
+    #[new]
+    #[pyo3(signature = (control_points, closed = true))]
+    fn new(py: Python<'_>, control_points: &Bound<'_, PyAny>, closed: bool) -> PyResult<Self> {
+        let pts = points_from_py(control_points)?;
+        let obj = py
+            .detach(|| {
+                if closed {
+                    PlanarObject::closed(pts)
+                } else {
+                    Curve2::new(pts, false).and_then(open_object)
+                }
+            })
+            .map_err(to_py_err)?;
+        Ok(Self { obj })
+    }
+
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        to_array2(py, self.curve().control_points())
+    }
+
+    #[getter]
+    fn closed(&self) -> bool {
+        self.curve().is_closed()
+    }
+
+    #[getter]
+    fn n_segments(&self) -> usize {
+        self.curve().n_segments()
+    }
+
+    #[getter]
+    fn domain(&self) -> (f64, f64) {
+        self.curve().domain()
+    }
+
+    #[getter]
+    fn signed_area(&self) -> f64 {
+        if self.curve().is_closed() {
+            self.obj.signed_area()
+        } else {
+            0.0
+        }
+    }
+
+    #[getter]
+    fn orientation(&self) -> i32 {
+        if self.curve().is_closed() {
+            self.obj.orientation() as i32
+        } else {
+            0
+        }
+    }
+
+    fn evaluate(&self, py: Python<'_>, u: &Bound<'_, PyAny>) -> PyResult<Py<PyArray2<f64>>> {
+        self.map(py, u, |u| self.curve().eval(u))
+    }
+
+    #[pyo3(signature = (u, order = 1))]
+    fn derivative(&self, py: Python<'_>, u: &Bound<'_, PyAny>, order: u32) -> PyResult<Py<PyArray2<f64>>> {
+        match order {
+            1 => self.map(py, u, |u| self.curve().d1(u)),
+            2 => self.map(py, u, |u| self.curve().d2(u)),
+            3 => self.map(py, u, |u| self.curve().d3(u)),
+            _ => Err(to_py_err(format!("derivative order must be 1, 2 or 3, got {order}"))),
+        }
+    }
+
+    fn normal(&self, py: Python<'_>, u: &Bound<'_, PyAny>) -> PyResult<Py<PyArray2<f64>>> {
+        self.map(py, u, |u| self.obj.normal(0, u))
+    }
+
+    #[pyo3(signature = (u1, u2, kappa = 1.0))]
+    fn energy<'py>(&self, py: Python<'py>, u1: &Bound<'_, PyAny>, u2: &Bound<'_, PyAny>, kappa: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
+        let a = params(u1)?;
+        let b = params(u2)?;
+        if a.len() != b.len() {
+            return Err(to_py_err(format!("u1 and u2 must have the same length, got {} and {}", a.len(), b.len())));
+        }
+        let mut out = Vec::with_capacity(a.len());
+        for (&x, &y) in a.iter().zip(&b) {
+            out.push(grasps2d::energy_at(&self.obj, 0, self.check_param(x)?, 0, self.check_param(y)?, kappa));
+        }
+        Ok(Array1::from(out).into_pyarray(py))
+    }
+
+    #[pyo3(signature = (u1, u2, kappa = 1.0))]
+    fn gradient<'py>(&self, py: Python<'py>, u1: f64, u2: f64, kappa: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
+        let g = grasps2d::gradient_at(&self.obj, 0, self.check_param(u1)?, 0, self.check_param(u2)?, kappa);
+        Ok(Array1::from(vec![g.x, g.y]).into_pyarray(py))
+    }
+
+    #[pyo3(signature = (u1, u2, kappa = 1.0))]
+    fn hessian<'py>(&self, py: Python<'py>, u1: f64, u2: f64, kappa: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
+        let h = grasps2d::hessian_at(&self.obj, 0, self.check_param(u1)?, 0, self.check_param(u2)?, kappa);
+        let a = Array2::from_shape_fn((2, 2), |(i, j)| h[(i, j)]);
+        Ok(a.into_pyarray(py))
+    }
+
+    fn force_closure(&self, u1: f64, u2: f64, mu: f64) -> PyResult<Option<&'static str>> {
+        let r = self
+            .obj
+            .force_closure(0, self.check_param(u1)?, 0, self.check_param(u2)?, mu)
+            .map_err(to_py_err)?;
+        Ok(r.map(|s| s.as_str()))
+    }
+
+    fn min_friction(&self, u1: f64, u2: f64) -> PyResult<(f64, Option<&'static str>)> {
+        let (m, s) = self.obj.min_friction(0, self.check_param(u1)?, 0, self.check_param(u2)?);
+        Ok((m, s.map(|s| s.as_str())))
+    }
+
+    #[pyo3(signature = (mu, depth = 7))]
+    fn region_boxes<'py>(&self, py: Python<'py>, mu: f64, depth: u32) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let boxes = py.detach(|| region_map(&self.obj, mu, depth)).map_err(to_py_err)?;
+        let state = |r: Region| match r {
+            Region::Inside => 1.0,
+            Region::Outside => 0.0,
+            Region::Straddling => 0.5,
+        };
+        let mut a = Array2::<f64>::zeros((boxes.len(), 6));
+        for (k, b) in boxes.iter().enumerate() {
+            a[[k, 0]] = b.u1.0;
+            a[[k, 1]] = b.u1.1;
+            a[[k, 2]] = b.u2.0;
+            a[[k, 3]] = b.u2.1;
+            a[[k, 4]] = state(b.squeezing);
+            a[[k, 5]] = state(b.expanding);
+        }
+        Ok(a.into_pyarray(py))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "BSplineCurve(n_control_points={}, closed={}, n_segments={})",
+            self.curve().control_points().len(),
+            self.curve().is_closed(),
+            self.curve().n_segments()
+        )
+    }
+}
+
+/// An open curve on its own: one piece of an object (orientation from its closing chord).
+fn open_object(c: Curve2) -> antipodal::Result<PlanarObject> {
+    PlanarObject::from_pieces(vec![c])
+}
+
+fn vec2(v: &Vector2<f64>) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("params", c.params.to_vec())?;
+    d.set_item("pieces", c.pieces.to_vec())?;
+    d.set_item("points", vec![vec2(&c.points[0]), vec2(&c.points[1])])?;
+    d.set_item("normals", vec![vec2(&c.normals[0]), vec2(&c.normals[1])])?;
+    d.set_item("energy", c.energy)?;
+    d.set_item("width", c.width)?;
+    d.set_item("index", c.index)?;
+    d.set_item("kind", c.kind.as_str())?;
+    d.set_item("grasp", c.grasp.map(|g| g.as_str()))?;
+    d.set_item("min_friction", c.min_friction)?;
+    d.set_item("force_closure", c.force_closure)?;
+    d.set_item("certified", c.certified)?;
+    d.set_item("excluded", c.excluded)?;
+    d.set_item("residual", c.residual)?;
+    let h = &c.hessian;
+    d.set_item("hessian", vec![[h[(0, 0)], h[(0, 1)]], [h[(1, 0)], h[(1, 1)]]])?;
+    Ok(d)
+}
+
+fn result_dict<'py>(py: Python<'py>, r: &GraspResult, elapsed: f64) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("certified", r.certified)?;
+    d.set_item("morse_sum", r.morse_sum)?;
+    d.set_item("morse_expected", r.morse_expected)?;
+    d.set_item("unresolved_boxes", r.unresolved_boxes)?;
+    d.set_item("boxes_examined", r.boxes_examined)?;
+    let cps = PyList::empty(py);
+    for c in &r.critical_points {
+        cps.append(point_dict(py, c)?)?;
+    }
+    d.set_item("critical_points", cps)?;
+    let fams = PyList::empty(py);
+    for f in &r.families {
+        let fd = PyDict::new(py);
+        fd.set_item("kind", "arc")?;
+        fd.set_item("pieces", f.pieces.to_vec())?;
+        let end = |p: [f64; 2], x: &[Vector2<f64>; 2]| -> PyResult<Bound<'py, PyDict>> {
+            let e = PyDict::new(py);
+            e.set_item("params", p.to_vec())?;
+            e.set_item("points", vec![vec2(&x[0]), vec2(&x[1])])?;
+            Ok(e)
+        };
+        fd.set_item("start", end(f.start, &f.start_points)?)?;
+        fd.set_item("end", end(f.end, &f.end_points)?)?;
+        fd.set_item("length", f.length)?;
+        fd.set_item("width_min", f.width_min)?;
+        fd.set_item("width_max", f.width_max)?;
+        fd.set_item("grasp", f.grasp.map(|g| g.as_str()))?;
+        fd.set_item("force_closure", f.force_closure)?;
+        fd.set_item("closed_loop", f.closed_loop)?;
+        let mut s = Array2::<f64>::zeros((f.samples.len(), 2));
+        for (k, p) in f.samples.iter().enumerate() {
+            s[[k, 0]] = p[0];
+            s[[k, 1]] = p[1];
+        }
+        fd.set_item("samples", s.into_pyarray(py))?;
+        fams.append(fd)?;
+    }
+    d.set_item("families", fams)?;
+    d.set_item("global_max", r.global_max)?;
+    d.set_item("global_min", r.global_min)?;
+    d.set_item("elapsed_s", elapsed)?;
+    d.set_item("threads", r.threads)?;
+    Ok(d)
+}
+
+/// Every critical point of E (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (pieces, mu, kappa = 1.0, threads = None, min_width = None, max_width = None, excluded = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn find_grasps_2d<'py>(
+    py: Python<'py>,
+    pieces: Vec<PyRef<'py, PyBSplineCurve>>,
+    mu: f64,
+    kappa: f64,
+    threads: Option<usize>,
+    min_width: Option<f64>,
+    max_width: Option<f64>,
+    excluded: Option<Vec<(usize, f64, f64)>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let obj = match pieces.len() {
+        0 => return Err(to_py_err(GraspError::InvalidObject("no curve given".into()))),
+        1 => pieces[0].obj.clone(),
+        _ => {
+            let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
+            if curves.iter().any(|c| c.is_closed()) {
+                return Err(to_py_err(GraspError::InvalidObject(
+                    "several pieces must all be open curves".into(),
+                )));
+            }
+            PlanarObject::from_pieces(curves).map_err(to_py_err)?
+        }
+    };
+    let opts = FindOptions {
+        mu,
+        kappa,
+        threads,
+        min_width,
+        max_width,
+        excluded: excluded
+            .unwrap_or_default()
+            .into_iter()
+            .map(|(piece, lo, hi)| Excluded { piece, lo, hi })
+            .collect(),
+        ..FindOptions::new(mu)
+    };
+    let t0 = std::time::Instant::now();
+    let res = py.detach(|| grasps2d::find_grasps(&obj, &opts)).map_err(to_py_err)?;
+    result_dict(py, &res, t0.elapsed().as_secs_f64())
+}
+
+/// The paper's TRUST optimiser (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (curve, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200))]
+pub fn trust_2d<'py>(
+    py: Python<'py>,
+    curve: PyRef<'py, PyBSplineCurve>,
+    kappa: f64,
+    maximize: bool,
+    seed: u64,
+    max_tunnels: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = TrustOptions {
+        kappa,
+        maximize,
+        seed,
+        max_tunnels,
+        ..Default::default()
+    };
+    let obj = curve.obj.clone();
+    let t0 = std::time::Instant::now();
+    let r = py.detach(|| trust(&obj, &o)).map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("params", r.params.to_vec())?;
+    d.set_item("points", vec![vec2(&r.points[0]), vec2(&r.points[1])])?;
+    d.set_item("energy", r.energy)?;
+    let visited = PyList::empty(py);
+    for (p, e) in &r.visited {
+        let v = PyDict::new(py);
+        v.set_item("params", p.to_vec())?;
+        v.set_item("energy", *e)?;
+        visited.append(v)?;
+    }
+    d.set_item("visited", visited)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
+    Ok(d)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyBSplineCurve>()?;
+    m.add_function(wrap_pyfunction!(find_grasps_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(trust_2d, m)?)?;
+    Ok(())
+}
