@@ -225,7 +225,7 @@ def test_trust_finds_the_global_max(example_curve: ap.BSplineCurve, example_resu
         ([[0, 0], [1, 0], [np.inf, 1], [0, 1]], True, "finite"),
         ([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], True, "shape"),
         ([0.0, 1.0, 2.0, 3.0], True, "shape"),
-        ([["a", "b"]], True, ""),
+        ([["a", "b"]], True, "numbers"),
     ],
 )
 def test_bad_points_are_value_errors(points: list, closed: bool, match: str) -> None:

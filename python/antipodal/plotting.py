@@ -91,10 +91,10 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
         a = pieces[f.pieces[0]].evaluate(s[:, 0])
         b = pieces[f.pieces[1]].evaluate(s[:, 1])
         band = np.vstack([a, b[::-1]])
-        ax.fill(band[:, 0], band[:, 1], color="#9467bd", alpha=0.25, lw=0, zorder=1.5,
+        ax.fill(band[:, 0], band[:, 1], color="#d6278a", alpha=0.25, lw=0, zorder=1.5,
                 label="family (arc of critical chords)" if k == 0 else None)
         for ends in (f.start_points, f.end_points):
-            ax.plot(ends[:, 0], ends[:, 1], color="#9467bd", lw=1.0, zorder=1.6)
+            ax.plot(ends[:, 0], ends[:, 1], color="#d6278a", lw=1.0, zorder=1.6)
 
     seen: set[str] = set()
     for c in res.critical_points:
@@ -113,7 +113,10 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
             ax.quiver(c.points[:, 0], c.points[:, 1], c.normals[:, 0], c.normals[:, 1], color=color,
                       angles="xy", scale_units="xy", scale=1.0 / (0.07 * scale), width=0.004, zorder=3.5)
     gmax, gmin = res.global_max, res.global_min
-    for best, text in ((gmax, "global max"), (gmin, "global min")):
+    labels = [(gmax, "global max"), (gmin, "global min")]
+    if gmax is not None and gmax is gmin:
+        labels = [(gmax, "global max = global min")]
+    for best, text in labels:
         if best is not None:  # the label sits beyond the arrow at finger 1
             at = best.points[0] + 0.1 * scale * best.normals[0]
             ax.annotate(text, tuple(at), ha="center", va="center", fontsize=8, zorder=5,
@@ -129,7 +132,7 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
     ax.legend(loc="best", fontsize=8, framealpha=0.85)
 
 
-def _mark_contact_space(ax: Axes, res: GraspResult) -> None:
+def _mark_contact_space(ax: Axes, res: GraspResult, n: float) -> None:
     """Critical points at (u1, u2) (filled) and at the swapped (u2, u1) (hollow)."""
     for kind in KIND_ORDER:
         pts = np.array([c.params for c in res.critical_points if c.kind == kind]).reshape(-1, 2)
@@ -140,10 +143,21 @@ def _mark_contact_space(ax: Axes, res: GraspResult) -> None:
                    zorder=5, clip_on=False, label=f"{kind} ({len(pts)})")
         ax.scatter(pts[:, 1], pts[:, 0], marker=marker, s=60, facecolors=(1.0, 1.0, 1.0, 0.75), edgecolors=color,
                    linewidths=1.5, zorder=5, clip_on=False)
+    label: str | None = f"family ({len(res.families)})"
     for f in res.families:
         s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
-        ax.plot(s[:, 0], s[:, 1], color="#9467bd", lw=2.5, zorder=4)
-        ax.plot(s[:, 1], s[:, 0], color="#9467bd", lw=2.5, alpha=0.5, zorder=4)
+        for run in _contact_runs(s, n):
+            ax.plot(run[:, 0], run[:, 1], color="#d6278a", lw=2.5, zorder=4, label=label)
+            label = None
+            ax.plot(run[:, 1], run[:, 0], color="#d6278a", lw=2.5, alpha=0.5, zorder=4)
+
+
+def _contact_runs(samples: np.ndarray, n: float) -> list[np.ndarray]:
+    """A family's samples wrapped to [0, n), ordered u1 > u2, cut where they jump across the square."""
+    s = np.mod(samples, n)
+    s = np.where((s[:, 0] < s[:, 1])[:, None], s[:, ::-1], s)
+    jumps = np.flatnonzero(np.max(np.abs(np.diff(s, axis=0)), axis=1) > 0.25 * n) + 1
+    return [run for run in np.split(s, jumps) if len(run) >= 2]
 
 
 def _contact_axes(ax: Axes, n: float) -> None:
@@ -179,11 +193,13 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
                 x0, x1, y0, y1 = sel[:, 0], sel[:, 1], sel[:, 2], sel[:, 3]
                 verts = np.stack([np.c_[x0, y0], np.c_[x1, y0], np.c_[x1, y1], np.c_[x0, y1]], axis=1)
                 ax.add_collection(PolyCollection(list(verts), facecolors=color, edgecolors="none", zorder=1))
-            handles.append(Patch(color=color, label=f"{sym} {sense}: {what}"))
+                handles.append(Patch(color=color, label=f"{sym} {sense}: {what}"))
+        if not np.any(boxes[:, col] > 0):
+            handles.append(Patch(facecolor="white", edgecolor=inside, label=f"{sym} {sense}: empty at this $\\mu$"))
     n = float(curve.n_segments)
     _contact_axes(ax, n)
     ax.grid(True, lw=0.3, color="0.5", alpha=0.4)
-    _mark_contact_space(ax, res)
+    _mark_contact_space(ax, res, n)
     pts, labels = ax.get_legend_handles_labels()
     handles += pts
     ax.legend(handles, [str(h.get_label()) for h in handles[: len(handles) - len(pts)]] + labels, loc="upper left",
@@ -203,7 +219,7 @@ def draw_energy(fig: Figure, ax: Axes, curve: BSplineCurve, res: GraspResult, ka
     ax.contour(g1, g2, e, levels=cs.levels, colors="white", linewidths=0.3, alpha=0.5, zorder=0.5)
     fig.colorbar(cs, ax=ax, label=f"E = $\\kappa$/2 |p($u_1$) - p($u_2$)|$^2$,  $\\kappa$ = {kappa:g}", shrink=0.85)
     _contact_axes(ax, n)
-    _mark_contact_space(ax, res)
+    _mark_contact_space(ax, res, n)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
     ax.set_title("Grasping energy (filled: critical points $u_1 > u_2$, hollow: swapped)", fontsize=9)
 
