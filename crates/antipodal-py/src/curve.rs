@@ -24,10 +24,14 @@ fn points_from_py(points: &Bound<'_, PyAny>) -> PyResult<Vec<Vector2<f64>>> {
         .map_err(|_| to_py_err("control points must be an (n, 2) array of floats"))?;
     let shape = arr.shape().to_vec();
     if shape.len() != 2 || shape[1] != 2 {
-        return Err(to_py_err(format!("control points must have shape (n, 2), got {shape:?}")));
+        return Err(to_py_err(format!(
+            "control points must have shape (n, 2), got {shape:?}"
+        )));
     }
     let a = arr.as_array();
-    Ok((0..shape[0]).map(|i| Vector2::new(a[[i, 0]], a[[i, 1]])).collect())
+    Ok((0..shape[0])
+        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
+        .collect())
 }
 
 fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
@@ -57,12 +61,21 @@ impl PyBSplineCurve {
     fn check_param(&self, u: f64) -> PyResult<f64> {
         let (lo, hi) = self.curve().domain();
         if !u.is_finite() || (!self.curve().is_closed() && !(lo..=hi).contains(&u)) {
-            return Err(to_py_err(GraspError::ParameterOutOfRange { value: u, lo, hi }));
+            return Err(to_py_err(GraspError::ParameterOutOfRange {
+                value: u,
+                lo,
+                hi,
+            }));
         }
         Ok(u)
     }
 
-    fn map<F: Fn(f64) -> Vector2<f64>>(&self, py: Python<'_>, u: &Bound<'_, PyAny>, f: F) -> PyResult<Py<PyArray2<f64>>> {
+    fn map<F: Fn(f64) -> Vector2<f64>>(
+        &self,
+        py: Python<'_>,
+        u: &Bound<'_, PyAny>,
+        f: F,
+    ) -> PyResult<Py<PyArray2<f64>>> {
         let us = params(u)?;
         let rows = us
             .iter()
@@ -133,12 +146,19 @@ impl PyBSplineCurve {
     }
 
     #[pyo3(signature = (u, order = 1))]
-    fn derivative(&self, py: Python<'_>, u: &Bound<'_, PyAny>, order: u32) -> PyResult<Py<PyArray2<f64>>> {
+    fn derivative(
+        &self,
+        py: Python<'_>,
+        u: &Bound<'_, PyAny>,
+        order: u32,
+    ) -> PyResult<Py<PyArray2<f64>>> {
         match order {
             1 => self.map(py, u, |u| self.curve().d1(u)),
             2 => self.map(py, u, |u| self.curve().d2(u)),
             3 => self.map(py, u, |u| self.curve().d3(u)),
-            _ => Err(to_py_err(format!("derivative order must be 1, 2 or 3, got {order}"))),
+            _ => Err(to_py_err(format!(
+                "derivative order must be 1, 2 or 3, got {order}"
+            ))),
         }
     }
 
@@ -147,31 +167,74 @@ impl PyBSplineCurve {
     }
 
     #[pyo3(signature = (u1, u2, kappa = 1.0))]
-    fn energy<'py>(&self, py: Python<'py>, u1: &Bound<'_, PyAny>, u2: &Bound<'_, PyAny>, kappa: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn energy<'py>(
+        &self,
+        py: Python<'py>,
+        u1: &Bound<'_, PyAny>,
+        u2: &Bound<'_, PyAny>,
+        kappa: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
         let a = params(u1)?;
         let b = params(u2)?;
         if a.len() != b.len() {
-            return Err(to_py_err(format!("u1 and u2 must have the same length, got {} and {}", a.len(), b.len())));
+            return Err(to_py_err(format!(
+                "u1 and u2 must have the same length, got {} and {}",
+                a.len(),
+                b.len()
+            )));
         }
         let mut out = Vec::with_capacity(a.len());
         for (&x, &y) in a.iter().zip(&b) {
-            out.push(grasps2d::energy_at(&self.obj, 0, self.check_param(x)?, 0, self.check_param(y)?, kappa));
+            out.push(grasps2d::energy_at(
+                &self.obj,
+                0,
+                self.check_param(x)?,
+                0,
+                self.check_param(y)?,
+                kappa,
+            ));
         }
         Ok(Array1::from(out).into_pyarray(py))
     }
 
     #[pyo3(signature = (u1, u2, kappa = 1.0))]
-    fn gradient<'py>(&self, py: Python<'py>, u1: f64, u2: f64, kappa: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn gradient<'py>(
+        &self,
+        py: Python<'py>,
+        u1: f64,
+        u2: f64,
+        kappa: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
-        let g = grasps2d::gradient_at(&self.obj, 0, self.check_param(u1)?, 0, self.check_param(u2)?, kappa);
+        let g = grasps2d::gradient_at(
+            &self.obj,
+            0,
+            self.check_param(u1)?,
+            0,
+            self.check_param(u2)?,
+            kappa,
+        );
         Ok(Array1::from(vec![g.x, g.y]).into_pyarray(py))
     }
 
     #[pyo3(signature = (u1, u2, kappa = 1.0))]
-    fn hessian<'py>(&self, py: Python<'py>, u1: f64, u2: f64, kappa: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn hessian<'py>(
+        &self,
+        py: Python<'py>,
+        u1: f64,
+        u2: f64,
+        kappa: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
-        let h = grasps2d::hessian_at(&self.obj, 0, self.check_param(u1)?, 0, self.check_param(u2)?, kappa);
+        let h = grasps2d::hessian_at(
+            &self.obj,
+            0,
+            self.check_param(u1)?,
+            0,
+            self.check_param(u2)?,
+            kappa,
+        );
         let a = Array2::from_shape_fn((2, 2), |(i, j)| h[(i, j)]);
         Ok(a.into_pyarray(py))
     }
@@ -185,13 +248,22 @@ impl PyBSplineCurve {
     }
 
     fn min_friction(&self, u1: f64, u2: f64) -> PyResult<(f64, Option<&'static str>)> {
-        let (m, s) = self.obj.min_friction(0, self.check_param(u1)?, 0, self.check_param(u2)?);
+        let (m, s) = self
+            .obj
+            .min_friction(0, self.check_param(u1)?, 0, self.check_param(u2)?);
         Ok((m, s.map(|s| s.as_str())))
     }
 
     #[pyo3(signature = (mu, depth = 7))]
-    fn region_boxes<'py>(&self, py: Python<'py>, mu: f64, depth: u32) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let boxes = py.detach(|| region_map(&self.obj, mu, depth)).map_err(to_py_err)?;
+    fn region_boxes<'py>(
+        &self,
+        py: Python<'py>,
+        mu: f64,
+        depth: u32,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let boxes = py
+            .detach(|| region_map(&self.obj, mu, depth))
+            .map_err(to_py_err)?;
         let state = |r: Region| match r {
             Region::Inside => 1.0,
             Region::Outside => 0.0,
@@ -245,11 +317,18 @@ fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, Py
     d.set_item("excluded", c.excluded)?;
     d.set_item("residual", c.residual)?;
     let h = &c.hessian;
-    d.set_item("hessian", vec![[h[(0, 0)], h[(0, 1)]], [h[(1, 0)], h[(1, 1)]]])?;
+    d.set_item(
+        "hessian",
+        vec![[h[(0, 0)], h[(0, 1)]], [h[(1, 0)], h[(1, 1)]]],
+    )?;
     Ok(d)
 }
 
-fn result_dict<'py>(py: Python<'py>, r: &GraspResult, elapsed: f64) -> PyResult<Bound<'py, PyDict>> {
+fn result_dict<'py>(
+    py: Python<'py>,
+    r: &GraspResult,
+    elapsed: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("certified", r.certified)?;
     d.set_item("morse_sum", r.morse_sum)?;
@@ -311,7 +390,11 @@ pub fn find_grasps_2d<'py>(
     excluded: Option<Vec<(usize, f64, f64)>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obj = match pieces.len() {
-        0 => return Err(to_py_err(GraspError::InvalidObject("no curve given".into()))),
+        0 => {
+            return Err(to_py_err(GraspError::InvalidObject(
+                "no curve given".into(),
+            )))
+        }
         1 => pieces[0].obj.clone(),
         _ => {
             let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
@@ -337,7 +420,9 @@ pub fn find_grasps_2d<'py>(
         ..FindOptions::new(mu)
     };
     let t0 = std::time::Instant::now();
-    let res = py.detach(|| grasps2d::find_grasps(&obj, &opts)).map_err(to_py_err)?;
+    let res = py
+        .detach(|| grasps2d::find_grasps(&obj, &opts))
+        .map_err(to_py_err)?;
     result_dict(py, &res, t0.elapsed().as_secs_f64())
 }
 

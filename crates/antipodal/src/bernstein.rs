@@ -58,7 +58,11 @@ pub fn restrict1(c: &[f64], a: f64, b: f64, out: &mut [f64]) {
         // [a, b] near 0: split at a first, keep the right part, then cut it at (b-a)/(1-a).
         split1(c, a, &mut l[..n], &mut r[..n]);
         let rc = r;
-        let u = if (1.0 - a).abs() > 1e-300 { (b - a) / (1.0 - a) } else { 0.0 };
+        let u = if (1.0 - a).abs() > 1e-300 {
+            (b - a) / (1.0 - a)
+        } else {
+            0.0
+        };
         split1(&rc[..n], u, &mut l[..n], &mut r[..n]);
         out[..n].copy_from_slice(&l[..n]);
     }

@@ -67,7 +67,11 @@ impl<const D: usize> Segment<D> {
     /// Bézier points of the hodograph `p'` (a quadratic).
     pub fn hodograph(&self) -> [Vector<D>; 3] {
         let b = &self.bezier;
-        [(b[1] - b[0]) * 3.0, (b[2] - b[1]) * 3.0, (b[3] - b[2]) * 3.0]
+        [
+            (b[1] - b[0]) * 3.0,
+            (b[2] - b[1]) * 3.0,
+            (b[3] - b[2]) * 3.0,
+        ]
     }
 
     /// Bézier points of `p''` (a line).
@@ -137,7 +141,10 @@ impl<const D: usize> BSplineCurve<D> {
     pub fn new(points: Vec<Vector<D>>, closed: bool) -> Result<Self> {
         for (i, p) in points.iter().enumerate() {
             if let Some(v) = p.iter().find(|v| !v.is_finite()) {
-                return Err(GraspError::NonFinite { index: i, value: *v });
+                return Err(GraspError::NonFinite {
+                    index: i,
+                    value: *v,
+                });
             }
         }
         let needed = 4;
@@ -318,7 +325,8 @@ impl<const D: usize> BSplineCurve<D> {
     /// A scale of the curve: the largest distance of a control point from their centroid (at least
     /// the smallest positive float), used to make tolerances relative.
     pub fn scale(&self) -> f64 {
-        let c = self.points.iter().fold(Vector::<D>::zeros(), |a, p| a + p) / self.points.len() as f64;
+        let c =
+            self.points.iter().fold(Vector::<D>::zeros(), |a, p| a + p) / self.points.len() as f64;
         self.points
             .iter()
             .map(|p| (p - c).norm())
@@ -359,7 +367,11 @@ impl<const D: usize> BSplineCurve<D> {
 }
 
 /// The Bézier points of a Bézier curve restricted to `[a, c]`.
-pub fn restrict_points<const D: usize, const K: usize>(pts: &[Vector<D>; K], a: f64, c: f64) -> [Vector<D>; K] {
+pub fn restrict_points<const D: usize, const K: usize>(
+    pts: &[Vector<D>; K],
+    a: f64,
+    c: f64,
+) -> [Vector<D>; K] {
     let mut out = [Vector::<D>::zeros(); K];
     let mut buf = [0.0; K];
     let mut o = [0.0; K];
@@ -493,7 +505,10 @@ mod tests {
         // four coincident points in a row give a segment with p' = 0
         let mut q = square();
         q.extend([Vector2::new(2.0, 2.0); 3]);
-        assert!(matches!(BSplineCurve::new(q, true), Err(GraspError::Irregular { .. })));
+        assert!(matches!(
+            BSplineCurve::new(q, true),
+            Err(GraspError::Irregular { .. })
+        ));
         // a cusp: an open segment whose control points fold back (p'(1/2) = 0)
         let cusp = vec![
             Vector2::new(0.0, 0.0),
@@ -501,6 +516,9 @@ mod tests {
             Vector2::new(0.0, 0.0),
             Vector2::new(3.0, 0.0),
         ];
-        assert!(matches!(BSplineCurve::new(cusp, false), Err(GraspError::Irregular { .. })));
+        assert!(matches!(
+            BSplineCurve::new(cusp, false),
+            Err(GraspError::Irregular { .. })
+        ));
     }
 }

@@ -40,12 +40,20 @@ pub struct Hessian<const P: usize> {
 }
 
 /// `E = ½ κ |x1 − x2|²`.
-pub fn energy<const D: usize, const P: usize>(a: &ContactJet<D, P>, b: &ContactJet<D, P>, kappa: f64) -> f64 {
+pub fn energy<const D: usize, const P: usize>(
+    a: &ContactJet<D, P>,
+    b: &ContactJet<D, P>,
+    kappa: f64,
+) -> f64 {
     0.5 * kappa * (a.x - b.x).norm_squared()
 }
 
 /// `∇E` (paper eqs. 14–15).
-pub fn gradient<const D: usize, const P: usize>(a: &ContactJet<D, P>, b: &ContactJet<D, P>, kappa: f64) -> Gradient<P> {
+pub fn gradient<const D: usize, const P: usize>(
+    a: &ContactJet<D, P>,
+    b: &ContactJet<D, P>,
+    kappa: f64,
+) -> Gradient<P> {
     let d = a.x - b.x;
     Gradient {
         g1: a.dx.transpose() * d * kappa,
@@ -54,7 +62,11 @@ pub fn gradient<const D: usize, const P: usize>(a: &ContactJet<D, P>, b: &Contac
 }
 
 /// The Hessian of `E`.
-pub fn hessian<const D: usize, const P: usize>(a: &ContactJet<D, P>, b: &ContactJet<D, P>, kappa: f64) -> Hessian<P> {
+pub fn hessian<const D: usize, const P: usize>(
+    a: &ContactJet<D, P>,
+    b: &ContactJet<D, P>,
+    kappa: f64,
+) -> Hessian<P> {
     let d = a.x - b.x;
     let mut h11 = a.dx.transpose() * a.dx;
     let mut h22 = b.dx.transpose() * b.dx;
@@ -70,7 +82,11 @@ pub fn hessian<const D: usize, const P: usize>(a: &ContactJet<D, P>, b: &Contact
 }
 
 /// The jet of a curve point from `(p, p', p'')`.
-pub fn curve_jet<const D: usize>(p: SVector<f64, D>, d1: SVector<f64, D>, d2: SVector<f64, D>) -> ContactJet<D, 1> {
+pub fn curve_jet<const D: usize>(
+    p: SVector<f64, D>,
+    d1: SVector<f64, D>,
+    d2: SVector<f64, D>,
+) -> ContactJet<D, 1> {
     let mut ddx = [SMatrix::<f64, 1, 1>::zeros(); D];
     for c in 0..D {
         ddx[c][(0, 0)] = d2[c];
@@ -83,13 +99,21 @@ pub fn curve_jet<const D: usize>(p: SVector<f64, D>, d1: SVector<f64, D>, d2: SV
 }
 
 /// `∇E` of a two-contact curve configuration as a 2-vector.
-pub fn curve_gradient<const D: usize>(a: &ContactJet<D, 1>, b: &ContactJet<D, 1>, kappa: f64) -> Vector2<f64> {
+pub fn curve_gradient<const D: usize>(
+    a: &ContactJet<D, 1>,
+    b: &ContactJet<D, 1>,
+    kappa: f64,
+) -> Vector2<f64> {
     let g = gradient(a, b, kappa);
     Vector2::new(g.g1[0], g.g2[0])
 }
 
 /// The 2 × 2 Hessian of a two-contact curve configuration.
-pub fn curve_hessian<const D: usize>(a: &ContactJet<D, 1>, b: &ContactJet<D, 1>, kappa: f64) -> Matrix2<f64> {
+pub fn curve_hessian<const D: usize>(
+    a: &ContactJet<D, 1>,
+    b: &ContactJet<D, 1>,
+    kappa: f64,
+) -> Matrix2<f64> {
     let h = hessian(a, b, kappa);
     Matrix2::new(h.h11[(0, 0)], h.h12[(0, 0)], h.h12[(0, 0)], h.h22[(0, 0)])
 }
@@ -124,7 +148,11 @@ mod tests {
         // reparameterised second finger: jets with chain rule
         let jet2 = |u: f64| {
             let j = circle_jet(1.3 * u, 2.0);
-            curve_jet(j.x, j.dx.column(0) * 1.3, Vector2::new(j.ddx[0][(0, 0)], j.ddx[1][(0, 0)]) * 1.69)
+            curve_jet(
+                j.x,
+                j.dx.column(0) * 1.3,
+                Vector2::new(j.ddx[0][(0, 0)], j.ddx[1][(0, 0)]) * 1.69,
+            )
         };
         let (u1, u2) = (0.4, 2.1);
         let g = curve_gradient(&circle_jet(u1, 2.0), &jet2(u2), 1.7);

@@ -10,8 +10,8 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::grasps2d::{classify, gradient_at, hessian_at, normalize, FindOptions};
 use crate::force_closure::GraspSense;
+use crate::grasps2d::{classify, gradient_at, hessian_at, normalize, FindOptions};
 use crate::planar::PlanarObject;
 use crate::subdivision::{Box2, System2};
 
@@ -69,11 +69,17 @@ pub struct Traced {
 }
 
 /// Minimum-norm Gauss–Newton projection onto `f = 0` of a 2 × 2 system: `x ← x − J⁺ f`.
-fn project(f: impl Fn(f64, f64) -> (Vector2<f64>, Matrix2<f64>), mut x: Vector2<f64>, iters: usize) -> (Vector2<f64>, f64, Matrix2<f64>) {
+fn project(
+    f: impl Fn(f64, f64) -> (Vector2<f64>, Matrix2<f64>),
+    mut x: Vector2<f64>,
+    iters: usize,
+) -> (Vector2<f64>, f64, Matrix2<f64>) {
     let (mut fx, mut j) = f(x.x, x.y);
     for _ in 0..iters {
         let svd = j.svd(true, true);
-        let (Some(u), Some(vt)) = (svd.u, svd.v_t) else { break };
+        let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
+            break;
+        };
         let s0 = svd.singular_values[0];
         if s0 == 0.0 || !s0.is_finite() {
             break;
@@ -104,7 +110,12 @@ pub fn is_singular_box(sys: &System2, b: &Box2) -> bool {
         let (v, j) = sys.eval_jac(s, t);
         (
             Vector2::new(v[0] / sys.scale[0], v[1] / sys.scale[1]),
-            Matrix2::new(j[0][0] / sys.scale[0], j[0][1] / sys.scale[0], j[1][0] / sys.scale[1], j[1][1] / sys.scale[1]),
+            Matrix2::new(
+                j[0][0] / sys.scale[0],
+                j[0][1] / sys.scale[0],
+                j[1][0] / sys.scale[1],
+                j[1][1] / sys.scale[1],
+            ),
         )
     };
     let (x, res, j) = project(f, Vector2::new(s, t), 12);
@@ -146,7 +157,11 @@ impl Tracer<'_> {
     fn tangent(&self, x: &Vector2<f64>) -> Vector2<f64> {
         let (_, h) = self.eval(x);
         let e = h.symmetric_eigen();
-        let k = if e.eigenvalues[0].abs() <= e.eigenvalues[1].abs() { 0 } else { 1 };
+        let k = if e.eigenvalues[0].abs() <= e.eigenvalues[1].abs() {
+            0
+        } else {
+            1
+        };
         e.eigenvectors.column(k).into_owned()
     }
 
@@ -168,7 +183,10 @@ impl Tracer<'_> {
                 break;
             }
             let pred = x + v * h;
-            match self.correct(pred).filter(|y| (y - pred).norm() < 0.5 * h + 1e-12 && self.in_domain(y)) {
+            match self
+                .correct(pred)
+                .filter(|y| (y - pred).norm() < 0.5 * h + 1e-12 && self.in_domain(y))
+            {
                 Some(y) => {
                     travelled += (y - x).norm();
                     let mut nv = self.tangent(&y);
@@ -188,13 +206,6 @@ impl Tracer<'_> {
         }
         (pts, false)
     }
-}
-
-fn seg_distance(p: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
-    let ab = b - a;
-    let l = ab.norm_squared();
-    let t = if l > 0.0 { ((p - a).dot(&ab) / l).clamp(0.0, 1.0) } else { 0.0 };
-    (p - (a + ab * t)).norm()
 }
 
 /// Traces the non-isolated sets through the singular boxes.
@@ -222,25 +233,40 @@ pub fn trace_families(obj: &PlanarObject, boxes: &[SingularBox], opts: &FindOpti
         };
         let t0 = tr.tangent(&x0);
         let (fwd, looped) = tr.trace(x0, t0);
-        let bwd = if looped { Vec::new() } else { tr.trace(x0, -t0).0 };
+        let bwd = if looped {
+            Vec::new()
+        } else {
+            tr.trace(x0, -t0).0
+        };
         let mut path: Vec<Vector2<f64>> = bwd.into_iter().rev().collect();
         path.push(x0);
         path.extend(fwd);
         let length: f64 = path.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-        // every singular box of the same piece pair near the path is explained by it
+        // every singular box of the same piece pair near the path is explained by it (compared in
+        // the reporting convention, with distances along the circle of a closed curve)
+        let normed: Vec<(usize, f64, usize, f64)> = path
+            .iter()
+            .map(|x| normalize(obj, b.k1, x.x, b.k2, x.y))
+            .collect();
         for (k, o) in boxes.iter().enumerate() {
             if covered[k] || o.k1 != b.k1 || o.k2 != b.k2 {
                 continue;
             }
-            let oc = Vector2::new(0.5 * (o.u1.0 + o.u1.1), 0.5 * (o.u2.0 + o.u2.1));
+            let oc = normalize(
+                obj,
+                o.k1,
+                0.5 * (o.u1.0 + o.u1.1),
+                o.k2,
+                0.5 * (o.u2.0 + o.u2.1),
+            );
             let w = (o.u1.1 - o.u1.0).max(o.u2.1 - o.u2.0);
-            let reach = 2.0 * w + 1e-6;
-            let near = if path.len() == 1 {
-                (oc - path[0]).norm() < reach
-            } else {
-                path.windows(2).any(|s| seg_distance(&oc, &s[0], &s[1]) < reach + 0.03)
-                    && path.iter().any(|p| (oc - p).norm() < reach + 0.03)
-            };
+            let reach = 2.0 * w + 1e-6 + if path.len() > 1 { 0.03 } else { 0.0 };
+            let near = normed.iter().any(|p| {
+                p.0 == oc.0
+                    && p.2 == oc.2
+                    && obj.piece(p.0).param_distance(p.1, oc.1) < reach
+                    && obj.piece(p.2).param_distance(p.3, oc.3) < reach
+            });
             if near {
                 covered[k] = true;
             }

@@ -100,17 +100,29 @@ mod tests {
         let x2 = Vector2::new(-1.0, 0.0);
         let n1 = Vector2::new(1.0, 0.0);
         let n2 = Vector2::new(-1.0, 0.0);
-        assert_eq!(force_closure(&x1, &x2, &n1, &n2, 0.1), Some(GraspSense::Squeezing));
-        assert_eq!(force_closure(&x1, &x2, &-n1, &-n2, 0.1), Some(GraspSense::Expanding));
+        assert_eq!(
+            force_closure(&x1, &x2, &n1, &n2, 0.1),
+            Some(GraspSense::Squeezing)
+        );
+        assert_eq!(
+            force_closure(&x1, &x2, &-n1, &-n2, 0.1),
+            Some(GraspSense::Expanding)
+        );
         assert_eq!(force_closure(&x1, &x2, &n1, &n1, 0.1), None);
-        assert_eq!(min_friction(&x1, &x2, &n1, &n2), (0.0, Some(GraspSense::Squeezing)));
+        assert_eq!(
+            min_friction(&x1, &x2, &n1, &n2),
+            (0.0, Some(GraspSense::Squeezing))
+        );
         // tilt finger 1's normal by 30°: min friction tan 30°
         let a = 30f64.to_radians();
         let n1t = Vector2::new(a.cos(), a.sin());
         let (m, s) = min_friction(&x1, &x2, &n1t, &n2);
         assert!((m - a.tan()).abs() < 1e-12 && s == Some(GraspSense::Squeezing));
         assert_eq!(force_closure(&x1, &x2, &n1t, &n2, 0.5), None);
-        assert_eq!(force_closure(&x1, &x2, &n1t, &n2, 0.6), Some(GraspSense::Squeezing));
+        assert_eq!(
+            force_closure(&x1, &x2, &n1t, &n2, 0.6),
+            Some(GraspSense::Squeezing)
+        );
         assert_eq!(min_friction(&x1, &x1, &n1, &n2).1, None);
         assert!(min_friction(&x1, &x2, &n1, &n1).0.is_infinite());
     }

@@ -125,14 +125,21 @@ impl FindOptions {
             if e.piece >= obj.pieces().len() {
                 return Err(GraspError::InvalidOption {
                     name: "excluded",
-                    reason: format!("piece {} does not exist (the object has {})", e.piece, obj.pieces().len()),
+                    reason: format!(
+                        "piece {} does not exist (the object has {})",
+                        e.piece,
+                        obj.pieces().len()
+                    ),
                 });
             }
             let (lo, hi) = obj.piece(e.piece).domain();
             if !(e.lo.is_finite() && e.hi.is_finite() && e.lo <= e.hi && e.lo >= lo && e.hi <= hi) {
                 return Err(GraspError::InvalidOption {
                     name: "excluded",
-                    reason: format!("interval [{}, {}] must be ordered and inside [{lo}, {hi}]", e.lo, e.hi),
+                    reason: format!(
+                        "interval [{}, {}] must be ordered and inside [{lo}, {hi}]",
+                        e.lo, e.hi
+                    ),
                 });
             }
         }
@@ -205,7 +212,9 @@ pub struct GraspResult {
 impl GraspResult {
     /// The force-closure critical points not excluded by a filter: the antipodal grasps.
     pub fn grasps(&self) -> impl Iterator<Item = &CriticalPoint> {
-        self.critical_points.iter().filter(|c| c.force_closure && !c.excluded)
+        self.critical_points
+            .iter()
+            .filter(|c| c.force_closure && !c.excluded)
     }
 }
 
@@ -233,7 +242,11 @@ fn pairs(obj: &PlanarObject) -> Vec<Pair> {
     for k1 in 0..obj.pieces().len() {
         for i in 0..obj.piece(k1).n_segments() {
             for k2 in 0..=k1 {
-                let jmax = if k2 == k1 { i } else { obj.piece(k2).n_segments() - 1 };
+                let jmax = if k2 == k1 {
+                    i
+                } else {
+                    obj.piece(k2).n_segments() - 1
+                };
                 for j in 0..=jmax {
                     out.push(Pair { k1, i, k2, j });
                 }
@@ -250,12 +263,26 @@ pub(crate) fn jet(obj: &PlanarObject, k: usize, u: f64) -> ContactJet<2, 1> {
 }
 
 /// `∇E` at a configuration.
-pub fn gradient_at(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64, kappa: f64) -> Vector2<f64> {
+pub fn gradient_at(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    kappa: f64,
+) -> Vector2<f64> {
     curve_gradient(&jet(obj, k1, u1), &jet(obj, k2, u2), kappa)
 }
 
 /// The Hessian of E at a configuration.
-pub fn hessian_at(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64, kappa: f64) -> Matrix2<f64> {
+pub fn hessian_at(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    kappa: f64,
+) -> Matrix2<f64> {
     curve_hessian(&jet(obj, k1, u1), &jet(obj, k2, u2), kappa)
 }
 
@@ -313,7 +340,13 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
 
 /// Puts a configuration in the reporting convention: parameters wrapped into the domain and
 /// `(piece1, u1) > (piece2, u2)`.
-pub(crate) fn normalize(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64) -> (usize, f64, usize, f64) {
+pub(crate) fn normalize(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+) -> (usize, f64, usize, f64) {
     let w = |k: usize, u: f64| {
         let c = obj.piece(k);
         let v = c.wrap(u);
@@ -332,7 +365,15 @@ pub(crate) fn normalize(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f
 }
 
 /// Classifies a critical configuration.
-pub(crate) fn classify(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64, o: &FindOptions, certified: bool) -> CriticalPoint {
+pub(crate) fn classify(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    o: &FindOptions,
+    certified: bool,
+) -> CriticalPoint {
     let a = jet(obj, k1, u1);
     let b = jet(obj, k2, u2);
     let h = curve_hessian(&a, &b, o.kappa);
@@ -362,10 +403,10 @@ pub(crate) fn classify(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f6
     debug_assert!(sense.is_none() || sense == grasp || min_friction > 1.0);
     let excluded = o.min_width.is_some_and(|w| width < w)
         || o.max_width.is_some_and(|w| width > w)
-        || o
-            .excluded
-            .iter()
-            .any(|e| (e.piece == k1 && u1 >= e.lo && u1 <= e.hi) || (e.piece == k2 && u2 >= e.lo && u2 <= e.hi));
+        || o.excluded.iter().any(|e| {
+            (e.piece == k1 && u1 >= e.lo && u1 <= e.hi)
+                || (e.piece == k2 && u2 >= e.lo && u2 <= e.hi)
+        });
     CriticalPoint {
         pieces: [k1, k2],
         params: [u1, u2],
@@ -386,7 +427,10 @@ pub(crate) fn classify(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f6
 }
 
 /// Runs `f` on a pool of `threads` workers, or on rayon's global pool.
-pub(crate) fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<(T, usize)> {
+pub(crate) fn with_threads<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> T + Send,
+) -> Result<(T, usize)> {
     match threads {
         None => Ok((f(), rayon::current_num_threads())),
         Some(t) => {
@@ -470,12 +514,17 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     let morse_expected = obj.is_closed().then_some(0);
     let certified = unresolved == 0
         && traced.families.is_empty()
-        && points.iter().all(|c| c.certified && c.kind != Kind::Degenerate)
+        && points
+            .iter()
+            .all(|c| c.certified && c.kind != Kind::Degenerate)
         && morse_expected.is_none_or(|m| m == morse_sum);
     let pick = |better: fn(f64, f64) -> bool| {
         let mut best: Option<usize> = None;
         for (k, c) in points.iter().enumerate() {
-            if c.force_closure && !c.excluded && best.is_none_or(|b| better(c.energy, points[b].energy)) {
+            if c.force_closure
+                && !c.excluded
+                && best.is_none_or(|b| better(c.energy, points[b].energy))
+            {
                 best = Some(k);
             }
         }

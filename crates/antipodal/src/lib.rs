@@ -22,6 +22,7 @@ pub mod energy;
 pub mod families;
 pub mod force_closure;
 pub mod grasps2d;
+pub mod multistart;
 pub mod pair_system;
 pub mod planar;
 pub mod regions;

@@ -68,7 +68,9 @@ impl PlanarObject {
     /// from the area of the boundary obtained by joining each piece's end to the next one's start.
     pub fn open_pieces(pieces: Vec<Vec<Vector2<f64>>>) -> Result<Self> {
         if pieces.is_empty() {
-            return Err(GraspError::InvalidObject("an object needs at least one piece".into()));
+            return Err(GraspError::InvalidObject(
+                "an object needs at least one piece".into(),
+            ));
         }
         let curves = pieces
             .into_iter()
@@ -80,7 +82,9 @@ impl PlanarObject {
     /// Builds from validated curves: one closed curve, or open pieces only.
     pub fn from_pieces(pieces: Vec<Curve2>) -> Result<Self> {
         if pieces.is_empty() {
-            return Err(GraspError::InvalidObject("an object needs at least one piece".into()));
+            return Err(GraspError::InvalidObject(
+                "an object needs at least one piece".into(),
+            ));
         }
         let closed = pieces[0].is_closed();
         if closed && pieces.len() > 1 {
@@ -89,7 +93,9 @@ impl PlanarObject {
             ));
         }
         if pieces.iter().any(|p| p.is_closed() != closed) {
-            return Err(GraspError::InvalidObject("pieces mix closed and open curves".into()));
+            return Err(GraspError::InvalidObject(
+                "pieces mix closed and open curves".into(),
+            ));
         }
         let scale = pieces.iter().map(|p| p.scale()).fold(0.0, f64::max);
         let area = signed_area(&pieces);
@@ -152,16 +158,35 @@ impl PlanarObject {
     }
 
     /// Force-closure test (eqs. 7–10) at `(piece1, u1), (piece2, u2)`.
-    pub fn force_closure(&self, k1: usize, u1: f64, k2: usize, u2: f64, mu: f64) -> Result<Option<GraspSense>> {
+    pub fn force_closure(
+        &self,
+        k1: usize,
+        u1: f64,
+        k2: usize,
+        u2: f64,
+        mu: f64,
+    ) -> Result<Option<GraspSense>> {
         crate::error::check_mu(mu)?;
         let x1 = self.pieces[k1].eval(u1);
         let x2 = self.pieces[k2].eval(u2);
-        Ok(force_closure::force_closure(&x1, &x2, &self.normal(k1, u1), &self.normal(k2, u2), mu))
+        Ok(force_closure::force_closure(
+            &x1,
+            &x2,
+            &self.normal(k1, u1),
+            &self.normal(k2, u2),
+            mu,
+        ))
     }
 
     /// The smallest μ making the configuration force closure, and the sense (see
     /// [`force_closure::min_friction`]).
-    pub fn min_friction(&self, k1: usize, u1: f64, k2: usize, u2: f64) -> (f64, Option<GraspSense>) {
+    pub fn min_friction(
+        &self,
+        k1: usize,
+        u1: f64,
+        k2: usize,
+        u2: f64,
+    ) -> (f64, Option<GraspSense>) {
         let x1 = self.pieces[k1].eval(u1);
         let x2 = self.pieces[k2].eval(u2);
         force_closure::min_friction(&x1, &x2, &self.normal(k1, u1), &self.normal(k2, u2))
@@ -185,7 +210,10 @@ impl PlanarObject {
                 let (sys, same) = if i == j {
                     (System2::new(same_segment_chord_system(c.segment(i))), true)
                 } else {
-                    (System2::new(chord_system(c.segment(i), c.segment(j))), false)
+                    (
+                        System2::new(chord_system(c.segment(i), c.segment(j))),
+                        false,
+                    )
                 };
                 let band = diagonal_band(c, i, j);
                 let exclude = |b: &Box2| {
@@ -203,13 +231,23 @@ impl PlanarObject {
                     .filter(|&(s, t)| {
                         (-1e-12..=1.0 + 1e-12).contains(&s) && (-1e-12..=1.0 + 1e-12).contains(&t)
                     })
-                    .chain(out.singular.iter().chain(&out.unresolved).map(|b| b.center()));
+                    .chain(
+                        out.singular
+                            .iter()
+                            .chain(&out.unresolved)
+                            .map(|b| b.center()),
+                    );
                 for (s, t) in candidates {
                     if same || !band.contains_point(s, t) {
                         let u1 = c.wrap(i as f64 + s);
                         let u2 = c.wrap(j as f64 + t);
                         let p = c.eval(u1);
-                        return Err(GraspError::SelfIntersecting { u1, u2, x: p.x, y: p.y });
+                        return Err(GraspError::SelfIntersecting {
+                            u1,
+                            u2,
+                            x: p.x,
+                            y: p.y,
+                        });
                     }
                 }
             }
@@ -241,12 +279,18 @@ impl DiagonalBand {
         let lo = self.offset + b.s0 - b.t1;
         let hi = self.offset + b.s1 - b.t0;
         // circular distance min(|Δ|, period − |Δ|) < h0 everywhere on [lo, hi]
-        (lo > -self.h0 && hi < self.h0) || (self.period > 0.0 && lo > self.period - self.h0 && hi < self.period + self.h0)
+        (lo > -self.h0 && hi < self.h0)
+            || (self.period > 0.0 && lo > self.period - self.h0 && hi < self.period + self.h0)
     }
 
     /// Whether the local point lies in the band.
     pub fn contains_point(&self, s: f64, t: f64) -> bool {
-        let b = Box2 { s0: s, s1: s, t0: t, t1: t };
+        let b = Box2 {
+            s0: s,
+            s1: s,
+            t0: t,
+            t1: t,
+        };
         self.excludes(&b)
     }
 }
@@ -349,11 +393,22 @@ mod tests {
             Vector2::new(-1.0, 0.0),
             Vector2::new(-0.5, -0.5),
         ];
-        assert!(matches!(PlanarObject::closed(loopy), Err(GraspError::SelfIntersecting { .. })));
+        assert!(matches!(
+            PlanarObject::closed(loopy),
+            Err(GraspError::SelfIntersecting { .. })
+        ));
         // collinear: zero area
-        let line: Vec<_> = (0..6).map(|k| Vector2::new(k as f64, 2.0 * k as f64)).collect();
+        let line: Vec<_> = (0..6)
+            .map(|k| Vector2::new(k as f64, 2.0 * k as f64))
+            .collect();
         let r = PlanarObject::closed(line);
-        assert!(matches!(r, Err(GraspError::ZeroArea { .. }) | Err(GraspError::Irregular { .. })), "{r:?}");
+        assert!(
+            matches!(
+                r,
+                Err(GraspError::ZeroArea { .. }) | Err(GraspError::Irregular { .. })
+            ),
+            "{r:?}"
+        );
         let sym = vec![
             Vector2::new(0.0, 0.0),
             Vector2::new(1.0, 0.0),

@@ -42,7 +42,14 @@ pub struct RegionBox {
 }
 
 /// The four force-closure polynomials of the segment pair `(k1, i) × (k2, j)`.
-pub fn fc_polynomials(obj: &PlanarObject, mu: f64, k1: usize, i: usize, k2: usize, j: usize) -> [Poly2; 4] {
+pub fn fc_polynomials(
+    obj: &PlanarObject,
+    mu: f64,
+    k1: usize,
+    i: usize,
+    k2: usize,
+    j: usize,
+) -> [Poly2; 4] {
     let a = obj.piece(k1).segment(i).power;
     let b = obj.piece(k2).segment(j).power;
     let da = [a[1], a[2] * 2.0, a[3] * 3.0];
@@ -173,7 +180,10 @@ mod tests {
         }
         assert!(inside > 0);
         // the map covers the square exactly
-        let area: f64 = map.iter().map(|b| (b.u1.1 - b.u1.0) * (b.u2.1 - b.u2.0)).sum();
+        let area: f64 = map
+            .iter()
+            .map(|b| (b.u1.1 - b.u1.0) * (b.u2.1 - b.u2.0))
+            .sum();
         assert!((area - 64.0).abs() < 1e-9);
         assert!(region_map(&obj, -1.0, 3).is_err());
         assert!(region_map(&obj, 0.3, 13).is_err());

@@ -184,13 +184,23 @@ impl System2 {
             let (a, b) = r.dt_bounds();
             jx[k][1] = Interval::new(a, b).inflate(eps) * Interval::point(1.0 / wt);
         }
-        let m = [[jx[0][0].mid(), jx[0][1].mid()], [jx[1][0].mid(), jx[1][1].mid()]];
+        let m = [
+            [jx[0][0].mid(), jx[0][1].mid()],
+            [jx[1][0].mid(), jx[1][1].mid()],
+        ];
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        let norm = m[0][0].abs().max(m[0][1].abs()).max(m[1][0].abs()).max(m[1][1].abs());
+        let norm = m[0][0]
+            .abs()
+            .max(m[0][1].abs())
+            .max(m[1][0].abs())
+            .max(m[1][1].abs());
         if !(det.abs() > 1e-14 * norm * norm) {
             return Krawczyk::Unknown;
         }
-        let y = [[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]];
+        let y = [
+            [m[1][1] / det, -m[0][1] / det],
+            [-m[1][0] / det, m[0][0] / det],
+        ];
         let xi = [Interval::new(x.s0, x.s1), Interval::new(x.t0, x.t1)];
         let yc = [ys, yt];
         let mut k = [Interval::point(0.0); 2];
@@ -333,7 +343,12 @@ impl System2 {
                         let region = nb.inflate(0.05, 1e-13);
                         let (s0, t0) = k.center();
                         let (s, t, residual) = self.newton(s0, t0, &region);
-                        out.roots.push(CertifiedRoot { s, t, region, residual });
+                        out.roots.push(CertifiedRoot {
+                            s,
+                            t,
+                            region,
+                            residual,
+                        });
                         continue;
                     }
                     Krawczyk::Empty => continue,
@@ -426,9 +441,19 @@ mod tests {
     fn krawczyk_proves_and_refutes() {
         let sys = circle_line();
         let r = 0.5 + 0.3 / 2f64.sqrt();
-        let b = Box2 { s0: r - 0.01, s1: r + 0.01, t0: r - 0.01, t1: r + 0.01 };
+        let b = Box2 {
+            s0: r - 0.01,
+            s1: r + 0.01,
+            t0: r - 0.01,
+            t1: r + 0.01,
+        };
         assert!(matches!(sys.krawczyk(&b), Krawczyk::Unique(_)));
-        let far = Box2 { s0: 0.0, s1: 0.05, t0: 0.9, t1: 0.95 };
+        let far = Box2 {
+            s0: 0.0,
+            s1: 0.05,
+            t0: 0.9,
+            t1: 0.95,
+        };
         assert_eq!(sys.krawczyk(&far), Krawczyk::Empty);
     }
 

@@ -153,7 +153,9 @@ impl Objective<'_> {
 pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
     check_kappa(o.kappa)?;
     if !obj.is_closed() {
-        return Err(GraspError::InvalidObject("TRUST runs on one closed curve".into()));
+        return Err(GraspError::InvalidObject(
+            "TRUST runs on one closed curve".into(),
+        ));
     }
     for (name, v) in [("rho", o.rho), ("dt", o.dt), ("windings", o.windings)] {
         if !(v.is_finite() && v > 0.0) {
@@ -179,7 +181,10 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         evals: std::cell::Cell::new(0),
     };
     // seeded start away from the diagonal
-    let mut st = o.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x2545_F491_4F6C_DD1D);
+    let mut st = o
+        .seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(0x2545_F491_4F6C_DD1D);
     let mut rnd = || {
         st ^= st << 13;
         st ^= st >> 7;
@@ -246,7 +251,16 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         energy: energy_at(obj, 0, params[0], 0, params[1], o.kappa),
         visited: visited
             .into_iter()
-            .map(|(v, f)| (norm(v), if o.maximize { -f * ob.norm } else { f * ob.norm }))
+            .map(|(v, f)| {
+                (
+                    norm(v),
+                    if o.maximize {
+                        -f * ob.norm
+                    } else {
+                        f * ob.norm
+                    },
+                )
+            })
             .collect(),
         evaluations: ob.evals.get(),
     })

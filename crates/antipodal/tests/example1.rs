@@ -32,8 +32,17 @@ fn paper_example1_table_one_and_four_saddles() {
         assert!((c.points[0].x - p1.0).abs() < 2e-3 && (c.points[0].y - p1.1).abs() < 2e-3);
         assert!((c.points[1].x - p2.0).abs() < 2e-3 && (c.points[1].y - p2.1).abs() < 2e-3);
     }
-    assert_eq!(res.critical_points.iter().filter(|c| c.kind == Kind::Saddle).count(), 4);
-    assert!(res.critical_points.iter().all(|c| c.grasp == Some(GraspSense::Squeezing) && c.force_closure));
+    assert_eq!(
+        res.critical_points
+            .iter()
+            .filter(|c| c.kind == Kind::Saddle)
+            .count(),
+        4
+    );
+    assert!(res
+        .critical_points
+        .iter()
+        .all(|c| c.grasp == Some(GraspSense::Squeezing) && c.force_closure));
     let gmax = &res.critical_points[res.global_max.unwrap()];
     assert!((gmax.params[0] - 3.999).abs() < 2e-3);
 }
@@ -43,12 +52,29 @@ fn trust_reaches_the_global_max_of_example1_but_not_the_saddles() {
     let obj = common::example1();
     let mut best = 0.0f64;
     for seed in 0..4 {
-        let r = antipodal::trust::trust(&obj, &antipodal::trust::TrustOptions { seed, ..Default::default() }).unwrap();
-        eprintln!("seed {seed}: {:?} E {:.4} visited {} evals {}", r.params, r.energy, r.visited.len(), r.evaluations);
+        let r = antipodal::trust::trust(
+            &obj,
+            &antipodal::trust::TrustOptions {
+                seed,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        eprintln!(
+            "seed {seed}: {:?} E {:.4} visited {} evals {}",
+            r.params,
+            r.energy,
+            r.visited.len(),
+            r.evaluations
+        );
         best = best.max(r.energy);
         assert!(r.visited.len() <= 4);
     }
     let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
     let gmax = &res.critical_points[res.global_max.unwrap()];
-    assert!((best - gmax.energy).abs() < 1e-9 * gmax.energy, "TRUST best {best} vs {}", gmax.energy);
+    assert!(
+        (best - gmax.energy).abs() < 1e-9 * gmax.energy,
+        "TRUST best {best} vs {}",
+        gmax.energy
+    );
 }

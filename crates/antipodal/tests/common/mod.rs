@@ -34,9 +34,13 @@ pub fn ellipse(n: usize, a: f64, b: f64) -> Vec<Vector2<f64>> {
 
 /// A star-shaped random curve with `n` control points (deterministic in `seed`).
 pub fn star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
-    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((s >> 11) as f64) / ((1u64 << 53) as f64)
     };
     (0..n)

@@ -1,0 +1,153 @@
+//! Parallel multistart Newton on `∇E = 0` (the uncertified alternative to subdivision): from a
+//! stratified, seeded set of starts in every segment pair, damped Newton steps on the true
+//! gradient; converged off-diagonal points are merged modulo the swap symmetry and classified
+//! like the certified ones. Deterministic for a seed whatever the number of threads (each pair
+//! derives its own starts from the seed and the pair index; results are collected in pair order).
+
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+use crate::error::{GraspError, Result};
+use crate::grasps2d::{
+    classify, gradient_at, hessian_at, normalize, with_threads, CriticalPoint, FindOptions,
+};
+use crate::planar::PlanarObject;
+
+/// Options of [`multistart`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultistartOptions {
+    /// Starts per segment pair (on a jittered `k × k` grid, `k = ⌈√starts⌉`).
+    pub starts_per_pair: usize,
+    /// Seed of the jitter.
+    pub seed: u64,
+    /// Newton iterations per start.
+    pub max_iter: usize,
+}
+
+impl Default for MultistartOptions {
+    fn default() -> Self {
+        Self {
+            starts_per_pair: 36,
+            seed: 0,
+            max_iter: 40,
+        }
+    }
+}
+
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Critical points found by multistart Newton (uncertified: `certified = false` on each).
+pub fn multistart(
+    obj: &PlanarObject,
+    find: &FindOptions,
+    o: &MultistartOptions,
+) -> Result<Vec<CriticalPoint>> {
+    crate::error::check_mu(find.mu)?;
+    crate::error::check_kappa(find.kappa)?;
+    if o.starts_per_pair == 0 {
+        return Err(GraspError::InvalidOption {
+            name: "starts_per_pair",
+            reason: "must be at least 1".into(),
+        });
+    }
+    let mut cells = Vec::new();
+    for k1 in 0..obj.pieces().len() {
+        for i in 0..obj.piece(k1).n_segments() {
+            for k2 in 0..=k1 {
+                let jmax = if k1 == k2 {
+                    i
+                } else {
+                    obj.piece(k2).n_segments() - 1
+                };
+                for j in 0..=jmax {
+                    cells.push((k1, i, k2, j));
+                }
+            }
+        }
+    }
+    let k = (o.starts_per_pair as f64).sqrt().ceil() as usize;
+    let scale = obj.scale();
+    let kappa = find.kappa;
+    let (found, _) = with_threads(find.threads, || {
+        cells
+            .par_iter()
+            .enumerate()
+            .map(|(ci, &(k1, i, k2, j))| {
+                let mut st = splitmix(o.seed ^ (ci as u64).wrapping_mul(0xA24B_AED4_963E_E407));
+                let mut rnd = || {
+                    st = splitmix(st);
+                    (st >> 11) as f64 / (1u64 << 53) as f64
+                };
+                let mut out = Vec::new();
+                for a in 0..k {
+                    for b in 0..k {
+                        let mut x = Vector2::new(
+                            i as f64 + (a as f64 + rnd()) / k as f64,
+                            j as f64 + (b as f64 + rnd()) / k as f64,
+                        );
+                        let mut ok = false;
+                        for _ in 0..o.max_iter {
+                            let g = gradient_at(obj, k1, x.x, k2, x.y, kappa);
+                            let h = hessian_at(obj, k1, x.x, k2, x.y, kappa);
+                            let Some(hi) = h.try_inverse() else { break };
+                            let mut step = hi * g;
+                            let n = step.norm();
+                            if !n.is_finite() {
+                                break;
+                            }
+                            if n > 0.5 {
+                                step *= 0.5 / n;
+                            }
+                            x -= step;
+                            let open = |kk: usize, u: f64| {
+                                let c = obj.piece(kk);
+                                !c.is_closed() && (u < 0.0 || u > c.domain().1)
+                            };
+                            if open(k1, x.x) || open(k2, x.y) {
+                                break;
+                            }
+                            if step.norm() < 1e-14 {
+                                ok = true;
+                                break;
+                            }
+                        }
+                        let g = gradient_at(obj, k1, x.x, k2, x.y, kappa);
+                        let off = k1 != k2 || obj.piece(k1).param_distance(x.x, x.y) > 1e-6;
+                        let wide = (obj.piece(k1).eval(x.x) - obj.piece(k2).eval(x.y)).norm()
+                            > 1e-9 * scale;
+                        if (ok || g.norm() < 1e-12 * kappa * scale * scale) && off && wide {
+                            out.push(normalize(obj, k1, x.x, k2, x.y));
+                        }
+                    }
+                }
+                out
+            })
+            .collect::<Vec<_>>()
+    })?;
+    let mut roots: Vec<(usize, f64, usize, f64)> = Vec::new();
+    for r in found.into_iter().flatten() {
+        let dup = roots.iter().any(|q| {
+            q.0 == r.0
+                && q.2 == r.2
+                && obj.piece(r.0).param_distance(q.1, r.1) < 1e-7
+                && obj.piece(r.2).param_distance(q.3, r.3) < 1e-7
+        });
+        if !dup {
+            roots.push(r);
+        }
+    }
+    roots.sort_by(|a, b| {
+        (a.0, a.1, a.2, a.3)
+            .partial_cmp(&(b.0, b.1, b.2, b.3))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    Ok(roots
+        .into_iter()
+        .map(|(k1, u1, k2, u2)| classify(obj, k1, u1, k2, u2, find, false))
+        .collect())
+}
