@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
 import time
 from dataclasses import dataclass
@@ -128,7 +127,7 @@ def _time_ours(curve: ap.BSplineCurve, threads: int | None, repeats: int) -> tup
         t0 = time.perf_counter()
         res = ap.find_grasps(curve, mu=0.3, threads=threads)
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), res
+    return min(times), res  # best of `repeats`: the machine is shared, the minimum is the cost
 
 
 def compare(name: str, points: np.ndarray, starts: int, repeats: int, seed: int) -> Row:
@@ -165,9 +164,9 @@ def _ratio(x: float) -> str:
     return f"{x:,.0f}x" if x >= 10 else f"{x:.2f}x"
 
 
-def markdown(rows: list[Row], starts: int) -> str:
+def markdown(rows: list[Row], starts: int, repeats: int) -> str:
     head = (
-        "| object | segments | pairs | ours, 1 thread (ms) | ours, all threads (ms) | "
+        f"| object | segments | pairs | ours, 1 thread, best of {repeats} (ms) | ours, all threads, best of {repeats} (ms) | "
         f"baseline, {starts} starts/pair (ms) | time ratio (baseline / ours 1 thread) | "
         "found: ours / baseline / union | recall ours | recall baseline | certified |"
     )
@@ -201,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"... {name}, {len(pts)} segments", file=sys.stderr, flush=True)
         rows.append(compare(name, pts, starts, repeats, args.seed + k))
     print(f"antipodal {ap.__version__}, numpy {np.__version__}, {os.cpu_count()} cpus; mu = 0.3, kappa = 1\n")
-    print(markdown(rows, starts))
+    print(markdown(rows, starts, repeats))
     return 0
 
 
