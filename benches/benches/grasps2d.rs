@@ -1,6 +1,75 @@
-use criterion::{criterion_group, criterion_main, Criterion};
+//! Criterion benchmarks of the 2-D certified enumeration (issue 2): the paper's Example 1 and
+//! random star-shaped curves of 8–64 segments, on 1 thread and on all threads; the multistart
+//! and TRUST alternatives on Example 1 as baselines measured in the same run.
+use std::hint::black_box;
 
-fn placeholder(_c: &mut Criterion) {}
+use antipodal::grasps2d::{find_grasps, FindOptions};
+use antipodal::multistart::{multistart, MultistartOptions};
+use antipodal::planar::PlanarObject;
+use antipodal::trust::{trust, TrustOptions};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use nalgebra::Vector2;
 
-criterion_group!(benches, placeholder);
+fn example1() -> PlanarObject {
+    let pts = [
+        (-0.3845, 0.3564),
+        (0.0444, 0.9921),
+        (0.2051, 0.4734),
+        (0.9340, 0.1131),
+        (0.2584, -0.3308),
+        (-0.1699, -1.1929),
+        (-0.1800, -0.2975),
+        (-0.9086, -0.0149),
+    ];
+    PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
+}
+
+fn star(n: usize, seed: u64) -> PlanarObject {
+    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    let pts = (0..n)
+        .map(|k| {
+            let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (next() - 0.5)) / n as f64;
+            let r = 1.0 + 0.6 * (next() - 0.5);
+            Vector2::new(r * th.cos(), r * th.sin())
+        })
+        .collect();
+    PlanarObject::closed(pts).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut g = c.benchmark_group("example1");
+    let obj = example1();
+    for threads in [1, all] {
+        let o = FindOptions { threads: Some(threads), ..FindOptions::new(0.3) };
+        g.bench_with_input(BenchmarkId::new("certified", threads), &o, |b, o| {
+            b.iter(|| black_box(find_grasps(&obj, o).unwrap()))
+        });
+    }
+    let o1 = FindOptions { threads: Some(1), ..FindOptions::new(0.3) };
+    g.bench_function("multistart_36_per_pair/1", |b| {
+        b.iter(|| black_box(multistart(&obj, &o1, &MultistartOptions::default()).unwrap()))
+    });
+    g.bench_function("trust_max/1", |b| b.iter(|| black_box(trust(&obj, &TrustOptions::default()).unwrap())));
+    g.finish();
+
+    let mut g = c.benchmark_group("random_star");
+    g.sample_size(20);
+    for n in [8usize, 16, 32, 64] {
+        let obj = star(n, 7);
+        for threads in [1, all] {
+            let o = FindOptions { threads: Some(threads), ..FindOptions::new(0.3) };
+            g.bench_with_input(BenchmarkId::new(format!("{n}seg"), threads), &o, |b, o| {
+                b.iter(|| black_box(find_grasps(&obj, o).unwrap()))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
 criterion_main!(benches);
