@@ -25,9 +25,13 @@ fn example1() -> PlanarObject {
 }
 
 fn star(n: usize, seed: u64) -> PlanarObject {
-    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((s >> 11) as f64) / ((1u64 << 53) as f64)
     };
     let pts = (0..n)
@@ -41,20 +45,30 @@ fn star(n: usize, seed: u64) -> PlanarObject {
 }
 
 fn bench(c: &mut Criterion) {
-    let all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let all = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     let mut g = c.benchmark_group("example1");
     let obj = example1();
     for threads in [1, all] {
-        let o = FindOptions { threads: Some(threads), ..FindOptions::new(0.3) };
+        let o = FindOptions {
+            threads: Some(threads),
+            ..FindOptions::new(0.3)
+        };
         g.bench_with_input(BenchmarkId::new("certified", threads), &o, |b, o| {
             b.iter(|| black_box(find_grasps(&obj, o).unwrap()))
         });
     }
-    let o1 = FindOptions { threads: Some(1), ..FindOptions::new(0.3) };
+    let o1 = FindOptions {
+        threads: Some(1),
+        ..FindOptions::new(0.3)
+    };
     g.bench_function("multistart_36_per_pair/1", |b| {
         b.iter(|| black_box(multistart(&obj, &o1, &MultistartOptions::default()).unwrap()))
     });
-    g.bench_function("trust_max/1", |b| b.iter(|| black_box(trust(&obj, &TrustOptions::default()).unwrap())));
+    g.bench_function("trust_max/1", |b| {
+        b.iter(|| black_box(trust(&obj, &TrustOptions::default()).unwrap()))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("random_star");
@@ -62,7 +76,10 @@ fn bench(c: &mut Criterion) {
     for n in [8usize, 16, 32, 64] {
         let obj = star(n, 7);
         for threads in [1, all] {
-            let o = FindOptions { threads: Some(threads), ..FindOptions::new(0.3) };
+            let o = FindOptions {
+                threads: Some(threads),
+                ..FindOptions::new(0.3)
+            };
             g.bench_with_input(BenchmarkId::new(format!("{n}seg"), threads), &o, |b, o| {
                 b.iter(|| black_box(find_grasps(&obj, o).unwrap()))
             });

@@ -10,6 +10,8 @@
 //! test, classifies them (Morse index, grasp sense, minimal friction) and checks the result
 //! against the Morse identity of the contact space.
 #![warn(missing_docs)]
+// Index loops mirror the sums of the formulas they implement.
+#![allow(clippy::needless_range_loop)]
 
 pub mod bernstein;
 pub mod bspline;

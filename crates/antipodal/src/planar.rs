@@ -99,7 +99,7 @@ impl PlanarObject {
         }
         let scale = pieces.iter().map(|p| p.scale()).fold(0.0, f64::max);
         let area = signed_area(&pieces);
-        if !(area.abs() > 1e-12 * scale * scale) {
+        if area.is_nan() || area.abs() <= 1e-12 * scale * scale {
             return Err(GraspError::ZeroArea { area });
         }
         let obj = Self {

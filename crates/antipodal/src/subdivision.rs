@@ -194,7 +194,7 @@ impl System2 {
             .max(m[0][1].abs())
             .max(m[1][0].abs())
             .max(m[1][1].abs());
-        if !(det.abs() > 1e-14 * norm * norm) {
+        if det.is_nan() || det.abs() <= 1e-14 * norm * norm {
             return Krawczyk::Unknown;
         }
         let y = [
