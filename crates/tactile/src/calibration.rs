@@ -1,0 +1,256 @@
+//! Calibration: what the decoder may know about the array, measured on the true network
+//! (SENSOR-MODEL §4.1), or taken from the nominal values.
+//!
+//! Procedure (all with the multisine-free exact phasor response, i.e. a long-averaged lab
+//! measurement):
+//! 1. Line: with a 1-ohm load across the line, g_1 = Z_t / (R_t + 1); with a reference resistor
+//!    R_ref, g_2 = Z_t / (R_t + R_ref); hence R_t = (R_ref g_2 - g_1) / (g_1 - g_2), with
+//!    Z_t = g_1 (R_t + 1) the transimpedance (ADC volts per line ampere) and R_t = R_s + R_m.
+//! 2. Open line: with every switch open, Y_open(w) = I / (1 - R_t I); fitted as G + j w C.
+//! 3. Element i alone closed at x = 0 and at x = 1, at f_i (1 - d), f_i, f_i (1 + d):
+//!    Z_b = 1 / (Y_line - Y_open) = R + j (w L - 1/(w C)); R from the real part, (L, 1/C) from the
+//!    imaginary parts by least squares; R0 = R(x = 0) (including the contact resistance at the
+//!    calibration force), rho = R(x = 1) - R(x = 0).
+use crate::circuit::{BranchState, ContactModel, Element, Network, C64};
+use crate::error::{positive, Result, TactileError};
+use crate::geometry::JointCover;
+use crate::nodal::Component;
+use crate::topology::Topology;
+use nalgebra::{Matrix2, Vector2};
+use std::f64::consts::PI;
+
+/// What the decoder knows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// Calibrated elements (R0 includes the contact resistance at the calibration force).
+    pub elements: Vec<Element>,
+    /// R_s + R_m (ohm).
+    pub series_resistance: f64,
+    /// ADC volts per ampere of line current.
+    pub transimpedance: f64,
+    /// Open-line conductance (S).
+    pub open_conductance: f64,
+    /// Open-line capacitance, C_p plus open-switch paths (F).
+    pub open_capacitance: f64,
+    /// Largest contact resistance above the calibrated one (ohm), for the detection threshold.
+    pub contact_excess: f64,
+    /// The joint cover (for arm-frame points).
+    pub cover: JointCover,
+}
+
+impl Calibration {
+    /// The decoder knows only the nominal values.
+    pub fn nominal(nominal: &Network, contact: &ContactModel, cover: JointCover) -> Result<Self> {
+        contact.validate()?;
+        let rc = contact.resistance(contact.force_ref).unwrap_or(0.0);
+        Ok(Calibration {
+            elements: nominal
+                .elements
+                .iter()
+                .map(|e| Element {
+                    r0: e.r0 + rc,
+                    ..*e
+                })
+                .collect(),
+            series_resistance: nominal.line.series_resistance(),
+            transimpedance: nominal.line.sense_resistance,
+            open_conductance: nominal.line.leakage_conductance,
+            open_capacitance: nominal.line.parasitic_capacitance,
+            contact_excess: (contact.max_resistance() - rc).max(0.0),
+            cover,
+        })
+    }
+
+    /// Measures the calibration on the true network, with a reference resistor `r_ref` and the
+    /// contacts pressed at the contact model's reference force.
+    pub fn measure(
+        topology: &dyn Topology,
+        truth: &Network,
+        contact: &ContactModel,
+        cover: JointCover,
+        r_ref: f64,
+    ) -> Result<Self> {
+        positive("reference resistance", r_ref)?;
+        contact.validate()?;
+        if cover.len() != truth.len() {
+            return Err(TactileError::LengthMismatch {
+                what: "cover elements".into(),
+                expected: truth.len(),
+                got: cover.len(),
+            });
+        }
+        let n = truth.len();
+        let rm = truth.line.sense_resistance;
+        let open = vec![BranchState::Open; n];
+        let (a, b) = topology.line_terminals();
+        let w_dc = 2.0 * PI * 1.0;
+        let gain_with = |r: f64| -> Result<f64> {
+            let mut nl = topology.netlist(truth, &open)?;
+            nl.components.push(Component::Resistor { a, b, r });
+            Ok((nl.sense_transfer(w_dc)? * rm).re)
+        };
+        // Two known loads across the line: a 1-ohm low reference and R_ref (an ideal short
+        // would make the nodal matrix ill-conditioned).
+        let r_low = 1.0;
+        let g_s = gain_with(r_low)?;
+        let g_r = gain_with(r_ref)?;
+        let open_nl = topology.netlist(truth, &open)?;
+        let g_o = open_nl.sense_transfer(w_dc)?.re * rm;
+        // Each load sits in parallel with the open line (leakage G): solve
+        // g_1 = Z_t/(R_t + R_1'), g_2 = Z_t/(R_t + R_2'), g_o = Z_t/(R_t + 1/G), R' = (1/R + G)^-1,
+        // by fixed point on G: R_t = (R_2' g_2 - R_1' g_1)/(g_1 - g_2), Z_t = g_1 (R_t + R_1').
+        let mut g_leak = 0.0;
+        let (mut rt, mut zt) = (0.0, 0.0);
+        for _ in 0..50 {
+            let r1 = 1.0 / (1.0 / r_low + g_leak);
+            let r2 = 1.0 / (1.0 / r_ref + g_leak);
+            rt = (r2 * g_r - r1 * g_s) / (g_s - g_r);
+            zt = g_s * (rt + r1);
+            let i = g_o / zt;
+            g_leak = i / (1.0 - rt * i);
+        }
+        // Y_line from a measured ADC gain g (per drive volt): I = g / Z_t, Y = I / (1 - R_t I).
+        let y_of = |g: C64| {
+            let i = g / zt;
+            i / (C64::new(1.0, 0.0) - i * rt)
+        };
+        let nominal_f: Vec<f64> = truth.elements.iter().map(|e| e.resonance()).collect();
+        let mut yo = Vec::new();
+        for &f in &nominal_f {
+            let w = 2.0 * PI * f;
+            yo.push((w, y_of(open_nl.sense_transfer(w)? * rm)));
+        }
+        let open_conductance = yo.iter().map(|(_, y)| y.re).sum::<f64>() / yo.len() as f64;
+        let open_capacitance = yo.iter().map(|(w, y)| y.im * w).sum::<f64>()
+            / yo.iter().map(|(w, _)| w * w).sum::<f64>();
+        let rc = contact.resistance(contact.force_ref).unwrap_or(0.0);
+        let mut elements = Vec::with_capacity(n);
+        for i in 0..n {
+            let f0 = nominal_f[i];
+            let fit_at = |x: f64| -> Result<(f64, f64, f64)> {
+                let mut st = open.clone();
+                st[i] = BranchState::Closed {
+                    extra: truth.elements[i].rho * x + rc,
+                };
+                let nl = topology.netlist(truth, &st)?;
+                let mut rs = 0.0;
+                let mut ata = Matrix2::<f64>::zeros();
+                let mut atb = Vector2::<f64>::zeros();
+                let fr = [0.95, 1.0, 1.05];
+                for k in fr {
+                    let w = 2.0 * PI * f0 * k;
+                    let y =
+                        y_of(nl.sense_transfer(w)? * rm) - y_of(open_nl.sense_transfer(w)? * rm);
+                    let z = C64::new(1.0, 0.0) / y;
+                    rs += z.re;
+                    let row = Vector2::new(w, -1.0 / w);
+                    ata += row * row.transpose();
+                    atb += row * z.im;
+                }
+                let sol = ata.lu().solve(&atb).ok_or_else(|| TactileError::Singular {
+                    context: format!("calibration fit of element {i}"),
+                })?;
+                Ok((rs / fr.len() as f64, sol[0], 1.0 / sol[1]))
+            };
+            let (r_0, l, c) = fit_at(0.0)?;
+            let (r_1, _, _) = fit_at(1.0)?;
+            elements.push(Element {
+                inductance: l,
+                capacitance: c,
+                r0: r_0,
+                rho: r_1 - r_0,
+            });
+        }
+        Ok(Calibration {
+            elements,
+            series_resistance: rt,
+            transimpedance: zt,
+            open_conductance,
+            open_capacitance,
+            contact_excess: (contact.max_resistance() - rc).max(0.0),
+            cover,
+        })
+    }
+
+    /// Calibrated resonances (Hz).
+    pub fn resonances(&self) -> Vec<f64> {
+        self.elements.iter().map(|e| e.resonance()).collect()
+    }
+
+    /// Y_open(w) = G + j w C.
+    pub fn open_admittance(&self, omega: f64) -> C64 {
+        C64::new(self.open_conductance, omega * self.open_capacitance)
+    }
+
+    /// Slowest loaded ring-up time constant max_i 2 L_i / (R0_i + R_t) (s).
+    pub fn slowest_tau(&self) -> f64 {
+        self.elements
+            .iter()
+            .map(|e| 2.0 * e.inductance / (e.r0 + self.series_resistance))
+            .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::circuit::Line;
+    use crate::plan::FrequencyPlan;
+    use crate::rng::Rng;
+    use crate::topology::TopologyA;
+
+    #[test]
+    fn calibration_recovers_the_true_components() {
+        let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
+        let nominal = Network::new(
+            plan.elements(5.0, 50.0),
+            Line {
+                leakage_conductance: 2e-6,
+                ..Line::default()
+            },
+        )
+        .unwrap();
+        let truth = nominal.with_tolerance(0.02, &mut Rng::new(9)).unwrap();
+        let cover = JointCover::cylinder_for(8).unwrap();
+        let contact = ContactModel {
+            r_inf: 0.3,
+            ..ContactModel::default()
+        };
+        let cal = Calibration::measure(&TopologyA, &truth, &contact, cover, 100.0).unwrap();
+        assert!(
+            (cal.series_resistance - truth.line.series_resistance()).abs() < 1e-9,
+            "{} vs {}",
+            cal.series_resistance,
+            truth.line.series_resistance()
+        );
+        assert!((cal.transimpedance - truth.line.sense_resistance).abs() < 1e-9);
+        assert!((cal.open_capacitance - 100e-12).abs() < 1e-15);
+        assert!((cal.open_conductance - 2e-6).abs() < 1e-12);
+        for (c, t) in cal.elements.iter().zip(&truth.elements) {
+            assert!((c.inductance / t.inductance - 1.0).abs() < 1e-9);
+            assert!((c.capacitance / t.capacitance - 1.0).abs() < 1e-9);
+            assert!((c.r0 - (t.r0 + 0.3)).abs() < 1e-7);
+            assert!((c.rho - t.rho).abs() < 1e-7);
+        }
+        assert!((cal.slowest_tau() - 0.8e-3).abs() < 0.05e-3);
+        let nom =
+            Calibration::nominal(&nominal, &contact, JointCover::cylinder_for(8).unwrap()).unwrap();
+        assert_eq!(nom.elements[0].inductance, 10e-3);
+        assert!(Calibration::measure(
+            &TopologyA,
+            &truth,
+            &contact,
+            JointCover::cylinder_for(8).unwrap(),
+            0.0
+        )
+        .is_err());
+        assert!(Calibration::measure(
+            &TopologyA,
+            &truth,
+            &contact,
+            JointCover::cylinder_for(7).unwrap(),
+            100.0
+        )
+        .is_err());
+    }
+}
