@@ -1,6 +1,81 @@
-use criterion::{criterion_group, criterion_main, Criterion};
+//! Benchmarks of the tactile crate on the SENSOR-MODEL §6 design (8 elements, 10 kHz x1.3,
+//! L = 10 mH, 2 ms settle, 5 ms window, 12-bit ADC, +-2 % tolerances, calibrated).
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
+use tactile::array::{ArraySpec, ReadOptions, SensorArray};
+use tactile::circuit::Touch;
+use tactile::decoding::Decoder;
+use tactile::montecarlo::{self, ScenarioSpec};
+use tactile::plan::FrequencyPlan;
 
-fn placeholder(_c: &mut Criterion) {}
+fn array() -> SensorArray {
+    let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
+    SensorArray::new(
+        &plan,
+        ArraySpec {
+            tolerance: 0.02,
+            seed: 1,
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap()
+}
 
-criterion_group!(benches, placeholder);
+fn touches() -> Vec<Touch> {
+    vec![
+        Touch::new(1, 0.2),
+        Touch::new(3, 0.7),
+        Touch::new(5, 0.4),
+        Touch::new(6, 0.9),
+    ]
+}
+
+fn bench_decode(c: &mut Criterion) {
+    let arr = array();
+    let dec = Decoder::new(arr.calibrate());
+    let reading = arr
+        .read(
+            &touches(),
+            &ReadOptions::new(2e-3, 5e-3).with_adc(Some(12)),
+            7,
+        )
+        .unwrap();
+    c.bench_function("tactile/decode_8_elements_4_contacts_12bit", |b| {
+        b.iter(|| black_box(dec.decode(black_box(&reading)).unwrap()))
+    });
+}
+
+fn bench_simulation(c: &mut Criterion) {
+    let arr = array();
+    let t = touches();
+    let steady = ReadOptions::new(2e-3, 5e-3).steady();
+    c.bench_function("tactile/steady_state_reading", |b| {
+        b.iter(|| black_box(arr.read(black_box(&t), &steady, 0).unwrap()))
+    });
+    let td = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
+    c.bench_function("tactile/time_domain_reading_12bit", |b| {
+        b.iter(|| black_box(arr.read(black_box(&t), &td, 7).unwrap()))
+    });
+}
+
+fn bench_monte_carlo(c: &mut Criterion) {
+    let arr = array();
+    let cal = arr.calibrate();
+    let read = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
+    let spec = ScenarioSpec::new(64, 4, 3);
+    let mut g = c.benchmark_group("tactile/monte_carlo");
+    g.throughput(Throughput::Elements(spec.scenarios as u64));
+    g.sample_size(10);
+    for threads in [1usize, 2] {
+        let pool = montecarlo::thread_pool(threads).unwrap();
+        g.bench_function(format!("scenarios_{threads}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| black_box(montecarlo::run(&arr, &cal, &read, &spec).unwrap()))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_decode, bench_simulation, bench_monte_carlo);
 criterion_main!(benches);

@@ -18,7 +18,7 @@ use crate::simulation::{
 };
 use crate::topology::{Topology, TopologyA};
 use std::f64::consts::PI;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// How the array is built.
 #[derive(Debug, Clone)]
@@ -145,7 +145,11 @@ pub struct SensorArray {
     contact: ContactModel,
     cover: JointCover,
     calibration: Calibration,
+    drives: Arc<Mutex<Vec<DriveKey>>>,
 }
+
+/// A cached multisine: (window bits, peak bits, rule) -> drive.
+type DriveKey = (u64, u64, PhaseRule, Multisine);
 
 impl SensorArray {
     /// Builds the nominal network from the plan, draws the true one, and calibrates it.
@@ -185,6 +189,7 @@ impl SensorArray {
             contact: spec.contact,
             cover,
             calibration,
+            drives: Arc::new(Mutex::new(Vec::new())),
         })
     }
 
@@ -241,7 +246,24 @@ impl SensorArray {
     /// The multisine the reader uses for `window`: tone k on the grid bin nearest element k's
     /// calibrated resonance.
     pub fn multisine(&self, window: f64, peak: f64, rule: PhaseRule) -> Result<Multisine> {
-        Multisine::nearest_grid(&self.calibration.resonances(), window, peak, rule)
+        let key = (window.to_bits(), peak.to_bits(), rule);
+        if let Ok(cache) = self.drives.lock() {
+            if let Some(d) = cache
+                .iter()
+                .find(|(w, p, r, _)| (*w, *p, *r) == key)
+                .map(|e| e.3.clone())
+            {
+                return Ok(d);
+            }
+        }
+        let d = Multisine::nearest_grid(&self.calibration.resonances(), window, peak, rule)?;
+        if let Ok(mut cache) = self.drives.lock() {
+            if cache.len() >= 16 {
+                cache.remove(0);
+            }
+            cache.push((key.0, key.1, key.2, d.clone()));
+        }
+        Ok(d)
     }
 
     /// The switch states of a set of touches.

@@ -201,13 +201,35 @@ impl Multisine {
             .sum()
     }
 
-    /// Peak |u(t)| over one period, sampled at 64 points per cycle of the highest tone.
+    /// Peak |u(t)| over one period, sampled at 64 points per cycle of the highest tone
+    /// (tones advanced by complex rotation, z_k <- z_k e^{j w_k dt}).
     pub fn peak(&self) -> f64 {
         let nmax = *self.bins.iter().max().unwrap_or(&1);
         let p = 64 * nmax.max(4);
-        (0..p)
-            .map(|i| self.value(i as f64 * self.window / p as f64).abs())
-            .fold(0.0, f64::max)
+        let steps: Vec<C64> = self
+            .bins
+            .iter()
+            .map(|&n| C64::from_polar(1.0, 2.0 * PI * n as f64 / p as f64))
+            .collect();
+        let mut z: Vec<C64> = self.phasors();
+        let mut peak: f64 = 0.0;
+        for i in 0..p {
+            if i % 1024 == 0 {
+                // Re-anchor the rotations to keep rounding from accumulating.
+                for (k, zk) in z.iter_mut().enumerate() {
+                    *zk = C64::from_polar(
+                        self.amplitudes[k],
+                        self.phases[k] + 2.0 * PI * (self.bins[k] * i) as f64 / p as f64,
+                    );
+                }
+            }
+            let v: f64 = z.iter().map(|c| c.re).sum();
+            peak = peak.max(v.abs());
+            for (zk, s) in z.iter_mut().zip(&steps) {
+                *zk *= s;
+            }
+        }
+        peak
     }
 
     /// Crest factor peak / rms, with rms = sqrt(sum a_k^2 / 2).

@@ -342,3 +342,30 @@ pub fn sweep(setup: &Setup, axis: &SweepAxis) -> Result<Vec<(f64, Stats)>> {
     }
     Ok(out)
 }
+
+/// A local rayon pool of `threads` workers (run a harness in it with `pool.install(|| ...)`).
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| TactileError::Unsupported {
+            reason: format!("cannot start a pool of {threads} threads: {e}"),
+        })
+}
+
+/// [`run`] in a local pool of `threads` workers.
+pub fn run_with_threads(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+    threads: usize,
+) -> Result<Stats> {
+    if threads == 0 {
+        return Err(TactileError::NotPositive {
+            name: "threads".into(),
+            value: 0.0,
+        });
+    }
+    thread_pool(threads)?.install(|| run(array, cal, read, spec))
+}

@@ -57,30 +57,18 @@ fn decoded_contacts_carry_arm_frame_points() {
     }
 }
 
-/// With 12-bit ADC noise, +-2 % tolerances and calibration, over 1000 random scenarios of 1-4
-/// contacts (time-domain, 2 ms settle, 5 ms window): precision and recall >= 0.99, RMS <= 0.01.
+/// With 12-bit ADC noise (plus Johnson and amplifier noise), +-2 % tolerances and calibration,
+/// over 10 000 random time-domain scenarios of 1-4 contacts (2 ms settle, 5 ms window): label
+/// precision and recall >= 0.99 and position RMS error <= 0.01 (measured: 1.0, 1.0, 0.0015).
 #[test]
-fn monte_carlo_1000_scenarios_meet_the_targets() {
-    let setup = Setup::illustrative(0.02, Some(12), ScenarioSpec::new(1000, 4, 3));
+fn monte_carlo_10000_scenarios_meet_the_targets() {
+    let setup = Setup::illustrative(0.02, Some(12), ScenarioSpec::new(10_000, 4, 3));
     let s = setup.run().unwrap();
     eprintln!("{s:?}");
     assert!(s.precision >= 0.99, "{s:?}");
     assert!(s.recall >= 0.99, "{s:?}");
     assert!(s.rmse <= 0.01, "{s:?}");
-    assert!(s.touched >= 2000);
-}
-
-/// The full 10 000-scenario run of the issue.
-#[test]
-#[ignore = "10 000 time-domain scenarios: run with --ignored (about a minute on 2 cores)"]
-fn monte_carlo_10000_scenarios_meet_the_targets() {
-    let setup = Setup::illustrative(0.02, Some(12), ScenarioSpec::new(10_000, 4, 3));
-    let s = setup.run().unwrap();
-    eprintln!("{s:?}");
-    assert!(
-        s.precision >= 0.99 && s.recall >= 0.99 && s.rmse <= 0.01,
-        "{s:?}"
-    );
+    assert!(s.touched >= 20_000);
 }
 
 /// Same seed, same figures, whatever the thread count.
