@@ -1,6 +1,808 @@
-//! Bindings of the `tactile` crate (exposed to Python through `antipodal.tactile`).
+//! Bindings of the `tactile` crate (exposed to Python through `antipodal.tactile`). Thin: every
+//! function converts its arguments, calls the crate with the GIL released, and converts back.
+use numpy::{Complex64, IntoPyArray, PyArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::f64::consts::PI;
+use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
+use tactile::calibration::Calibration;
+use tactile::circuit::{branch_states, ContactModel, Line, Touch};
+use tactile::decoding::{Ambiguity, Contact, Decoder, Measurement, Reading};
+use tactile::excitation::PhaseRule;
+use tactile::geometry::{Carrier, CoverShape, JointAngles, JointCover};
+use tactile::montecarlo::{self, ScenarioSpec};
+use tactile::plan::{DesignSpec, FrequencyPlan};
+use tactile::simulation::{Bounce, EmiTone};
 
-pub(crate) fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::to_py_err;
+
+fn c64(v: tactile::circuit::C64) -> Complex64 {
+    Complex64::new(v.re, v.im)
+}
+
+/// A frequency plan: the nominal resonance and inductance of every element.
+#[pyclass(module = "antipodal._native", name = "TactileFrequencyPlan", frozen)]
+#[derive(Clone)]
+pub struct PyPlan {
+    plan: FrequencyPlan,
+}
+
+#[pymethods]
+impl PyPlan {
+    /// `n` elements at f_min * ratio**k, all with the same inductance.
+    #[staticmethod]
+    fn geometric(n: usize, f_min: f64, ratio: f64, inductance: f64) -> PyResult<Self> {
+        FrequencyPlan::geometric(n, f_min, ratio, inductance)
+            .map(|plan| PyPlan { plan })
+            .map_err(to_py_err)
+    }
+
+    /// Elements at the given strictly increasing frequencies.
+    #[staticmethod]
+    fn from_frequencies(frequencies: Vec<f64>, inductance: f64) -> PyResult<Self> {
+        FrequencyPlan::from_frequencies(&frequencies, inductance)
+            .map(|plan| PyPlan { plan })
+            .map_err(to_py_err)
+    }
+
+    /// Elements from (L, C) pairs.
+    #[staticmethod]
+    fn from_components(inductances: Vec<f64>, capacitances: Vec<f64>) -> PyResult<Self> {
+        FrequencyPlan::from_components(&inductances, &capacitances)
+            .map(|plan| PyPlan { plan })
+            .map_err(to_py_err)
+    }
+
+    /// Designs a plan; returns (plan, report dict).
+    #[staticmethod]
+    #[pyo3(signature = (*, f_min, f_max, n=None, inductance=None, quality=None, r0=5.0, rho=50.0,
+        series_resistance=20.0, contact_max=0.0, tolerance=0.02, calibrated=true, settle=2e-3,
+        window=5e-3, position_budget=0.01, selectivity=3.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn design<'py>(
+        py: Python<'py>,
+        f_min: f64,
+        f_max: f64,
+        n: Option<usize>,
+        inductance: Option<f64>,
+        quality: Option<f64>,
+        r0: f64,
+        rho: f64,
+        series_resistance: f64,
+        contact_max: f64,
+        tolerance: f64,
+        calibrated: bool,
+        settle: f64,
+        window: f64,
+        position_budget: f64,
+        selectivity: f64,
+    ) -> PyResult<(Self, Bound<'py, PyDict>)> {
+        let spec = DesignSpec {
+            n,
+            f_min,
+            f_max,
+            inductance,
+            quality,
+            r0,
+            rho,
+            series_resistance,
+            contact_max,
+            tolerance,
+            calibrated,
+            settle,
+            window,
+            position_budget,
+            selectivity,
+        };
+        let d = FrequencyPlan::design(&spec).map_err(to_py_err)?;
+        let report = PyDict::new(py);
+        report.set_item("ratio", d.ratio)?;
+        report.set_item("inductance", d.inductance)?;
+        report.set_item("max_elements", d.max_elements)?;
+        report.set_item("binding", d.binding.clone())?;
+        report.set_item("settle_needed", d.settle_needed)?;
+        report.set_item("ring_up_tau", d.ring_up_tau)?;
+        let checks = PyDict::new(py);
+        for c in &d.checks {
+            checks.set_item(c.name.clone(), (c.required_ratio, c.detail.clone()))?;
+        }
+        report.set_item("constraints", checks)?;
+        Ok((PyPlan { plan: d.plan }, report))
+    }
+
+    /// Nominal resonances (Hz).
+    #[getter]
+    fn frequencies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.plan.frequencies())
+    }
+
+    /// Inductances (H).
+    #[getter]
+    fn inductances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.plan.inductances())
+    }
+
+    /// Capacitances (F).
+    #[getter]
+    fn capacitances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.plan.capacitances())
+    }
+
+    fn __len__(&self) -> usize {
+        self.plan.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "TactileFrequencyPlan(n={}, f={:.1}..{:.1} Hz)",
+            self.plan.len(),
+            self.plan.frequencies()[0],
+            self.plan.frequencies()[self.plan.len() - 1]
+        )
+    }
+}
+
+/// The joint cover divided into strip elements.
+#[pyclass(module = "antipodal._native", name = "TactileCover", frozen)]
+#[derive(Clone)]
+pub struct PyCover {
+    cover: JointCover,
+}
+
+#[pymethods]
+impl PyCover {
+    #[new]
+    #[pyo3(signature = (shape="cylinder", radius=0.05, length=0.08, rings=1, sectors=8, gap=0.05,
+        centre=(0.0, 0.0, 0.0), carrier="distal"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        shape: &str,
+        radius: f64,
+        length: f64,
+        rings: usize,
+        sectors: usize,
+        gap: f64,
+        centre: (f64, f64, f64),
+        carrier: &str,
+    ) -> PyResult<Self> {
+        let shape = match shape {
+            "cylinder" => CoverShape::Cylinder { radius, length },
+            "sphere" => CoverShape::Sphere { radius },
+            other => {
+                return Err(to_py_err(format!(
+                    "cover shape '{other}' is unknown; use 'cylinder' or 'sphere'"
+                )))
+            }
+        };
+        let carrier = match carrier {
+            "distal" => Carrier::Distal,
+            "cross" => Carrier::Cross,
+            other => {
+                return Err(to_py_err(format!(
+                    "carrier '{other}' is unknown; use 'distal' or 'cross'"
+                )))
+            }
+        };
+        let cover = JointCover::new(shape, rings, sectors, gap)
+            .and_then(|c| c.with_centre([centre.0, centre.1, centre.2]))
+            .map_err(to_py_err)?
+            .with_carrier(carrier);
+        Ok(PyCover { cover })
+    }
+
+    fn __len__(&self) -> usize {
+        self.cover.len()
+    }
+
+    /// (label, position) -> point in the arm frame for joint angles (theta1, theta2).
+    #[pyo3(signature = (label, position, theta1=0.0, theta2=0.0))]
+    fn point(
+        &self,
+        label: usize,
+        position: f64,
+        theta1: f64,
+        theta2: f64,
+    ) -> PyResult<(f64, f64, f64)> {
+        let p = self
+            .cover
+            .arm_point(label, position, JointAngles { theta1, theta2 })
+            .map_err(to_py_err)?;
+        Ok((p[0], p[1], p[2]))
+    }
+
+    /// Arm-frame point -> (label, position), or None if it touches no strip.
+    #[pyo3(signature = (point, theta1=0.0, theta2=0.0))]
+    fn locate(
+        &self,
+        point: (f64, f64, f64),
+        theta1: f64,
+        theta2: f64,
+    ) -> PyResult<Option<(usize, f64)>> {
+        Ok(self
+            .cover
+            .locate_arm([point.0, point.1, point.2], JointAngles { theta1, theta2 })
+            .map_err(to_py_err)?
+            .map(|h| (h.label, h.position)))
+    }
+
+    /// Cover parameters as a dict.
+    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        match self.cover.shape() {
+            CoverShape::Cylinder { radius, length } => {
+                d.set_item("shape", "cylinder")?;
+                d.set_item("radius", radius)?;
+                d.set_item("length", length)?;
+            }
+            CoverShape::Sphere { radius } => {
+                d.set_item("shape", "sphere")?;
+                d.set_item("radius", radius)?;
+            }
+        }
+        d.set_item("rings", self.cover.rings())?;
+        d.set_item("sectors", self.cover.sectors())?;
+        d.set_item("gap", self.cover.gap())?;
+        d.set_item("centre", self.cover.centre().to_vec())?;
+        Ok(d)
+    }
+}
+
+/// What the decoder knows about an array.
+#[pyclass(module = "antipodal._native", name = "TactileCalibration", frozen)]
+#[derive(Clone)]
+pub struct PyCalibration {
+    cal: Calibration,
+}
+
+#[pymethods]
+impl PyCalibration {
+    /// Calibrated resonances (Hz).
+    #[getter]
+    fn resonances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.cal.resonances())
+    }
+    /// Calibrated inductances (H).
+    #[getter]
+    fn inductances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.cal.elements.iter().map(|e| e.inductance).collect())
+    }
+    /// Calibrated capacitances (F).
+    #[getter]
+    fn capacitances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(
+            py,
+            self.cal.elements.iter().map(|e| e.capacitance).collect(),
+        )
+    }
+    /// Calibrated R0 (ohm), including the contact resistance at the calibration force.
+    #[getter]
+    fn r0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.cal.elements.iter().map(|e| e.r0).collect())
+    }
+    /// Calibrated strip resistances rho (ohm).
+    #[getter]
+    fn rho<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.cal.elements.iter().map(|e| e.rho).collect())
+    }
+    /// R_s + R_m (ohm).
+    #[getter]
+    fn series_resistance(&self) -> f64 {
+        self.cal.series_resistance
+    }
+    /// ADC volts per line ampere.
+    #[getter]
+    fn transimpedance(&self) -> f64 {
+        self.cal.transimpedance
+    }
+    /// Open-line capacitance (F).
+    #[getter]
+    fn open_capacitance(&self) -> f64 {
+        self.cal.open_capacitance
+    }
+    /// Slowest loaded ring-up time constant (s).
+    #[getter]
+    fn slowest_tau(&self) -> f64 {
+        self.cal.slowest_tau()
+    }
+    /// The cover.
+    #[getter]
+    fn cover(&self) -> PyCover {
+        PyCover {
+            cover: self.cal.cover.clone(),
+        }
+    }
+    fn __len__(&self) -> usize {
+        self.cal.elements.len()
+    }
+}
+
+/// One sampling period as the reader sees it.
+#[pyclass(module = "antipodal._native", name = "TactileReading", frozen)]
+#[derive(Clone)]
+pub struct PyReading {
+    reading: Reading,
+}
+
+#[pymethods]
+impl PyReading {
+    /// Tone of each element (Hz).
+    #[getter]
+    fn tones<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.reading.tones)
+    }
+    /// Drive phasor of each tone (V, complex).
+    #[getter]
+    fn drive<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        PyArray1::from_vec(py, self.reading.drive.iter().map(|&v| c64(v)).collect())
+    }
+    /// ADC samples of the window (V), or None for a steady-state reading.
+    #[getter]
+    fn samples<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => Some(PyArray1::from_slice(py, &r.samples)),
+            Measurement::Phasors(_) => None,
+        }
+    }
+    /// Time of the first sample (s), or None for a steady-state reading.
+    #[getter]
+    fn t0(&self) -> Option<f64> {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => Some(r.t0),
+            Measurement::Phasors(_) => None,
+        }
+    }
+    /// Sample rate (Hz), or None for a steady-state reading.
+    #[getter]
+    fn sample_rate(&self) -> Option<f64> {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => Some(r.sample_rate),
+            Measurement::Phasors(_) => None,
+        }
+    }
+    /// Clipped ADC samples.
+    #[getter]
+    fn clipped(&self) -> usize {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => r.clipped,
+            Measurement::Phasors(_) => 0,
+        }
+    }
+    /// ADC-input phasor of each tone (V, complex): the lock-in of the samples or the exact steady
+    /// state.
+    #[getter]
+    fn phasors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        let v = match &self.reading.measurement {
+            Measurement::Phasors(p) => p.clone(),
+            Measurement::Samples(r) => tactile::simulation::lock_in_many(
+                &r.samples,
+                r.t0,
+                r.sample_rate,
+                &self.reading.tones,
+            ),
+        };
+        PyArray1::from_vec(py, v.into_iter().map(c64).collect())
+    }
+    /// Joint angles (theta1, theta2).
+    #[getter]
+    fn angles(&self) -> (f64, f64) {
+        (self.reading.angles.theta1, self.reading.angles.theta2)
+    }
+}
+
+/// A decoded contact.
+#[pyclass(module = "antipodal._native", name = "TactileContact", frozen)]
+#[derive(Clone)]
+pub struct PyContact {
+    c: Contact,
+}
+
+#[pymethods]
+impl PyContact {
+    /// Element label (0-based).
+    #[getter]
+    fn label(&self) -> usize {
+        self.c.label
+    }
+    /// Position along the strip in [0, 1].
+    #[getter]
+    fn position(&self) -> f64 {
+        self.c.position
+    }
+    /// Fitted position before clamping.
+    #[getter]
+    fn raw_position(&self) -> f64 {
+        self.c.raw_position
+    }
+    /// Point in the arm frame (m).
+    #[getter]
+    fn point(&self) -> (f64, f64, f64) {
+        (self.c.point[0], self.c.point[1], self.c.point[2])
+    }
+    /// Confidence in [0, 1].
+    #[getter]
+    fn confidence(&self) -> f64 {
+        self.c.confidence
+    }
+    /// In-phase conductance at the element's tone (S).
+    #[getter]
+    fn conductance(&self) -> f64 {
+        self.c.conductance
+    }
+    /// True when the reading proves several contacts on this strip.
+    #[getter]
+    fn ambiguous(&self) -> bool {
+        self.c.ambiguity == Ambiguity::SeveralOnStrip
+    }
+    /// "single" or "several_on_strip".
+    #[getter]
+    fn ambiguity(&self) -> &'static str {
+        match self.c.ambiguity {
+            Ambiguity::Single => "single",
+            Ambiguity::SeveralOnStrip => "several_on_strip",
+        }
+    }
+    /// Start of the span [hidden_from, 1] where further contacts on the strip cannot be seen.
+    #[getter]
+    fn hidden_from(&self) -> f64 {
+        self.c.hidden_from
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "TactileContact(label={}, position={:.4}, confidence={:.3}, ambiguity='{}')",
+            self.c.label,
+            self.c.position,
+            self.c.confidence,
+            self.ambiguity()
+        )
+    }
+}
+
+/// Decodes readings with a calibration.
+#[pyclass(module = "antipodal._native", name = "TactileDecoder", frozen)]
+pub struct PyDecoder {
+    dec: Decoder,
+}
+
+#[pymethods]
+impl PyDecoder {
+    #[new]
+    fn new(calibration: &PyCalibration) -> Self {
+        PyDecoder {
+            dec: Decoder::new(calibration.cal.clone()),
+        }
+    }
+
+    /// Decodes a reading into contacts (GIL released).
+    fn decode(&self, py: Python<'_>, reading: &PyReading) -> PyResult<Vec<PyContact>> {
+        let r = &reading.reading;
+        let d = py.detach(|| self.dec.decode(r)).map_err(to_py_err)?;
+        Ok(d.contacts.into_iter().map(|c| PyContact { c }).collect())
+    }
+
+    /// Decodes a reading; returns a dict with contacts, admittances, thresholds, residual_rms.
+    fn decode_details<'py>(
+        &self,
+        py: Python<'py>,
+        reading: &PyReading,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let r = &reading.reading;
+        let d = py.detach(|| self.dec.decode(r)).map_err(to_py_err)?;
+        let out = PyDict::new(py);
+        out.set_item(
+            "admittances",
+            PyArray1::from_vec(py, d.admittances.iter().map(|&v| c64(v)).collect()),
+        )?;
+        out.set_item("thresholds", PyArray1::from_vec(py, d.thresholds.clone()))?;
+        out.set_item("residual_rms", d.residual_rms)?;
+        out.set_item("iterations", d.iterations)?;
+        let contacts: Vec<PyContact> = d.contacts.into_iter().map(|c| PyContact { c }).collect();
+        out.set_item("contacts", contacts)?;
+        Ok(out)
+    }
+}
+
+/// A sensor array with true (toleranced) components and its calibration.
+#[pyclass(module = "antipodal._native", name = "TactileSensorArray", frozen)]
+pub struct PyArray {
+    arr: SensorArray,
+}
+
+fn touches_from(contacts: Vec<(usize, f64, Option<f64>)>) -> Vec<Touch> {
+    contacts
+        .into_iter()
+        .map(|(label, position, force)| Touch {
+            label,
+            position,
+            force: force.unwrap_or(1.0),
+        })
+        .collect()
+}
+
+fn phase_rule(name: &str) -> PyResult<Drive> {
+    Ok(match name {
+        "schroeder" => Drive::Multisine(PhaseRule::Schroeder),
+        "newman" => Drive::Multisine(PhaseRule::Newman),
+        "zero" => Drive::Multisine(PhaseRule::Zero),
+        "impulse" => Drive::Impulse { width: 4e-6 },
+        "chirp" => Drive::Chirp { duration: 2e-3 },
+        other => return Err(to_py_err(format!(
+            "drive '{other}' is unknown; use 'schroeder', 'newman', 'zero', 'impulse' or 'chirp'"
+        ))),
+    })
+}
+
+#[pymethods]
+impl PyArray {
+    #[new]
+    #[pyo3(signature = (plan, *, r0=5.0, rho=50.0, source_resistance=10.0, sense_resistance=10.0,
+        parasitic_capacitance=100e-12, leakage_conductance=0.0, coupling=0.0,
+        switch_capacitance=0.0, tolerance=0.0, seed=0, contact_resistance=0.0,
+        contact_force_resistance=0.0, contact_exponent=1.0, contact_threshold=0.1, cover=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        plan: &PyPlan,
+        r0: f64,
+        rho: f64,
+        source_resistance: f64,
+        sense_resistance: f64,
+        parasitic_capacitance: f64,
+        leakage_conductance: f64,
+        coupling: f64,
+        switch_capacitance: f64,
+        tolerance: f64,
+        seed: u64,
+        contact_resistance: f64,
+        contact_force_resistance: f64,
+        contact_exponent: f64,
+        contact_threshold: f64,
+        cover: Option<&PyCover>,
+    ) -> PyResult<Self> {
+        let spec = ArraySpec {
+            r0,
+            rho,
+            line: Line {
+                source_resistance,
+                sense_resistance,
+                parasitic_capacitance,
+                leakage_conductance,
+                coupling,
+                switch_capacitance,
+            },
+            tolerance,
+            seed,
+            contact: ContactModel {
+                r_inf: contact_resistance,
+                r_ref: contact_force_resistance,
+                force_ref: 1.0,
+                exponent: contact_exponent,
+                threshold: contact_threshold,
+            },
+            cover: cover.map(|c| c.cover.clone()),
+            ..ArraySpec::default()
+        };
+        let p = plan.plan.clone();
+        let arr = py
+            .detach(|| SensorArray::new(&p, spec))
+            .map_err(to_py_err)?;
+        Ok(PyArray { arr })
+    }
+
+    fn __len__(&self) -> usize {
+        self.arr.len()
+    }
+
+    /// The calibration measured on the true components.
+    fn calibrate(&self) -> PyCalibration {
+        PyCalibration {
+            cal: self.arr.calibrate(),
+        }
+    }
+
+    /// A calibration that knows only the nominal values.
+    fn nominal_calibration(&self) -> PyResult<PyCalibration> {
+        Ok(PyCalibration {
+            cal: self.arr.nominal_calibration().map_err(to_py_err)?,
+        })
+    }
+
+    /// The plan.
+    #[getter]
+    fn plan(&self) -> PyPlan {
+        PyPlan {
+            plan: self.arr.plan().clone(),
+        }
+    }
+
+    /// The cover.
+    #[getter]
+    fn cover(&self) -> PyCover {
+        PyCover {
+            cover: self.arr.cover().clone(),
+        }
+    }
+
+    /// True component values as a dict of arrays (L, C, r0, rho) and line values.
+    fn true_components<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = self.arr.truth();
+        let d = PyDict::new(py);
+        d.set_item(
+            "inductance",
+            PyArray1::from_vec(py, t.elements.iter().map(|e| e.inductance).collect()),
+        )?;
+        d.set_item(
+            "capacitance",
+            PyArray1::from_vec(py, t.elements.iter().map(|e| e.capacitance).collect()),
+        )?;
+        d.set_item(
+            "r0",
+            PyArray1::from_vec(py, t.elements.iter().map(|e| e.r0).collect()),
+        )?;
+        d.set_item(
+            "rho",
+            PyArray1::from_vec(py, t.elements.iter().map(|e| e.rho).collect()),
+        )?;
+        d.set_item(
+            "resonance",
+            PyArray1::from_vec(py, t.elements.iter().map(|e| e.resonance()).collect()),
+        )?;
+        d.set_item("source_resistance", t.line.source_resistance)?;
+        d.set_item("sense_resistance", t.line.sense_resistance)?;
+        Ok(d)
+    }
+
+    /// Exact line spectrum: sense current per drive volt H(f) (complex) at `frequencies` with the
+    /// given contacts, by nodal analysis of the true network.
+    fn spectrum<'py>(
+        &self,
+        py: Python<'py>,
+        contacts: Vec<(usize, f64, Option<f64>)>,
+        frequencies: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+        let touches = touches_from(contacts);
+        let arr = &self.arr;
+        let h = py
+            .detach(|| -> tactile::error::Result<Vec<Complex64>> {
+                let st = branch_states(arr.truth(), &touches, arr.contact())?;
+                let nl = arr.topology().netlist(arr.truth(), &st)?;
+                frequencies
+                    .iter()
+                    .map(|&f| {
+                        if !(f.is_finite() && f > 0.0) {
+                            return Err(tactile::error::TactileError::NotPositive {
+                                name: "frequency".into(),
+                                value: f,
+                            });
+                        }
+                        nl.sense_transfer(2.0 * PI * f).map(c64)
+                    })
+                    .collect()
+            })
+            .map_err(to_py_err)?;
+        Ok(h.into_pyarray(py))
+    }
+
+    /// Reads one sampling period (GIL released). `contacts` is a list of (label, position) or
+    /// (label, position, force) tuples; `adc_bits=None` gives an ideal, noiseless acquisition.
+    #[pyo3(signature = (contacts, *, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
+        steady_state=false, sample_rate=None, drive="schroeder", theta1=0.0, theta2=0.0,
+        bounce_duration=None, bounce_toggles=4, before=Vec::new(), emi=Vec::new(),
+        amp_noise=3e-9, temperature=300.0, full_scale=None, min_settle_taus=2.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate(
+        &self,
+        py: Python<'_>,
+        contacts: Vec<(usize, f64, Option<f64>)>,
+        settle: f64,
+        window: f64,
+        adc_bits: Option<u32>,
+        seed: u64,
+        steady_state: bool,
+        sample_rate: Option<f64>,
+        drive: &str,
+        theta1: f64,
+        theta2: f64,
+        bounce_duration: Option<f64>,
+        bounce_toggles: usize,
+        before: Vec<(usize, f64, Option<f64>)>,
+        emi: Vec<(f64, f64, f64)>,
+        amp_noise: f64,
+        temperature: f64,
+        full_scale: Option<f64>,
+        min_settle_taus: f64,
+    ) -> PyResult<PyReading> {
+        let mut opts = ReadOptions::new(settle, window).with_adc(adc_bits);
+        opts.steady_state = steady_state;
+        opts.sample_rate = sample_rate;
+        opts.drive = phase_rule(drive)?;
+        opts.angles = JointAngles { theta1, theta2 };
+        opts.bounce = bounce_duration.map(|duration| Bounce {
+            duration,
+            toggles: bounce_toggles,
+        });
+        opts.before = touches_from(before);
+        opts.emi = emi
+            .into_iter()
+            .map(|(frequency, amplitude, phase)| EmiTone {
+                frequency,
+                amplitude,
+                phase,
+            })
+            .collect();
+        opts.noise.amp_voltage_density = amp_noise;
+        opts.noise.temperature = temperature;
+        opts.full_scale = full_scale;
+        opts.min_settle_taus = min_settle_taus;
+        let touches = touches_from(contacts);
+        let arr = &self.arr;
+        let reading = py
+            .detach(|| arr.read(&touches, &opts, seed))
+            .map_err(to_py_err)?;
+        Ok(PyReading { reading })
+    }
+}
+
+/// Monte-Carlo run over random scenarios (GIL released); returns a dict of figures.
+#[pyfunction]
+#[pyo3(name = "tactile_monte_carlo", signature = (array, *, calibration=None, scenarios=1000,
+    max_contacts=4, min_contacts=1, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
+    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9))]
+#[allow(clippy::too_many_arguments)]
+fn monte_carlo<'py>(
+    py: Python<'py>,
+    array: &PyArray,
+    calibration: Option<&PyCalibration>,
+    scenarios: usize,
+    max_contacts: usize,
+    min_contacts: usize,
+    settle: f64,
+    window: f64,
+    adc_bits: Option<u32>,
+    seed: u64,
+    steady_state: bool,
+    shared_strips: bool,
+    threads: Option<usize>,
+    amp_noise: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cal = match calibration {
+        Some(c) => c.cal.clone(),
+        None => array.arr.calibrate(),
+    };
+    let mut read = ReadOptions::new(settle, window).with_adc(adc_bits);
+    read.steady_state = steady_state;
+    read.noise.amp_voltage_density = amp_noise;
+    let mut spec = ScenarioSpec::new(scenarios, max_contacts, seed);
+    spec.min_contacts = min_contacts;
+    spec.shared_strips = shared_strips;
+    let arr = &array.arr;
+    let s = py
+        .detach(|| match threads {
+            Some(t) => montecarlo::run_with_threads(arr, &cal, &read, &spec, t),
+            None => montecarlo::run(arr, &cal, &read, &spec),
+        })
+        .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("scenarios", s.scenarios)?;
+    d.set_item("touched", s.touched)?;
+    d.set_item("decoded", s.decoded)?;
+    d.set_item("true_positives", s.true_positives)?;
+    d.set_item("precision", s.precision)?;
+    d.set_item("recall", s.recall)?;
+    d.set_item("rmse", s.rmse)?;
+    d.set_item("max_error", s.max_error)?;
+    d.set_item("decode_s", s.decode_s)?;
+    d.set_item("exact_scenarios", s.exact_scenarios)?;
+    Ok(d)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPlan>()?;
+    m.add_class::<PyCover>()?;
+    m.add_class::<PyCalibration>()?;
+    m.add_class::<PyReading>()?;
+    m.add_class::<PyContact>()?;
+    m.add_class::<PyDecoder>()?;
+    m.add_class::<PyArray>()?;
+    m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
     Ok(())
 }

@@ -1,0 +1,454 @@
+"""antipodal.tactile: an LC-resonance tactile skin for a universal joint, read on one signal line.
+
+Each strip element of the joint cover is a series R-L-C branch closed by its contact switch; all
+branches hang in parallel on one line, each resonating at its own frequency. Within one sampling
+period a multisine (one tone per element) is demodulated per tone; the line admittance tells which
+elements are touched (label numbers, 0-based) and where (position in [0, 1] along the strip).
+
+    from antipodal import tactile as tt
+    plan = tt.FrequencyPlan.geometric(n=8, f_min=10e3, ratio=1.3, inductance=10e-3)
+    arr = tt.SensorArray(plan, r0=5.0, rho=50.0, source_resistance=10.0,
+                         sense_resistance=10.0, tolerance=0.02, seed=1)
+    cal = arr.calibrate()
+    reading = arr.simulate([(2, 0.3), (5, 0.8)], settle=2e-3, window=5e-3, adc_bits=12, seed=7)
+    contacts = tt.Decoder(cal).decode(reading)        # .label .position .point .confidence
+    stats = tt.monte_carlo(arr, scenarios=10_000, max_contacts=4, settle=2e-3, window=5e-3,
+                           adc_bits=12, seed=3)       # precision, recall, rmse, decode_s
+
+Errors in the input raise ``ValueError`` (``antipodal.AntipodalError``) with a message that says
+what to change. The physics is documented in the Rust crate ``tactile`` (SENSOR-MODEL.md).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _native
+
+__all__ = [
+    "Calibration",
+    "Contact",
+    "Decoder",
+    "FrequencyPlan",
+    "JointCover",
+    "Reading",
+    "SensorArray",
+    "monte_carlo",
+    "plot",
+    "sweep",
+]
+
+Calibration = _native.TactileCalibration
+Reading = _native.TactileReading
+Contact = _native.TactileContact
+
+ContactSpec = Union[Tuple[int, float], Tuple[int, float, float]]
+
+
+def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]]]:
+    """Normalises [(label, position[, force]), ...] and rejects anything else with a ValueError."""
+    out: List[Tuple[int, float, Optional[float]]] = []
+    for i, c in enumerate(contacts):
+        try:
+            items = tuple(c)
+        except TypeError:
+            raise ValueError(f"contact {i} ({c!r}) must be a (label, position) or (label, position, force) tuple") from None
+        if len(items) not in (2, 3):
+            raise ValueError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
+        label, position = items[0], items[1]
+        if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0:
+            raise ValueError(f"contact {i}: label {label!r} must be a non-negative integer")
+        try:
+            pos = float(position)
+            force = float(items[2]) if len(items) == 3 and items[2] is not None else None
+        except (TypeError, ValueError):
+            raise ValueError(f"contact {i} ({c!r}): position and force must be numbers") from None
+        out.append((int(label), pos, force))
+    return out
+
+
+class FrequencyPlan:
+    """The nominal resonance and inductance of every element (label order)."""
+
+    def __init__(self, native: "_native.TactileFrequencyPlan", report: Optional[Dict[str, Any]] = None):
+        self._native = native
+        #: the designer's report (ratio, binding constraint, constraints, ...) for designed plans
+        self.report: Optional[Dict[str, Any]] = report
+
+    @classmethod
+    def geometric(cls, n: int, f_min: float, ratio: float, inductance: float) -> "FrequencyPlan":
+        """``n`` elements at ``f_min * ratio**k``, all with inductance ``inductance`` (H)."""
+        return cls(_native.TactileFrequencyPlan.geometric(int(n), float(f_min), float(ratio), float(inductance)))
+
+    @classmethod
+    def from_frequencies(cls, frequencies: Sequence[float], inductance: float) -> "FrequencyPlan":
+        """Elements at the given strictly increasing frequencies (Hz)."""
+        return cls(_native.TactileFrequencyPlan.from_frequencies([float(f) for f in frequencies], float(inductance)))
+
+    @classmethod
+    def from_components(cls, inductances: Sequence[float], capacitances: Sequence[float]) -> "FrequencyPlan":
+        """Elements from (L, C) pairs."""
+        return cls(
+            _native.TactileFrequencyPlan.from_components(
+                [float(v) for v in inductances], [float(v) for v in capacitances]
+            )
+        )
+
+    @classmethod
+    def design(
+        cls,
+        *,
+        f_min: float,
+        f_max: float,
+        n: Optional[int] = None,
+        inductance: Optional[float] = None,
+        quality: Optional[float] = None,
+        r0: float = 5.0,
+        rho: float = 50.0,
+        series_resistance: float = 20.0,
+        contact_max: float = 0.0,
+        tolerance: float = 0.02,
+        calibrated: bool = True,
+        settle: float = 2e-3,
+        window: float = 5e-3,
+        position_budget: float = 0.01,
+        selectivity: float = 3.0,
+    ) -> "FrequencyPlan":
+        """Fits ``n`` elements (or as many as fit, ``n=None``) between ``f_min`` and ``f_max``
+        under the selectivity, orthogonality, settling and tolerance constraints; raises
+        ``ValueError`` naming the failing constraint and by how much."""
+        native, report = _native.TactileFrequencyPlan.design(
+            f_min=float(f_min),
+            f_max=float(f_max),
+            n=None if n is None else int(n),
+            inductance=inductance,
+            quality=quality,
+            r0=r0,
+            rho=rho,
+            series_resistance=series_resistance,
+            contact_max=contact_max,
+            tolerance=tolerance,
+            calibrated=calibrated,
+            settle=settle,
+            window=window,
+            position_budget=position_budget,
+            selectivity=selectivity,
+        )
+        return cls(native, dict(report))
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        return self._native.frequencies
+
+    @property
+    def inductances(self) -> np.ndarray:
+        return self._native.inductances
+
+    @property
+    def capacitances(self) -> np.ndarray:
+        return self._native.capacitances
+
+    def __len__(self) -> int:
+        return len(self._native)
+
+    def __repr__(self) -> str:
+        f = self.frequencies
+        return f"FrequencyPlan(n={len(self)}, f={f[0]:.1f}..{f[-1]:.1f} Hz)"
+
+
+class JointCover:
+    """A cylinder or sphere shell around a universal joint, split into ``rings * sectors`` strips.
+
+    Label = ring * sectors + sector (0-based); positions run along the band (cylinder: along the
+    axis; sphere: along the polar angle). ``point(label, position, angles)`` gives the arm-frame
+    point for joint angles ``(theta1, theta2)``; ``locate(point, angles)`` the inverse (or None if
+    the point touches no strip)."""
+
+    def __init__(
+        self,
+        shape: str = "cylinder",
+        radius: float = 0.05,
+        length: float = 0.08,
+        rings: int = 1,
+        sectors: int = 8,
+        gap: float = 0.05,
+        centre: Sequence[float] = (0.0, 0.0, 0.0),
+        carrier: str = "distal",
+        _native_cover: Any = None,
+    ):
+        if _native_cover is not None:
+            self._native = _native_cover
+        else:
+            c = tuple(float(v) for v in centre)
+            if len(c) != 3:
+                raise ValueError(f"centre must have 3 coordinates, got {len(c)}")
+            self._native = _native.TactileCover(shape, radius, length, int(rings), int(sectors), gap, c, carrier)
+
+    def __len__(self) -> int:
+        return len(self._native)
+
+    def point(self, label: int, position: float, angles: Tuple[float, float] = (0.0, 0.0)) -> Tuple[float, float, float]:
+        return self._native.point(int(label), float(position), float(angles[0]), float(angles[1]))
+
+    def locate(self, point: Sequence[float], angles: Tuple[float, float] = (0.0, 0.0)) -> Optional[Tuple[int, float]]:
+        p = tuple(float(v) for v in point)
+        if len(p) != 3:
+            raise ValueError(f"point must have 3 coordinates, got {len(p)}")
+        return self._native.locate(p, float(angles[0]), float(angles[1]))
+
+    def describe(self) -> Dict[str, Any]:
+        return dict(self._native.describe())
+
+
+class SensorArray:
+    """An array built from a plan: true components drawn within ``tolerance`` (seeded), calibrated
+    on construction. Further keyword arguments: parasitic_capacitance, leakage_conductance,
+    coupling (mutual inductance k between neighbours), switch_capacitance, contact_resistance,
+    contact_force_resistance, contact_exponent, contact_threshold, cover (a JointCover)."""
+
+    def __init__(
+        self,
+        plan: FrequencyPlan,
+        r0: float = 5.0,
+        rho: float = 50.0,
+        source_resistance: float = 10.0,
+        sense_resistance: float = 10.0,
+        tolerance: float = 0.0,
+        seed: int = 0,
+        **kwargs: Any,
+    ):
+        if not isinstance(plan, FrequencyPlan):
+            raise ValueError(f"plan must be a tactile.FrequencyPlan, got {type(plan).__name__}")
+        cover = kwargs.pop("cover", None)
+        if cover is not None and not isinstance(cover, JointCover):
+            raise ValueError("cover must be a tactile.JointCover")
+        self.plan = plan
+        self._native = _native.TactileSensorArray(
+            plan._native,
+            r0=float(r0),
+            rho=float(rho),
+            source_resistance=float(source_resistance),
+            sense_resistance=float(sense_resistance),
+            tolerance=float(tolerance),
+            seed=int(seed),
+            cover=None if cover is None else cover._native,
+            **kwargs,
+        )
+
+    def __len__(self) -> int:
+        return len(self._native)
+
+    @property
+    def cover(self) -> JointCover:
+        return JointCover(_native_cover=self._native.cover)
+
+    def calibrate(self) -> "Calibration":
+        """The calibration measured on the true components (what the decoder may know)."""
+        return self._native.calibrate()
+
+    def nominal_calibration(self) -> "Calibration":
+        """A calibration that knows only the nominal component values."""
+        return self._native.nominal_calibration()
+
+    def true_components(self) -> Dict[str, Any]:
+        return dict(self._native.true_components())
+
+    def simulate(
+        self,
+        contacts: Iterable[ContactSpec],
+        settle: float = 2e-3,
+        window: float = 5e-3,
+        adc_bits: Optional[int] = 12,
+        seed: int = 0,
+        **kwargs: Any,
+    ) -> "Reading":
+        """One sampling period with ``contacts`` [(label, position[, force]), ...] closing at
+        t = 0: a time-domain simulation (exact between switch events) sampled by a ``adc_bits``
+        ADC with Johnson and amplifier noise; ``adc_bits=None`` is an ideal noiseless converter.
+        Keywords: steady_state (exact phasors), sample_rate, drive ('schroeder', 'newman', 'zero',
+        'impulse', 'chirp'), theta1, theta2, bounce_duration, bounce_toggles, before (contacts
+        present before t = 0), emi [(f, amplitude, phase)], amp_noise, temperature, full_scale."""
+        if "before" in kwargs:
+            kwargs["before"] = _contacts(kwargs["before"])
+        if "emi" in kwargs:
+            kwargs["emi"] = [tuple(float(v) for v in e) for e in kwargs["emi"]]
+        bits = None if adc_bits is None else int(adc_bits)
+        return self._native.simulate(
+            _contacts(contacts), settle=float(settle), window=float(window), adc_bits=bits, seed=int(seed), **kwargs
+        )
+
+    def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Sequence[float]) -> np.ndarray:
+        """Exact line spectrum: sense current per drive volt H(f) (complex) with ``contacts``."""
+        return self._native.spectrum(_contacts(contacts), [float(f) for f in frequencies])
+
+
+class Decoder:
+    """Decodes readings with a calibration: lock-in per tone, line-admittance inversion, detection
+    by in-phase conductance, joint Levenberg-Marquardt positions."""
+
+    def __init__(self, calibration: "Calibration"):
+        if not isinstance(calibration, _native.TactileCalibration):
+            raise ValueError("Decoder needs the calibration returned by SensorArray.calibrate()")
+        self.calibration = calibration
+        self._native = _native.TactileDecoder(calibration)
+
+    def decode(self, reading: "Reading") -> List["Contact"]:
+        """Contacts with .label .position .point (arm frame) .confidence .ambiguous .hidden_from."""
+        if not isinstance(reading, _native.TactileReading):
+            raise ValueError("decode needs a reading returned by SensorArray.simulate()")
+        return list(self._native.decode(reading))
+
+    def decode_details(self, reading: "Reading") -> Dict[str, Any]:
+        """As decode, plus the per-element admittances, thresholds and the fit residual."""
+        if not isinstance(reading, _native.TactileReading):
+            raise ValueError("decode needs a reading returned by SensorArray.simulate()")
+        return dict(self._native.decode_details(reading))
+
+
+def monte_carlo(
+    array: SensorArray,
+    scenarios: int = 1000,
+    max_contacts: int = 4,
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    seed: int = 0,
+    **kwargs: Any,
+) -> Dict[str, Any]:
+    """Random scenarios of 1..max_contacts contacts, simulated and decoded in parallel (seeded,
+    deterministic for any thread count). Returns a dict with precision, recall, rmse, decode_s
+    (mean compute time per decode), max_error, touched, decoded, true_positives, ...
+    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise."""
+    if not isinstance(array, SensorArray):
+        raise ValueError("monte_carlo needs a tactile.SensorArray")
+    return dict(
+        _native.tactile_monte_carlo(
+            array._native,
+            scenarios=int(scenarios),
+            max_contacts=int(max_contacts),
+            settle=float(settle),
+            window=float(window),
+            adc_bits=None if adc_bits is None else int(adc_bits),
+            seed=int(seed),
+            **kwargs,
+        )
+    )
+
+
+def sweep(
+    axis: str,
+    values: Sequence[Any],
+    *,
+    n: int = 8,
+    f_min: float = 10e3,
+    ratio: float = 1.3,
+    inductance: float = 10e-3,
+    tolerance: float = 0.02,
+    array_seed: int = 1,
+    scenarios: int = 1000,
+    max_contacts: int = 4,
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    seed: int = 0,
+) -> List[Tuple[Any, Dict[str, Any]]]:
+    """Monte-Carlo figures along one axis: 'adc_bits', 'amp_noise', 'tolerance', 'n',
+    'max_contacts' or 'window'. Returns [(value, stats), ...]."""
+    axes = ("adc_bits", "amp_noise", "tolerance", "n", "max_contacts", "window")
+    if axis not in axes:
+        raise ValueError(f"sweep axis '{axis}' is unknown; use one of {', '.join(axes)}")
+    out = []
+    for v in values:
+        p = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)
+        extra: Dict[str, Any] = {}
+        if axis == "amp_noise":
+            extra["amp_noise"] = float(v)
+        else:
+            p[axis] = v
+        plan = FrequencyPlan.geometric(int(p["n"]), f_min, ratio, inductance)
+        arr = SensorArray(plan, tolerance=float(p["tolerance"]), seed=array_seed)
+        stats = monte_carlo(
+            arr,
+            scenarios=scenarios,
+            max_contacts=min(int(p["max_contacts"]), int(p["n"])),
+            settle=settle,
+            window=float(p["window"]),
+            adc_bits=p["adc_bits"],
+            seed=seed,
+            **extra,
+        )
+        out.append((v, stats))
+    return out
+
+
+def plot(
+    array: SensorArray,
+    reading: "Reading",
+    contacts: Sequence["Contact"],
+    path: Optional[Union[str, Path]] = None,
+    *,
+    true_contacts: Optional[Iterable[ContactSpec]] = None,
+    title: Optional[str] = None,
+) -> Any:
+    """Draws the line spectrum |H(f)| with the element resonances and the measured tones, and the
+    decoded (and, if given, true) contacts on the unrolled joint cover. Writes ``path`` if given;
+    returns the matplotlib Figure (Agg backend)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    truth = _contacts(true_contacts) if true_contacts is not None else []
+    cal = array.calibrate()
+    res = np.asarray(cal.resonances)
+    tones = np.asarray(reading.tones)
+    f = np.geomspace(0.7 * res.min(), 1.3 * res.max(), 1500)
+    touched = truth if truth else [(c.label, c.position, None) for c in contacts]
+    h_touch = np.abs(array.spectrum(touched, f))
+    h_all = np.abs(array.spectrum([(k, 0.0, None) for k in range(len(array))], f))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.6), gridspec_kw={"width_ratios": [1.5, 1]})
+    ax1.semilogy(f / 1e3, h_all * 1e3, color="0.75", lw=1, label="all elements touched at x=0")
+    ax1.semilogy(f / 1e3, h_touch * 1e3, color="C0", lw=1.6, label="this contact set")
+    v = np.asarray(reading.phasors)
+    u = np.asarray(reading.drive)
+    meas = np.abs(v / u) / cal.transimpedance
+    ax1.plot(tones / 1e3, meas * 1e3, "o", color="C3", ms=5, label="measured tones")
+    for k, fr in enumerate(res):
+        ax1.axvline(fr / 1e3, color="C2", lw=0.6, ls=":")
+        ax1.text(fr / 1e3, h_all.max() * 1e3 * 1.4, str(k), ha="center", fontsize=8, color="C2")
+    ax1.set_xlabel("frequency (kHz)")
+    ax1.set_ylabel("|I / V_s| (mA/V)")
+    ax1.set_title("line spectrum, element resonances (dotted) and tones")
+    ax1.legend(fontsize=8, loc="lower right")
+    cover = array.cover.describe()
+    sectors, rings = int(cover["sectors"]), int(cover["rings"])
+    gap = float(cover["gap"])
+    w = 360.0 / sectors
+    for lab in range(len(array)):
+        r, s = divmod(lab, sectors)
+        x0 = s * w + 0.5 * gap * w
+        ax2.add_patch(plt.Rectangle((x0, r), w * (1 - gap), 1.0, facecolor="0.93", edgecolor="0.6"))
+        ax2.text(x0 + 0.5 * w * (1 - gap), r + 0.02, str(lab), ha="center", va="bottom", fontsize=8, color="0.4")
+    for lab, pos, _ in truth:
+        r, s = divmod(lab, sectors)
+        ax2.plot(s * w + 0.5 * w, r + pos, "x", color="k", ms=9, mew=1.5)
+    for c in contacts:
+        r, s = divmod(c.label, sectors)
+        ax2.plot(s * w + 0.5 * w, r + c.position, "o", mfc="none", mec="C3" if not c.ambiguous else "C1", ms=12, mew=2)
+    ax2.set_xlim(0, 360)
+    ax2.set_ylim(0, rings)
+    ax2.set_xlabel("azimuth (deg)")
+    ax2.set_ylabel("ring + position along strip")
+    ax2.set_title("joint cover: true (x) and decoded (o) contacts")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    if path is not None:
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, dpi=110)
+    return fig
