@@ -3,45 +3,19 @@
 //! and TRUST alternatives on Example 1 as baselines measured in the same run.
 use std::hint::black_box;
 
+use antipodal::examples;
 use antipodal::grasps2d::{find_grasps, FindOptions};
 use antipodal::multistart::{multistart, MultistartOptions};
 use antipodal::planar::PlanarObject;
 use antipodal::trust::{trust, TrustOptions};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use nalgebra::Vector2;
 
 fn example1() -> PlanarObject {
-    let pts = [
-        (-0.3845, 0.3564),
-        (0.0444, 0.9921),
-        (0.2051, 0.4734),
-        (0.9340, 0.1131),
-        (0.2584, -0.3308),
-        (-0.1699, -1.1929),
-        (-0.1800, -0.2975),
-        (-0.9086, -0.0149),
-    ];
-    PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
+    PlanarObject::closed(examples::paper_example1()).unwrap()
 }
 
 fn star(n: usize, seed: u64) -> PlanarObject {
-    let mut s = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    let mut next = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((s >> 11) as f64) / ((1u64 << 53) as f64)
-    };
-    let pts = (0..n)
-        .map(|k| {
-            let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (next() - 0.5)) / n as f64;
-            let r = 1.0 + 0.6 * (next() - 0.5);
-            Vector2::new(r * th.cos(), r * th.sin())
-        })
-        .collect();
-    PlanarObject::closed(pts).unwrap()
+    PlanarObject::closed(examples::random_star(n, seed)).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

@@ -16,6 +16,7 @@
 pub mod bernstein;
 pub mod bspline;
 pub mod error;
+pub mod examples;
 pub mod interval;
 
 pub use bspline::{BSplineCurve, Segment};

@@ -140,17 +140,7 @@ mod tests {
     use crate::force_closure::GraspSense;
 
     fn blob() -> PlanarObject {
-        let pts = [
-            (-0.3845, 0.3564),
-            (0.0444, 0.9921),
-            (0.2051, 0.4734),
-            (0.9340, 0.1131),
-            (0.2584, -0.3308),
-            (-0.1699, -1.1929),
-            (-0.1800, -0.2975),
-            (-0.9086, -0.0149),
-        ];
-        PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
+        PlanarObject::closed(crate::examples::paper_example1()).unwrap()
     }
 
     #[test]

@@ -1,0 +1,54 @@
+//! Built-in objects: the paper's Example 1 and simple analytic shapes, for examples, tests and
+//! benchmarks.
+
+use nalgebra::Vector2;
+
+/// Control points of the paper's Example 1 (an 8-segment closed B-spline, listed clockwise),
+/// reconstructed from its Table I (REFERENCE-NOTES §4).
+pub fn paper_example1() -> Vec<Vector2<f64>> {
+    [
+        (-0.3845, 0.3564),
+        (0.0444, 0.9921),
+        (0.2051, 0.4734),
+        (0.9340, 0.1131),
+        (0.2584, -0.3308),
+        (-0.1699, -1.1929),
+        (-0.1800, -0.2975),
+        (-0.9086, -0.0149),
+    ]
+    .iter()
+    .map(|&(x, y)| Vector2::new(x, y))
+    .collect()
+}
+
+/// `n` control points evenly spaced in angle on the ellipse with semi-axes `a` (x) and `b` (y),
+/// counter-clockwise from the +x axis.
+pub fn ellipse(n: usize, a: f64, b: f64) -> Vec<Vector2<f64>> {
+    (0..n)
+        .map(|k| {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            Vector2::new(a * th.cos(), b * th.sin())
+        })
+        .collect()
+}
+
+/// A random star-shaped closed control polygon with `n` points: angles jittered by ±0.15 of a
+/// step, radii in [0.7, 1.3]; deterministic in `seed` (a linear congruential generator).
+pub fn random_star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut next = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((s >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    (0..n)
+        .map(|k| {
+            let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (next() - 0.5)) / n as f64;
+            let r = 1.0 + 0.6 * (next() - 0.5);
+            Vector2::new(r * th.cos(), r * th.sin())
+        })
+        .collect()
+}
