@@ -218,13 +218,14 @@ impl GraspResult {
     }
 }
 
-/// One segment pair of the contact space.
+/// One segment pair of the contact space: segment `i` of piece `k1` for finger 1, segment `j` of
+/// piece `k2` for finger 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Pair {
-    k1: usize,
-    i: usize,
-    k2: usize,
-    j: usize,
+pub(crate) struct Pair {
+    pub k1: usize,
+    pub i: usize,
+    pub k2: usize,
+    pub j: usize,
 }
 
 /// Everything one pair's subdivision produced, in global parameters.
@@ -237,7 +238,7 @@ struct PairOutput {
 }
 
 /// The segment pairs `(k1, i) ≥ (k2, j)` of an object.
-fn pairs(obj: &PlanarObject) -> Vec<Pair> {
+pub(crate) fn pairs(obj: &PlanarObject) -> Vec<Pair> {
     let mut out = Vec::new();
     for k1 in 0..obj.pieces().len() {
         for i in 0..obj.piece(k1).n_segments() {
@@ -336,6 +337,19 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
         });
     }
     out
+}
+
+/// Whether two configurations in the reporting convention are the same critical point (within
+/// `1e-7` in each parameter, along the circle for a closed curve).
+pub(crate) fn same_config(
+    obj: &PlanarObject,
+    a: &(usize, f64, usize, f64),
+    b: &(usize, f64, usize, f64),
+) -> bool {
+    a.0 == b.0
+        && a.2 == b.2
+        && obj.piece(a.0).param_distance(a.1, b.1) < 1e-7
+        && obj.piece(a.2).param_distance(a.3, b.3) < 1e-7
 }
 
 /// Puts a configuration in the reporting convention: parameters wrapped into the domain and
@@ -488,13 +502,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         singular.extend(o.singular);
         for (k1, u1, k2, u2) in o.roots {
             let r = normalize(obj, k1, u1, k2, u2);
-            let dup = roots.iter().any(|q| {
-                q.0 == r.0
-                    && q.2 == r.2
-                    && obj.piece(r.0).param_distance(q.1, r.1) < 1e-7
-                    && obj.piece(r.2).param_distance(q.3, r.3) < 1e-7
-            });
-            if !dup {
+            if !roots.iter().any(|q| same_config(obj, q, &r)) {
                 roots.push(r);
             }
         }
@@ -509,9 +517,11 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     for &(k1, u1, k2, u2) in &traced.degenerate_points {
         let r = normalize(obj, k1, u1, k2, u2);
         let dup = points.iter().any(|c| {
-            c.pieces == [r.0, r.2]
-                && obj.piece(r.0).param_distance(c.params[0], r.1) < 1e-7
-                && obj.piece(r.2).param_distance(c.params[1], r.3) < 1e-7
+            same_config(
+                obj,
+                &(c.pieces[0], c.params[0], c.pieces[1], c.params[1]),
+                &r,
+            )
         });
         if !dup {
             let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);

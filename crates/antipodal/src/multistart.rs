@@ -9,7 +9,8 @@ use rayon::prelude::*;
 
 use crate::error::{GraspError, Result};
 use crate::grasps2d::{
-    classify, gradient_at, hessian_at, normalize, with_threads, CriticalPoint, FindOptions,
+    classify, gradient_at, hessian_at, normalize, pairs, same_config, with_threads, CriticalPoint,
+    FindOptions, Pair,
 };
 use crate::planar::PlanarObject;
 
@@ -55,21 +56,7 @@ pub fn multistart(
             reason: "must be at least 1".into(),
         });
     }
-    let mut cells = Vec::new();
-    for k1 in 0..obj.pieces().len() {
-        for i in 0..obj.piece(k1).n_segments() {
-            for k2 in 0..=k1 {
-                let jmax = if k1 == k2 {
-                    i
-                } else {
-                    obj.piece(k2).n_segments() - 1
-                };
-                for j in 0..=jmax {
-                    cells.push((k1, i, k2, j));
-                }
-            }
-        }
-    }
+    let cells = pairs(obj);
     let k = (o.starts_per_pair as f64).sqrt().ceil() as usize;
     let scale = obj.scale();
     let kappa = find.kappa;
@@ -77,7 +64,7 @@ pub fn multistart(
         cells
             .par_iter()
             .enumerate()
-            .map(|(ci, &(k1, i, k2, j))| {
+            .map(|(ci, &Pair { k1, i, k2, j })| {
                 let mut st = splitmix(o.seed ^ (ci as u64).wrapping_mul(0xA24B_AED4_963E_E407));
                 let mut rnd = || {
                     st = splitmix(st);
@@ -131,13 +118,7 @@ pub fn multistart(
     })?;
     let mut roots: Vec<(usize, f64, usize, f64)> = Vec::new();
     for r in found.into_iter().flatten() {
-        let dup = roots.iter().any(|q| {
-            q.0 == r.0
-                && q.2 == r.2
-                && obj.piece(r.0).param_distance(q.1, r.1) < 1e-7
-                && obj.piece(r.2).param_distance(q.3, r.3) < 1e-7
-        });
-        if !dup {
+        if !roots.iter().any(|q| same_config(obj, q, &r)) {
             roots.push(r);
         }
     }
