@@ -23,10 +23,16 @@ fn points_from_py(points: &Bound<'_, PyAny>) -> PyResult<Vec<Vector2<f64>>> {
         .extract()
         .map_err(|_| to_py_err("control points must be an (n, 2) array of floats"))?;
     let shape = arr.shape().to_vec();
-    if shape.len() != 2 || shape[1] != 2 {
+    if shape.len() != 2 {
         return Err(to_py_err(format!(
             "control points must have shape (n, 2), got {shape:?}"
         )));
+    }
+    if shape[1] != 2 {
+        return Err(to_py_err(GraspError::WrongDimension {
+            expected: 2,
+            got: shape[1],
+        }));
     }
     let a = arr.as_array();
     Ok((0..shape[0])

@@ -525,9 +525,11 @@ fn phase_rule(name: &str) -> PyResult<Drive> {
         "zero" => Drive::Multisine(PhaseRule::Zero),
         "impulse" => Drive::Impulse { width: 4e-6 },
         "chirp" => Drive::Chirp { duration: 2e-3 },
-        other => return Err(to_py_err(format!(
+        other => {
+            return Err(to_py_err(format!(
             "drive '{other}' is unknown; use 'schroeder', 'newman', 'zero', 'impulse' or 'chirp'"
-        ))),
+        )))
+        }
     })
 }
 
