@@ -310,3 +310,18 @@ def test_curve_method_argument_errors(ellipse: ap.BSplineCurve) -> None:
         ellipse.region_boxes(0.3, depth=-1)
     with pytest.raises(ValueError, match="closed"):
         ap.BSplineCurve(stadium_points(), closed="yes")  # type: ignore[arg-type]
+
+
+def test_multistart_finds_a_subset_of_the_certified_set() -> None:
+    import antipodal as ap
+
+    obj = ap.load(ap.example_path())
+    res = ap.find_grasps(obj, mu=0.3)
+    ms = ap.multistart(obj, mu=0.3, starts_per_pair=25, seed=4, threads=2)
+    assert ms and all(not c.certified for c in ms)
+    for m in ms:
+        assert any(np.allclose(m.params, c.params, atol=1e-6) for c in res.critical_points)
+    again = ap.multistart(obj, mu=0.3, starts_per_pair=25, seed=4, threads=1)
+    assert [tuple(c.params) for c in again] == [tuple(c.params) for c in ms]
+    with pytest.raises(ValueError, match="starts_per_pair"):
+        ap.multistart(obj, starts_per_pair=0)

@@ -18,7 +18,7 @@ from ._curve import BSplineCurve
 from ._native import AntipodalError, __version__
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
-from .solve import find_grasps, trust
+from .solve import find_grasps, multistart, trust
 
 __all__ = [
     "AntipodalError",
@@ -34,6 +34,7 @@ __all__ = [
     "find_grasps",
     "load",
     "loads",
+    "multistart",
     "parse",
     "save",
     "to_spec",

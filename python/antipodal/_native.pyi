@@ -81,6 +81,19 @@ def find_grasps_2d(
     """
     ...
 
+def multistart_2d(
+    pieces: Sequence[BSplineCurve],
+    mu: float,
+    kappa: float = 1.0,
+    starts_per_pair: int = 36,
+    seed: int = 0,
+    threads: Optional[int] = None,
+) -> list[dict[str, Any]]:
+    """Critical points found by multistart Newton from seeded, stratified starts in every segment
+    pair (uncertified: each dict as in find_grasps_2d's critical_points, with certified False).
+    Deterministic for a seed whatever the number of threads."""
+    ...
+
 def trust_2d(
     curve: BSplineCurve,
     kappa: float = 1.0,

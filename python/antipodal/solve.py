@@ -10,9 +10,9 @@ from typing import Optional, Union
 from . import _native
 from ._curve import BSplineCurve, positive
 from .formats import Object2D, to_spec
-from .results import GraspResult, TrustResult
+from .results import CriticalPoint, GraspResult, TrustResult
 
-__all__ = ["find_grasps", "trust"]
+__all__ = ["find_grasps", "multistart", "trust"]
 
 Interval = tuple[int, float, float]
 
@@ -134,3 +134,37 @@ def trust(curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: 
         raise ValueError(f"seed must be >= 0, got {seed_i}")
     d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i)
     return TrustResult.from_native(d)
+
+
+def multistart(
+    obj: Union[Object2D, Sequence[BSplineCurve]],
+    mu: float = 0.3,
+    kappa: float = 1.0,
+    *,
+    starts_per_pair: int = 36,
+    seed: int = 0,
+    threads: Optional[int] = None,
+) -> list[CriticalPoint]:
+    """Critical points of E by parallel multistart Newton: the uncertified alternative to
+    :func:`find_grasps` (same classification, ``certified`` False on each point). Deterministic
+    for a ``seed`` whatever the number of threads; it may miss points that need more starts.
+    """
+    pieces = _pieces(obj)
+    try:
+        starts = operator.index(starts_per_pair)
+        seed_i = operator.index(seed)
+    except TypeError:
+        raise ValueError("starts_per_pair and seed must be integers") from None
+    if starts < 1:
+        raise ValueError(f"starts_per_pair must be >= 1, got {starts}")
+    if seed_i < 0:
+        raise ValueError(f"seed must be >= 0, got {seed_i}")
+    found = _native.multistart_2d(
+        [p.native for p in pieces],
+        positive(mu, "mu"),
+        positive(kappa, "kappa"),
+        starts_per_pair=starts,
+        seed=seed_i,
+        threads=_threads(threads),
+    )
+    return [CriticalPoint.from_dict(d) for d in found]

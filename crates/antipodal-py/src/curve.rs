@@ -1,5 +1,6 @@
 //! Bindings of the 2-D core: `BSplineCurve`, `find_grasps_2d`, `trust_2d`.
 use antipodal::grasps2d::{self, CriticalPoint, Excluded, FindOptions, GraspResult};
+use antipodal::multistart::{multistart, MultistartOptions};
 use antipodal::planar::{Curve2, PlanarObject};
 use antipodal::regions::{region_map, Region};
 use antipodal::trust::{trust, TrustOptions};
@@ -381,6 +382,58 @@ fn result_dict<'py>(
     Ok(d)
 }
 
+/// The planar object made of the given curves: one closed curve, or several open pieces.
+fn object_from_pieces(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
+    match pieces.len() {
+        0 => Err(to_py_err(GraspError::InvalidObject(
+            "no curve given".into(),
+        ))),
+        1 => Ok(pieces[0].obj.clone()),
+        _ => {
+            let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
+            if curves.iter().any(|c| c.is_closed()) {
+                return Err(to_py_err(GraspError::InvalidObject(
+                    "several pieces must all be open curves".into(),
+                )));
+            }
+            PlanarObject::from_pieces(curves).map_err(to_py_err)
+        }
+    }
+}
+
+/// Critical points by multistart Newton, uncertified (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (pieces, mu, kappa = 1.0, starts_per_pair = 36, seed = 0, threads = None))]
+pub fn multistart_2d<'py>(
+    py: Python<'py>,
+    pieces: Vec<PyRef<'py, PyBSplineCurve>>,
+    mu: f64,
+    kappa: f64,
+    starts_per_pair: usize,
+    seed: u64,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
+    let obj = object_from_pieces(&pieces)?;
+    let find = FindOptions {
+        kappa,
+        threads,
+        ..FindOptions::new(mu)
+    };
+    let o = MultistartOptions {
+        starts_per_pair,
+        seed,
+        ..Default::default()
+    };
+    let pts = py
+        .detach(|| multistart(&obj, &find, &o))
+        .map_err(to_py_err)?;
+    let out = PyList::empty(py);
+    for c in &pts {
+        out.append(point_dict(py, c)?)?;
+    }
+    Ok(out)
+}
+
 /// Every critical point of E (see `_native.pyi`).
 #[pyfunction]
 #[pyo3(signature = (pieces, mu, kappa = 1.0, threads = None, min_width = None, max_width = None, excluded = None))]
@@ -395,23 +448,7 @@ pub fn find_grasps_2d<'py>(
     max_width: Option<f64>,
     excluded: Option<Vec<(usize, f64, f64)>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let obj = match pieces.len() {
-        0 => {
-            return Err(to_py_err(GraspError::InvalidObject(
-                "no curve given".into(),
-            )))
-        }
-        1 => pieces[0].obj.clone(),
-        _ => {
-            let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
-            if curves.iter().any(|c| c.is_closed()) {
-                return Err(to_py_err(GraspError::InvalidObject(
-                    "several pieces must all be open curves".into(),
-                )));
-            }
-            PlanarObject::from_pieces(curves).map_err(to_py_err)?
-        }
-    };
+    let obj = object_from_pieces(&pieces)?;
     let opts = FindOptions {
         mu,
         kappa,
@@ -474,5 +511,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyBSplineCurve>()?;
     m.add_function(wrap_pyfunction!(find_grasps_2d, m)?)?;
     m.add_function(wrap_pyfunction!(trust_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(multistart_2d, m)?)?;
     Ok(())
 }
