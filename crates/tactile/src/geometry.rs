@@ -6,10 +6,9 @@
 //! p in [0, pi] from +z. The cover is split into `rings` bands along z (cylinder) or along the
 //! polar angle (sphere), each band into `sectors` angular sectors of azimuth phi = atan2(y, x)
 //! in [0, 2 pi). Element label = ring * sectors + sector (0-based). A strip is the sector of a
-//! band; its position x in [0, 1] runs along the band (z for the cylinder, polar angle for the
-//! sphere), from the band's edge nearest -z... precisely from its lower z (cylinder) or from
-//! its smaller polar angle (sphere). Strips are separated by an angular gap; contacts in a gap,
-//! or off the shell, touch no strip and are undetectable.
+//! band; its position x in [0, 1] runs along the band, from the band's lower z (cylinder) or
+//! its smaller polar angle (sphere) to the other edge. Strips are separated by an angular gap;
+//! contacts in a gap, or off the shell, touch no strip and are undetectable.
 //!
 //! Joint angles: theta1 about the arm's x axis (the cross's first axis), theta2 about the
 //! cross's y axis. A cover carried by the cross turns by R = Rx(theta1); a cover carried by the
