@@ -253,8 +253,10 @@ impl Poly2 {
     }
 
     /// Projected-polyhedron clip in `s`: the interval of `s ∈ [0, 1]` where the convex hull of the
-    /// control points `(i/p, c_ij)` meets the zero plane, or `None` if it does not (no root).
-    pub fn clip_s(&self) -> Option<(f64, f64)> {
+    /// control points `(i/p, c_ij ± tol)` meets the zero plane, or `None` if it does not (no root).
+    /// `tol ≥ 0` absorbs the rounding of the coefficients: a root on the box's edge, whose
+    /// coefficient is zero only up to rounding, is kept.
+    pub fn clip_s(&self, tol: f64) -> Option<(f64, f64)> {
         let mut lo = [0.0; N];
         let mut hi = [0.0; N];
         for i in 0..=self.p {
@@ -265,11 +267,15 @@ impl Poly2 {
                 hi[i] = hi[i].max(self.c[i][j]);
             }
         }
+        for i in 0..=self.p {
+            lo[i] -= tol;
+            hi[i] += tol;
+        }
         hull_zero_crossing(&lo[..=self.p], &hi[..=self.p])
     }
 
     /// Projected-polyhedron clip in `t` (see [`Poly2::clip_s`]).
-    pub fn clip_t(&self) -> Option<(f64, f64)> {
+    pub fn clip_t(&self, tol: f64) -> Option<(f64, f64)> {
         let mut lo = [0.0; N];
         let mut hi = [0.0; N];
         for j in 0..=self.q {
@@ -279,6 +285,10 @@ impl Poly2 {
                 lo[j] = lo[j].min(self.c[i][j]);
                 hi[j] = hi[j].max(self.c[i][j]);
             }
+        }
+        for j in 0..=self.q {
+            lo[j] -= tol;
+            hi[j] += tol;
         }
         hull_zero_crossing(&lo[..=self.q], &hi[..=self.q])
     }
@@ -389,8 +399,8 @@ mod tests {
     #[test]
     fn clipping_keeps_every_root() {
         let b = sample().to_bernstein();
-        let (s0, s1) = b.clip_s().unwrap();
-        let (t0, t1) = b.clip_t().unwrap();
+        let (s0, s1) = b.clip_s(0.0).unwrap();
+        let (t0, t1) = b.clip_t(0.0).unwrap();
         let p = sample();
         // every sampled sign change of f in s lies inside the s-clip, likewise in t
         for j in 0..=50 {
@@ -406,7 +416,13 @@ mod tests {
         let mut pos = Power2::zero(1, 1);
         pos.a[0][0] = 1.0;
         pos.a[1][1] = 0.5;
-        assert!(pos.to_bernstein().clip_s().is_none());
+        assert!(pos.to_bernstein().clip_s(0.0).is_none());
+        // a root exactly on the edge survives rounding of its coefficient with a tolerance
+        let mut edge = Power2::zero(1, 0);
+        edge.a[0][0] = 1e-17;
+        edge.a[1][0] = 1.0;
+        assert!(edge.to_bernstein().clip_s(0.0).is_none());
+        assert!(edge.to_bernstein().clip_s(1e-13).is_some());
     }
 
     #[test]

@@ -316,7 +316,9 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
         boxes: sub.boxes,
         ..Default::default()
     };
-    let tol = 1e-12;
+    // A root on a cell's edge is polished to within its conditioning (≈ 1e-12 for near-circles)
+    // and may land a hair outside; its twin in the neighbouring cell is merged with it later.
+    let tol = 1e-9;
     for r in &sub.roots {
         if r.s < -tol || r.s > 1.0 + tol || r.t < -tol || r.t > 1.0 + tol {
             continue; // the root of the polynomial extension lies outside this pair
@@ -340,16 +342,17 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
 }
 
 /// Whether two configurations in the reporting convention are the same critical point (within
-/// `1e-7` in each parameter, along the circle for a closed curve).
+/// `1e-7` in each parameter, along the circle for a closed curve), also with the fingers swapped:
+/// near the seam of a closed curve one grasp can be written `(n − ε, v − ε)` or `(v, 0)`.
 pub(crate) fn same_config(
     obj: &PlanarObject,
     a: &(usize, f64, usize, f64),
     b: &(usize, f64, usize, f64),
 ) -> bool {
-    a.0 == b.0
-        && a.2 == b.2
-        && obj.piece(a.0).param_distance(a.1, b.1) < 1e-7
-        && obj.piece(a.2).param_distance(a.3, b.3) < 1e-7
+    let close = |k: usize, x: f64, y: f64| obj.piece(k).param_distance(x, y) < 1e-7;
+    let direct = a.0 == b.0 && a.2 == b.2 && close(a.0, a.1, b.1) && close(a.2, a.3, b.3);
+    let swapped = a.0 == b.2 && a.2 == b.0 && close(a.0, a.1, b.3) && close(a.2, a.3, b.1);
+    direct || swapped
 }
 
 /// Puts a configuration in the reporting convention: parameters wrapped into the domain and
@@ -364,7 +367,7 @@ pub(crate) fn normalize(
     let w = |k: usize, u: f64| {
         let c = obj.piece(k);
         let v = c.wrap(u);
-        if c.is_closed() && (c.domain().1 - v).abs() < 1e-12 {
+        if c.is_closed() && (c.domain().1 - v).abs() < 1e-9 {
             0.0
         } else {
             v

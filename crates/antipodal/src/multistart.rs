@@ -107,7 +107,7 @@ pub fn multistart(
                         let off = k1 != k2 || obj.piece(k1).param_distance(x.x, x.y) > 1e-6;
                         let wide = (obj.piece(k1).eval(x.x) - obj.piece(k2).eval(x.y)).norm()
                             > 1e-9 * scale;
-                        if (ok || g.norm() < 1e-12 * kappa * scale * scale) && off && wide {
+                        if ok && g.norm() < 1e-10 * kappa * scale * scale && off && wide {
                             out.push(normalize(obj, k1, x.x, k2, x.y));
                         }
                     }

@@ -46,10 +46,11 @@ impl Box2 {
         (0.5 * (self.s0 + self.s1), 0.5 * (self.t0 + self.t1))
     }
 
-    /// The box grown by a fraction `frac` of each side plus `abs`.
+    /// The box grown on every side by a fraction `frac` of its larger side plus `abs` (so that a
+    /// thin box, clipped against a root on its edge, becomes fat enough for the Krawczyk test).
     pub fn inflate(&self, frac: f64, abs: f64) -> Box2 {
-        let ds = frac * (self.s1 - self.s0) + abs;
-        let dt = frac * (self.t1 - self.t0) + abs;
+        let ds = frac * self.max_width() + abs;
+        let dt = ds;
         Box2 {
             s0: self.s0 - ds,
             s1: self.s1 + ds,
@@ -308,7 +309,7 @@ impl System2 {
                 }
                 // Only clip functions whose coefficients are clearly away from rounding noise.
                 if f[k].scale() > 1e-9 * self.scale[k] {
-                    match (f[k].clip_s(), f[k].clip_t()) {
+                    match (f[k].clip_s(tol), f[k].clip_t(tol)) {
                         (Some(a), Some(c)) => {
                             cs = (cs.0.max(a.0), cs.1.min(a.1));
                             ct = (ct.0.max(c.0), ct.1.min(c.1));
@@ -332,15 +333,13 @@ impl System2 {
             }
             let nb = b.sub(cs, ct);
             let shrink = (cs.1 - cs.0).min(ct.1 - ct.0);
-            if shrink < 0.7 && nb.max_width() > opts.min_width {
-                stack.push(nb);
-                continue;
-            }
             let w = nb.max_width();
+            // The test box is grown by 5 % of its larger side and by 1e-9, so that a box clipped to
+            // a sliver against a root on its edge (or corner) stays wide enough to be proved.
+            let region = nb.inflate(0.05, 1e-9);
             if w < 0.25 {
-                match self.krawczyk(&nb.inflate(0.05, 1e-13)) {
+                match self.krawczyk(&region) {
                     Krawczyk::Unique(k) => {
-                        let region = nb.inflate(0.05, 1e-13);
                         let (s0, t0) = k.center();
                         let (s, t, residual) = self.newton(s0, t0, &region);
                         out.roots.push(CertifiedRoot {
@@ -354,6 +353,10 @@ impl System2 {
                     Krawczyk::Empty => continue,
                     Krawczyk::Unknown => {}
                 }
+            }
+            if shrink < 0.7 && w > opts.min_width {
+                stack.push(nb);
+                continue;
             }
             if w < opts.singular_width && self.maybe_singular(&nb) && singular(&nb) {
                 out.singular.push(nb);

@@ -311,3 +311,31 @@ mod random_curves {
         }
     }
 }
+
+/// Near-circles: every critical point sits exactly on a segment corner or a half-knot, where four
+/// segment-pair cells meet and the Hessian is nearly singular (a circle's diameters form a family).
+/// Regression test for roots on cell edges (clipping tolerance, polishing accuracy, duplicates
+/// across the seam written in both finger orders).
+#[test]
+fn near_circles_are_certified_with_every_diameter() {
+    for n in [8usize, 16, 32, 64, 100] {
+        let res = solve(common::ellipse(n, 1.0, 1.0));
+        assert_eq!(res.critical_points.len(), n, "n = {n}");
+        assert!(
+            res.certified,
+            "n = {n}: {} unresolved",
+            res.unresolved_boxes
+        );
+        assert_eq!(res.morse_sum, 0);
+        let maxima = res
+            .critical_points
+            .iter()
+            .filter(|c| c.kind == Kind::Max)
+            .count();
+        assert_eq!(maxima, n / 2);
+        for c in &res.critical_points {
+            let d = c.params[0] - c.params[1];
+            assert!((d - n as f64 / 2.0).abs() < 1e-6, "{:?}", c.params);
+        }
+    }
+}
