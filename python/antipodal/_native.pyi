@@ -4,17 +4,33 @@ The Python package wraps these in friendlier objects; users normally import ``an
 Every error raised here is an :class:`AntipodalError`, a subclass of :class:`ValueError`.
 """
 
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "__version__",
+    "AntipodalError",
+    "BSplineCurve",
+    "find_grasps_2d",
+    "trust_2d",
+    "multistart_2d",
+    "TactileFrequencyPlan",
+    "TactileCover",
+    "TactileCalibration",
+    "TactileReading",
+    "TactileContact",
+    "TactileDecoder",
+    "TactileSensorArray",
+    "tactile_monte_carlo",
+]
 
 __version__: str
 
 class AntipodalError(ValueError): ...
 
-ArrayLike = npt.ArrayLike
-
+@final
 class BSplineCurve:
     """A uniform cubic B-spline curve in the plane (REFERENCE-NOTES §1).
 
@@ -24,7 +40,7 @@ class BSplineCurve:
     closed curve no self-intersection and a non-zero enclosed area.
     """
 
-    def __init__(self, control_points: ArrayLike, closed: bool = True) -> None: ...
+    def __new__(cls, control_points: npt.ArrayLike, closed: bool = True) -> BSplineCurve: ...
     @property
     def control_points(self) -> npt.NDArray[np.float64]: ...  # (n, 2)
     @property
@@ -37,10 +53,10 @@ class BSplineCurve:
     def signed_area(self) -> float: ...  # closed curves; 0.0 for open ones
     @property
     def orientation(self) -> int: ...  # +1 counter-clockwise, -1 clockwise, 0 open
-    def evaluate(self, u: ArrayLike) -> npt.NDArray[np.float64]: ...  # (k,) -> (k, 2)
-    def derivative(self, u: ArrayLike, order: int = 1) -> npt.NDArray[np.float64]: ...  # order 1..3
-    def normal(self, u: ArrayLike) -> npt.NDArray[np.float64]: ...  # outward unit normals (k, 2)
-    def energy(self, u1: ArrayLike, u2: ArrayLike, kappa: float = 1.0) -> npt.NDArray[np.float64]: ...
+    def evaluate(self, u: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # (k,) -> (k, 2)
+    def derivative(self, u: npt.ArrayLike, order: int = 1) -> npt.NDArray[np.float64]: ...  # order 1..3
+    def normal(self, u: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # outward unit normals (k, 2)
+    def energy(self, u1: npt.ArrayLike, u2: npt.ArrayLike, kappa: float = 1.0) -> npt.NDArray[np.float64]: ...
     def gradient(self, u1: float, u2: float, kappa: float = 1.0) -> npt.NDArray[np.float64]: ...  # (2,)
     def hessian(self, u1: float, u2: float, kappa: float = 1.0) -> npt.NDArray[np.float64]: ...  # (2, 2)
     def force_closure(self, u1: float, u2: float, mu: float) -> Optional[str]: ...  # 'squeezing' | 'expanding' | None
@@ -107,3 +123,202 @@ def trust_2d(
     way, evaluations: int, elapsed_s: float}.
     """
     ...
+
+# --- the tactile skin (crate `tactile`, wrapped by `antipodal.tactile`) ---
+_ContactT = Tuple[int, float, Optional[float]]
+
+@final
+class TactileFrequencyPlan:
+    @staticmethod
+    def geometric(n: int, f_min: float, ratio: float, inductance: float) -> TactileFrequencyPlan: ...
+    @staticmethod
+    def from_frequencies(frequencies: Sequence[float], inductance: float) -> TactileFrequencyPlan: ...
+    @staticmethod
+    def from_components(inductances: Sequence[float], capacitances: Sequence[float]) -> TactileFrequencyPlan: ...
+    @staticmethod
+    def design(
+        *,
+        f_min: float,
+        f_max: float,
+        n: Optional[int] = None,
+        inductance: Optional[float] = None,
+        quality: Optional[float] = None,
+        r0: float = 5.0,
+        rho: float = 50.0,
+        series_resistance: float = 20.0,
+        contact_max: float = 0.0,
+        tolerance: float = 0.02,
+        calibrated: bool = True,
+        settle: float = 2e-3,
+        window: float = 5e-3,
+        position_budget: float = 0.01,
+        selectivity: float = 3.0,
+    ) -> Tuple[TactileFrequencyPlan, Dict[str, Any]]: ...
+    @property
+    def frequencies(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def inductances(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def capacitances(self) -> npt.NDArray[np.float64]: ...
+    def __len__(self) -> int: ...
+
+@final
+class TactileCover:
+    def __new__(
+        cls,
+        shape: str = "cylinder",
+        radius: float = 0.05,
+        length: float = 0.08,
+        rings: int = 1,
+        sectors: int = 8,
+        gap: float = 0.05,
+        centre: Tuple[float, float, float] = ...,
+        carrier: str = "distal",
+    ) -> TactileCover: ...
+    def __len__(self) -> int: ...
+    def point(self, label: int, position: float, theta1: float = 0.0, theta2: float = 0.0) -> Tuple[float, float, float]: ...
+    def locate(
+        self, point: Tuple[float, float, float], theta1: float = 0.0, theta2: float = 0.0
+    ) -> Optional[Tuple[int, float]]: ...
+    def describe(self) -> Dict[str, Any]: ...
+
+@final
+class TactileCalibration:
+    @property
+    def resonances(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def inductances(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def capacitances(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def r0(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def rho(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def series_resistance(self) -> float: ...
+    @property
+    def transimpedance(self) -> float: ...
+    @property
+    def open_capacitance(self) -> float: ...
+    @property
+    def slowest_tau(self) -> float: ...
+    @property
+    def cover(self) -> TactileCover: ...
+    def __len__(self) -> int: ...
+
+@final
+class TactileReading:
+    @property
+    def tones(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def drive(self) -> npt.NDArray[np.complex128]: ...
+    @property
+    def samples(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def t0(self) -> Optional[float]: ...
+    @property
+    def sample_rate(self) -> Optional[float]: ...
+    @property
+    def clipped(self) -> int: ...
+    @property
+    def phasors(self) -> npt.NDArray[np.complex128]: ...
+    @property
+    def angles(self) -> Tuple[float, float]: ...
+
+@final
+class TactileContact:
+    @property
+    def label(self) -> int: ...
+    @property
+    def position(self) -> float: ...
+    @property
+    def raw_position(self) -> float: ...
+    @property
+    def point(self) -> Tuple[float, float, float]: ...
+    @property
+    def confidence(self) -> float: ...
+    @property
+    def conductance(self) -> float: ...
+    @property
+    def ambiguous(self) -> bool: ...
+    @property
+    def ambiguity(self) -> str: ...
+    @property
+    def hidden_from(self) -> float: ...
+
+@final
+class TactileDecoder:
+    def __new__(cls, calibration: TactileCalibration) -> TactileDecoder: ...
+    def decode(self, reading: TactileReading) -> List[TactileContact]: ...
+    def decode_details(self, reading: TactileReading) -> Dict[str, Any]: ...
+
+@final
+class TactileSensorArray:
+    def __new__(
+        cls,
+        plan: TactileFrequencyPlan,
+        *,
+        r0: float = 5.0,
+        rho: float = 50.0,
+        source_resistance: float = 10.0,
+        sense_resistance: float = 10.0,
+        parasitic_capacitance: float = 100e-12,
+        leakage_conductance: float = 0.0,
+        coupling: float = 0.0,
+        switch_capacitance: float = 0.0,
+        tolerance: float = 0.0,
+        seed: int = 0,
+        contact_resistance: float = 0.0,
+        contact_force_resistance: float = 0.0,
+        contact_exponent: float = 1.0,
+        contact_threshold: float = 0.1,
+        cover: Optional[TactileCover] = None,
+    ) -> TactileSensorArray: ...
+    def __len__(self) -> int: ...
+    def calibrate(self) -> TactileCalibration: ...
+    def nominal_calibration(self) -> TactileCalibration: ...
+    @property
+    def plan(self) -> TactileFrequencyPlan: ...
+    @property
+    def cover(self) -> TactileCover: ...
+    def true_components(self) -> Dict[str, Any]: ...
+    def spectrum(self, contacts: Sequence[_ContactT], frequencies: Sequence[float]) -> npt.NDArray[np.complex128]: ...
+    def simulate(
+        self,
+        contacts: Sequence[_ContactT],
+        *,
+        settle: float = 2e-3,
+        window: float = 5e-3,
+        adc_bits: Optional[int] = ...,
+        seed: int = 0,
+        steady_state: bool = False,
+        sample_rate: Optional[float] = None,
+        drive: str = "schroeder",
+        theta1: float = 0.0,
+        theta2: float = 0.0,
+        bounce_duration: Optional[float] = None,
+        bounce_toggles: int = 4,
+        before: Sequence[_ContactT] = ...,
+        emi: Sequence[Tuple[float, float, float]] = ...,
+        amp_noise: float = 3e-9,
+        temperature: float = 300.0,
+        full_scale: Optional[float] = None,
+        min_settle_taus: float = 2.0,
+    ) -> TactileReading: ...
+
+def tactile_monte_carlo(
+    array: TactileSensorArray,
+    *,
+    calibration: Optional[TactileCalibration] = None,
+    scenarios: int = 1000,
+    max_contacts: int = 4,
+    min_contacts: int = 1,
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = ...,
+    seed: int = 0,
+    steady_state: bool = False,
+    shared_strips: bool = False,
+    threads: Optional[int] = None,
+    amp_noise: float = 3e-9,
+) -> Dict[str, Any]: ...
