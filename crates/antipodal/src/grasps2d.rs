@@ -510,9 +510,13 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
             }
         }
     }
+    // Both fingers on one point (open pieces that meet end to end) is the diagonal, not a grasp.
+    let coincident = 1e-9 * obj.scale();
+    let apart = |c: &CriticalPoint| c.width > coincident;
     let mut points: Vec<CriticalPoint> = roots
         .iter()
         .map(|&(k1, u1, k2, u2)| classify(obj, k1, u1, k2, u2, opts, true))
+        .filter(apart)
         .collect();
 
     let traced = trace_families(obj, &singular, opts);
@@ -526,8 +530,8 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
                 &r,
             )
         });
-        if !dup {
-            let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);
+        let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);
+        if !dup && apart(&cp) {
             cp.kind = Kind::Degenerate;
             points.push(cp);
         }

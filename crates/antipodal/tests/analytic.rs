@@ -339,3 +339,18 @@ fn near_circles_are_certified_with_every_diameter() {
         }
     }
 }
+
+#[test]
+fn pieces_meeting_end_to_end_give_no_zero_width_point() {
+    // the 16-point ellipse cut into two open arcs of 8 segments that share their end points
+    let e = common::ellipse(16, 2.0, 1.0);
+    let arc = |start: usize| (0..11).map(|k| e[(start + k) % 16]).collect::<Vec<_>>();
+    let obj = PlanarObject::open_pieces(vec![arc(4), arc(12)]).unwrap();
+    let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
+    assert!(
+        res.critical_points.iter().all(|c| c.width > 1e-6),
+        "{:?}",
+        res.critical_points
+    );
+    assert_eq!(res.critical_points.len(), 2, "{:?}", res.critical_points);
+}
