@@ -325,3 +325,12 @@ def test_multistart_finds_a_subset_of_the_certified_set() -> None:
     assert [tuple(c.params) for c in again] == [tuple(c.params) for c in ms]
     with pytest.raises(ValueError, match="starts_per_pair"):
         ap.multistart(obj, starts_per_pair=0)
+
+
+def test_trust_minimal_grasp_is_force_closure(example_curve: ap.BSplineCurve, example_result: ap.GraspResult) -> None:
+    t = ap.trust(example_curve, maximize=False, seed=0, mu=0.3)
+    assert example_curve.native.force_closure(float(t.params[0]), float(t.params[1]), 0.3) is not None
+    if t.critical:
+        assert any(np.allclose(t.params, c.params, atol=1e-6) for c in example_result.grasps)
+    with pytest.raises(ValueError, match="mu"):
+        ap.trust(example_curve, maximize=False, mu=0.0)

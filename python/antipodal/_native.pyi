@@ -116,11 +116,13 @@ def trust_2d(
     maximize: bool = True,
     seed: int = 0,
     max_tunnels: int = 200,
+    mu: float = 0.3,
 ) -> dict[str, Any]:
     """The paper's TRUST global optimiser (subenergy tunnelling, terminal repeller).
 
+    The minimal grasp (maximize=False) is searched inside the force-closure region at ``mu``.
     Returns {params, points, energy, visited: list of {params, energy} local extrema met on the
-    way, evaluations: int, elapsed_s: float}.
+    way, evaluations: int, critical: bool (a critical point of E), elapsed_s: float}.
     """
     ...
 

@@ -239,7 +239,11 @@ class GraspResult:
 
 @dataclass(frozen=True, eq=False)
 class TrustResult:
-    """The outcome of the paper's TRUST optimiser: one global extremum and the path to it."""
+    """The outcome of the paper's TRUST optimiser: one global extremum and the path to it.
+
+    ``critical`` tells whether the point is a critical point of E (an antipodal grasp); for the
+    minimal grasp TRUST may instead stop on the boundary of the force-closure region.
+    """
 
     params: FloatArray
     points: FloatArray
@@ -247,6 +251,7 @@ class TrustResult:
     visited: list[tuple[FloatArray, float]]
     evaluations: int
     elapsed_s: float
+    critical: bool = True
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any]) -> TrustResult:
@@ -257,4 +262,5 @@ class TrustResult:
             visited=[(_arr(v["params"], (2,)), float(v["energy"])) for v in d.get("visited", [])],
             evaluations=int(d.get("evaluations", 0)),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
+            critical=bool(d.get("critical", True)),
         )

@@ -116,11 +116,14 @@ def find_grasps(
     return GraspResult.from_native(native, mu_f, kappa_f, spec)
 
 
-def trust(curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: int = 0) -> TrustResult:
+def trust(
+    curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: int = 0, mu: float = 0.3
+) -> TrustResult:
     """The paper's TRUST global optimiser (subenergy tunnelling): one global max or min of E.
 
     TRUST only climbs through lower extrema: it reports no saddle and misses most local
-    extrema; :func:`find_grasps` finds them all. Provided so the two can be compared.
+    extrema; :func:`find_grasps` finds them all. Provided so the two can be compared. The
+    minimal grasp is searched inside the force-closure region at ``mu`` (the paper's problem 16).
     """
     if not isinstance(curve, BSplineCurve):
         raise ValueError(f"trust: expected a BSplineCurve, got {type(curve).__name__}")
@@ -132,7 +135,7 @@ def trust(curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: 
         raise ValueError(f"seed must be an integer, got {seed!r}") from None
     if seed_i < 0:
         raise ValueError(f"seed must be >= 0, got {seed_i}")
-    d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i)
+    d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"))
     return TrustResult.from_native(d)
 
 

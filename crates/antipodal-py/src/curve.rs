@@ -471,7 +471,7 @@ pub fn find_grasps_2d<'py>(
 
 /// The paper's TRUST optimiser (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (curve, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200))]
+#[pyo3(signature = (curve, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3))]
 pub fn trust_2d<'py>(
     py: Python<'py>,
     curve: PyRef<'py, PyBSplineCurve>,
@@ -479,10 +479,12 @@ pub fn trust_2d<'py>(
     maximize: bool,
     seed: u64,
     max_tunnels: usize,
+    mu: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let o = TrustOptions {
         kappa,
         maximize,
+        mu,
         seed,
         max_tunnels,
         ..Default::default()
@@ -503,6 +505,7 @@ pub fn trust_2d<'py>(
     }
     d.set_item("visited", visited)?;
     d.set_item("evaluations", r.evaluations)?;
+    d.set_item("critical", r.critical)?;
     d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
     Ok(d)
 }

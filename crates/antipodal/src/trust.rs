@@ -12,9 +12,12 @@
 //!
 //! **Where it stops short** (measured in the tests and the benchmark script): TRUST only records
 //! the chain of ever lower minima it passes; it never reports saddles, and it misses every local
-//! extremum whose basin its path does not cross. For the minimal grasp it needs a barrier around
-//! the diagonal (`E = 0` there), which shifts minima close to the diagonal; its result is then
-//! polished by Newton's method on the true ∇E.
+//! extremum whose basin its path does not cross. For the minimal grasp E must be minimised inside
+//! the force-closure region (the paper's problem (16)), since its unconstrained minimum is the
+//! whole diagonal: the objective adds the penalty `P · v²`, `v` the violation of the squeezing or
+//! expanding cone test at μ (zero inside F, so the minima inside F are unchanged). TRUST can end on
+//! the boundary of F instead of at a critical point of E; the result says whether its point is a
+//! critical point ([`TrustResult::critical`]) after Newton polishing on the true ∇E.
 
 use nalgebra::Vector2;
 
@@ -29,6 +32,8 @@ pub struct TrustOptions {
     pub kappa: f64,
     /// Search the maximal grasp (true) or the minimal one (false).
     pub maximize: bool,
+    /// Friction coefficient of the force-closure constraint of the minimal grasp.
+    pub mu: f64,
     /// Seed of the starting point.
     pub seed: u64,
     /// Largest number of tunnelling phases (local descents after the first).
@@ -48,6 +53,7 @@ impl Default for TrustOptions {
         Self {
             kappa: 1.0,
             maximize: true,
+            mu: 0.3,
             seed: 0,
             max_tunnels: 200,
             rho: 8.0,
@@ -71,20 +77,33 @@ pub struct TrustResult {
     pub visited: Vec<([f64; 2], f64)>,
     /// Number of evaluations of f or ∇f.
     pub evaluations: usize,
+    /// Whether the point is a critical point of E (`|∇E| ≤ 1e-9 κ s²` after polishing): an
+    /// antipodal grasp. False when TRUST stopped on the boundary of the force-closure region.
+    pub critical: bool,
 }
+
+/// Weight of the force-closure penalty of the minimal grasp (E is scaled to order 1).
+const PENALTY: f64 = 100.0;
 
 struct Objective<'a> {
     obj: &'a PlanarObject,
     o: TrustOptions,
     norm: f64,
-    h: f64,
-    n: f64,
     evals: std::cell::Cell<usize>,
 }
 
 impl Objective<'_> {
-    fn dist(&self, x: &Vector2<f64>) -> f64 {
-        self.obj.piece(0).param_distance(x.x, x.y)
+    /// Violation of the force-closure region (squeezing or expanding) at μ: 0 inside F.
+    fn violation(&self, x: &Vector2<f64>) -> f64 {
+        let (p1, p2) = (self.obj.piece(0).eval(x.x), self.obj.piece(0).eval(x.y));
+        let (n1, n2) = (self.obj.normal(0, x.x), self.obj.normal(0, x.y));
+        let Some((c1, c2)) = crate::force_closure::chord_cosines(&p1, &p2, &n1, &n2) else {
+            return 1.0;
+        };
+        let cf = crate::force_closure::cone_cosine(self.o.mu);
+        let squeeze = (cf - c1).max(0.0) + (cf - c2).max(0.0);
+        let expand = (cf + c1).max(0.0) + (cf + c2).max(0.0);
+        squeeze.min(expand)
     }
 
     fn f(&self, x: &Vector2<f64>) -> f64 {
@@ -93,8 +112,7 @@ impl Objective<'_> {
         if self.o.maximize {
             -e
         } else {
-            let d = self.dist(x).max(1e-9);
-            e + (self.h / d).powi(2) * 1e-2
+            e + PENALTY * self.violation(x).powi(2)
         }
     }
 
@@ -104,12 +122,12 @@ impl Objective<'_> {
         if self.o.maximize {
             -g
         } else {
-            // derivative of the barrier (h/d)² · 1e-2 with d the circular distance
-            let mut diff = x.x - x.y;
-            diff -= self.n * (diff / self.n).round();
-            let d = diff.abs().max(1e-9);
-            let db = -2.0 * 1e-2 * self.h * self.h / d.powi(3) * diff.signum();
-            g + Vector2::new(db, -db)
+            // the penalty's gradient by central differences (it is only piecewise smooth)
+            let h = 1e-7;
+            let p = |y: Vector2<f64>| PENALTY * self.violation(&y).powi(2);
+            let dx = (p(x + Vector2::new(h, 0.0)) - p(x - Vector2::new(h, 0.0))) / (2.0 * h);
+            let dy = (p(x + Vector2::new(0.0, h)) - p(x - Vector2::new(0.0, h))) / (2.0 * h);
+            g + Vector2::new(dx, dy)
         }
     }
 
@@ -152,6 +170,7 @@ impl Objective<'_> {
 /// Runs TRUST on a closed curve; see the module documentation.
 pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
     check_kappa(o.kappa)?;
+    crate::error::check_mu(o.mu)?;
     if !obj.is_closed() {
         return Err(GraspError::InvalidObject(
             "TRUST runs on one closed curve".into(),
@@ -176,8 +195,6 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         obj,
         o: *o,
         norm: o.kappa * s * s,
-        h: h0,
-        n,
         evals: std::cell::Cell::new(0),
     };
     // seeded start away from the diagonal
@@ -223,7 +240,7 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         travelled += step.dot(&dir).abs();
         x += step;
     }
-    // polish on the true gradient (removes the barrier's bias) when that converges nearby
+    // polish on the true gradient; keep the polished point when Newton converges nearby
     let mut p = best;
     for _ in 0..30 {
         let g = gradient_at(obj, 0, p.x, 0, p.y, o.kappa);
@@ -236,6 +253,8 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
     if (p - best).norm() < 0.05 && c.param_distance(p.x, p.y) > 0.5 * h0 {
         best = p;
     }
+    let critical = gradient_at(obj, 0, best.x, 0, best.y, o.kappa).norm() <= 1e-9 * o.kappa * s * s
+        && c.param_distance(best.x, best.y) > 0.5 * h0;
     let norm = |v: Vector2<f64>| {
         let (a, b) = (c.wrap(v.x), c.wrap(v.y));
         if a >= b {
@@ -263,5 +282,6 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
             })
             .collect(),
         evaluations: ob.evals.get(),
+        critical,
     })
 }

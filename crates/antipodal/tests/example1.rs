@@ -78,3 +78,43 @@ fn trust_reaches_the_global_max_of_example1_but_not_the_saddles() {
         gmax.energy
     );
 }
+
+#[test]
+fn trust_minimal_grasp_stays_in_the_force_closure_region() {
+    let obj = common::example1();
+    let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
+    let mut critical_runs = 0;
+    for seed in 0..6 {
+        let r = antipodal::trust::trust(
+            &obj,
+            &antipodal::trust::TrustOptions {
+                seed,
+                maximize: false,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        eprintln!(
+            "seed {seed}: {:?} E {:.4} critical {}",
+            r.params, r.energy, r.critical
+        );
+        // never the diagonal, and force closure wherever it ends
+        assert!(obj
+            .force_closure(0, r.params[0], 0, r.params[1], 0.3)
+            .unwrap()
+            .is_some());
+        if r.critical {
+            critical_runs += 1;
+            let c = res
+                .critical_points
+                .iter()
+                .find(|c| {
+                    (c.params[0] - r.params[0]).abs() < 1e-6
+                        && (c.params[1] - r.params[1]).abs() < 1e-6
+                })
+                .expect("a critical TRUST result is one of the certified points");
+            assert!(c.force_closure);
+        }
+    }
+    assert!(critical_runs > 0);
+}
