@@ -91,6 +91,63 @@ pub enum GraspError {
     /// The object has no piece, or pieces of mixed kinds.
     #[error("invalid object: {0}")]
     InvalidObject(String),
+    /// An error in one of the two curves of a spherical product (R-1: both must be valid,
+    /// regular uniform cubic B-splines).
+    #[error("{curve}: {source}")]
+    InCurve {
+        /// "profile" or "section".
+        curve: &'static str,
+        /// What is wrong with it.
+        source: Box<GraspError>,
+    },
+    /// the profile does not start or end on the axis (`f1 ≠ 0` at a pole).
+    #[error("profile: the pole at u = {u} is off the axis: f1({u}) = {r:.6e} (R-2 needs f1 = 0 at both ends; mirror the end control points, REFERENCE-NOTES §1)")]
+    ProfileEndOffAxis {
+        /// The end parameter (0 or m).
+        u: f64,
+        /// The distance from the axis there.
+        r: f64,
+    },
+    /// the profile touches or crosses the axis between its ends.
+    #[error("profile: it touches or crosses the axis inside, near u = {u:.6} (f1 = {r:.6e}); R-2 needs f1 > 0 for 0 < u < m")]
+    ProfileTouchesAxis {
+        /// Approximate parameter of the touching point.
+        u: f64,
+        /// f1 there.
+        r: f64,
+    },
+    /// the profile's tangent at a pole is not horizontal (the surface would have a cone point).
+    #[error("profile: the tangent at the pole u = {u} is not horizontal: slope f2'/f1' = {slope:.6e} (R-2 needs f2'({u}) = 0)")]
+    PoleNotHorizontal {
+        /// The end parameter (0 or m).
+        u: f64,
+        /// The slope there.
+        slope: f64,
+    },
+    /// the section is not star-shaped about the axis (`g1 g2' − g1' g2` vanishes).
+    #[error("section: not star-shaped about the axis near v = {v:.6}: g1 g2' - g1' g2 = {cross:.6e} (R-3 needs it non-zero everywhere)")]
+    SectionNotStarShaped {
+        /// Approximate parameter where the cross product vanishes or changes sign.
+        v: f64,
+        /// Its value there.
+        cross: f64,
+    },
+    /// A superquadric radius that is not finite and > 0.
+    #[error("superquadric: radius a{} must be finite and > 0, got {value}", .index + 1)]
+    InvalidRadius {
+        /// 0, 1 or 2.
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A superquadric exponent outside (0, 2) (the surface is then not smooth and convex).
+    #[error("superquadric: exponent e{} must be in (0, 2), got {value}", .index + 1)]
+    InvalidExponent {
+        /// 0 or 1.
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
 }
 
 /// Result alias of the core crate.
@@ -111,5 +168,14 @@ pub fn check_kappa(kappa: f64) -> Result<()> {
         Ok(())
     } else {
         Err(GraspError::InvalidKappa(kappa))
+    }
+}
+
+/// Checks a torsional friction coefficient (finite, >= 0).
+pub fn check_gamma(gamma: f64) -> Result<()> {
+    if gamma.is_finite() && gamma >= 0.0 {
+        Ok(())
+    } else {
+        Err(GraspError::InvalidTorsion(gamma))
     }
 }
