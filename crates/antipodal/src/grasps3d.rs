@@ -300,11 +300,14 @@ pub fn newton3<S: Surface + ?Sized>(
     let mut fr = free(&l)?;
     let mut gn = gnorm(&g, &fr);
     let mut delta = 0.5f64;
+    // a root counts only once Newton's own step is small too: near a degenerate point |∇E| is
+    // small long before the iterate is close
+    let mut last_step = f64::INFINITY;
     for _ in 0..max_iter {
         if !(w > 1e-6 * scale) || !gn.is_finite() {
             return None;
         }
-        if gn <= tol {
+        if gn <= tol && last_step <= 1e-9 {
             return Some(l);
         }
         let idx: Vec<usize> = (0..4).filter(|&i| fr[i]).collect();
@@ -347,6 +350,7 @@ pub fn newton3<S: Surface + ?Sized>(
         let (g2, h2, w2) = eval(&trial);
         let gn2 = gnorm(&g2, &fr2);
         if gn2.is_finite() && gn2 < gn {
+            last_step = sn;
             if sn >= 0.99 * delta {
                 delta = (2.0 * delta).min(1.0);
             }
@@ -363,7 +367,7 @@ pub fn newton3<S: Surface + ?Sized>(
             }
         }
     }
-    (gn <= tol && w > 1e-6 * scale).then_some(l)
+    (gn <= tol && last_step <= 1e-9 && w > 1e-6 * scale).then_some(l)
 }
 
 /// Snaps contacts within tolerance of a pole onto it, and orders the fingers (finger 1 nearer
@@ -544,16 +548,37 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
         for l in found.into_iter().flatten() {
             merged.push(s, l);
         }
+        // the images of every pair under the surface's mirror symmetries
+        let known = merged.locs.clone();
+        for l in known {
+            for mask in 1..8u8 {
+                let mut img = Some(l);
+                for axis in 0..3 {
+                    if mask & (1 << axis) != 0 {
+                        img = img.and_then(|[a, b]| Some([s.mirror(&a, axis)?, s.mirror(&b, axis)?]));
+                    }
+                }
+                if let Some(m) = img {
+                    let g = pair_derivatives(&s.jet(&m[0]), &s.jet(&m[1]), o.kappa).1;
+                    if g.norm() <= tol {
+                        merged.push(s, m);
+                    }
+                }
+            }
+        }
         let all: Vec<CriticalPoint3> = merged
             .locs
             .par_iter()
             .map(|&l| classify3(s, l, o))
             .collect();
-        (points, families) = split_families(all);
+        (points, families) = split_families(all, s.scale());
         let sum = morse_sum(&points);
-        let ok =
-            sum == 1 && families.is_empty() && points.iter().all(|c| c.kind != Kind::Degenerate);
-        if ok || rounds > o.max_rounds || !families.is_empty() {
+        let ok = sum == 1
+            && families.is_empty()
+            && points.iter().all(|c| c.kind != Kind::Degenerate);
+        // a genuine non-isolated set (hundreds of converged points) will not go away
+        let genuine = families.iter().map(|f| f.count).sum::<usize>() > 100;
+        if ok || rounds > o.max_rounds || genuine {
             break;
         }
         per_pair *= 2;
@@ -636,7 +661,27 @@ fn morse_sum(points: &[CriticalPoint3]) -> i64 {
 
 /// Points whose Hessian exists and is singular are grouped, by nullity and width, into
 /// families; flagged points (no Hessian, index undecided) stay points.
-fn split_families(all: Vec<CriticalPoint3>) -> (Vec<CriticalPoint3>, Vec<Family3>) {
+fn split_families(all: Vec<CriticalPoint3>, scale: f64) -> (Vec<CriticalPoint3>, Vec<Family3>) {
+    // a degenerate point right next to an isolated one is that point reached slowly (a
+    // superquadric's flat faces make |∇E| tiny around it)
+    // (it has the same width to rounding and lies nearby)
+    let isolated: Vec<([Vector3<f64>; 2], f64)> = all
+        .iter()
+        .filter(|c| c.kind != Kind::Degenerate)
+        .map(|c| (c.points, c.width))
+        .collect();
+    let near = |c: &CriticalPoint3| {
+        isolated.iter().any(|(y, w)| {
+            let a = (c.points[0] - y[0]).norm() + (c.points[1] - y[1]).norm();
+            let b = (c.points[0] - y[1]).norm() + (c.points[1] - y[0]).norm();
+            a.min(b) < 1e-3 * scale
+                || (a.min(b) < 0.1 * scale && (c.width - w).abs() <= 1e-9 * w)
+        })
+    };
+    let all: Vec<CriticalPoint3> = all
+        .into_iter()
+        .filter(|c| c.kind != Kind::Degenerate || !near(c))
+        .collect();
     let mut points = Vec::new();
     let mut fams: Vec<(usize, f64, Family3)> = Vec::new();
     for c in all {

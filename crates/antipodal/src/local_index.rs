@@ -143,17 +143,28 @@ pub fn local_index(
         (LocalModel::Conic { .. }, _) | (_, LocalModel::Conic { .. }) => flagged(),
         _ => {
             let mut steep = [false; 4];
+            let mut flat = [0usize; 2];
+            let mut flat_sign = [0.0f64; 2];
             let mut extra = 0;
-            for (k, m, sign) in [(0usize, m1, s1), (2, m2, -s2)] {
-                if let LocalModel::Steep { coords, bends } = m {
+            for (f, (k, m, sign)) in [(0usize, m1, s1), (2, m2, -s2)].into_iter().enumerate() {
+                if let LocalModel::Steep {
+                    coords,
+                    flat: fl,
+                    bends,
+                } = m
+                {
+                    let phi = bends * sign;
+                    if phi == 0.0 {
+                        return flagged();
+                    }
                     for j in 0..2 {
                         if coords[j] {
                             steep[k + j] = true;
-                            let phi = bends * sign;
-                            if phi == 0.0 {
-                                return flagged();
-                            }
                             extra += (phi < 0.0) as usize;
+                        }
+                        if fl[j] {
+                            flat[f] += 1;
+                            flat_sign[f] = phi;
                         }
                     }
                 }
@@ -164,8 +175,22 @@ pub fn local_index(
                 return flagged();
             }
             let (index, nullity) = eigen_index(&h, 1e-9);
+            let index = index + extra;
+            if nullity > 0 && flat[0] > 0 {
+                // the null directions move both fingers together along their flat directions,
+                // where the powers p > 2 decide: negative at both fingers adds one per direction
+                if flat[0] != flat[1] || nullity != flat[0] || flat_sign[0] * flat_sign[1] <= 0.0
+                {
+                    return flagged();
+                }
+                return LocalIndex {
+                    index: index + if flat_sign[0] < 0.0 { nullity } else { 0 },
+                    nullity: 0,
+                    method: IndexMethod::SignPattern,
+                };
+            }
             LocalIndex {
-                index: index + extra,
+                index,
                 nullity,
                 method: if extra == 0 && keep.len() == 4 {
                     IndexMethod::Hessian
@@ -366,6 +391,7 @@ mod tests {
         h[(3, 3)] = f64::NAN;
         let m = LocalModel::Steep {
             coords: [false, true],
+            flat: [false, false],
             bends: -1.0,
         };
         let d = Vector3::new(2.0, 0.0, 0.0);

@@ -283,12 +283,13 @@ impl Surface for Superquadric {
     fn local_model(&self, l: &Loc) -> LocalModel {
         let [e1, e2] = self.exponents;
         if self.pole(l).is_some() {
-            if e1 < 1.0 || (e1 == 1.0 && e2 == 1.0) {
+            if e1 == 1.0 && e2 == 1.0 {
                 return LocalModel::Smooth;
             }
-            if e1 > 1.0 {
+            if e1 != 1.0 {
                 return LocalModel::Steep {
-                    coords: [true, true],
+                    coords: [e1 > 1.0; 2],
+                    flat: [e1 < 1.0; 2],
                     bends: -1.0,
                 };
             }
@@ -307,14 +308,18 @@ impl Surface for Superquadric {
         let x = self.jet(l).x;
         let o = others((l.chart / 2) as usize);
         let mut coords = [false; 2];
+        let mut flat = [false; 2];
         for k in 0..2 {
             let c = o[k];
             let e = if c == 2 { e1 } else { e2 };
-            coords[k] = x[c].abs() <= 1e-12 * self.radii[c] && e > 1.0;
+            let on = x[c].abs() <= 1e-12 * self.radii[c];
+            coords[k] = on && e > 1.0;
+            flat[k] = on && e < 1.0;
         }
-        if coords[0] || coords[1] {
+        if coords.iter().chain(&flat).any(|v| *v) {
             LocalModel::Steep {
                 coords,
+                flat,
                 bends: -1.0,
             }
         } else {
@@ -350,7 +355,7 @@ impl Surface for Superquadric {
             let Some(k) = self.plane_coord(&Loc::new(face, 0.0, 0.0), plane) else {
                 continue;
             };
-            for s in [-0.75, -0.25, 0.25, 0.75] {
+            for s in [-0.875, -0.625, -0.375, -0.125, 0.125, 0.375, 0.625, 0.875] {
                 out.push(if k == 0 {
                     Loc::new(face, 0.0, s)
                 } else {
@@ -359,6 +364,19 @@ impl Surface for Superquadric {
             }
         }
         out
+    }
+
+    fn mirror(&self, l: &Loc, axis: usize) -> Option<Loc> {
+        let fa = (l.chart / 2) as usize;
+        if fa == axis {
+            return Some(Loc::new(l.chart ^ 1, l.a, l.b));
+        }
+        let k = others(fa).iter().position(|&c| c == axis)?;
+        Some(if k == 0 {
+            Loc::new(l.chart, -l.a, l.b)
+        } else {
+            Loc::new(l.chart, l.a, -l.b)
+        })
     }
 
     fn describe(&self) -> String {
@@ -417,6 +435,7 @@ mod tests {
             q.local_model(&Loc::new(0, 0.4, 0.0)),
             LocalModel::Steep {
                 coords: [false, true],
+                flat: [false, false],
                 ..
             }
         ));
@@ -444,7 +463,7 @@ mod tests {
         assert!((q.jet(&l).x - q.jet(&r).x).norm() < 1e-12);
         assert_eq!(q.plane_coord(&Loc::new(0, 0.0, 0.0), 2), Some(1));
         assert_eq!(q.plane_coord(&Loc::new(4, 0.0, 0.0), 2), None);
-        assert_eq!(q.plane_starts(0).len(), 16);
+        assert_eq!(q.plane_starts(0).len(), 32);
     }
 
     #[test]

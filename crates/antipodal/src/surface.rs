@@ -47,12 +47,15 @@ pub enum Pole {
 pub enum LocalModel {
     /// The surface is C² here: the Hessian of E in chart coordinates exists.
     Smooth,
-    /// Along the chart coordinates marked `true` the surface is only C¹: `h ≈ bends · c |δ|^p`
-    /// with `1 < p < 2` (a superquadric with exponent > 1 on a symmetry plane), which dominates
-    /// every quadratic term. The other coordinate (if any) is smooth.
+    /// Along some chart coordinates the surface is a power `h ≈ bends · c |δ|^p`, `p ≠ 2`, with
+    /// no quadratic term (a superquadric on a symmetry plane): `steep` (`1 < p < 2`, only C¹,
+    /// dominating every quadratic term) or `flat` (`p > 2`, C² with zero curvature, so the
+    /// Hessian of E is singular and the power decides).
     Steep {
-        /// Which chart coordinates are steep.
+        /// Chart coordinates with `1 < p < 2`.
         coords: [bool; 2],
+        /// Chart coordinates with `p > 2`.
+        flat: [bool; 2],
         /// −1 when the surface bends away from its outward normal (convex), +1 otherwise.
         bends: f64,
     },
@@ -109,6 +112,12 @@ pub trait Surface: Sync + Send {
     /// Starting points on symmetry plane `plane`.
     fn plane_starts(&self, _plane: usize) -> Vec<Loc> {
         Vec::new()
+    }
+    /// The image of `l` under the surface's mirror symmetry in coordinate plane `axis`
+    /// (`x_axis → −x_axis`), if the surface has that symmetry. Critical pairs come in orbits of
+    /// the symmetry group, so the images of every pair found are checked as candidates too.
+    fn mirror(&self, _l: &Loc, _axis: usize) -> Option<Loc> {
+        None
     }
     /// A short description ("spherical product m = 4, n = 8").
     fn describe(&self) -> String;
