@@ -52,6 +52,26 @@ fn main() {
             }
         }
         "sphere" => show(&Superquadric::new([1.0, 1.0, 1.0], [1.0, 1.0]).unwrap(), &o),
+        "kidney" => {
+            let prof = vec![
+                Vector2::new(0.0, 1.0),
+                Vector2::new(0.7, 0.8),
+                Vector2::new(0.35, 0.0),
+                Vector2::new(0.7, -0.8),
+                Vector2::new(0.0, -1.0),
+            ];
+            let sec = vec![
+                Vector2::new(1.0, 0.0),
+                Vector2::new(0.7, 0.7),
+                Vector2::new(0.0, 0.9),
+                Vector2::new(-0.8, 0.8),
+                Vector2::new(-0.3, 0.0),
+                Vector2::new(-0.8, -0.8),
+                Vector2::new(0.0, -0.9),
+                Vector2::new(0.7, -0.7),
+            ];
+            show(&SphericalProduct::capped(prof, sec).unwrap(), &o);
+        }
         _ => {
             let prof = vec![
                 Vector2::new(0.0, 1.0),

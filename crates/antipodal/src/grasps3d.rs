@@ -304,7 +304,7 @@ pub fn newton3<S: Surface + ?Sized>(
     // small long before the iterate is close
     let mut last_step = f64::INFINITY;
     for _ in 0..max_iter {
-        if !(w > 1e-6 * scale) || !gn.is_finite() {
+        if w.is_nan() || w <= 1e-6 * scale || !gn.is_finite() {
             return None;
         }
         if gn <= tol && last_step <= 1e-9 {
@@ -555,7 +555,8 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
                 let mut img = Some(l);
                 for axis in 0..3 {
                     if mask & (1 << axis) != 0 {
-                        img = img.and_then(|[a, b]| Some([s.mirror(&a, axis)?, s.mirror(&b, axis)?]));
+                        img =
+                            img.and_then(|[a, b]| Some([s.mirror(&a, axis)?, s.mirror(&b, axis)?]));
                     }
                 }
                 if let Some(m) = img {
@@ -573,9 +574,8 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
             .collect();
         (points, families) = split_families(all, s.scale());
         let sum = morse_sum(&points);
-        let ok = sum == 1
-            && families.is_empty()
-            && points.iter().all(|c| c.kind != Kind::Degenerate);
+        let ok =
+            sum == 1 && families.is_empty() && points.iter().all(|c| c.kind != Kind::Degenerate);
         // a genuine non-isolated set (hundreds of converged points) will not go away
         let genuine = families.iter().map(|f| f.count).sum::<usize>() > 100;
         if ok || rounds > o.max_rounds || genuine {
@@ -674,8 +674,7 @@ fn split_families(all: Vec<CriticalPoint3>, scale: f64) -> (Vec<CriticalPoint3>,
         isolated.iter().any(|(y, w)| {
             let a = (c.points[0] - y[0]).norm() + (c.points[1] - y[1]).norm();
             let b = (c.points[0] - y[1]).norm() + (c.points[1] - y[0]).norm();
-            a.min(b) < 1e-3 * scale
-                || (a.min(b) < 0.1 * scale && (c.width - w).abs() <= 1e-9 * w)
+            a.min(b) < 1e-3 * scale || (a.min(b) < 0.1 * scale && (c.width - w).abs() <= 1e-9 * w)
         })
     };
     let all: Vec<CriticalPoint3> = all

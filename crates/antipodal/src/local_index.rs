@@ -179,8 +179,7 @@ pub fn local_index(
             if nullity > 0 && flat[0] > 0 {
                 // the null directions move both fingers together along their flat directions,
                 // where the powers p > 2 decide: negative at both fingers adds one per direction
-                if flat[0] != flat[1] || nullity != flat[0] || flat_sign[0] * flat_sign[1] <= 0.0
-                {
+                if flat[0] != flat[1] || nullity != flat[0] || flat_sign[0] * flat_sign[1] <= 0.0 {
                     return flagged();
                 }
                 return LocalIndex {
@@ -253,7 +252,7 @@ fn nearest_quadratic(phi1: &[f64], phi2: &[f64], kappa: f64) -> Option<LocalInde
         }
     }
     // margin for the sampling of θ
-    if !(1.5 * bound < lmin) {
+    if bound.is_nan() || 1.5 * bound >= lmin {
         return None;
     }
     let (index, nullity) = eigen_index(&(h * kappa), 1e-9);

@@ -155,7 +155,7 @@ impl SphericalProduct {
             }
         }
         let vol = ig * jf;
-        if !(vol.abs() > 0.0) {
+        if vol.is_nan() || vol == 0.0 {
             return Err(GraspError::InvalidObject(format!(
                 "the spherical product encloses no volume ({vol:.3e})"
             )));

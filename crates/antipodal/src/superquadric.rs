@@ -136,7 +136,7 @@ impl Superquadric {
 
     fn dir(face: u8, a: f64, b: f64) -> Vector3<f64> {
         let axis = (face / 2) as usize;
-        let s = if face % 2 == 0 { 1.0 } else { -1.0 };
+        let s = if face.is_multiple_of(2) { 1.0 } else { -1.0 };
         let o = others(axis);
         let mut d = Vector3::zeros();
         d[axis] = s;

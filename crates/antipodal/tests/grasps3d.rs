@@ -1,0 +1,268 @@
+//! The 3-D acceptance tests of issue 4: ellipsoids, superquadrics, a non-convex spherical
+//! product, a sphere, and every failure path of the 3-D options.
+use antipodal::grasps2d::Kind;
+use antipodal::grasps3d::{fc_region, find_grasps_3d, FindOptions3, Subset};
+use antipodal::local_index::IndexMethod;
+use antipodal::spherical_product::SphericalProduct;
+use antipodal::superquadric::Superquadric;
+use antipodal::surface::{Loc, Pole, Surface};
+use antipodal::GraspError;
+use nalgebra::{Vector2, Vector3};
+
+fn waist() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 1.0),
+        Vector2::new(0.7, 0.8),
+        Vector2::new(0.35, 0.0),
+        Vector2::new(0.7, -0.8),
+        Vector2::new(0.0, -1.0),
+    ];
+    let sec = (0..8)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
+            Vector2::new(t.cos(), 0.7 * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
+fn on_axis(p: &Vector3<f64>) -> Option<usize> {
+    let big = (0..3).max_by(|&a, &b| p[a].abs().total_cmp(&p[b].abs()))?;
+    ((0..3).all(|k| k == big || p[k].abs() < 1e-9)).then_some(big)
+}
+
+#[test]
+fn ellipsoid_has_exactly_the_three_axis_pairs() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+    assert_eq!(r.critical_points.len(), 3, "{:#?}", r.critical_points);
+    assert!(r.certified && r.morse_sum == 1 && r.families.is_empty());
+    let mut by_axis = [usize::MAX; 3];
+    for c in &r.critical_points {
+        let a = on_axis(&c.points[0]).expect("contact on an axis");
+        assert_eq!(on_axis(&c.points[1]), Some(a));
+        assert!((c.points[0] + c.points[1]).norm() < 1e-12);
+        assert_eq!(c.index_method, IndexMethod::Hessian);
+        assert!(c.force_closure && c.min_friction < 1e-9);
+        by_axis[a] = c.index;
+        // only the z axis pair has fingers at the poles
+        assert_eq!(c.subset == Subset::D26, a == 2);
+    }
+    // the long axis is the max (4), the middle one a saddle (3), the short one index 2
+    assert_eq!(by_axis, [4, 3, 2]);
+    assert_eq!(r.critical_points[r.global_max.unwrap()].width, 6.0);
+    assert_eq!(r.critical_points[r.global_min.unwrap()].width, 2.0);
+}
+
+#[test]
+fn permuted_ellipsoids_put_a_true_pair_at_the_poles() {
+    for (radii, pole_index) in [
+        ([1.0, 2.0, 3.0], 4),
+        ([1.0, 3.0, 2.0], 3),
+        ([2.0, 1.0, 3.0], 4),
+    ] {
+        let q = Superquadric::new(radii, [1.0, 1.0]).unwrap();
+        let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+        assert_eq!(r.critical_points.len(), 3, "{radii:?}");
+        assert!(r.certified);
+        let poles: Vec<_> = r
+            .critical_points
+            .iter()
+            .filter(|c| c.subset == Subset::D26)
+            .collect();
+        assert_eq!(poles.len(), 1);
+        assert_eq!(poles[0].index, pole_index, "{radii:?}");
+        assert_eq!(poles[0].params[0], std::f64::consts::FRAC_PI_2);
+        // no spurious point near a pole or on the seam
+        for c in &r.critical_points {
+            assert!(on_axis(&c.points[0]).is_some(), "{:?}", c.points);
+        }
+        let mut idx: Vec<usize> = r.critical_points.iter().map(|c| c.index).collect();
+        idx.sort();
+        assert_eq!(idx, vec![2, 3, 4]);
+    }
+}
+
+#[test]
+fn superquadrics_satisfy_the_conditions_and_the_morse_identity() {
+    let es = [0.3, 0.6, 1.0, 1.5, 1.9];
+    for &e1 in &es {
+        for &e2 in &es {
+            let q = Superquadric::new([3.0, 2.0, 1.0], [e1, e2]).unwrap();
+            let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+            assert_eq!(r.morse_sum, 1, "e = ({e1}, {e2}): {:#?}", r.critical_points);
+            assert!(r.certified, "e = ({e1}, {e2})");
+            assert!(r.critical_points.len() >= 3);
+            for c in &r.critical_points {
+                assert!(c.residual <= 1e-7, "e = ({e1}, {e2}): {c:?}");
+                // the points are on the surface and the normals are the implicit gradient's
+                for k in 0..2 {
+                    assert!((q.implicit(&c.points[k]).0 - 1.0).abs() < 1e-9);
+                    assert!((q.normal_at_point(&c.points[k]) - c.normals[k]).norm() < 1e-12);
+                }
+                assert!(!matches!(
+                    c.subset,
+                    Subset::D22 | Subset::D23 | Subset::D24 | Subset::D25
+                ));
+            }
+            // an exponent above 1 makes the axis pairs non-C²: their index is not a Hessian's
+            if e1 > 1.0 || e2 > 1.0 {
+                assert!(r
+                    .critical_points
+                    .iter()
+                    .any(|c| c.index_method == IndexMethod::SignPattern));
+            }
+        }
+    }
+}
+
+#[test]
+fn non_convex_spherical_product() {
+    let s = waist();
+    let o1 = FindOptions3 {
+        threads: Some(1),
+        ..FindOptions3::new(0.3)
+    };
+    let o2 = FindOptions3 {
+        threads: Some(2),
+        ..FindOptions3::new(0.3)
+    };
+    let r1 = find_grasps_3d(&s, &o1).unwrap();
+    let r2 = find_grasps_3d(&s, &o2).unwrap();
+    assert_eq!(r1.critical_points, r2.critical_points);
+    assert_eq!((r1.threads, r2.threads), (1, 2));
+    assert!(
+        r1.certified && r1.morse_sum == 1,
+        "{:#?}",
+        r1.critical_points
+    );
+    let kinds: Vec<Kind> = r1.critical_points.iter().map(|c| c.kind).collect();
+    assert!(kinds.contains(&Kind::Max) && kinds.contains(&Kind::Saddle));
+    // saddles of every index 1..3 on this saddle-shaped waist
+    for i in 1..=3 {
+        assert!(r1.critical_points.iter().any(|c| c.index == i), "index {i}");
+    }
+    // the pole-to-pole pair is critical, in D26, with its index from the sign pattern
+    // (the section is a B-spline, not an ellipse: no Hessian at the poles)
+    let pp: Vec<_> = r1
+        .critical_points
+        .iter()
+        .filter(|c| c.subset == Subset::D26)
+        .collect();
+    assert_eq!(pp.len(), 1);
+    assert_eq!(pp[0].params, [0.0, 0.0, 4.0, 0.0]);
+    assert_eq!(pp[0].index_method, IndexMethod::SignPattern);
+    for c in &r1.critical_points {
+        assert!(c.residual <= 1e-7);
+        assert!(
+            c.params[0] <= c.params[2] + 1e-9,
+            "u1 <= u2: {:?}",
+            c.params
+        );
+        // squeezing exactly where both chord cosines are positive
+        let d = (c.points[0] - c.points[1]).normalize();
+        let squeezing = c.normals[0].dot(&d) > 0.0 && -c.normals[1].dot(&d) > 0.0;
+        assert_eq!(
+            c.grasp == Some(antipodal::force_closure::GraspSense::Squeezing),
+            squeezing
+        );
+    }
+    // D22..D25 are empty by proof and say so
+    for rep in &r1.subsets[1..5] {
+        assert_eq!(rep.found, 0);
+        assert!(rep.how.contains("empty by proof"));
+    }
+}
+
+#[test]
+fn a_sphere_is_one_degenerate_family() {
+    let q = Superquadric::new([1.0, 1.0, 1.0], [1.0, 1.0]).unwrap();
+    let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+    assert!(!r.certified);
+    assert!(r.critical_points.is_empty(), "{:?}", r.critical_points);
+    assert_eq!(r.families.len(), 1);
+    let f = &r.families[0];
+    assert_eq!(f.dimension, 2);
+    assert!(f.count > 10);
+    assert!((f.width_min - 2.0).abs() < 1e-9 && (f.width_max - 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn soft_finger_force_closure() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let (a, b) = (Loc::new(0, 0.0, 0.0), Loc::new(1, 0.0, 0.0));
+    use antipodal::force_closure::GraspSense;
+    assert_eq!(
+        fc_region(&q, &a, &b, 0.3, 0.1).unwrap(),
+        Some(GraspSense::Squeezing)
+    );
+    // hard fingers (γ = 0) are never force closure in 3-D
+    assert_eq!(fc_region(&q, &a, &b, 0.3, 0.0).unwrap(), None);
+    // a tilted chord needs more friction
+    let c = Loc::new(1, 0.3, 0.0);
+    assert_eq!(fc_region(&q, &a, &c, 0.01, 0.1).unwrap(), None);
+    assert!(fc_region(&q, &a, &c, 5.0, 0.1).unwrap().is_some());
+    let r = find_grasps_3d(
+        &q,
+        &FindOptions3 {
+            gamma: 0.0,
+            ..FindOptions3::new(0.3)
+        },
+    )
+    .unwrap();
+    assert!(r.critical_points.iter().all(|c| !c.force_closure));
+    assert_eq!(r.global_max, None);
+    assert_eq!(
+        q.normal(&q.pole_loc(Pole::North)),
+        Vector3::new(0.0, 0.0, 1.0)
+    );
+}
+
+#[test]
+fn invalid_options_are_errors() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let base = FindOptions3::new(0.3);
+    let bad = |o: FindOptions3| find_grasps_3d(&q, &o).unwrap_err();
+    assert_eq!(
+        bad(FindOptions3::new(-1.0)),
+        GraspError::InvalidFriction(-1.0)
+    );
+    assert_eq!(
+        bad(FindOptions3 {
+            kappa: 0.0,
+            ..base.clone()
+        }),
+        GraspError::InvalidKappa(0.0)
+    );
+    assert_eq!(
+        bad(FindOptions3 {
+            gamma: -0.5,
+            ..base.clone()
+        }),
+        GraspError::InvalidTorsion(-0.5)
+    );
+    for o in [
+        FindOptions3 {
+            threads: Some(0),
+            ..base.clone()
+        },
+        FindOptions3 {
+            starts_per_pair: 0,
+            ..base.clone()
+        },
+        FindOptions3 {
+            max_iter: 0,
+            ..base.clone()
+        },
+    ] {
+        assert!(matches!(bad(o), GraspError::InvalidOption { .. }));
+    }
+    assert!(fc_region(
+        &q,
+        &Loc::new(0, 0.0, 0.0),
+        &Loc::new(1, 0.0, 0.0),
+        0.3,
+        f64::NAN
+    )
+    .is_err());
+}
