@@ -21,7 +21,7 @@ def test_public_names() -> None:
         assert hasattr(ap, name), name
     assert issubclass(ap.AntipodalError, ValueError)
     assert isinstance(ap.__version__, str) and ap.__version__
-    assert not hasattr(ap, "SphericalProduct") and not hasattr(ap, "Superquadric")
+    assert hasattr(ap, "SphericalProduct") and hasattr(ap, "Superquadric")
 
 
 def test_import_does_not_load_matplotlib() -> None:

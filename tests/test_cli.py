@@ -121,7 +121,7 @@ def test_example_default_directory(tmp_path: Path) -> None:
         ('{"type": "bspline_curve", "control_points": [[0, 0], [1, 0], [1, 1], [0, 1]], "colour": 1}',
          "unknown field 'colour'"),
         ('{"type": "blob"}', "unknown type 'blob'"),
-        ('{"type": "superquadric", "radii": [3, 2, 1], "exponents": [1, 1]}', "not supported yet"),
+        ('{"type": "superquadric", "radii": [3, 2, 1], "exponents": [1, 2]}', "exponent e2 must be in"),
         ('{"type": "bspline_curve", "control_points": [[0, 0], [1, 0], [0, 1]]}', ""),
         ('{"type": "bspline_curve", "control_points": ' + json.dumps(lemniscate_points().tolist()) + "}", ""),
         ('{"type": "bspline_curve", "control_points": [[0, 0], [1, NaN], [1, 1], [0, 1]]}', "non-finite"),

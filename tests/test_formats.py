@@ -119,10 +119,11 @@ def test_format_errors_name_the_field(spec: object, match: str) -> None:
          "section": ellipse_points(8).tolist()},
     ],
 )
-def test_three_d_objects_are_not_supported_yet(tmp_path: Path, spec: dict) -> None:
+def test_three_d_objects_load(tmp_path: Path, spec: dict) -> None:
     path = write_json(tmp_path / "obj.json", spec)
-    with pytest.raises(ValueError, match="3-D objects .* not supported yet"):
-        ap.load(path)
+    obj = ap.load(path)
+    assert isinstance(obj, (ap.SphericalProduct, ap.Superquadric))
+    assert ap.to_spec(obj)["type"] == spec["type"]
 
 
 def test_non_finite_coordinates_in_a_file(tmp_path: Path) -> None:

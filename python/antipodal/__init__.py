@@ -19,6 +19,7 @@ from ._native import AntipodalError, __version__
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, trust
+from .surfaces import SphericalProduct, Superquadric
 
 __all__ = [
     "AntipodalError",
@@ -27,6 +28,8 @@ __all__ = [
     "Family",
     "FormatError",
     "GraspResult",
+    "SphericalProduct",
+    "Superquadric",
     "TrustResult",
     "__version__",
     "dumps",

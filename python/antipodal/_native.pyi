@@ -94,3 +94,58 @@ def trust_2d(
     way, evaluations: int, elapsed_s: float}.
     """
     ...
+
+# --- 3-D objects (crates/antipodal-py/src/surface.rs) ---
+
+class SphericalProduct:
+    """s(u, v) = (f1(u) g1(v), f1(u) g2(v), f2(u)); profile (m+3, 2) as (r, z), section (n, 2).
+
+    Validated (R-1..R-3): regular curves, profile on the axis at both ends with horizontal
+    tangents there and off the axis inside, section star-shaped about the axis.
+    """
+
+    def __init__(self, profile: ArrayLike, section: ArrayLike) -> None: ...
+    @staticmethod
+    def capped(points: ArrayLike, section: ArrayLike) -> SphericalProduct: ...  # [top pole, interior..., bottom pole]
+    @property
+    def profile(self) -> npt.NDArray[np.float64]: ...  # (m + 3, 2)
+    @property
+    def section(self) -> npt.NDArray[np.float64]: ...  # (n, 2)
+    @property
+    def m(self) -> int: ...
+    @property
+    def n(self) -> int: ...
+    def evaluate(self, u: ArrayLike, v: ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
+    def normal(self, u: ArrayLike, v: ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3), outward
+
+class Superquadric:
+    """Barr's superquadric: radii (a1, a2, a3) > 0, exponents (e1, e2) in (0, 2)."""
+
+    def __init__(self, radii: tuple[float, float, float], exponents: tuple[float, float]) -> None: ...
+    @property
+    def radii(self) -> tuple[float, float, float]: ...
+    @property
+    def exponents(self) -> tuple[float, float]: ...
+    def evaluate(self, eta: ArrayLike, omega: ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
+    def normal(self, eta: ArrayLike, omega: ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
+
+def find_grasps_3d(
+    obj: Union[SphericalProduct, Superquadric],
+    mu: float,
+    kappa: float = 1.0,
+    gamma: float = 0.1,
+    threads: Optional[int] = None,
+    seed: int = 0,
+    starts_per_pair: int = 4,
+) -> dict[str, Any]:
+    """Every critical pair of E on a 3-D object (parallel multistart, Morse check).
+
+    Keys as find_grasps_2d, plus method ('multistart'), starts, rounds, morse_expected (1),
+    subsets (list of {subset, how, found}); each critical point has params [u1, v1, u2, v2],
+    3-D points/normals, subset ('D21'..'D26'), index (0..4), index_method
+    ('hessian'|'sign_pattern'|'flagged'), residual; families are
+    {kind: 'degenerate_set', dimension, count, width_min, width_max, grasp, force_closure, samples}.
+    """
+    ...
+
+def poles(obj: Union[SphericalProduct, Superquadric]) -> tuple[list[float], list[float]]: ...

@@ -124,7 +124,11 @@ def _pt(x: Union[Sequence[float], np.ndarray]) -> str:
 
 def _object_line(res: GraspResult) -> str:
     obj = res.object
-    if obj["type"] == "bspline_curve":
+    if obj["type"] == "spherical_product":
+        shape = f"spherical product, m = {len(obj['profile']) - 3}, n = {len(obj['section'])}"
+    elif obj["type"] == "superquadric":
+        shape = f"superquadric, radii {tuple(obj['radii'])}, exponents {tuple(obj['exponents'])}"
+    elif obj["type"] == "bspline_curve":
         n = len(obj["control_points"])
         shape = f"closed B-spline, {n} segments" if obj["closed"] else f"open B-spline, {n - 3} segments"
     else:
@@ -152,6 +156,8 @@ def format_table(res: GraspResult, title: str = "") -> str:
             notes.append("global min")
         if c.excluded:
             notes.append("excluded")
+        if c.subset is not None:
+            notes.append(c.subset)
         if c.pieces != (0, 0) or res.object["type"] == "bspline_pieces":
             notes.append(f"pieces {c.pieces[0]},{c.pieces[1]}")
         lines.append(
@@ -171,6 +177,9 @@ def format_table(res: GraspResult, title: str = "") -> str:
     if res.families:
         lines.append(f"families (non-isolated critical sets): {len(res.families)}")
         for k, f in enumerate(res.families):
+            if hasattr(f, "dimension"):
+                lines.append(f"  F{k + 1}: {f.dimension}-dimensional set, {f.count} points, width {f.width_min:.4f}..{f.width_max:.4f}")
+                continue
             lines.append(
                 f"  F{k + 1}: {f.kind} from {_pt(f.start_params)} to {_pt(f.end_params)}, length {f.length:.4f}, "
                 f"width {f.width_min:.4f}..{f.width_max:.4f}, {f.grasp or '-'}, FC {'yes' if f.force_closure else 'no'}"
@@ -204,7 +213,10 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
     else:
         print(format_table(res, title=str(args.object)))
     if args.plot is not None:
-        from .plotting import save_object_figure
+        if res.object["type"] in ("spherical_product", "superquadric"):
+            from .plotting3d import save_surface_figure as save_object_figure
+        else:
+            from .plotting import save_object_figure
 
         path = save_object_figure(obj, res, args.plot)
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)

@@ -8,7 +8,7 @@ One object per file, a JSON object whose ``type`` names its kind:
     a planar object seen as several open B-spline pieces (occluded parts left out);
 ``{"type": "spherical_product", "profile": [[r, z], ...], "section": [[x, y], ...]}``
 ``{"type": "superquadric", "radii": [a, b, c], "exponents": [e1, e2]}``
-    3-D objects (the file format knows them; the solver does not support them yet).
+    3-D objects (:class:`antipodal.SphericalProduct`, :class:`antipodal.Superquadric`).
 
 Every object may also carry the informational fields ``description`` (a string) and
 ``paper_table_1`` (any JSON value). Any other field, and any other type, is an error naming it.
@@ -52,7 +52,6 @@ _FIELDS: dict[str, tuple[frozenset[str], frozenset[str]]] = {
     "superquadric": (frozenset({"radii", "exponents"}), frozenset()),
 }
 _PIECE_FIELDS = frozenset({"control_points", "closed", "description"})
-_THREE_D = frozenset({"spherical_product", "superquadric"})
 
 KNOWN_TYPES: tuple[str, ...] = tuple(_FIELDS)
 
@@ -150,16 +149,13 @@ def parse(spec: Any, source: str = "") -> Object2D:
                 raise FormatError(f"{at}field 'closed': pieces are open curves")
             curves.append(BSplineCurve(_points(piece["control_points"], "control_points", 2, at), closed=False))
         return curves
-    # 3-D: the format is checked, so that a bad file is reported as such, then refused.
+    from .surfaces import SphericalProduct, Superquadric
+
     if kind == "spherical_product":
-        _points(spec["profile"], "profile", 2, where)
-        _points(spec["section"], "section", 2, where)
-    else:
-        _numbers(spec["radii"], "radii", 3, where)
-        _numbers(spec["exponents"], "exponents", 2, where)
-    raise FormatError(
-        f"{where}3-D objects (type {kind!r}) are not supported yet: only 2-D B-spline objects can be solved"
-    )
+        return SphericalProduct(_points(spec["profile"], "profile", 2, where), _points(spec["section"], "section", 2, where))
+    radii = _numbers(spec["radii"], "radii", 3, where)
+    exponents = _numbers(spec["exponents"], "exponents", 2, where)
+    return Superquadric(radii=radii, exponents=exponents)
 
 
 def loads(text: str, source: str = "") -> Object2D:
@@ -193,6 +189,10 @@ def to_spec(obj: Object2D, description: str | None = None) -> dict[str, Any]:
             raise ValueError("bspline_pieces: every piece must be an open curve (closed=False)")
         spec = {"type": "bspline_pieces", "pieces": [{"control_points": p.control_points.tolist()} for p in obj]}
     else:
+        from .surfaces import SphericalProduct, Superquadric, surface_spec
+
+        if isinstance(obj, (SphericalProduct, Superquadric)):
+            return surface_spec(obj, description)
         raise TypeError(f"cannot describe {type(obj).__name__}: expected a BSplineCurve or a list of open ones")
     if description is not None:
         spec["description"] = description

@@ -10,7 +10,7 @@ from typing import Any, Optional
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["CriticalPoint", "Family", "GraspResult", "TrustResult"]
+__all__ = ["CriticalPoint", "Family", "Family3D", "GraspResult", "TrustResult"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -48,14 +48,17 @@ class CriticalPoint:
     pieces: tuple[int, int] = (0, 0)
     certified: bool = True
     excluded: bool = False
+    subset: Optional[str] = None  # 3-D: 'D21'..'D26'
+    index_method: Optional[str] = None  # 3-D: 'hessian' | 'sign_pattern' | 'flagged'
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CriticalPoint:
         pieces = d.get("pieces", (0, 0))
+        dim = len(d["points"][0])  # 2 (planar) or 3 (surface: params are (u1, v1, u2, v2))
         return cls(
-            params=_arr(d["params"], (2,)),
-            points=_arr(d["points"], (2, 2)),
-            normals=_arr(d["normals"], (2, 2)),
+            params=_arr(d["params"], (2 * (dim - 1),)),
+            points=_arr(d["points"], (2, dim)),
+            normals=_arr(d["normals"], (2, dim)),
             energy=float(d["energy"]),
             width=float(d["width"]),
             index=int(d["index"]),
@@ -66,11 +69,14 @@ class CriticalPoint:
             pieces=(int(pieces[0]), int(pieces[1])),
             certified=bool(d.get("certified", True)),
             excluded=bool(d.get("excluded", False)),
+            subset=d.get("subset"),
+            index_method=d.get("index_method"),
         )
 
     def to_dict(self) -> dict[str, Any]:
         mf = self.min_friction
-        return {
+        extra = {k: v for k, v in (("subset", self.subset), ("index_method", self.index_method)) if v is not None}
+        return extra | {
             "params": self.params.tolist(),
             "pieces": list(self.pieces),
             "points": self.points.tolist(),
@@ -88,9 +94,10 @@ class CriticalPoint:
         }
 
     def __repr__(self) -> str:
-        u1, u2 = self.params
+        at = ", ".join(f"{p:.4f}" for p in self.params)
+        sub = f"{self.subset}, " if self.subset else ""
         return (
-            f"CriticalPoint({self.kind}, {self.grasp}, params=({u1:.4f}, {u2:.4f}), "
+            f"CriticalPoint({sub}{self.kind}, {self.grasp}, params=({at}), "
             f"energy={self.energy:.4g}, width={self.width:.4g}, force_closure={self.force_closure})"
         )
 
@@ -147,6 +154,45 @@ class Family:
 
 
 @dataclass(frozen=True, eq=False)
+class Family3D:
+    """A non-isolated set of critical pairs on a surface (e.g. every diameter of a sphere)."""
+
+    kind: str
+    dimension: int
+    count: int
+    width_min: float
+    width_max: float
+    grasp: Optional[str]
+    force_closure: bool
+    samples: list[dict[str, Any]] = field(default_factory=list)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Family3D:
+        return cls(
+            kind=str(d.get("kind", "degenerate_set")),
+            dimension=int(d["dimension"]),
+            count=int(d["count"]),
+            width_min=float(d["width_min"]),
+            width_max=float(d["width_max"]),
+            grasp=d.get("grasp"),
+            force_closure=bool(d.get("force_closure", False)),
+            samples=[{"params": list(s["params"]), "points": [list(p) for p in s["points"]]} for s in d.get("samples", [])],
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind,
+            "dimension": self.dimension,
+            "count": self.count,
+            "width_min": self.width_min,
+            "width_max": self.width_max,
+            "grasp": self.grasp,
+            "force_closure": self.force_closure,
+            "samples": self.samples,
+        }
+
+
+@dataclass(frozen=True, eq=False)
 class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
 
@@ -175,7 +221,7 @@ class GraspResult:
         gmax, gmin = d.get("global_max"), d.get("global_min")
         return cls(
             critical_points=[CriticalPoint.from_dict(c) for c in d["critical_points"]],
-            families=[Family.from_dict(f) for f in d.get("families", [])],
+            families=[Family3D.from_dict(f) if "dimension" in f else Family.from_dict(f) for f in d.get("families", [])],
             certified=bool(d["certified"]),
             morse_sum=int(d["morse_sum"]),
             mu=float(mu),

@@ -86,6 +86,7 @@ def find_grasps(
     min_width: Optional[float] = None,
     max_width: Optional[float] = None,
     excluded: Optional[Sequence[Interval]] = None,
+    gamma: float = 0.1,
 ) -> GraspResult:
     """Every critical point of the grasping energy E = kappa/2 |p(u1) - p(u2)|^2, certified.
 
@@ -94,8 +95,16 @@ def find_grasps(
     ``threads``: worker threads (None: all cores); the result does not depend on it.
     ``min_width`` / ``max_width``: gripper opening; ``excluded``: (piece, u_lo, u_hi) intervals
     no finger may touch. Filtered points stay in ``critical_points`` (marked ``excluded``) but
-    leave ``grasps`` and the global max / min.
+    leave ``grasps`` and the global max / min. A 3-D object (:class:`SphericalProduct`,
+    :class:`Superquadric`) is solved by :func:`antipodal.surfaces.find_grasps_3d` (soft fingers
+    with torsional friction ``gamma``; each point carries its ``subset`` 'D21'..'D26').
     """
+    from .surfaces import SphericalProduct, Superquadric, find_grasps_3d
+
+    if isinstance(obj, (SphericalProduct, Superquadric)):
+        if min_width is not None or max_width is not None or excluded is not None:
+            raise ValueError("find_grasps: width and excluded-interval filters are 2-D only")
+        return find_grasps_3d(obj, mu, kappa, gamma, threads=threads)
     pieces = _pieces(obj)
     mu_f = positive(mu, "mu")
     kappa_f = positive(kappa, "kappa")

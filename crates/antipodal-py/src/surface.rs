@@ -1,0 +1,368 @@
+//! Bindings of the 3-D core: `SphericalProduct`, `Superquadric`, `find_grasps_3d`.
+use antipodal::grasps3d::{self, CriticalPoint3, FindOptions3, GraspResult3};
+use antipodal::spherical_product::SphericalProduct;
+use antipodal::superquadric::Superquadric;
+use antipodal::surface::{Pole, Surface};
+use antipodal::GraspError;
+use nalgebra::{Vector2, Vector3};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::to_py_err;
+
+fn points2(points: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>>> {
+    let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
+        .extract()
+        .map_err(|_| to_py_err(format!("{name} must be an (n, 2) array of floats")))?;
+    let shape = arr.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 2 {
+        return Err(to_py_err(format!(
+            "{name} must have shape (n, 2), got {shape:?}"
+        )));
+    }
+    let a = arr.as_array();
+    Ok((0..shape[0])
+        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
+        .collect())
+}
+
+fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = u.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    let arr: PyReadonlyArray1<'_, f64> = u
+        .extract()
+        .map_err(|_| to_py_err("parameters must be a float or a 1-D array of floats"))?;
+    Ok(arr.as_array().to_vec())
+}
+
+fn rows3<'py>(py: Python<'py>, rows: &[Vector3<f64>]) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((rows.len(), 3));
+    for (i, r) in rows.iter().enumerate() {
+        for c in 0..3 {
+            a[[i, c]] = r[c];
+        }
+    }
+    a.into_pyarray(py)
+}
+
+fn rows2<'py>(py: Python<'py>, rows: &[Vector2<f64>]) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((rows.len(), 2));
+    for (i, r) in rows.iter().enumerate() {
+        a[[i, 0]] = r.x;
+        a[[i, 1]] = r.y;
+    }
+    a.into_pyarray(py)
+}
+
+fn pairs(u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
+    let (a, b) = (params(u)?, params(v)?);
+    if a.len() != b.len() {
+        return Err(to_py_err(format!(
+            "the two parameter arrays must have the same length, got {} and {}",
+            a.len(),
+            b.len()
+        )));
+    }
+    if let Some(x) = a.iter().chain(&b).find(|x| !x.is_finite()) {
+        return Err(to_py_err(format!("parameters must be finite, got {x}")));
+    }
+    Ok(a.into_iter().zip(b).collect())
+}
+
+/// A spherical-product B-spline surface (see `_native.pyi`).
+#[pyclass(module = "antipodal._native", name = "SphericalProduct", frozen)]
+pub struct PySphericalProduct {
+    pub(crate) surf: SphericalProduct,
+}
+
+#[pymethods]
+impl PySphericalProduct {
+    #[new]
+    fn new(
+        py: Python<'_>,
+        profile: &Bound<'_, PyAny>,
+        section: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let (p, s) = (points2(profile, "profile")?, points2(section, "section")?);
+        let surf = py
+            .detach(|| SphericalProduct::new(p, s))
+            .map_err(to_py_err)?;
+        Ok(Self { surf })
+    }
+
+    #[staticmethod]
+    fn capped(
+        py: Python<'_>,
+        points: &Bound<'_, PyAny>,
+        section: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let (p, s) = (points2(points, "points")?, points2(section, "section")?);
+        let surf = py
+            .detach(|| SphericalProduct::capped(p, s))
+            .map_err(to_py_err)?;
+        Ok(Self { surf })
+    }
+
+    #[getter]
+    fn profile<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows2(py, self.surf.profile().control_points())
+    }
+
+    #[getter]
+    fn section<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows2(py, self.surf.section().control_points())
+    }
+
+    #[getter]
+    fn m(&self) -> usize {
+        self.surf.m()
+    }
+
+    #[getter]
+    fn n(&self) -> usize {
+        self.surf.n()
+    }
+
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        u: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let m = self.surf.m() as f64;
+        let uv = pairs(u, v)?;
+        if let Some((u, _)) = uv.iter().find(|(u, _)| !(0.0..=m).contains(u)) {
+            return Err(to_py_err(GraspError::ParameterOutOfRange {
+                value: *u,
+                lo: 0.0,
+                hi: m,
+            }));
+        }
+        let rows: Vec<_> = uv.iter().map(|&(u, v)| self.surf.eval(u, v)).collect();
+        Ok(rows3(py, &rows))
+    }
+
+    fn normal<'py>(
+        &self,
+        py: Python<'py>,
+        u: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<_> = pairs(u, v)?
+            .iter()
+            .map(|&(u, v)| self.surf.normal_at(u, v))
+            .collect();
+        Ok(rows3(py, &rows))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("SphericalProduct(m={}, n={})", self.surf.m(), self.surf.n())
+    }
+}
+
+/// A superquadric ellipsoid (see `_native.pyi`).
+#[pyclass(module = "antipodal._native", name = "Superquadric", frozen)]
+pub struct PySuperquadric {
+    pub(crate) surf: Superquadric,
+}
+
+#[pymethods]
+impl PySuperquadric {
+    #[new]
+    fn new(radii: (f64, f64, f64), exponents: (f64, f64)) -> PyResult<Self> {
+        let surf = Superquadric::new([radii.0, radii.1, radii.2], [exponents.0, exponents.1])
+            .map_err(to_py_err)?;
+        Ok(Self { surf })
+    }
+
+    #[getter]
+    fn radii(&self) -> (f64, f64, f64) {
+        let r = self.surf.radii();
+        (r[0], r[1], r[2])
+    }
+
+    #[getter]
+    fn exponents(&self) -> (f64, f64) {
+        let e = self.surf.exponents();
+        (e[0], e[1])
+    }
+
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        eta: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<_> = pairs(eta, omega)?
+            .iter()
+            .map(|&(e, w)| self.surf.eval(e, w))
+            .collect();
+        Ok(rows3(py, &rows))
+    }
+
+    fn normal<'py>(
+        &self,
+        py: Python<'py>,
+        eta: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<_> = pairs(eta, omega)?
+            .iter()
+            .map(|&(e, w)| self.surf.normal_at_point(&self.surf.eval(e, w)))
+            .collect();
+        Ok(rows3(py, &rows))
+    }
+
+    fn __repr__(&self) -> String {
+        let (r, e) = (self.surf.radii(), self.surf.exponents());
+        format!(
+            "Superquadric(radii=({}, {}, {}), exponents=({}, {}))",
+            r[0], r[1], r[2], e[0], e[1]
+        )
+    }
+}
+
+fn v3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("params", c.params.to_vec())?;
+    d.set_item("subset", c.subset.as_str())?;
+    d.set_item("points", vec![v3(&c.points[0]), v3(&c.points[1])])?;
+    d.set_item("normals", vec![v3(&c.normals[0]), v3(&c.normals[1])])?;
+    d.set_item("energy", c.energy)?;
+    d.set_item("width", c.width)?;
+    d.set_item("index", c.index)?;
+    d.set_item("kind", c.kind.as_str())?;
+    d.set_item("index_method", c.index_method.as_str())?;
+    d.set_item("grasp", c.grasp.map(|g| g.as_str()))?;
+    d.set_item("min_friction", c.min_friction)?;
+    d.set_item("force_closure", c.force_closure)?;
+    d.set_item("certified", false)?;
+    d.set_item("excluded", false)?;
+    d.set_item("residual", c.residual)?;
+    Ok(d)
+}
+
+fn result_dict<'py>(
+    py: Python<'py>,
+    r: &GraspResult3,
+    elapsed: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("certified", r.certified)?;
+    d.set_item("morse_sum", r.morse_sum)?;
+    d.set_item("morse_expected", r.morse_expected)?;
+    d.set_item("method", r.method)?;
+    d.set_item("starts", r.starts)?;
+    d.set_item("rounds", r.rounds)?;
+    let cps = PyList::empty(py);
+    for c in &r.critical_points {
+        cps.append(point_dict(py, c)?)?;
+    }
+    d.set_item("critical_points", cps)?;
+    let fams = PyList::empty(py);
+    for f in &r.families {
+        let fd = PyDict::new(py);
+        fd.set_item("kind", "degenerate_set")?;
+        fd.set_item("dimension", f.dimension)?;
+        fd.set_item("count", f.count)?;
+        fd.set_item("width_min", f.width_min)?;
+        fd.set_item("width_max", f.width_max)?;
+        fd.set_item("grasp", f.grasp.map(|g| g.as_str()))?;
+        fd.set_item("force_closure", f.force_closure)?;
+        let samples = PyList::empty(py);
+        for (p, x) in &f.samples {
+            let s = PyDict::new(py);
+            s.set_item("params", p.to_vec())?;
+            s.set_item("points", vec![v3(&x[0]), v3(&x[1])])?;
+            samples.append(s)?;
+        }
+        fd.set_item("samples", samples)?;
+        fams.append(fd)?;
+    }
+    d.set_item("families", fams)?;
+    let subs = PyList::empty(py);
+    for s in &r.subsets {
+        let sd = PyDict::new(py);
+        sd.set_item("subset", s.subset.as_str())?;
+        sd.set_item("how", &s.how)?;
+        sd.set_item("found", s.found)?;
+        subs.append(sd)?;
+    }
+    d.set_item("subsets", subs)?;
+    d.set_item("global_max", r.global_max)?;
+    d.set_item("global_min", r.global_min)?;
+    d.set_item("elapsed_s", elapsed)?;
+    d.set_item("threads", r.threads)?;
+    Ok(d)
+}
+
+/// Every critical pair of E on a 3-D object (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4))]
+#[allow(clippy::too_many_arguments)]
+pub fn find_grasps_3d<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    mu: f64,
+    kappa: f64,
+    gamma: f64,
+    threads: Option<usize>,
+    seed: u64,
+    starts_per_pair: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = FindOptions3 {
+        kappa,
+        gamma,
+        threads,
+        seed,
+        starts_per_pair,
+        ..FindOptions3::new(mu)
+    };
+    let t0 = std::time::Instant::now();
+    let res = if let Ok(s) = obj.cast::<PySphericalProduct>() {
+        let surf = s.get().surf.clone();
+        py.detach(|| grasps3d::find_grasps_3d(&surf, &opts))
+    } else if let Ok(s) = obj.cast::<PySuperquadric>() {
+        let surf = s.get().surf.clone();
+        py.detach(|| grasps3d::find_grasps_3d(&surf, &opts))
+    } else {
+        return Err(to_py_err(GraspError::InvalidObject(
+            "find_grasps_3d needs a SphericalProduct or a Superquadric".into(),
+        )));
+    }
+    .map_err(to_py_err)?;
+    result_dict(py, &res, t0.elapsed().as_secs_f64())
+}
+
+/// The pole points of a spherical product or superquadric: `(north, south)`.
+#[pyfunction]
+pub fn poles(obj: &Bound<'_, PyAny>) -> PyResult<([f64; 3], [f64; 3])> {
+    fn of<S: Surface>(s: &S) -> ([f64; 3], [f64; 3]) {
+        let p = |q: Pole| v3(&s.jet(&s.pole_loc(q)).x);
+        (p(Pole::North), p(Pole::South))
+    }
+    if let Ok(s) = obj.cast::<PySphericalProduct>() {
+        Ok(of(&s.get().surf))
+    } else if let Ok(s) = obj.cast::<PySuperquadric>() {
+        Ok(of(&s.get().surf))
+    } else {
+        Err(to_py_err(
+            "poles needs a SphericalProduct or a Superquadric",
+        ))
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySphericalProduct>()?;
+    m.add_class::<PySuperquadric>()?;
+    m.add_function(wrap_pyfunction!(find_grasps_3d, m)?)?;
+    m.add_function(wrap_pyfunction!(poles, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,157 @@
+"""3-D objects through Python: construction and validation, the grasp search, the file format,
+the command line and the 3-D figure."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import antipodal as ap
+
+
+def waist() -> ap.SphericalProduct:
+    t = 2 * np.pi * np.arange(8) / 8
+    prof = [(0, 1), (0.7, 0.8), (0.35, 0), (0.7, -0.8), (0, -1)]
+    return ap.SphericalProduct.capped(prof, np.c_[np.cos(t), 0.7 * np.sin(t)])
+
+
+def test_ellipsoid_axis_pairs() -> None:
+    res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3)
+    assert res.certified and res.morse_sum == 1
+    assert sorted(c.index for c in res.critical_points) == [2, 3, 4]
+    assert sorted(round(c.width, 9) for c in res.critical_points) == [2.0, 4.0, 6.0]
+    for c in res.critical_points:
+        assert c.points.shape == (2, 3) and c.params.shape == (4,)
+        assert c.subset == ("D26" if abs(c.points[0][2]) > 0.5 else "D21")
+        assert c.force_closure and c.grasp == "squeezing"
+    assert res.global_max is not None and res.global_max.width == pytest.approx(6.0)
+
+
+def test_spherical_product_search_and_threads() -> None:
+    s = waist()
+    assert (s.m, s.n) == (4, 8) and s.profile.shape == (7, 2)
+    r1 = ap.find_grasps(s, mu=0.3, threads=1)
+    r2 = ap.find_grasps(s, mu=0.3, threads=2)
+    assert [c.to_dict() for c in r1.critical_points] == [c.to_dict() for c in r2.critical_points]
+    assert r1.certified and r1.morse_sum == 1
+    assert {"max", "saddle"} <= {c.kind for c in r1.critical_points}
+    assert [c.subset for c in r1.critical_points].count("D26") == 1
+    for c in r1.critical_points:
+        d = (c.points[0] - c.points[1]) / c.width
+        assert np.linalg.norm(np.cross(d, c.normals[0])) < 1e-7
+        assert np.linalg.norm(np.cross(d, c.normals[1])) < 1e-7
+
+
+def test_evaluation_and_normals() -> None:
+    s = waist()
+    p = s.evaluate([0.0, 4.0], [0.0, 3.0])
+    assert p[0] == pytest.approx([0, 0, p[0][2]]) and p[0][2] > p[1][2]
+    assert s.normal([0.0, 4.0], [1.0, 1.0]) == pytest.approx(np.array([[0, 0, 1.0], [0, 0, -1.0]]))
+    q = ap.Superquadric(radii=(3, 2, 1), exponents=(0.3, 1.5))
+    assert q.normal([0.0], [0.0]) == pytest.approx(np.array([[1.0, 0, 0]]))
+    # Barr's trigonometric form at the pole (cos(pi/2) is 6e-17 in floats, raised to 0.3)
+    assert q.evaluate(np.pi / 2, 0.0) == pytest.approx(np.array([[0, 0, 1.0]]), abs=1e-4)
+    with pytest.raises(ValueError, match="same length"):
+        s.evaluate([0.1, 0.2], [0.3])
+    with pytest.raises(ValueError, match="outside the domain"):
+        s.evaluate(5.0, 0.0)
+
+
+def test_sphere_is_a_family() -> None:
+    res = ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3)
+    assert not res.certified and not res.critical_points
+    assert len(res.families) == 1 and res.families[0].dimension == 2
+    assert json.loads(res.to_json())["families"][0]["dimension"] == 2
+
+
+@pytest.mark.parametrize(
+    ("profile", "section", "match"),
+    [
+        ([(0.5, 1), (0.3, 1), (0.7, 0), (0.3, -1), (-0.3, -1)], None, "off the axis"),
+        ([(-0.3, 0.7), (0, 1), (0.3, 1.3), (0.7, 0), (0.3, -1), (0, -1), (-0.3, -1)], None, "not horizontal"),
+        (None, "offset", "not star-shaped"),
+        ([(0, 0), (0, 0), (0, 0), (0, 0)], None, "profile: the curve is not regular"),
+    ],
+)
+def test_invalid_spherical_products(profile, section, match) -> None:
+    t = 2 * np.pi * np.arange(8) / 8
+    sec = np.c_[np.cos(t), 0.7 * np.sin(t)]
+    if section == "offset":
+        sec = sec + [3.0, 0.0]
+    prof = profile if profile is not None else waist().profile
+    with pytest.raises(ap.AntipodalError, match=match):
+        ap.SphericalProduct(prof, sec)
+
+
+def test_invalid_capped_and_superquadrics() -> None:
+    t = 2 * np.pi * np.arange(8) / 8
+    sec = np.c_[np.cos(t), np.sin(t)]
+    with pytest.raises(ValueError, match="touches or crosses the axis"):
+        ap.SphericalProduct.capped([(0, 1), (0.6, 0.7), (-1, 0), (0.6, -0.7), (0, -1)], sec)
+    with pytest.raises(ValueError, match="shape"):
+        ap.SphericalProduct(np.zeros((5, 3)), sec)
+    with pytest.raises(ValueError, match="radius a2"):
+        ap.Superquadric(radii=(1, -1, 1), exponents=(1, 1))
+    with pytest.raises(ValueError, match="exponent e1 must be in"):
+        ap.Superquadric(radii=(1, 1, 1), exponents=(2.5, 1))
+    with pytest.raises(ValueError, match="radii must be 3"):
+        ap.Superquadric(radii=(1, 1), exponents=(1, 1))
+    sq = ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1))
+    with pytest.raises(ValueError, match="gamma"):
+        ap.find_grasps(sq, mu=0.3, gamma=-1)
+    with pytest.raises(ValueError, match="mu"):
+        ap.find_grasps(sq, mu=0)
+    with pytest.raises(ValueError, match="2-D only"):
+        ap.find_grasps(sq, mu=0.3, min_width=1.0)
+    with pytest.raises(ValueError, match="threads"):
+        ap.find_grasps(sq, mu=0.3, threads=0)
+
+
+def test_hard_fingers_are_never_force_closure() -> None:
+    res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3, gamma=0.0)
+    assert res.critical_points and not res.grasps
+
+
+def test_file_format_round_trip(tmp_path: Path) -> None:
+    for obj in (waist(), ap.Superquadric(radii=(3, 2, 1), exponents=(0.6, 1.5))):
+        path = tmp_path / "obj.json"
+        ap.save(obj, path, description="3-D")
+        back = ap.load(path)
+        assert type(back) is type(obj)
+        assert ap.to_spec(back) == ap.to_spec(obj)
+    with pytest.raises(ap.FormatError, match="must hold finite positive numbers"):
+        ap.loads(json.dumps({"type": "superquadric", "radii": [1, 0, 1], "exponents": [1, 1]}))
+    with pytest.raises(ap.FormatError, match="unknown field 'colour'"):
+        ap.loads(json.dumps({"type": "superquadric", "radii": [1, 1, 1], "exponents": [1, 1], "colour": 1}))
+    with pytest.raises(ValueError, match="exponent e2"):
+        ap.loads(json.dumps({"type": "superquadric", "radii": [1, 1, 1], "exponents": [1, 3]}))
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "antipodal", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_cli_on_3d_files(tmp_path: Path) -> None:
+    path = tmp_path / "waist.json"
+    ap.save(waist(), path)
+    out = run_cli("grasps", str(path), "--json", "--threads", "2")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    assert doc["object"]["type"] == "spherical_product"
+    assert doc["certified"] is True and doc["morse_sum"] == 1
+    assert {c["subset"] for c in doc["critical_points"]} == {"D21", "D26"}
+    assert all(len(c["params"]) == 4 and len(c["points"][0]) == 3 for c in doc["critical_points"])
+    png = tmp_path / "waist.png"
+    out = run_cli("grasps", str(path), "--plot", str(png))
+    assert out.returncode == 0, out.stderr
+    assert "spherical product, m = 4, n = 8" in out.stdout and "D26" in out.stdout
+    assert png.stat().st_size > 10_000
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"type": "superquadric", "radii": [1, 1, 1], "exponents": [0, 1]}))
+    out = run_cli("grasps", str(bad))
+    assert out.returncode == 2 and "Traceback" not in out.stderr
