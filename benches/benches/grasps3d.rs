@@ -1,0 +1,53 @@
+//! Criterion benchmarks of the 3-D multistart (issue 4): a non-convex spherical product of the
+//! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1), on 1 and 2 threads; the
+//! 1-thread time of each object is the baseline its 2-thread time is compared with.
+use std::hint::black_box;
+
+use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
+use antipodal::spherical_product::SphericalProduct;
+use antipodal::superquadric::Superquadric;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use nalgebra::Vector2;
+
+fn waist() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 1.0),
+        Vector2::new(0.7, 0.8),
+        Vector2::new(0.35, 0.0),
+        Vector2::new(0.7, -0.8),
+        Vector2::new(0.0, -1.0),
+    ];
+    let sec = (0..8)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
+            Vector2::new(t.cos(), 0.7 * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let sp = waist();
+    let ell = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let mut g = c.benchmark_group("grasps3d");
+    g.sample_size(10);
+    for threads in [1usize, 2] {
+        let o = FindOptions3 {
+            threads: Some(threads),
+            ..FindOptions3::new(0.3)
+        };
+        // the result must satisfy the Morse identity for the timing to count
+        assert!(find_grasps_3d(&sp, &o).unwrap().certified);
+        assert!(find_grasps_3d(&ell, &o).unwrap().certified);
+        g.bench_with_input(BenchmarkId::new("waist_m4_n8", threads), &o, |b, o| {
+            b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
+        });
+        g.bench_with_input(BenchmarkId::new("ellipsoid_3_2_1", threads), &o, |b, o| {
+            b.iter(|| black_box(find_grasps_3d(&ell, o).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
