@@ -91,6 +91,18 @@ pub enum GraspError {
     /// The object has no piece, or pieces of mixed kinds.
     #[error("invalid object: {0}")]
     InvalidObject(String),
+    /// A contact (point and normal) given as plain data is malformed.
+    #[error("invalid contact: {0}")]
+    InvalidContact(String),
+    /// A gripper parameter is out of range.
+    #[error("invalid gripper: {0}")]
+    InvalidGripper(String),
+    /// A triangle mesh given for an interference check is malformed.
+    #[error("invalid mesh: {0}")]
+    InvalidMesh(String),
+    /// The conic solver did not reach an answer (never reported as a verdict).
+    #[error("the conic solver failed: {0}")]
+    SolverFailed(String),
 }
 
 /// Result alias of the core crate.

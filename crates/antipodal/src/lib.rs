@@ -30,3 +30,4 @@ pub mod planar;
 pub mod regions;
 pub mod subdivision;
 pub mod trust;
+pub mod wrench;
