@@ -20,14 +20,18 @@ pub mod interval;
 
 pub use bspline::{BSplineCurve, Segment};
 pub use error::{GraspError, Result};
+pub mod collision;
 pub mod energy;
 pub mod families;
 pub mod force_closure;
 pub mod grasps2d;
+pub mod gripper;
 pub mod multistart;
 pub mod pair_system;
 pub mod planar;
+pub mod ranking;
 pub mod regions;
 pub mod subdivision;
+pub mod tessellation;
 pub mod trust;
 pub mod wrench;
