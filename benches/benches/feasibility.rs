@@ -1,0 +1,226 @@
+//! Criterion benchmarks of the feasibility layer (issue 5): clarabel certificates per second
+//! (2-D point contacts, 3-D soft fingers) against the core's chord-in-cones test, interference
+//! checks against a brute-force point-to-edge loop, and the full pipeline (find, check, certify,
+//! rank) on the paper's Example 1 against the search alone — every baseline in the same run.
+use std::hint::black_box;
+
+use antipodal::collision::{check_grasp_2d, Obstacle2};
+use antipodal::force_closure::force_closure;
+use antipodal::grasps2d::{find_grasps, FindOptions};
+use antipodal::gripper::Gripper;
+use antipodal::planar::PlanarObject;
+use antipodal::ranking::{plan_grasps, RankOptions};
+use antipodal::tessellation::Tessellate;
+use antipodal::wrench::{certify_2d, certify_soft_3d, margin_2d, Contact2, Contact3};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use nalgebra::{Vector2, Vector3};
+
+fn example1() -> PlanarObject {
+    let pts = [
+        (-0.3845, 0.3564),
+        (0.0444, 0.9921),
+        (0.2051, 0.4734),
+        (0.9340, 0.1131),
+        (0.2584, -0.3308),
+        (-0.1699, -1.1929),
+        (-0.1800, -0.2975),
+        (-0.9086, -0.0149),
+    ];
+    PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
+}
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+}
+
+const N: usize = 256;
+
+fn configs_2d(obj: &PlanarObject) -> Vec<[Contact2; 2]> {
+    let mut r = Lcg(7);
+    let hi = obj.piece(0).domain().1;
+    (0..N)
+        .map(|_| {
+            let (u1, u2) = (r.next() * hi, r.next() * hi);
+            [u1, u2].map(|u| Contact2 {
+                point: obj.piece(0).eval(u),
+                normal: obj.normal(0, u),
+            })
+        })
+        .collect()
+}
+
+fn configs_3d() -> Vec<[Contact3; 2]> {
+    let mut r = Lcg(11);
+    let mut v = || Vector3::new(r.next() - 0.5, r.next() - 0.5, r.next() - 0.5);
+    (0..N)
+        .map(|_| {
+            let (x1, x2) = (v(), v() + Vector3::new(0.0, 0.0, 1.0));
+            let d = (x1 - x2).normalize();
+            let n1 = (d + v() * 0.8).normalize();
+            let n2 = (-d + v() * 0.8).normalize();
+            [
+                Contact3 {
+                    point: x1,
+                    normal: n1,
+                },
+                Contact3 {
+                    point: x2,
+                    normal: n2,
+                },
+            ]
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let obj = example1();
+    let l = obj.scale();
+    let mu = 0.3;
+    let c2 = configs_2d(&obj);
+    let c3 = configs_3d();
+
+    let mut g = c.benchmark_group("certificates");
+    g.throughput(Throughput::Elements(N as u64));
+    g.bench_function("chord_test_2d_baseline", |b| {
+        b.iter(|| {
+            c2.iter()
+                .filter(|c| {
+                    force_closure(&c[0].point, &c[1].point, &c[0].normal, &c[1].normal, mu)
+                        .is_some()
+                })
+                .count()
+        })
+    });
+    g.bench_function("socp_2d", |b| {
+        b.iter(|| {
+            c2.iter()
+                .filter(|c| certify_2d(black_box(c), mu, l).unwrap().force_closure)
+                .count()
+        })
+    });
+    g.bench_function("margin_2d_exact", |b| {
+        b.iter(|| {
+            c2.iter()
+                .map(|c| margin_2d(black_box(c), mu, l, &Vector2::zeros()).unwrap())
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("chord_test_3d_baseline", |b| {
+        b.iter(|| {
+            c3.iter()
+                .filter(|c| {
+                    force_closure(&c[0].point, &c[1].point, &c[0].normal, &c[1].normal, mu)
+                        .is_some()
+                })
+                .count()
+        })
+    });
+    g.bench_function("socp_soft_3d", |b| {
+        b.iter(|| {
+            c3.iter()
+                .filter(|c| {
+                    certify_soft_3d(black_box(c), mu, 0.05, 1.0)
+                        .unwrap()
+                        .force_closure
+                })
+                .count()
+        })
+    });
+    g.finish();
+
+    // interference at every critical point of Example 1
+    let res = find_grasps(&obj, &FindOptions::new(mu)).unwrap();
+    let grasps: Vec<[Contact2; 2]> = res
+        .critical_points
+        .iter()
+        .map(|c| {
+            [0, 1].map(|k| Contact2 {
+                point: c.points[k],
+                normal: c.normals[k],
+            })
+        })
+        .collect();
+    let gripper = Gripper::round(0.0, 10.0, 0.02, 0.3);
+    let tol = gripper.tolerance_for(l);
+    let poly = obj.tessellate(0.25 * tol).unwrap();
+    let obs = Obstacle2::new(&poly).unwrap();
+    let mut g = c.benchmark_group("interference");
+    g.throughput(Throughput::Elements(grasps.len() as u64));
+    g.bench_function("parry_check_2d", |b| {
+        b.iter(|| {
+            grasps
+                .iter()
+                .filter(|c| {
+                    check_grasp_2d(&obs, black_box(c), &gripper, tol)
+                        .unwrap()
+                        .collision_free
+                })
+                .count()
+        })
+    });
+    // baseline: the distance of both tip centres to every polygon edge, by a plain loop
+    let v = &poly.vertices;
+    g.bench_function("brute_force_tip_distance_baseline", |b| {
+        b.iter(|| {
+            grasps
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|k| {
+                            let q = k.point + k.normal * 0.02;
+                            (0..v.len())
+                                .map(|i| {
+                                    let (a, e) = (v[i], v[(i + 1) % v.len()]);
+                                    let ab = e - a;
+                                    let t = ((q - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+                                    (q - a - ab * t).norm()
+                                })
+                                .fold(f64::INFINITY, f64::min)
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("tessellate_example1", |b| {
+        b.iter(|| {
+            obj.tessellate(black_box(0.25 * tol))
+                .unwrap()
+                .vertices
+                .len()
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("pipeline_example1");
+    let one = FindOptions {
+        threads: Some(1),
+        ..FindOptions::new(mu)
+    };
+    g.bench_function("find_grasps_baseline_1_thread", |b| {
+        b.iter(|| {
+            find_grasps(black_box(&obj), &one)
+                .unwrap()
+                .critical_points
+                .len()
+        })
+    });
+    g.bench_function("plan_grasps_1_thread", |b| {
+        b.iter(|| {
+            plan_grasps(black_box(&obj), &one, &gripper, &RankOptions::default())
+                .unwrap()
+                .len()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
