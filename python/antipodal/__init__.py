@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ._curve import BSplineCurve
 from ._native import AntipodalError, __version__
+from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, trust
@@ -27,14 +28,20 @@ __all__ = [
     "Family",
     "FormatError",
     "GraspResult",
+    "Gripper",
+    "Plan",
+    "PlannedGrasp",
     "TrustResult",
     "__version__",
+    "certify",
     "dumps",
     "example_path",
     "find_grasps",
     "load",
     "loads",
+    "margin",
     "parse",
+    "plan_grasps",
     "save",
     "to_spec",
     "trust",

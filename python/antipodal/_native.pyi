@@ -94,3 +94,76 @@ def trust_2d(
     way, evaluations: int, elapsed_s: float}.
     """
     ...
+
+# --- feasibility (issue 5): gripper, interference, certificates, ranking -------------------------
+
+def plan_grasps_2d(
+    pieces: Sequence[BSplineCurve],
+    mu: float,
+    *,
+    kappa: float = 1.0,
+    threads: Optional[int] = None,
+    rank: str = "margin",
+    min_opening: float = 0.0,
+    max_opening: float = ...,
+    tip: str = "round",
+    radius: float = 0.01,
+    width: float = 0.02,
+    thickness: float = 0.01,
+    finger_length: float = 0.0,
+    body_width: Optional[float] = None,
+    approach: Optional[Sequence[float]] = None,
+    cone_half_angle: Optional[float] = None,
+    tolerance: Optional[float] = None,
+    torque_scale: Optional[float] = None,
+    origin: Optional[Sequence[float]] = None,
+    feasible_first: bool = True,
+) -> dict[str, Any]:
+    """find_grasps_2d, then every critical point checked, certified and ranked.
+
+    Returns {result: the dict of find_grasps_2d, planned: list (rank order) of dicts with keys
+      index, feasible, opening_ok, collision_free, clearance, tip_clearance [2],
+      body_clearance [2] (None without body), finger_gap, blocked_by [str], margin,
+      certificate {force_closure, slack, rank_sigma, iterations, witness}, stability, stable,
+      fingers [2] of {contact, normal, tip_center, axis, body_start, body_length, body_width};
+      tolerance, error_bound, torque_scale, origin, elapsed_s}.
+    """
+    ...
+
+def certify_2d(
+    points: Sequence[Sequence[float]], normals: Sequence[Sequence[float]], mu: float, torque_scale: float = 1.0
+) -> dict[str, Any]:
+    """Clarabel force-closure certificate of two planar point contacts with friction:
+    {force_closure, slack, rank_sigma, iterations, witness}."""
+    ...
+
+def certify_soft_3d(
+    points: Sequence[Sequence[float]],
+    normals: Sequence[Sequence[float]],
+    mu: float,
+    gamma: float,
+    torque_scale: float = 1.0,
+) -> dict[str, Any]:
+    """Clarabel force-closure certificate of two 3-D soft fingers (|tau_n| <= gamma f_n)."""
+    ...
+
+def margin_2d(
+    points: Sequence[Sequence[float]],
+    normals: Sequence[Sequence[float]],
+    mu: float,
+    torque_scale: float = 1.0,
+    origin: Sequence[float] = ...,
+) -> float:
+    """Exact radius of the largest ball of scaled wrenches (f, tau/l) resisted with f_n <= 1."""
+    ...
+
+def margin_soft_3d(
+    points: Sequence[Sequence[float]],
+    normals: Sequence[Sequence[float]],
+    mu: float,
+    gamma: float,
+    torque_scale: float = 1.0,
+    origin: Sequence[float] = ...,
+) -> float:
+    """Cross-polytope margin of two soft fingers (the inscribed ball is between r/sqrt(6) and r)."""
+    ...

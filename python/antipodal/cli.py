@@ -2,6 +2,7 @@
 
     antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
                      [--max-width W] [--json] [--plot OUT.png]
+                     [--gripper-width MIN MAX] [--finger-radius R] [--finger-length L] [--rank KEYS]
     antipodal example [--out DIR]
     antipodal tactile-demo ...
 
@@ -95,6 +96,10 @@ def build_parser() -> argparse.ArgumentParser:
     _solver_options(g)
     g.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     g.add_argument("--plot", metavar="OUT.png", type=Path, help="also draw the object with its grasps")
+    g.add_argument("--gripper-width", nargs=2, type=_nonneg, metavar=("MIN", "MAX"), help="gripper opening range")
+    g.add_argument("--finger-radius", type=_positive, metavar="R", help="round fingertip radius (plans the grasps)")
+    g.add_argument("--finger-length", type=_nonneg, metavar="L", help="finger body length (default 4 R)")
+    g.add_argument("--rank", default=None, metavar="KEYS", help="rank by margin|min_friction|width|energy|stability")
 
     e = sub.add_parser("example", help="the paper's Example 1: table and figures")
     e.add_argument("--out", metavar="DIR", type=Path, default=Path("antipodal-example"), help="figure directory")
@@ -193,6 +198,10 @@ def _solve(obj: Object2D, args: argparse.Namespace) -> GraspResult:
 
 def _cmd_grasps(args: argparse.Namespace) -> int:
     obj = load(args.object)
+    if args.gripper_width is not None or args.finger_radius is not None or args.rank is not None:
+        from .feasibility import run_plan
+
+        return run_plan(obj, args)
     t0 = time.perf_counter()
     res = _solve(obj, args)
     elapsed = time.perf_counter() - t0

@@ -324,7 +324,7 @@ fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
-fn result_dict<'py>(
+pub(crate) fn result_dict<'py>(
     py: Python<'py>,
     r: &GraspResult,
     elapsed: f64,

@@ -3,6 +3,7 @@
 use pyo3::prelude::*;
 
 mod curve;
+mod feasibility;
 mod tactile;
 
 // Base class of every error raised by the native module; a subclass of `ValueError`.
@@ -19,5 +20,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("AntipodalError", m.py().get_type::<AntipodalError>())?;
     curve::register(m)?;
     tactile::register(m)?;
+    feasibility::register(m)?;
     Ok(())
 }
