@@ -421,7 +421,8 @@ def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
         if not g.force_closure or (feasible_only and not g.feasible):
             continue
         color = "tab:green" if g.feasible else "tab:red"
-        alpha = 0.45 if g.feasible else 0.25
+        alpha = 0.35 if g.feasible else 0.5
+        style = {"facecolor": color, "edgecolor": color, "alpha": alpha, "lw": 0.8, "zorder": 4}
         for f in g.fingers:
             n = np.asarray(f["normal"], dtype=float)
             t = np.array([-n[1], n[0]])
@@ -429,17 +430,17 @@ def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
             b = np.array([-a[1], a[0]])
             c = np.asarray(f["tip_center"], dtype=float)
             if plan.gripper.box is None:
-                ax.add_patch(Circle(tuple(c), float(plan.gripper.radius), color=color, alpha=alpha, lw=0))  # type: ignore[arg-type]
+                ax.add_patch(Circle(tuple(c), float(plan.gripper.radius), **style))  # type: ignore[arg-type]
             else:
                 w, th = plan.gripper.box
                 corners = [c + s * 0.5 * th * n + q * 0.5 * w * t for s, q in ((-1, -1), (-1, 1), (1, 1), (1, -1))]
-                ax.add_patch(Polygon(np.array(corners), closed=True, color=color, alpha=alpha, lw=0))
+                ax.add_patch(Polygon(np.array(corners), closed=True, **style))
             length = float(f["body_length"])
             if length > 0:
                 s = np.asarray(f["body_start"], dtype=float)
                 hw = 0.5 * float(f["body_width"])
                 body = [s - hw * b, s + hw * b, s + length * a + hw * b, s + length * a - hw * b]
-                ax.add_patch(Polygon(np.array(body), closed=True, color=color, alpha=alpha * 0.7, lw=0))
+                ax.add_patch(Polygon(np.array(body), closed=True, **style))
 
 
 def save_plan_figure(obj: Any, plan: Plan, path: Any) -> Any:

@@ -16,7 +16,9 @@ use crate::to_py_err;
 
 fn object(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
     match pieces.len() {
-        0 => Err(to_py_err(GraspError::InvalidObject("no curve given".into()))),
+        0 => Err(to_py_err(GraspError::InvalidObject(
+            "no curve given".into(),
+        ))),
         1 => Ok(pieces[0].obj.clone()),
         _ => {
             let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
@@ -103,7 +105,11 @@ fn cert_dict<'py>(py: Python<'py>, c: &Certificate) -> PyResult<Bound<'py, PyDic
     Ok(d)
 }
 
-fn planned_dict<'py>(py: Python<'py>, g: &PlannedGrasp, grip: &Gripper) -> PyResult<Bound<'py, PyDict>> {
+fn planned_dict<'py>(
+    py: Python<'py>,
+    g: &PlannedGrasp,
+    grip: &Gripper,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let i = &g.interference;
     d.set_item("index", g.index)?;
@@ -111,12 +117,21 @@ fn planned_dict<'py>(py: Python<'py>, g: &PlannedGrasp, grip: &Gripper) -> PyRes
     d.set_item("opening_ok", g.opening_ok)?;
     d.set_item("collision_free", i.collision_free)?;
     d.set_item("clearance", i.clearance)?;
-    d.set_item("tip_clearance", i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>())?;
-    d.set_item("body_clearance", i.fingers.iter().map(|f| f.body).collect::<Vec<_>>())?;
+    d.set_item(
+        "tip_clearance",
+        i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "body_clearance",
+        i.fingers.iter().map(|f| f.body).collect::<Vec<_>>(),
+    )?;
     d.set_item("finger_gap", i.finger_gap)?;
     d.set_item(
         "blocked_by",
-        i.blocked_by.iter().map(Blocker::describe).collect::<Vec<_>>(),
+        i.blocked_by
+            .iter()
+            .map(Blocker::describe)
+            .collect::<Vec<_>>(),
     )?;
     d.set_item("margin", g.margin)?;
     d.set_item("certificate", cert_dict(py, &g.certificate)?)?;

@@ -337,9 +337,9 @@ fn key_value(g: &PlannedGrasp, c: Criterion) -> f64 {
 /// Sorts and filters planned grasps (module docs). NaN keys go last.
 pub fn rank(mut grasps: Vec<PlannedGrasp>, opts: &RankOptions) -> Vec<PlannedGrasp> {
     grasps.retain(|g| {
-        !(opts.filter_opening && !g.opening_ok
-            || opts.filter_interference && !g.interference.collision_free
-            || opts.filter_force_closure && !g.certificate.force_closure)
+        (g.opening_ok || !opts.filter_opening)
+            && (g.interference.collision_free || !opts.filter_interference)
+            && (g.certificate.force_closure || !opts.filter_force_closure)
     });
     grasps.sort_by(|a, b| {
         use std::cmp::Ordering;
