@@ -19,7 +19,7 @@ from ._native import AntipodalError, __version__
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
-from .solve import find_grasps, trust
+from .solve import find_grasps, multistart, trust
 
 __all__ = [
     "AntipodalError",
@@ -40,6 +40,7 @@ __all__ = [
     "load",
     "loads",
     "margin",
+    "multistart",
     "parse",
     "plan_grasps",
     "save",

@@ -218,13 +218,14 @@ impl GraspResult {
     }
 }
 
-/// One segment pair of the contact space.
+/// One segment pair of the contact space: segment `i` of piece `k1` for finger 1, segment `j` of
+/// piece `k2` for finger 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Pair {
-    k1: usize,
-    i: usize,
-    k2: usize,
-    j: usize,
+pub(crate) struct Pair {
+    pub k1: usize,
+    pub i: usize,
+    pub k2: usize,
+    pub j: usize,
 }
 
 /// Everything one pair's subdivision produced, in global parameters.
@@ -237,7 +238,7 @@ struct PairOutput {
 }
 
 /// The segment pairs `(k1, i) ≥ (k2, j)` of an object.
-fn pairs(obj: &PlanarObject) -> Vec<Pair> {
+pub(crate) fn pairs(obj: &PlanarObject) -> Vec<Pair> {
     let mut out = Vec::new();
     for k1 in 0..obj.pieces().len() {
         for i in 0..obj.piece(k1).n_segments() {
@@ -315,7 +316,9 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
         boxes: sub.boxes,
         ..Default::default()
     };
-    let tol = 1e-12;
+    // A root on a cell's edge is polished to within its conditioning (≈ 1e-12 for near-circles)
+    // and may land a hair outside; its twin in the neighbouring cell is merged with it later.
+    let tol = 1e-9;
     for r in &sub.roots {
         if r.s < -tol || r.s > 1.0 + tol || r.t < -tol || r.t > 1.0 + tol {
             continue; // the root of the polynomial extension lies outside this pair
@@ -338,6 +341,20 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
     out
 }
 
+/// Whether two configurations in the reporting convention are the same critical point (within
+/// `1e-7` in each parameter, along the circle for a closed curve), also with the fingers swapped:
+/// near the seam of a closed curve one grasp can be written `(n − ε, v − ε)` or `(v, 0)`.
+pub(crate) fn same_config(
+    obj: &PlanarObject,
+    a: &(usize, f64, usize, f64),
+    b: &(usize, f64, usize, f64),
+) -> bool {
+    let close = |k: usize, x: f64, y: f64| obj.piece(k).param_distance(x, y) < 1e-7;
+    let direct = a.0 == b.0 && a.2 == b.2 && close(a.0, a.1, b.1) && close(a.2, a.3, b.3);
+    let swapped = a.0 == b.2 && a.2 == b.0 && close(a.0, a.1, b.3) && close(a.2, a.3, b.1);
+    direct || swapped
+}
+
 /// Puts a configuration in the reporting convention: parameters wrapped into the domain and
 /// `(piece1, u1) > (piece2, u2)`.
 pub(crate) fn normalize(
@@ -350,7 +367,7 @@ pub(crate) fn normalize(
     let w = |k: usize, u: f64| {
         let c = obj.piece(k);
         let v = c.wrap(u);
-        if c.is_closed() && (c.domain().1 - v).abs() < 1e-12 {
+        if c.is_closed() && (c.domain().1 - v).abs() < 1e-9 {
             0.0
         } else {
             v
@@ -488,20 +505,18 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         singular.extend(o.singular);
         for (k1, u1, k2, u2) in o.roots {
             let r = normalize(obj, k1, u1, k2, u2);
-            let dup = roots.iter().any(|q| {
-                q.0 == r.0
-                    && q.2 == r.2
-                    && obj.piece(r.0).param_distance(q.1, r.1) < 1e-7
-                    && obj.piece(r.2).param_distance(q.3, r.3) < 1e-7
-            });
-            if !dup {
+            if !roots.iter().any(|q| same_config(obj, q, &r)) {
                 roots.push(r);
             }
         }
     }
+    // Both fingers on one point (open pieces that meet end to end) is the diagonal, not a grasp.
+    let coincident = 1e-9 * obj.scale();
+    let apart = |c: &CriticalPoint| c.width > coincident;
     let mut points: Vec<CriticalPoint> = roots
         .iter()
         .map(|&(k1, u1, k2, u2)| classify(obj, k1, u1, k2, u2, opts, true))
+        .filter(apart)
         .collect();
 
     let traced = trace_families(obj, &singular, opts);
@@ -509,12 +524,14 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     for &(k1, u1, k2, u2) in &traced.degenerate_points {
         let r = normalize(obj, k1, u1, k2, u2);
         let dup = points.iter().any(|c| {
-            c.pieces == [r.0, r.2]
-                && obj.piece(r.0).param_distance(c.params[0], r.1) < 1e-7
-                && obj.piece(r.2).param_distance(c.params[1], r.3) < 1e-7
+            same_config(
+                obj,
+                &(c.pieces[0], c.params[0], c.pieces[1], c.params[1]),
+                &r,
+            )
         });
-        if !dup {
-            let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);
+        let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);
+        if !dup && apart(&cp) {
             cp.kind = Kind::Degenerate;
             points.push(cp);
         }
