@@ -24,6 +24,11 @@ __all__ = [
     "TactileDecoder",
     "TactileSensorArray",
     "tactile_monte_carlo",
+    "plan_grasps_2d",
+    "certify_2d",
+    "certify_soft_3d",
+    "margin_2d",
+    "margin_soft_3d",
 ]
 
 __version__: str
