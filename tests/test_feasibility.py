@@ -165,6 +165,7 @@ def test_cli_plan_json_table_and_figure(tmp_path: Path, example_path: Path, resu
         (["--finger-radius", "0.02", "--gripper-width", "2", "1"], "below MIN"),
         (["--finger-radius", "0.02", "--rank", "bogus"], "unknown criterion"),
         (["--finger-radius", "-1"], "finite number > 0"),
+        (["--finger-radius", "0.02", "--max-width", "1"], "--gripper-width MIN MAX"),
     ],
 )
 def test_cli_plan_errors(tmp_path: Path, args: list[str], match: str) -> None:

@@ -471,6 +471,8 @@ def run_plan(obj: Any, args: Any) -> int:
 
     if args.finger_radius is None:
         raise UserError("--gripper-width and --rank need --finger-radius R (the fingertip radius)")
+    if args.min_width is not None or args.max_width is not None:
+        raise UserError("with a gripper, give its opening as --gripper-width MIN MAX, not --min-width/--max-width")
     lo, hi = (0.0, math.inf) if args.gripper_width is None else args.gripper_width
     if hi < lo:
         raise UserError(f"--gripper-width: MAX ({hi}) is below MIN ({lo})")
