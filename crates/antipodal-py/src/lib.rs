@@ -3,6 +3,7 @@
 use pyo3::prelude::*;
 
 mod curve;
+mod feasibility;
 mod surface;
 mod tactile;
 
@@ -21,5 +22,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     curve::register(m)?;
     tactile::register(m)?;
     surface::register(m)?;
+    feasibility::register(m)?;
     Ok(())
 }
