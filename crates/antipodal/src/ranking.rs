@@ -115,6 +115,8 @@ pub struct RankOptions {
     pub torque_scale: Option<f64>,
     /// Torque reference of the margin; `None`: the object's area centroid.
     pub origin: Option<Vector2<f64>>,
+    /// Torque reference of a 3-D margin ([`crate::planning3d`]); `None`: the volume centroid.
+    pub origin_3d: Option<nalgebra::Vector3<f64>>,
 }
 
 impl Default for RankOptions {
@@ -130,6 +132,7 @@ impl Default for RankOptions {
             filter_force_closure: false,
             torque_scale: None,
             origin: None,
+            origin_3d: None,
         }
     }
 }
@@ -323,31 +326,65 @@ pub fn plan_one(
     })
 }
 
-fn key_value(g: &PlannedGrasp, c: Criterion) -> f64 {
-    match c {
-        Criterion::Margin => g.margin,
-        Criterion::MinFriction => g.critical.min_friction,
-        Criterion::Width => g.critical.width,
-        Criterion::Energy => g.critical.energy,
-        Criterion::Stability => g.stability,
-        Criterion::Clearance => g.interference.clearance,
+/// What [`rank`] needs of a planned grasp, 2-D or 3-D: its criteria, its verdicts and the
+/// critical point's index (the final tie-break).
+pub trait Rankable {
+    /// The value of a criterion (NaN when undefined).
+    fn key_value(&self, c: Criterion) -> f64;
+    /// Feasible (force closure, within the opening, collision free, not excluded).
+    fn is_feasible(&self) -> bool;
+    /// Within the jaws' opening.
+    fn within_opening(&self) -> bool;
+    /// Collision free.
+    fn is_collision_free(&self) -> bool;
+    /// Certified force closure.
+    fn is_force_closure(&self) -> bool;
+    /// The critical point's index.
+    fn index(&self) -> usize;
+}
+
+impl Rankable for PlannedGrasp {
+    fn key_value(&self, c: Criterion) -> f64 {
+        match c {
+            Criterion::Margin => self.margin,
+            Criterion::MinFriction => self.critical.min_friction,
+            Criterion::Width => self.critical.width,
+            Criterion::Energy => self.critical.energy,
+            Criterion::Stability => self.stability,
+            Criterion::Clearance => self.interference.clearance,
+        }
+    }
+    fn is_feasible(&self) -> bool {
+        self.feasible
+    }
+    fn within_opening(&self) -> bool {
+        self.opening_ok
+    }
+    fn is_collision_free(&self) -> bool {
+        self.interference.collision_free
+    }
+    fn is_force_closure(&self) -> bool {
+        self.certificate.force_closure
+    }
+    fn index(&self) -> usize {
+        self.index
     }
 }
 
 /// Sorts and filters planned grasps (module docs). NaN keys go last.
-pub fn rank(mut grasps: Vec<PlannedGrasp>, opts: &RankOptions) -> Vec<PlannedGrasp> {
+pub fn rank<G: Rankable>(mut grasps: Vec<G>, opts: &RankOptions) -> Vec<G> {
     grasps.retain(|g| {
-        (g.opening_ok || !opts.filter_opening)
-            && (g.interference.collision_free || !opts.filter_interference)
-            && (g.certificate.force_closure || !opts.filter_force_closure)
+        (g.within_opening() || !opts.filter_opening)
+            && (g.is_collision_free() || !opts.filter_interference)
+            && (g.is_force_closure() || !opts.filter_force_closure)
     });
     grasps.sort_by(|a, b| {
         use std::cmp::Ordering;
-        if opts.feasible_first && a.feasible != b.feasible {
-            return b.feasible.cmp(&a.feasible);
+        if opts.feasible_first && a.is_feasible() != b.is_feasible() {
+            return b.is_feasible().cmp(&a.is_feasible());
         }
         for k in &opts.keys {
-            let (x, y) = (key_value(a, k.criterion), key_value(b, k.criterion));
+            let (x, y) = (a.key_value(k.criterion), b.key_value(k.criterion));
             let o = match (x.is_nan(), y.is_nan()) {
                 (true, true) => Ordering::Equal,
                 (true, false) => Ordering::Greater,
@@ -365,7 +402,7 @@ pub fn rank(mut grasps: Vec<PlannedGrasp>, opts: &RankOptions) -> Vec<PlannedGra
                 return o;
             }
         }
-        a.index.cmp(&b.index)
+        a.index().cmp(&b.index())
     });
     grasps
 }

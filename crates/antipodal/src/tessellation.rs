@@ -179,6 +179,58 @@ impl TriangleMesh {
     }
 }
 
+impl TriangleMesh {
+    /// The signed volume `⅙ Σ a · (b × c)` (positive for a closed outward-oriented mesh).
+    pub fn signed_volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+                a.dot(&b.cross(&c))
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+
+    /// The centroid of the solid a closed mesh bounds (tetrahedra from the origin).
+    pub fn centroid(&self) -> Vector3<f64> {
+        let mut m = Vector3::zeros();
+        let mut v = 0.0;
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            let w = a.dot(&b.cross(&c)) / 6.0;
+            v += w;
+            m += (a + b + c) * (w / 4.0);
+        }
+        m / v
+    }
+
+    /// Checks that the mesh is closed and consistently oriented: every directed edge appears
+    /// exactly once and its reverse exactly once. Names the first edge that does not.
+    pub fn check_closed(&self) -> Result<()> {
+        use std::collections::HashMap;
+        let mut count: HashMap<(u32, u32), i32> = HashMap::new();
+        for t in &self.triangles {
+            for k in 0..3 {
+                *count.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        let mut keys: Vec<_> = count.keys().copied().collect();
+        keys.sort_unstable();
+        for (a, b) in keys {
+            let f = count[&(a, b)];
+            let r = count.get(&(b, a)).copied().unwrap_or(0);
+            if f != 1 || r != 1 {
+                return Err(GraspError::InvalidMesh(format!(
+                    "edge ({a}, {b}) is used {f} time(s) and its reverse {r}: the mesh is not \
+                     closed and consistently oriented"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

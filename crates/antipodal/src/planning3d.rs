@@ -1,0 +1,312 @@
+//! Executable grasps on 3-D objects (issue 5 for spherical products and superquadrics): find
+//! every critical pair ([`find_grasps_3d`]), place the gripper's fingers, check them against a
+//! tessellation with a proven error bound ([`crate::collision::check_grasp_3d`]), certify soft-
+//! finger force closure and compute the wrench margin ([`crate::wrench::certify_soft_3d`],
+//! [`crate::wrench::margin_soft_3d`]), and rank with the criteria of [`crate::ranking`].
+//!
+//! # Torque reference and scale
+//! The margin's torques are taken about the solid's **volume centroid** `o`
+//! ([`VolumeCentroid`]) unless [`RankOptions::origin_3d`] is given, and divided by the torque
+//! scale `ℓ`: [`RankOptions::torque_scale`], or by default the object's radius about `o`,
+//! `ℓ = max_v |v − o|` over the mesh vertices (which lie on the surface), so that a scaled torque
+//! is the force that would produce it at the object's farthest point.
+//!
+//! # Stability
+//! As in 2-D (paper Sec. III), a squeezing grasp is stable when it is a local minimum of `E` and
+//! an expanding one when it is a local maximum: the stability margin is `λ_min(σ H)`, `H` the
+//! 4×4 Hessian of `E` in the contacts' chart coordinates, `σ = ±1` the grasp sense; NaN when `H`
+//! does not exist (a pole of a non-elliptic section, a superquadric's symmetry plane) or the
+//! sense is undefined. Chart coordinates are not orthonormal, so only its sign is intrinsic: its
+//! size orders grasps of one object.
+//!
+//! # Feasibility and order
+//! A grasp is feasible when the clarabel certificate says force closure, its width is within the
+//! jaws' opening and the fingers are collision free. [`rank`] orders them (feasible first, then
+//! the keys, ties by the critical point's index), so the output never depends on the number of
+//! threads.
+use nalgebra::{Matrix4, Vector3};
+use rayon::prelude::*;
+
+use crate::collision::{check_grasp_3d, Interference, Obstacle3};
+use crate::error::{check_gamma, check_mu, GraspError, Result};
+use crate::force_closure::GraspSense;
+use crate::grasps2d::{with_threads, Kind};
+use crate::grasps3d::{find_grasps_3d, CriticalPoint3, FindOptions3, GraspResult3};
+use crate::gripper::Gripper;
+use crate::ranking::{rank, Criterion, RankOptions, Rankable};
+use crate::spherical_product::SphericalProduct;
+use crate::superquadric::Superquadric;
+use crate::surface::Surface;
+use crate::tessellation::{Tessellate, TriangleMesh};
+use crate::wrench::{certify_soft_3d, margin_soft_3d, Certificate, Contact3};
+
+/// 6-point Gauss–Legendre on `[0, 1]`: exact for polynomials of degree ≤ 11.
+const GAUSS6: [(f64, f64); 6] = [
+    (0.033_765_242_898_423_99, 0.085_662_246_189_585_17),
+    (0.169_395_306_766_867_74, 0.180_380_786_524_069_3),
+    (0.380_690_406_958_401_5, 0.233_956_967_286_345_52),
+    (0.619_309_593_041_598_5, 0.233_956_967_286_345_52),
+    (0.830_604_693_233_132_3, 0.180_380_786_524_069_3),
+    (0.966_234_757_101_576, 0.085_662_246_189_585_17),
+];
+
+/// Solids with a known centroid.
+pub trait VolumeCentroid {
+    /// The centroid of the solid the surface bounds.
+    fn volume_centroid(&self) -> Vector3<f64>;
+}
+
+impl VolumeCentroid for SphericalProduct {
+    /// Exact, by the divergence theorem on the separable integrands: with
+    /// `s_u × s_v = (−f1 f2' g2', f1 f2' g1', f1 f1' (g × g'))` and `σ` the orientation sign,
+    /// `V = (σ/3) ∫(g × g') dv ∫ f1 (f1' f2 − f1 f2') du` and the moments
+    /// `∫x dV = −(σ/2) ∫ f1³ f2' du ∫ g1² g2' dv`, `∫y dV = (σ/2) ∫ f1³ f2' du ∫ g2² g1' dv`,
+    /// `∫z dV = (σ/2) ∫ f2² f1 f1' du ∫ (g × g') dv`. The profile integrands have degree ≤ 11,
+    /// the section ones ≤ 8, so 6-point Gauss–Legendre per segment is exact.
+    fn volume_centroid(&self) -> Vector3<f64> {
+        let (mut jv, mut j3, mut jz) = (0.0, 0.0, 0.0);
+        for seg in self.profile().segments() {
+            for &(t, w) in &GAUSS6 {
+                let (f, d) = (seg.eval(t), seg.d1(t));
+                jv += w * f.x * (d.x * f.y - f.x * d.y);
+                j3 += w * f.x.powi(3) * d.y;
+                jz += w * f.y * f.y * f.x * d.x;
+            }
+        }
+        let (mut ig, mut ix, mut iy) = (0.0, 0.0, 0.0);
+        for seg in self.section().segments() {
+            for &(t, w) in &GAUSS6 {
+                let (g, d) = (seg.eval(t), seg.d1(t));
+                ig += w * (g.x * d.y - g.y * d.x);
+                ix += w * g.x * g.x * d.y;
+                iy += w * g.y * g.y * d.x;
+            }
+        }
+        let signed = ig * jv / 3.0;
+        let sigma = signed.signum();
+        let v = signed.abs();
+        Vector3::new(-0.5 * j3 * ix, 0.5 * j3 * iy, 0.5 * jz * ig) * (sigma / v)
+    }
+}
+
+impl VolumeCentroid for Superquadric {
+    /// The origin: the solid is symmetric in all three coordinate planes.
+    fn volume_centroid(&self) -> Vector3<f64> {
+        Vector3::zeros()
+    }
+}
+
+/// A 3-D critical pair with everything a planner needs to execute it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedGrasp3 {
+    /// Index of the critical point in [`GraspResult3::critical_points`].
+    pub index: usize,
+    /// The critical point.
+    pub critical: CriticalPoint3,
+    /// Within the gripper's opening range.
+    pub opening_ok: bool,
+    /// The interference check.
+    pub interference: Interference,
+    /// The soft-finger certificate at the search's μ and γ.
+    pub certificate: Certificate,
+    /// The cross-polytope wrench margin (0 when not force closure; module docs of
+    /// [`crate::wrench`]).
+    pub margin: f64,
+    /// `λ_min(σH)` (module docs); NaN without Hessian or sense.
+    pub stability: f64,
+    /// A squeezing local minimum or an expanding local maximum.
+    pub stable: bool,
+    /// Force closure, within the opening, collision free.
+    pub feasible: bool,
+}
+
+impl Rankable for PlannedGrasp3 {
+    fn key_value(&self, c: Criterion) -> f64 {
+        match c {
+            Criterion::Margin => self.margin,
+            Criterion::MinFriction => self.critical.min_friction,
+            Criterion::Width => self.critical.width,
+            Criterion::Energy => self.critical.energy,
+            Criterion::Stability => self.stability,
+            Criterion::Clearance => self.interference.clearance,
+        }
+    }
+    fn is_feasible(&self) -> bool {
+        self.feasible
+    }
+    fn within_opening(&self) -> bool {
+        self.opening_ok
+    }
+    fn is_collision_free(&self) -> bool {
+        self.interference.collision_free
+    }
+    fn is_force_closure(&self) -> bool {
+        self.certificate.force_closure
+    }
+    fn index(&self) -> usize {
+        self.index
+    }
+}
+
+/// The stability margin `λ_min(σH)` of a 3-D critical pair (module docs).
+pub fn stability_margin_3d(hessian: Option<&Matrix4<f64>>, sense: Option<GraspSense>) -> f64 {
+    let s = match sense {
+        Some(GraspSense::Squeezing) => 1.0,
+        Some(GraspSense::Expanding) => -1.0,
+        None => return f64::NAN,
+    };
+    let Some(h) = hessian else {
+        return f64::NAN;
+    };
+    let h = h * s;
+    let h = (h + h.transpose()) * 0.5;
+    h.symmetric_eigenvalues().min()
+}
+
+/// Everything the 3-D planner needs of an object, built once and shared by the workers.
+#[derive(Debug, Clone)]
+pub struct PlanContext3 {
+    /// The tessellated object.
+    pub obstacle: Obstacle3,
+    /// The tolerated penetration.
+    pub tolerance: f64,
+    /// The tessellation's proven error bound.
+    pub error_bound: f64,
+    /// Number of mesh triangles.
+    pub triangles: usize,
+    /// `ℓ` of the margin.
+    pub torque_scale: f64,
+    /// The torque reference.
+    pub origin: Vector3<f64>,
+}
+
+impl PlanContext3 {
+    /// Tessellates `obj` to a quarter of the gripper's tolerance (module docs for `o`, `ℓ`).
+    pub fn new<S>(obj: &S, gripper: &Gripper, opts: &RankOptions) -> Result<Self>
+    where
+        S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+    {
+        gripper.validate()?;
+        if opts.origin.is_some() {
+            return Err(GraspError::InvalidOption {
+                name: "origin",
+                reason: "a planar torque reference was given for a 3-D object: use origin_3d"
+                    .into(),
+            });
+        }
+        let tolerance = gripper.tolerance_for(obj.scale());
+        let mesh = obj.tessellate(0.25 * tolerance)?;
+        let origin = opts.origin_3d.unwrap_or_else(|| obj.volume_centroid());
+        if !origin.iter().all(|v| v.is_finite()) {
+            return Err(GraspError::InvalidOption {
+                name: "origin_3d",
+                reason: "the torque reference point has a non-finite coordinate".into(),
+            });
+        }
+        let radius = mesh
+            .vertices
+            .iter()
+            .map(|v| (v - origin).norm())
+            .fold(0.0, f64::max);
+        let torque_scale = opts.torque_scale.unwrap_or(radius);
+        if !(torque_scale.is_finite() && torque_scale > 0.0) {
+            return Err(GraspError::InvalidOption {
+                name: "torque_scale",
+                reason: format!("must be finite and > 0, got {torque_scale}"),
+            });
+        }
+        Ok(Self {
+            obstacle: Obstacle3::new(&mesh)?,
+            tolerance,
+            error_bound: mesh.error_bound,
+            triangles: mesh.triangles.len(),
+            torque_scale,
+            origin,
+        })
+    }
+}
+
+/// The two contacts of a critical pair.
+pub fn contacts_of(c: &CriticalPoint3) -> [Contact3; 2] {
+    [0, 1].map(|k| Contact3 {
+        point: c.points[k],
+        normal: c.normals[k],
+    })
+}
+
+/// Plans one critical pair: opening, interference, certificate, margin, stability.
+pub fn plan_one_3d(
+    ctx: &PlanContext3,
+    index: usize,
+    c: &CriticalPoint3,
+    mu: f64,
+    gamma: f64,
+    gripper: &Gripper,
+) -> Result<PlannedGrasp3> {
+    let contacts = contacts_of(c);
+    let interference = check_grasp_3d(&ctx.obstacle, &contacts, gripper, ctx.tolerance)?;
+    let certificate = certify_soft_3d(&contacts, mu, gamma, ctx.torque_scale)?;
+    let margin = margin_soft_3d(&contacts, mu, gamma, ctx.torque_scale, &ctx.origin)?;
+    let opening_ok = gripper.opening_ok(c.width);
+    let stability = stability_margin_3d(c.hessian.as_ref(), c.grasp);
+    let stable = matches!(
+        (c.grasp, c.kind),
+        (Some(GraspSense::Squeezing), Kind::Min) | (Some(GraspSense::Expanding), Kind::Max)
+    );
+    let feasible = certificate.force_closure && opening_ok && interference.collision_free;
+    Ok(PlannedGrasp3 {
+        index,
+        critical: c.clone(),
+        opening_ok,
+        interference,
+        certificate,
+        margin,
+        stability,
+        stable,
+        feasible,
+    })
+}
+
+/// Plans every critical pair of an existing 3-D search result in parallel (rayon, on `threads`
+/// workers or the global pool) and ranks them; also returns the context (tolerance, error
+/// bound, torque scale and reference).
+pub fn plan_result_3d<S>(
+    obj: &S,
+    res: &GraspResult3,
+    mu: f64,
+    gamma: f64,
+    gripper: &Gripper,
+    opts: &RankOptions,
+    threads: Option<usize>,
+) -> Result<(Vec<PlannedGrasp3>, PlanContext3)>
+where
+    S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+{
+    check_mu(mu)?;
+    check_gamma(gamma)?;
+    let ctx = PlanContext3::new(obj, gripper, opts)?;
+    let (planned, _) = with_threads(threads, || {
+        res.critical_points
+            .par_iter()
+            .enumerate()
+            .map(|(i, c)| plan_one_3d(&ctx, i, c, mu, gamma, gripper))
+            .collect::<Result<Vec<_>>>()
+    })?;
+    Ok((rank(planned?, opts), ctx))
+}
+
+/// The pipeline on a 3-D object: find every critical pair (the 3-D multistart), check, certify
+/// and rank them.
+pub fn plan_grasps_3d<S>(
+    obj: &S,
+    find: &FindOptions3,
+    gripper: &Gripper,
+    opts: &RankOptions,
+) -> Result<Vec<PlannedGrasp3>>
+where
+    S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+{
+    gripper.validate()?;
+    let res = find_grasps_3d(obj, find)?;
+    Ok(plan_result_3d(obj, &res, find.mu, find.gamma, gripper, opts, find.threads)?.0)
+}
