@@ -29,6 +29,7 @@ __all__ = [
     "find_grasps_3d",
     "poles",
     "plan_grasps_2d",
+    "plan_grasps_3d",
     "certify_2d",
     "certify_soft_3d",
     "margin_2d",
@@ -423,6 +424,41 @@ def plan_grasps_2d(
       certificate {force_closure, slack, rank_sigma, iterations, witness}, stability, stable,
       fingers [2] of {contact, normal, tip_center, axis, body_start, body_length, body_width};
       tolerance, error_bound, torque_scale, origin, elapsed_s}.
+    """
+    ...
+
+def plan_grasps_3d(
+    obj: Union[SphericalProduct, Superquadric],
+    mu: float,
+    *,
+    gamma: float = 0.1,
+    kappa: float = 1.0,
+    threads: Optional[int] = None,
+    seed: int = 0,
+    starts_per_pair: int = 4,
+    rank: str = "margin",
+    min_opening: float = 0.0,
+    max_opening: float = ...,
+    tip: str = "round",
+    radius: float = 0.01,
+    width: float = 0.02,
+    thickness: float = 0.01,
+    finger_length: float = 0.0,
+    body_width: Optional[float] = None,
+    approach: Optional[Sequence[float]] = None,
+    cone_half_angle: Optional[float] = None,
+    tolerance: Optional[float] = None,
+    torque_scale: Optional[float] = None,
+    origin: Optional[Sequence[float]] = None,
+    feasible_first: bool = True,
+) -> dict[str, Any]:
+    """find_grasps_3d, then every critical pair tessellated-checked (proven mesh error bound),
+    certified for soft fingers (mu, gamma) and ranked.
+
+    Returns {result: the dict of find_grasps_3d, planned: list (rank order) of dicts with the
+      keys of plan_grasps_2d (3-D points in fingers); tolerance, error_bound, triangles,
+      torque_scale (default: the object's radius about origin), origin (default: the volume
+      centroid), elapsed_s}.
     """
     ...
 

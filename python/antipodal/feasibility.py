@@ -28,6 +28,7 @@ from ._curve import BSplineCurve, positive
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult
 from .solve import _pieces, _threads
+from .surfaces import SphericalProduct, Superquadric, Surface3D, surface_spec
 
 __all__ = [
     "Gripper",
@@ -72,7 +73,7 @@ class Gripper:
     box: Optional[tuple[float, float]] = None
     finger_length: float = 0.0
     body_width: Optional[float] = None
-    approach: Optional[tuple[float, float]] = None
+    approach: Optional[tuple[float, ...]] = None
     cone_half_angle: Optional[float] = None
     tolerance: Optional[float] = None
 
@@ -99,8 +100,8 @@ class Gripper:
             _num(self.tolerance, "tolerance", strict=True)
         if self.approach is not None:
             a = np.asarray(self.approach, dtype=float)
-            if a.shape != (2,) or not np.all(np.isfinite(a)) or not np.any(a):
-                raise ValueError(f"approach must be a non-zero 2-D direction, got {self.approach!r}")
+            if a.shape not in ((2,), (3,)) or not np.all(np.isfinite(a)) or not np.any(a):
+                raise ValueError(f"approach must be a non-zero 2-D or 3-D direction, got {self.approach!r}")
         if self.cone_half_angle is not None:
             if self.approach is None:
                 raise ValueError("cone_half_angle needs an approach direction (the cone's axis)")
@@ -226,7 +227,7 @@ class Plan:
     tolerance: float
     error_bound: float
     torque_scale: float
-    origin: tuple[float, float]
+    origin: tuple[float, ...]
     elapsed_s: float = 0.0
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -263,12 +264,13 @@ class Plan:
             "error_bound": self.error_bound,
             "torque_scale": self.torque_scale,
             "origin": list(self.origin),
+            **self.extra,
         }
         return doc
 
 
 def plan_grasps(
-    obj: Union[Object2D, Sequence[BSplineCurve]],
+    obj: Union[Object2D, Sequence[BSplineCurve], Surface3D],
     mu: float = 0.3,
     gripper: Optional[Gripper] = None,
     rank: str = "margin",
@@ -276,16 +278,21 @@ def plan_grasps(
     kappa: float = 1.0,
     threads: Optional[int] = None,
     torque_scale: Optional[float] = None,
-    origin: Optional[tuple[float, float]] = None,
+    origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
+    gamma: float = 0.1,
 ) -> Plan:
     """Finds every critical point of E, places the gripper's fingers at each, certifies force
     closure (clarabel), computes the wrench margin and ranks them (see the module docs).
 
-    ``torque_scale``: the length dividing torques in the margin (default: the object's size);
-    ``origin``: the torque reference (default: the area centroid).
+    2-D objects: point contacts with friction ``mu``; ``torque_scale``: the length dividing
+    torques in the margin (default: the object's size); ``origin``: the torque reference
+    (default: the area centroid). 3-D objects (:class:`SphericalProduct`,
+    :class:`Superquadric`): soft fingers with torsional friction ``gamma`` (a length), the
+    surface tessellated with a proven error bound, the margin about the volume centroid
+    (``origin`` a 3-D point to override) with the object's radius about it as the default
+    ``torque_scale``.
     """
-    pieces = _pieces(obj)
     mu_f = positive(mu, "mu")
     kappa_f = positive(kappa, "kappa")
     g = Gripper() if gripper is None else gripper
@@ -294,12 +301,18 @@ def plan_grasps(
     if not isinstance(rank, str):
         raise ValueError(f"rank must be a string such as 'margin' or 'stability,-width', got {rank!r}")
     ts = None if torque_scale is None else positive(torque_scale, "torque_scale")
+    dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
     org = None
     if origin is not None:
         o = np.asarray(origin, dtype=float)
-        if o.shape != (2,) or not np.all(np.isfinite(o)):
-            raise ValueError(f"origin must be a finite 2-D point, got {origin!r}")
-        org = [float(o[0]), float(o[1])]
+        if o.shape != (dim,) or not np.all(np.isfinite(o)):
+            raise ValueError(f"origin must be a finite {dim}-D point, got {origin!r}")
+        org = [float(v) for v in o]
+    if g.approach is not None and len(g.approach) != dim:
+        raise ValueError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+    if dim == 3:
+        return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma)  # type: ignore[arg-type]
+    pieces = _pieces(obj)  # type: ignore[arg-type]
     d = _native.plan_grasps_2d(
         [p.native for p in pieces],
         mu_f,
@@ -325,6 +338,47 @@ def plan_grasps(
         torque_scale=float(d["torque_scale"]),
         origin=(float(d["origin"][0]), float(d["origin"][1])),
         elapsed_s=float(d["elapsed_s"]),
+    )
+
+
+def _plan_3d(
+    obj: Surface3D,
+    mu: float,
+    kappa: float,
+    g: Gripper,
+    rank: str,
+    threads: Optional[int],
+    ts: Optional[float],
+    org: Optional[list[float]],
+    feasible_first: bool,
+    gamma: float,
+) -> Plan:
+    gm = _num(gamma, "gamma")
+    d = _native.plan_grasps_3d(
+        obj.native,
+        mu,
+        gamma=gm,
+        kappa=kappa,
+        threads=_threads(threads),
+        rank=rank,
+        torque_scale=ts,
+        origin=org,
+        feasible_first=bool(feasible_first),
+        **g.native_kwargs(),
+    )
+    res = GraspResult.from_native(d["result"], mu, kappa, surface_spec(obj))
+    grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]
+    return Plan(
+        result=res,
+        grasps=grasps,
+        gripper=g,
+        rank=rank,
+        tolerance=float(d["tolerance"]),
+        error_bound=float(d["error_bound"]),
+        torque_scale=float(d["torque_scale"]),
+        origin=tuple(float(v) for v in d["origin"]),
+        elapsed_s=float(d["elapsed_s"]),
+        extra={"gamma": gm, "triangles": int(d["triangles"])},
     )
 
 
@@ -448,6 +502,10 @@ def save_plan_figure(obj: Any, plan: Plan, path: Any) -> Any:
     fingers of every force-closure grasp drawn on it."""
     from . import plotting
 
+    if isinstance(obj, (SphericalProduct, Superquadric)):
+        from .plotting3d import save_surface_plan_figure
+
+        return save_surface_plan_figure(obj, plan, path)
     plt = plotting._pyplot()
     fig, ax = plt.subplots(figsize=(7, 7))
     plotting.draw_object(ax, obj, plan.result)
@@ -480,7 +538,7 @@ def run_plan(obj: Any, args: Any) -> int:
     length = 4.0 * r if args.finger_length is None else float(args.finger_length)
     gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)
     plan = plan_grasps(obj, mu=args.mu, gripper=gripper, rank=args.rank or "margin", kappa=args.kappa,
-                       threads=args.threads)
+                       threads=args.threads, gamma=getattr(args, "gamma", 0.1))
     if args.json:
         doc = plan.to_dict()
         doc["object"] = to_spec(obj)

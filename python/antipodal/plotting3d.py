@@ -19,7 +19,7 @@ from .surfaces import Surface3D
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["draw_surface", "save_surface_figure"]
+__all__ = ["draw_surface", "save_surface_figure", "draw_fingers_3d", "save_surface_plan_figure"]
 
 
 def _pyplot() -> Any:
@@ -81,6 +81,85 @@ def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.Pa
     counts = ", ".join(f"{res.count(kd)} {kd}" for kd in ("min", "saddle", "max", "degenerate") if res.count(kd))
     fig.suptitle(f"{len(res.critical_points)} critical pairs ({counts or 'none'}); Morse sum {res.morse_sum}, "
                  f"certified {res.certified}; mu = {res.mu:g}", fontsize=10)
+    fig.tight_layout()
+    out = Path(os.fspath(path))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def _frame(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing ``axis`` to an orthonormal frame."""
+    a = axis / np.linalg.norm(axis)
+    e = np.zeros(3)
+    e[int(np.argmin(np.abs(a)))] = 1.0
+    u = np.cross(a, e)
+    u /= np.linalg.norm(u)
+    return u, np.cross(a, u)
+
+
+def draw_fingers_3d(ax: Any, plan: Any, feasible_only: bool = False) -> None:
+    """Both fingers of every force-closure grasp of a 3-D plan: the fingertip (a ball, or a square
+    pad on the tangent plane) and the body (a cylinder along the finger axis), green when the grasp
+    is feasible, red when not."""
+    th = np.linspace(0.0, 2.0 * np.pi, 24)
+    ph = np.linspace(0.0, np.pi, 12)
+    for g in plan.grasps:
+        if not g.force_closure or (feasible_only and not g.feasible):
+            continue
+        color = "tab:green" if g.feasible else "tab:red"
+        for f in g.fingers:
+            c = np.asarray(f["tip_center"], dtype=float)
+            n = np.asarray(f["normal"], dtype=float)
+            if plan.gripper.box is None:
+                r = float(plan.gripper.radius)
+                x = c[0] + r * np.outer(np.cos(th), np.sin(ph))
+                y = c[1] + r * np.outer(np.sin(th), np.sin(ph))
+                z = c[2] + r * np.outer(np.ones_like(th), np.cos(ph))
+                ax.plot_surface(x, y, z, color=color, alpha=0.4, linewidth=0, shade=True, zorder=7)
+            else:
+                w, t = plan.gripper.box
+                u, v = _frame(n)
+                for s in (-0.5 * t, 0.5 * t):
+                    q = [c + s * n + 0.5 * w * (a * u + b * v) for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1))]
+                    q = np.array(q)
+                    ax.plot(q[:, 0], q[:, 1], q[:, 2], color=color, lw=1.2, zorder=7)
+            length = float(f["body_length"])
+            if length > 0:
+                a = np.asarray(f["axis"], dtype=float)
+                s0 = np.asarray(f["body_start"], dtype=float)
+                rb = 0.5 * float(f["body_width"])
+                u, v = _frame(a)
+                h = np.array([0.0, length])
+                ring = rb * (np.outer(np.cos(th), u) + np.outer(np.sin(th), v))
+                pts = s0[None, None, :] + ring[:, None, :] + h[None, :, None] * a[None, None, :]
+                ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], color=color, alpha=0.15, linewidth=0,
+                                shade=True, zorder=7)
+
+
+def save_surface_plan_figure(obj: Surface3D, plan: Any, path: Union[str, os.PathLike[str]]) -> Path:
+    """The 3-D figure of :func:`save_surface_figure` with the fingers of every force-closure grasp
+    drawn (green feasible, red blocked or out of reach); the axes include the fingers."""
+    plt = _pyplot()
+    fig: Figure = plt.figure(figsize=(11, 5.2))
+    ends = [np.asarray(f["body_start"], dtype=float) + float(f["body_length"]) * np.asarray(f["axis"], dtype=float)
+            for g in plan.grasps if g.force_closure for f in g.fingers]
+    for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        draw_surface(ax, obj, plan.result, normals=False)
+        draw_fingers_3d(ax, plan)
+        if ends:
+            e = np.array(ends)
+            lo = np.minimum(np.array([ax.get_xlim()[0], ax.get_ylim()[0], ax.get_zlim()[0]]), e.min(axis=0))
+            hi = np.maximum(np.array([ax.get_xlim()[1], ax.get_ylim()[1], ax.get_zlim()[1]]), e.max(axis=0))
+            ax.set_xlim(lo[0], hi[0])
+            ax.set_ylim(lo[1], hi[1])
+            ax.set_zlim(lo[2], hi[2])
+            ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
+        ax.view_init(elev=elev, azim=azim)
+    fc = sum(1 for g in plan.grasps if g.force_closure)
+    fig.suptitle(f"{len(plan.feasible)} feasible of {fc} force-closure grasps (fingers: green feasible, red not); "
+                 f"mu = {plan.result.mu:g}, tessellation error <= {plan.error_bound:.2g}", fontsize=10)
     fig.tight_layout()
     out = Path(os.fspath(path))
     fig.savefig(out, dpi=110)

@@ -34,7 +34,7 @@ fn object(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
 
 /// A gripper from keyword values (checked by the core).
 #[allow(clippy::too_many_arguments)]
-fn gripper(
+pub(crate) fn gripper(
     min_opening: f64,
     max_opening: f64,
     tip: &str,
@@ -95,7 +95,7 @@ fn finger_dict<'py>(py: Python<'py>, f: &FingerPose<2>) -> PyResult<Bound<'py, P
     Ok(d)
 }
 
-fn cert_dict<'py>(py: Python<'py>, c: &Certificate) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn cert_dict<'py>(py: Python<'py>, c: &Certificate) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("force_closure", c.force_closure)?;
     d.set_item("slack", c.slack)?;

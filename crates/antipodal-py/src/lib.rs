@@ -4,6 +4,7 @@ use pyo3::prelude::*;
 
 mod curve;
 mod feasibility;
+mod feasibility3d;
 mod surface;
 mod tactile;
 
@@ -23,5 +24,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     tactile::register(m)?;
     surface::register(m)?;
     feasibility::register(m)?;
+    feasibility3d::register(m)?;
     Ok(())
 }

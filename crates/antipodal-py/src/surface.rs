@@ -249,7 +249,7 @@ fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, P
     Ok(d)
 }
 
-fn result_dict<'py>(
+pub(crate) fn result_dict<'py>(
     py: Python<'py>,
     r: &GraspResult3,
     elapsed: f64,
