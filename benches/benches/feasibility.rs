@@ -2,16 +2,25 @@
 //! (2-D point contacts, 3-D soft fingers) against the core's chord-in-cones test, interference
 //! checks against a brute-force point-to-edge loop, and the full pipeline (find, check, certify,
 //! rank) on the paper's Example 1 against the search alone — every baseline in the same run.
+//! The 3-D half: interference checks on the tessellated m = 4, n = 8 waist surface against the
+//! signed distance of the tip centres alone, its tessellation, and the 3-D pipeline (find,
+//! check, certify, rank) against the 3-D multistart alone.
 use std::hint::black_box;
 
-use antipodal::collision::{check_grasp_2d, Obstacle2};
+use antipodal::collision::{check_grasp_2d, check_grasp_3d, Obstacle2};
 use antipodal::force_closure::force_closure;
 use antipodal::grasps2d::{find_grasps, FindOptions};
+use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
 use antipodal::gripper::Gripper;
 use antipodal::planar::PlanarObject;
+use antipodal::planning3d::{contacts_of, plan_grasps_3d, PlanContext3};
 use antipodal::ranking::{plan_grasps, RankOptions};
+use antipodal::spherical_product::SphericalProduct;
+use antipodal::superquadric::Superquadric;
 use antipodal::tessellation::Tessellate;
-use antipodal::wrench::{certify_2d, certify_soft_3d, margin_2d, Contact2, Contact3};
+use antipodal::wrench::{
+    certify_2d, certify_soft_3d, margin_2d, margin_soft_3d, Contact2, Contact3,
+};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::{Vector2, Vector3};
 
@@ -222,5 +231,99 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+fn waist() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 1.0),
+        Vector2::new(0.7, 0.8),
+        Vector2::new(0.35, 0.0),
+        Vector2::new(0.7, -0.8),
+        Vector2::new(0.0, -1.0),
+    ];
+    let sec = (0..8)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
+            Vector2::new(t.cos(), 0.7 * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
+fn bench3d(c: &mut Criterion) {
+    let s = waist();
+    let one = FindOptions3 {
+        threads: Some(1),
+        ..FindOptions3::new(0.3)
+    };
+    let res = find_grasps_3d(&s, &one).unwrap();
+    let gripper = Gripper::round(0.0, 1.5, 0.05, 0.2);
+    let ctx = PlanContext3::new(&s, &gripper, &RankOptions::default()).unwrap();
+    let grasps: Vec<[Contact3; 2]> = res.critical_points.iter().map(contacts_of).collect();
+    let mut g = c.benchmark_group("interference_3d_waist");
+    g.throughput(Throughput::Elements(grasps.len() as u64));
+    g.bench_function("parry_check_3d", |b| {
+        b.iter(|| {
+            grasps
+                .iter()
+                .filter(|c| {
+                    check_grasp_3d(&ctx.obstacle, black_box(c), &gripper, ctx.tolerance)
+                        .unwrap()
+                        .collision_free
+                })
+                .count()
+        })
+    });
+    // baseline: the signed distance of the two tip centres to the mesh only
+    g.bench_function("tip_centre_signed_distance_baseline", |b| {
+        b.iter(|| {
+            grasps
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|k| ctx.obstacle.signed_distance(&(k.point + k.normal * 0.05)))
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("margin_soft_3d", |b| {
+        b.iter(|| {
+            grasps
+                .iter()
+                .map(|c| margin_soft_3d(black_box(c), 0.3, 0.1, 1.0, &Vector3::zeros()).unwrap())
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+    let mut g = c.benchmark_group("tessellation_3d");
+    g.sample_size(10);
+    let tol = 0.25 * ctx.tolerance;
+    g.bench_function("tessellate_waist", |b| {
+        b.iter(|| s.tessellate(black_box(tol)).unwrap().triangles.len())
+    });
+    let q = Superquadric::new([3.0, 2.0, 1.0], [0.5, 1.5]).unwrap();
+    g.bench_function("tessellate_superquadric_3_2_1", |b| {
+        b.iter(|| q.tessellate(black_box(2.5e-3)).unwrap().triangles.len())
+    });
+    g.finish();
+    let mut g = c.benchmark_group("pipeline_waist");
+    g.sample_size(10);
+    g.bench_function("find_grasps_3d_baseline_1_thread", |b| {
+        b.iter(|| {
+            find_grasps_3d(black_box(&s), &one)
+                .unwrap()
+                .critical_points
+                .len()
+        })
+    });
+    g.bench_function("plan_grasps_3d_1_thread", |b| {
+        b.iter(|| {
+            plan_grasps_3d(black_box(&s), &one, &gripper, &RankOptions::default())
+                .unwrap()
+                .len()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench3d);
 criterion_main!(benches);

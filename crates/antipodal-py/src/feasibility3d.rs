@@ -138,8 +138,7 @@ pub fn plan_grasps_3d<'py>(
             let surf = $surf;
             py.detach(|| -> antipodal::Result<_> {
                 let res = find_grasps_3d(&surf, &find)?;
-                let (planned, ctx) =
-                    plan_result_3d(&surf, &res, mu, gamma, &grip, &opts, threads)?;
+                let (planned, ctx) = plan_result_3d(&surf, &res, mu, gamma, &grip, &opts, threads)?;
                 Ok((res, planned, ctx))
             })
         }};
