@@ -52,3 +52,17 @@ pub fn random_star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
         })
         .collect()
 }
+
+/// The waisted spherical product of the 3-D tests and benchmarks (the size of the paper's
+/// Example 2: m = 4 profile segments, n = 8 section segments): a pole-capped profile through
+/// (0.7, 0.8), (0.35, 0), (0.7, −0.8) and an elliptic section with semi-axes 1 and 0.7.
+pub fn waist_object() -> crate::Result<crate::spherical_product::SphericalProduct> {
+    let profile = vec![
+        Vector2::new(0.0, 1.0),
+        Vector2::new(0.7, 0.8),
+        Vector2::new(0.35, 0.0),
+        Vector2::new(0.7, -0.8),
+        Vector2::new(0.0, -1.0),
+    ];
+    crate::spherical_product::SphericalProduct::capped(profile, ellipse(8, 1.0, 0.7))
+}

@@ -716,14 +716,7 @@ mod tests {
     }
 
     fn waist() -> SphericalProduct {
-        let prof = vec![
-            Vector2::new(0.0, 1.0),
-            Vector2::new(0.7, 0.8),
-            Vector2::new(0.35, 0.0),
-            Vector2::new(0.7, -0.8),
-            Vector2::new(0.0, -1.0),
-        ];
-        SphericalProduct::capped(prof, ellipse_section(8, 1.0, 0.7)).unwrap()
+        crate::examples::waist_object().unwrap()
     }
 
     #[test]

@@ -21,20 +21,7 @@ use nalgebra::{Matrix4, Vector2, Vector3};
 use std::f64::consts::PI;
 
 fn waist() -> SphericalProduct {
-    let prof = vec![
-        Vector2::new(0.0, 1.0),
-        Vector2::new(0.7, 0.8),
-        Vector2::new(0.35, 0.0),
-        Vector2::new(0.7, -0.8),
-        Vector2::new(0.0, -1.0),
-    ];
-    let sec = (0..8)
-        .map(|k| {
-            let t = 2.0 * PI * k as f64 / 8.0;
-            Vector2::new(t.cos(), 0.7 * t.sin())
-        })
-        .collect();
-    SphericalProduct::capped(prof, sec).unwrap()
+    antipodal::examples::waist_object().unwrap()
 }
 
 /// An egg-shaped product with an off-centre section: its centroid is nowhere special.

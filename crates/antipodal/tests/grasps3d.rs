@@ -7,23 +7,10 @@ use antipodal::spherical_product::SphericalProduct;
 use antipodal::superquadric::Superquadric;
 use antipodal::surface::{Loc, Pole, Surface};
 use antipodal::GraspError;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 fn waist() -> SphericalProduct {
-    let prof = vec![
-        Vector2::new(0.0, 1.0),
-        Vector2::new(0.7, 0.8),
-        Vector2::new(0.35, 0.0),
-        Vector2::new(0.7, -0.8),
-        Vector2::new(0.0, -1.0),
-    ];
-    let sec = (0..8)
-        .map(|k| {
-            let t = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
-            Vector2::new(t.cos(), 0.7 * t.sin())
-        })
-        .collect();
-    SphericalProduct::capped(prof, sec).unwrap()
+    antipodal::examples::waist_object().unwrap()
 }
 
 fn on_axis(p: &Vector3<f64>) -> Option<usize> {
