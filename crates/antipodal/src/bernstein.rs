@@ -295,7 +295,7 @@ impl Poly2 {
 }
 
 /// The interval where the convex hull of the points `(i/n, lo_i)`, `(i/n, hi_i)` meets `y = 0`.
-fn hull_zero_crossing(lo: &[f64], hi: &[f64]) -> Option<(f64, f64)> {
+pub(crate) fn hull_zero_crossing(lo: &[f64], hi: &[f64]) -> Option<(f64, f64)> {
     let n = lo.len() - 1;
     if lo.iter().all(|&v| v > 0.0) || hi.iter().all(|&v| v < 0.0) {
         return None;

@@ -14,6 +14,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bernstein;
+pub mod bernstein_nd;
 pub mod bspline;
 pub mod error;
 pub mod examples;
@@ -36,6 +37,7 @@ pub mod ranking;
 pub mod regions;
 pub mod spherical_product;
 pub mod subdivision;
+pub mod subdivision_nd;
 pub mod superquadric;
 pub mod surface;
 pub mod tessellation;

@@ -1,0 +1,446 @@
+//! Certified enumeration of the roots of a square polynomial system `f_1 = … = f_K = 0` on the
+//! unit box `[0, 1]^K`: the `K`-variable form of [`crate::subdivision`] (Bernstein subdivision
+//! with projected-polyhedron pruning, a Krawczyk test that proves exactly one root in each final
+//! box, Newton polishing), used for the 4-variable patch-pair systems of a surface.
+//!
+//! A box is discarded when one function's Bernstein coefficients have one strict sign, or when
+//! the projected polyhedron of one function misses zero in some variable (which otherwise shrinks
+//! the box). A box is accepted when the Krawczyk operator
+//! `K(X) = y − Y f(y) + (I − Y J(X)) (X − y)`, `Y ≈ J(y)⁻¹`, maps it strictly into itself
+//! (exactly one root in `X`; `K(X) ∩ X = ∅` proves none). `f(y)` and the interval Jacobian `J(X)`
+//! come from the Bernstein coefficients on `X` with outward-rounded [`Interval`] arithmetic,
+//! widened by a bound of their own rounding error.
+//!
+//! The 2-variable solver is not an instance of this one: its fixed-size arrays are about twice as
+//! fast as the heap-allocated coefficient vectors here, and the 2-D pipeline keeps its own hooks
+//! (singular boxes for the continuation of families).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::bernstein_nd::{PolyN, PowerN};
+use crate::interval::Interval;
+use crate::subdivision::SubdivisionOptions;
+
+/// A box `Π [lo_k, hi_k]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxN<const K: usize> {
+    /// Lower corner.
+    pub lo: [f64; K],
+    /// Upper corner.
+    pub hi: [f64; K],
+}
+
+impl<const K: usize> BoxN<K> {
+    /// The unit box.
+    pub fn unit() -> Self {
+        Self {
+            lo: [0.0; K],
+            hi: [1.0; K],
+        }
+    }
+
+    /// The larger side.
+    pub fn max_width(&self) -> f64 {
+        (0..K).map(|k| self.hi[k] - self.lo[k]).fold(0.0, f64::max)
+    }
+
+    /// The centre.
+    pub fn center(&self) -> [f64; K] {
+        let mut c = [0.0; K];
+        for k in 0..K {
+            c[k] = 0.5 * (self.lo[k] + self.hi[k]);
+        }
+        c
+    }
+
+    /// Grown on every side by `frac` of the larger side plus `abs`.
+    pub fn inflate(&self, frac: f64, abs: f64) -> Self {
+        let d = frac * self.max_width() + abs;
+        let mut b = *self;
+        for k in 0..K {
+            b.lo[k] -= d;
+            b.hi[k] += d;
+        }
+        b
+    }
+
+    /// The sub-box with relative ranges `r[k]` of each side.
+    fn sub(&self, r: &[(f64, f64); K]) -> Self {
+        let mut b = *self;
+        for k in 0..K {
+            let w = self.hi[k] - self.lo[k];
+            b.lo[k] = self.lo[k] + w * r[k].0;
+            b.hi[k] = self.lo[k] + w * r[k].1;
+        }
+        b
+    }
+}
+
+/// What the Krawczyk test proved about a box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KrawczykN<const K: usize> {
+    /// Exactly one root in the box; the contracted enclosure.
+    Unique(BoxN<K>),
+    /// No root in the box.
+    Empty,
+    /// Nothing proved.
+    Unknown,
+}
+
+/// A root proved unique in its box, polished by Newton's method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootN<const K: usize> {
+    /// The polished root.
+    pub x: [f64; K],
+    /// The box in which it is proved to be the only root.
+    pub region: BoxN<K>,
+    /// `|f|` at the root, relative to each function's coefficient scale.
+    pub residual: f64,
+}
+
+/// The outcome of one system's subdivision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubdivisionN<const K: usize> {
+    /// Roots proved unique in their boxes (the caller merges twins from touching boxes).
+    pub roots: Vec<RootN<K>>,
+    /// Small boxes whose Jacobian enclosure holds a singular matrix (degenerate or non-isolated
+    /// roots), taken out of the subdivision.
+    pub singular: Vec<BoxN<K>>,
+    /// Boxes neither excluded nor resolved.
+    pub unresolved: Vec<BoxN<K>>,
+    /// Boxes examined.
+    pub boxes: usize,
+}
+
+/// A square polynomial system in `K` variables, in Bernstein and power form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SystemN<const K: usize> {
+    bern: Vec<PolyN<K>>,
+    power: Vec<PowerN<K>>,
+    jac: Vec<Vec<PowerN<K>>>,
+    scale: Vec<f64>,
+}
+
+impl<const K: usize> SystemN<K> {
+    /// The system `f = 0` from its power form.
+    pub fn new(power: Vec<PowerN<K>>) -> Self {
+        assert_eq!(power.len(), K, "a square system needs K functions");
+        let bern: Vec<PolyN<K>> = power.iter().map(|p| p.to_bernstein()).collect();
+        let scale = bern
+            .iter()
+            .map(|b| b.scale().max(f64::MIN_POSITIVE))
+            .collect();
+        let jac = power
+            .iter()
+            .map(|p| (0..K).map(|k| p.derivative(k)).collect())
+            .collect();
+        Self {
+            bern,
+            power,
+            jac,
+            scale,
+        }
+    }
+
+    /// `f(x)` and its Jacobian.
+    pub fn eval_jac(&self, x: &[f64; K]) -> (SVector<f64, K>, SMatrix<f64, K, K>) {
+        let f = SVector::<f64, K>::from_fn(|r, _| self.power[r].eval(x));
+        let j = SMatrix::<f64, K, K>::from_fn(|r, c| self.jac[r][c].eval(x));
+        (f, j)
+    }
+
+    /// The interval Jacobian on `x` and an enclosure of `f` at its centre.
+    fn enclosures(&self, x: &BoxN<K>) -> ([Interval; K], [[Interval; K]; K]) {
+        let mut fy = [Interval::point(0.0); K];
+        let mut jx = [[Interval::point(0.0); K]; K];
+        let half = [0.5; K];
+        for r in 0..K {
+            let p = self.bern[r].restrict(&x.lo, &x.hi);
+            let eps = 4e-14 * self.scale[r];
+            fy[r] = Interval::around(p.eval(&half), eps);
+            for c in 0..K {
+                let (a, b) = p.diff_bounds(c);
+                let w = x.hi[c] - x.lo[c];
+                jx[r][c] = Interval::new(a, b).inflate(eps) * Interval::point(1.0 / w);
+            }
+        }
+        (fy, jx)
+    }
+
+    /// The Krawczyk test on box `x` (which may extend beyond the unit box).
+    pub fn krawczyk(&self, x: &BoxN<K>) -> KrawczykN<K> {
+        if (0..K).any(|k| x.hi[k] <= x.lo[k]) {
+            return KrawczykN::Unknown;
+        }
+        let (fy, jx) = self.enclosures(x);
+        let m = SMatrix::<f64, K, K>::from_fn(|r, c| jx[r][c].mid());
+        let Some(y) = m.try_inverse() else {
+            return KrawczykN::Unknown;
+        };
+        if !y.iter().all(|v| v.is_finite()) {
+            return KrawczykN::Unknown;
+        }
+        let yc = x.center();
+        let mut k = [Interval::point(0.0); K];
+        for r in 0..K {
+            let mut yf = Interval::point(0.0);
+            for c in 0..K {
+                yf = yf + Interval::point(y[(r, c)]) * fy[c];
+            }
+            let mut acc = Interval::point(yc[r]) - yf;
+            for c in 0..K {
+                let mut yj = Interval::point(0.0);
+                for l in 0..K {
+                    yj = yj + Interval::point(y[(r, l)]) * jx[l][c];
+                }
+                let e = Interval::point(if r == c { 1.0 } else { 0.0 }) - yj;
+                acc = acc + e * (Interval::new(x.lo[c], x.hi[c]) - Interval::point(yc[c]));
+            }
+            k[r] = acc;
+        }
+        if (0..K).any(|r| k[r].disjoint(&Interval::new(x.lo[r], x.hi[r]))) {
+            return KrawczykN::Empty;
+        }
+        if (0..K).all(|r| k[r].strictly_inside(&Interval::new(x.lo[r], x.hi[r]))) {
+            let mut b = *x;
+            for r in 0..K {
+                b.lo[r] = k[r].lo;
+                b.hi[r] = k[r].hi;
+            }
+            return KrawczykN::Unique(b);
+        }
+        KrawczykN::Unknown
+    }
+
+    /// Whether the interval Jacobian on `x` may be singular (a zero row or column of signs is
+    /// not required: the test is that Gaussian elimination on the midpoint fails or the
+    /// Krawczyk contraction matrix `I − Y J(X)` has norm ≥ 1).
+    pub fn maybe_singular(&self, x: &BoxN<K>) -> bool {
+        let (_, jx) = self.enclosures(x);
+        let m = SMatrix::<f64, K, K>::from_fn(|r, c| jx[r][c].mid());
+        let Some(y) = m.try_inverse() else {
+            return true;
+        };
+        (0..K).any(|r| {
+            let mut s = 0.0;
+            for c in 0..K {
+                let mut yj = Interval::point(0.0);
+                for l in 0..K {
+                    yj = yj + Interval::point(y[(r, l)]) * jx[l][c];
+                }
+                s += (Interval::point(if r == c { 1.0 } else { 0.0 }) - yj).mag();
+            }
+            s >= 1.0
+        })
+    }
+
+    /// Newton's method from `x`, kept inside `region`; the last iterate and its residual.
+    pub fn newton(&self, mut x: [f64; K], region: &BoxN<K>) -> ([f64; K], f64) {
+        for _ in 0..40 {
+            let (f, j) = self.eval_jac(&x);
+            let Some(step) = j.try_inverse().map(|y| y * f) else {
+                break;
+            };
+            let mut moved = 0.0;
+            for k in 0..K {
+                let nx = (x[k] - step[k]).clamp(region.lo[k], region.hi[k]);
+                moved += (nx - x[k]).abs();
+                x[k] = nx;
+            }
+            if !(moved > 1e-17 * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>())) {
+                break;
+            }
+        }
+        let (f, _) = self.eval_jac(&x);
+        let res = (0..K)
+            .map(|k| (f[k] / self.scale[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        (x, res)
+    }
+
+    /// Every root in the unit box outside the boxes `exclude` rejects (`exclude(b)` must return
+    /// true only for boxes that provably hold no root of interest).
+    pub fn solve(
+        &self,
+        opts: &SubdivisionOptions,
+        exclude: impl Fn(&BoxN<K>) -> bool,
+    ) -> SubdivisionN<K> {
+        let mut out = SubdivisionN {
+            roots: Vec::new(),
+            singular: Vec::new(),
+            unresolved: Vec::new(),
+            boxes: 0,
+        };
+        let mut stack = vec![BoxN::<K>::unit()];
+        while let Some(b) = stack.pop() {
+            out.boxes += 1;
+            if out.boxes > opts.max_boxes {
+                out.unresolved.push(b);
+                out.unresolved.append(&mut stack);
+                break;
+            }
+            if exclude(&b) {
+                continue;
+            }
+            let mut clip = [(0.0f64, 1.0f64); K];
+            let mut pruned = false;
+            for r in 0..K {
+                let f = self.bern[r].restrict(&b.lo, &b.hi);
+                let tol = 4e-14 * self.scale[r];
+                let (lo, hi) = f.bounds();
+                if lo > tol || hi < -tol {
+                    pruned = true;
+                    break;
+                }
+                if f.scale() > 1e-9 * self.scale[r] {
+                    for (k, ck) in clip.iter_mut().enumerate() {
+                        match f.clip(k, tol) {
+                            Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
+                            None => {
+                                pruned = true;
+                                break;
+                            }
+                        }
+                    }
+                    if pruned {
+                        break;
+                    }
+                }
+            }
+            if pruned {
+                continue;
+            }
+            let pad = 1e-9;
+            for c in clip.iter_mut() {
+                *c = ((c.0 - pad).max(0.0), (c.1 + pad).min(1.0));
+            }
+            if clip.iter().any(|c| c.0 > c.1) {
+                continue;
+            }
+            let nb = b.sub(&clip);
+            let shrink = clip.iter().map(|c| c.1 - c.0).fold(1.0, f64::min);
+            let w = nb.max_width();
+            let region = nb.inflate(0.05, 1e-9);
+            if w < 0.25 {
+                match self.krawczyk(&region) {
+                    KrawczykN::Unique(k) => {
+                        let (x, residual) = self.newton(k.center(), &region);
+                        out.roots.push(RootN {
+                            x,
+                            region,
+                            residual,
+                        });
+                        continue;
+                    }
+                    KrawczykN::Empty => continue,
+                    KrawczykN::Unknown => {}
+                }
+            }
+            if shrink < 0.7 && w > opts.min_width {
+                stack.push(nb);
+                continue;
+            }
+            if w < opts.singular_width && self.maybe_singular(&nb) {
+                out.singular.push(nb);
+                continue;
+            }
+            if w < opts.min_width {
+                out.unresolved.push(nb);
+                continue;
+            }
+            let k = (0..K)
+                .max_by(|&a, &c| (nb.hi[a] - nb.lo[a]).total_cmp(&(nb.hi[c] - nb.lo[c])))
+                .unwrap_or(0);
+            let m = 0.5 * (nb.lo[k] + nb.hi[k]);
+            let (mut l, mut r) = (nb, nb);
+            l.hi[k] = m;
+            r.lo[k] = m;
+            stack.push(r);
+            stack.push(l);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lin(var: usize, a: f64, b: f64) -> PowerN<3> {
+        PowerN::univariate(var, &[a, b])
+    }
+
+    /// Sphere of radius 0.4 about (0.5, 0.5, 0.5) ∩ plane x = y ∩ plane y = z: two roots.
+    fn sphere_lines() -> SystemN<3> {
+        let mut f1 = PowerN::<3>::constant(-0.16);
+        for k in 0..3 {
+            let x = lin(k, -0.5, 1.0);
+            f1 = f1.add_scaled(1.0, &x.mul(&x));
+        }
+        let f2 = lin(0, 0.0, 1.0).add_scaled(-1.0, &lin(1, 0.0, 1.0));
+        let f3 = lin(1, 0.0, 1.0).add_scaled(-1.0, &lin(2, 0.0, 1.0));
+        SystemN::new(vec![f1, f2, f3])
+    }
+
+    #[test]
+    fn finds_both_roots_certified() {
+        let sys = sphere_lines();
+        let out = sys.solve(&SubdivisionOptions::default(), |_| false);
+        let mut xs: Vec<f64> = out.roots.iter().map(|r| r.x[0]).collect();
+        xs.sort_by(f64::total_cmp);
+        xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let r = 0.4 / 3f64.sqrt();
+        assert_eq!(xs.len(), 2, "{xs:?}");
+        assert!((xs[0] - (0.5 - r)).abs() < 1e-13 && (xs[1] - (0.5 + r)).abs() < 1e-13);
+        assert!(out.unresolved.is_empty() && out.singular.is_empty());
+        for root in &out.roots {
+            assert!(root.residual < 1e-14);
+            assert!((root.x[0] - root.x[1]).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn exclusion_removes_roots() {
+        let sys = sphere_lines();
+        let out = sys.solve(&SubdivisionOptions::default(), |b| b.hi[0] <= 0.5);
+        let c = 0.5 + 0.4 / 3f64.sqrt();
+        assert!(out.roots.iter().any(|r| (r.x[0] - c).abs() < 1e-13));
+        let none = sys.solve(&SubdivisionOptions::default(), |_| true);
+        assert!(none.roots.is_empty() && none.boxes == 1);
+    }
+
+    #[test]
+    fn krawczyk_proves_and_refutes() {
+        let sys = sphere_lines();
+        let c = 0.5 + 0.4 / 3f64.sqrt();
+        let b = BoxN {
+            lo: [c - 0.01; 3],
+            hi: [c + 0.01; 3],
+        };
+        assert!(matches!(sys.krawczyk(&b), KrawczykN::Unique(_)));
+        let far = BoxN {
+            lo: [0.0, 0.9, 0.0],
+            hi: [0.05, 0.95, 0.05],
+        };
+        assert_eq!(sys.krawczyk(&far), KrawczykN::Empty);
+    }
+
+    #[test]
+    fn a_tangency_is_never_certified() {
+        // sphere of radius 0.4 touching the plane z = 0.9 at one point, x = y = 0.5
+        let mut f1 = PowerN::<3>::constant(-0.16);
+        for k in 0..3 {
+            let x = lin(k, -0.5, 1.0);
+            f1 = f1.add_scaled(1.0, &x.mul(&x));
+        }
+        let sys = SystemN::new(vec![f1, lin(2, -0.9, 1.0), lin(0, -0.5, 1.0)]);
+        let opts = SubdivisionOptions {
+            max_boxes: 20_000,
+            ..SubdivisionOptions::default()
+        };
+        let out = sys.solve(&opts, |_| false);
+        assert!(out.roots.is_empty());
+        assert!(!out.singular.is_empty() || !out.unresolved.is_empty());
+    }
+}
