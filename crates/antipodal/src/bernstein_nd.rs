@@ -74,7 +74,10 @@ pub struct PowerN<const K: usize> {
 impl<const K: usize> PowerN<K> {
     /// The zero polynomial of multidegree `deg`.
     pub fn zero(deg: [usize; K]) -> Self {
-        assert!(deg.iter().all(|&d| d <= MAX_DEG_N), "degree above MAX_DEG_N");
+        assert!(
+            deg.iter().all(|&d| d <= MAX_DEG_N),
+            "degree above MAX_DEG_N"
+        );
         Self {
             deg,
             a: vec![0.0; size(&deg)],

@@ -33,6 +33,7 @@ use crate::force_closure::{self, GraspSense};
 use crate::grasps2d::{with_threads, Kind};
 use crate::local_index::{local_index, IndexMethod};
 use crate::multistart::splitmix;
+use crate::subdivision::SubdivisionOptions;
 use crate::surface::{antipodal_residual, pair_derivatives, Loc, LocalModel, Pole, Surface};
 
 /// The paper's six subsets of the contact space `D2*`.
@@ -98,6 +99,30 @@ pub struct FindOptions3 {
     pub max_rounds: usize,
     /// Newton iterations per start.
     pub max_iter: usize,
+    /// Which solver runs (the certified one needs a spherical product).
+    pub method: Method,
+    /// Tuning of the certified subdivision (per patch pair).
+    pub subdivision: SubdivisionOptions,
+}
+
+/// The 3-D solver to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Parallel multistart Newton with the Morse check (any [`Surface`]).
+    Multistart,
+    /// Bernstein subdivision and Krawczyk on 4-D patch pairs, proved complete when `certified`
+    /// (spherical products only, see [`crate::certified3d`]).
+    Certified,
+}
+
+impl Method {
+    /// "multistart" or "certified".
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Method::Multistart => "multistart",
+            Method::Certified => "certified",
+        }
+    }
 }
 
 impl FindOptions3 {
@@ -112,6 +137,11 @@ impl FindOptions3 {
             seed: 0,
             max_rounds: 3,
             max_iter: 40,
+            method: Method::Multistart,
+            subdivision: SubdivisionOptions {
+                max_boxes: 20_000,
+                ..SubdivisionOptions::default()
+            },
         }
     }
 
@@ -119,6 +149,18 @@ impl FindOptions3 {
         check_mu(self.mu)?;
         check_kappa(self.kappa)?;
         check_gamma(self.gamma)?;
+        let sub = &self.subdivision;
+        if !(sub.min_width > 0.0 && sub.min_width.is_finite() && sub.singular_width >= 0.0)
+            || sub.max_boxes == 0
+        {
+            return Err(GraspError::InvalidOption {
+                name: "subdivision",
+                reason: format!(
+                    "min_width must be finite and > 0, singular_width >= 0 and max_boxes >= 1, \
+                     got {sub:?}"
+                ),
+            });
+        }
         for (name, v) in [
             ("threads", self.threads.unwrap_or(1)),
             ("starts_per_pair", self.starts_per_pair),
@@ -216,7 +258,7 @@ pub struct GraspResult3 {
     pub morse_expected: i64,
     /// Per-subset report.
     pub subsets: Vec<SubsetReport>,
-    /// "multistart".
+    /// "multistart" or "certified".
     pub method: &'static str,
     /// Newton starts run.
     pub starts: usize,
@@ -436,13 +478,15 @@ pub fn classify3<S: Surface + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -> C
     }
 }
 
-struct Merged {
+/// Critical pairs collected so far, de-duplicated modulo the finger swap and the seam.
+#[derive(Default)]
+pub(crate) struct Merged {
     points: Vec<[Vector3<f64>; 2]>,
-    locs: Vec<[Loc; 2]>,
+    pub(crate) locs: Vec<[Loc; 2]>,
 }
 
 impl Merged {
-    fn push<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2]) {
+    pub(crate) fn push<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2]) {
         let l = canonical(s, l);
         let x = [s.jet(&l[0]).x, s.jet(&l[1]).x];
         let tol = 1e-7 * s.scale();
@@ -516,10 +560,20 @@ fn plane_round<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Vec<Vec<[Loc; 2]
 /// Every critical pair of E on a sphere-like surface, classified, with the Morse check.
 pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<GraspResult3> {
     o.validate()?;
-    let mut merged = Merged {
-        points: Vec::new(),
-        locs: Vec::new(),
-    };
+    if o.method == Method::Certified {
+        return match s.as_spherical_product() {
+            Some(sp) => crate::certified3d::find_grasps_certified(sp, o),
+            None => Err(GraspError::InvalidOption {
+                name: "method",
+                reason: format!(
+                    "the certified mode needs a polynomial surface (a spherical product); {} \
+                     is not one: use the multistart",
+                    s.describe()
+                ),
+            }),
+        };
+    }
+    let mut merged = Merged::default();
     // D26 and other structurally known pairs, checked like any candidate
     let tol = 1e-12 * o.kappa * s.scale() * s.scale();
     for l in s.special_pairs() {
@@ -651,7 +705,7 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
     })
 }
 
-fn morse_sum(points: &[CriticalPoint3]) -> i64 {
+pub(crate) fn morse_sum(points: &[CriticalPoint3]) -> i64 {
     points
         .iter()
         .filter(|c| c.kind != Kind::Degenerate)
@@ -661,7 +715,10 @@ fn morse_sum(points: &[CriticalPoint3]) -> i64 {
 
 /// Points whose Hessian exists and is singular are grouped, by nullity and width, into
 /// families; flagged points (no Hessian, index undecided) stay points.
-fn split_families(all: Vec<CriticalPoint3>, scale: f64) -> (Vec<CriticalPoint3>, Vec<Family3>) {
+pub(crate) fn split_families(
+    all: Vec<CriticalPoint3>,
+    scale: f64,
+) -> (Vec<CriticalPoint3>, Vec<Family3>) {
     // a degenerate point right next to an isolated one is that point reached slowly (a
     // superquadric's flat faces make |∇E| tiny around it)
     // (it has the same width to rounding and lies nearby)

@@ -16,8 +16,10 @@
 pub mod bernstein;
 pub mod bernstein_nd;
 pub mod bspline;
+pub mod certified3d;
 pub mod error;
 pub mod examples;
+pub mod exclusion3d;
 pub mod interval;
 
 pub use bspline::{BSplineCurve, Segment};

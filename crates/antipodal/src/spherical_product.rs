@@ -697,6 +697,10 @@ impl Surface for SphericalProduct {
         vec![[self.pole_loc(Pole::North), self.pole_loc(Pole::South)]]
     }
 
+    fn as_spherical_product(&self) -> Option<&SphericalProduct> {
+        Some(self)
+    }
+
     fn describe(&self) -> String {
         format!("spherical product, m = {}, n = {}", self.m(), self.n())
     }

@@ -151,11 +151,21 @@ impl<const K: usize> SystemN<K> {
 
     /// The interval Jacobian on `x` and an enclosure of `f` at its centre.
     fn enclosures(&self, x: &BoxN<K>) -> ([Interval; K], [[Interval; K]; K]) {
+        let polys: Vec<PolyN<K>> = self.bern.iter().map(|b| b.restrict(&x.lo, &x.hi)).collect();
+        self.enclosures_of(x, &polys)
+    }
+
+    /// The same from the Bernstein coefficients `polys` of the functions on `x`.
+    fn enclosures_of(
+        &self,
+        x: &BoxN<K>,
+        polys: &[PolyN<K>],
+    ) -> ([Interval; K], [[Interval; K]; K]) {
         let mut fy = [Interval::point(0.0); K];
         let mut jx = [[Interval::point(0.0); K]; K];
         let half = [0.5; K];
         for r in 0..K {
-            let p = self.bern[r].restrict(&x.lo, &x.hi);
+            let p = &polys[r];
             let eps = 4e-14 * self.scale[r];
             fy[r] = Interval::around(p.eval(&half), eps);
             for c in 0..K {
@@ -169,10 +179,16 @@ impl<const K: usize> SystemN<K> {
 
     /// The Krawczyk test on box `x` (which may extend beyond the unit box).
     pub fn krawczyk(&self, x: &BoxN<K>) -> KrawczykN<K> {
+        let polys: Vec<PolyN<K>> = self.bern.iter().map(|b| b.restrict(&x.lo, &x.hi)).collect();
+        self.krawczyk_of(x, &polys)
+    }
+
+    /// The Krawczyk test on `x` from the functions' Bernstein coefficients on `x`.
+    fn krawczyk_of(&self, x: &BoxN<K>, polys: &[PolyN<K>]) -> KrawczykN<K> {
         if (0..K).any(|k| x.hi[k] <= x.lo[k]) {
             return KrawczykN::Unknown;
         }
-        let (fy, jx) = self.enclosures(x);
+        let (fy, jx) = self.enclosures_of(x, polys);
         let m = SMatrix::<f64, K, K>::from_fn(|r, c| jx[r][c].mid());
         let Some(y) = m.try_inverse() else {
             return KrawczykN::Unknown;
@@ -272,12 +288,14 @@ impl<const K: usize> SystemN<K> {
             unresolved: Vec::new(),
             boxes: 0,
         };
-        let mut stack = vec![BoxN::<K>::unit()];
-        while let Some(b) = stack.pop() {
+        // each box carries the Bernstein coefficients of the functions on it, so a split or a
+        // clip restricts only along the variables that changed
+        let mut stack = vec![(BoxN::<K>::unit(), self.bern.clone())];
+        while let Some((b, polys)) = stack.pop() {
             out.boxes += 1;
             if out.boxes > opts.max_boxes {
                 out.unresolved.push(b);
-                out.unresolved.append(&mut stack);
+                out.unresolved.extend(stack.drain(..).map(|e| e.0));
                 break;
             }
             if exclude(&b) {
@@ -286,7 +304,7 @@ impl<const K: usize> SystemN<K> {
             let mut clip = [(0.0f64, 1.0f64); K];
             let mut pruned = false;
             for r in 0..K {
-                let f = self.bern[r].restrict(&b.lo, &b.hi);
+                let f = &polys[r];
                 let tol = 4e-14 * self.scale[r];
                 let (lo, hi) = f.bounds();
                 if lo > tol || hi < -tol {
@@ -319,11 +337,29 @@ impl<const K: usize> SystemN<K> {
                 continue;
             }
             let nb = b.sub(&clip);
+            let clo: [f64; K] = std::array::from_fn(|k| clip[k].0);
+            let chi: [f64; K] = std::array::from_fn(|k| clip[k].1);
+            let np: Vec<PolyN<K>> = if clip.iter().all(|c| c.0 == 0.0 && c.1 == 1.0) {
+                polys
+            } else {
+                polys.iter().map(|p| p.restrict(&clo, &chi)).collect()
+            };
             let shrink = clip.iter().map(|c| c.1 - c.0).fold(1.0, f64::min);
             let w = nb.max_width();
             let region = nb.inflate(0.05, 1e-9);
             if w < 0.25 {
-                match self.krawczyk(&region) {
+                let rlo: [f64; K] =
+                    std::array::from_fn(|k| (region.lo[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
+                let rhi: [f64; K] =
+                    std::array::from_fn(|k| (region.hi[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
+                let ok = (0..K).all(|k| nb.hi[k] > nb.lo[k]);
+                let verdict = if ok {
+                    let rp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&rlo, &rhi)).collect();
+                    self.krawczyk_of(&region, &rp)
+                } else {
+                    self.krawczyk(&region)
+                };
+                match verdict {
                     KrawczykN::Unique(k) => {
                         let (x, residual) = self.newton(k.center(), &region);
                         out.roots.push(RootN {
@@ -338,7 +374,7 @@ impl<const K: usize> SystemN<K> {
                 }
             }
             if shrink < 0.7 && w > opts.min_width {
-                stack.push(nb);
+                stack.push((nb, np));
                 continue;
             }
             if w < opts.singular_width && self.maybe_singular(&nb) {
@@ -356,8 +392,14 @@ impl<const K: usize> SystemN<K> {
             let (mut l, mut r) = (nb, nb);
             l.hi[k] = m;
             r.lo[k] = m;
-            stack.push(r);
-            stack.push(l);
+            let (mut llo, mut lhi) = ([0.0; K], [1.0; K]);
+            lhi[k] = 0.5;
+            let lp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&llo, &lhi)).collect();
+            llo[k] = 0.5;
+            lhi[k] = 1.0;
+            let rp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&llo, &lhi)).collect();
+            stack.push((r, rp));
+            stack.push((l, lp));
         }
         out
     }

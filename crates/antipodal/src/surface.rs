@@ -121,6 +121,11 @@ pub trait Surface: Sync + Send {
     }
     /// A short description ("spherical product m = 4, n = 8").
     fn describe(&self) -> String;
+    /// The surface as a spherical product, if it is one (the certified mode needs its
+    /// polynomial patches).
+    fn as_spherical_product(&self) -> Option<&crate::spherical_product::SphericalProduct> {
+        None
+    }
 }
 
 /// `E`, `∇E` and the Hessian of E in the chart coordinates of the two contacts
