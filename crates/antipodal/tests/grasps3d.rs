@@ -1,7 +1,7 @@
 //! The 3-D acceptance tests of issue 4: ellipsoids, superquadrics, a non-convex spherical
 //! product, a sphere, and every failure path of the 3-D options.
 use antipodal::grasps2d::Kind;
-use antipodal::grasps3d::{fc_region, find_grasps_3d, FindOptions3, Subset};
+use antipodal::grasps3d::{fc_region, find_grasps_3d, FindOptions3, Method, Subset};
 use antipodal::local_index::IndexMethod;
 use antipodal::spherical_product::SphericalProduct;
 use antipodal::superquadric::Superquadric;
@@ -265,4 +265,132 @@ fn invalid_options_are_errors() {
         f64::NAN
     )
     .is_err());
+}
+
+/// A small spindle (m = 2, n = 4): its pole pair is the long axis, so every proof applies.
+fn spindle() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 1.2),
+        Vector2::new(0.7, 0.0),
+        Vector2::new(0.0, -1.2),
+    ];
+    let sec = vec![
+        Vector2::new(1.0, 0.0),
+        Vector2::new(0.0, 0.8),
+        Vector2::new(-1.0, 0.0),
+        Vector2::new(0.0, -0.8),
+    ];
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
+fn same_pair(a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2]) -> bool {
+    let d = (a[0] - b[0]).norm() + (a[1] - b[1]).norm();
+    let s = (a[0] - b[1]).norm() + (a[1] - b[0]).norm();
+    d.min(s) < 1e-7
+}
+
+#[test]
+#[ignore = "slow (about 3 minutes): the certified mode is not yet fast; run with --ignored"]
+fn certified_mode_contains_the_multistart_result() {
+    let s = spindle();
+    let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+    let o = FindOptions3 {
+        method: Method::Certified,
+        ..FindOptions3::new(0.3)
+    };
+    let c = find_grasps_3d(&s, &o).unwrap();
+    assert_eq!(c.method, "certified");
+    assert_eq!(ms.method, "multistart");
+    for p in &ms.critical_points {
+        assert!(
+            c.critical_points
+                .iter()
+                .any(|q| same_pair(&p.points, &q.points)),
+            "multistart point {:?} missing from the certified set",
+            p.params
+        );
+    }
+    // every certified point satisfies the antipodal conditions and is labelled by its subset
+    for q in &c.critical_points {
+        assert!(q.residual <= 1e-7, "{q:?}");
+        assert_eq!(
+            q.subset == Subset::D26,
+            q.params[0] == 0.0 && q.params[2] == 2.0
+        );
+    }
+    assert!(c.subsets[0].how.contains("certified subdivision"));
+    // certified only with the identity, and then the two solvers agree
+    if c.certified {
+        assert_eq!(c.morse_sum, 1);
+        assert_eq!(c.critical_points.len(), ms.critical_points.len());
+    }
+    let how = &c.subsets[0].how;
+    let clean = how.contains(" 0 unresolved, 0 singular") && !how.contains("NOT proved");
+    assert!(!c.certified || (clean && c.morse_sum == 1), "{how}");
+}
+
+#[test]
+fn certified_mode_is_deterministic_across_threads() {
+    let s = spindle();
+    let run = |t| {
+        let mut o = FindOptions3 {
+            method: Method::Certified,
+            threads: Some(t),
+            ..FindOptions3::new(0.3)
+        };
+        // a small budget keeps the test fast; the truncated answer must not depend on threads
+        o.subdivision.max_boxes = 300;
+        find_grasps_3d(&s, &o).unwrap()
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.critical_points, b.critical_points);
+    assert_eq!(a.subsets, b.subsets);
+    assert_eq!(a.certified, b.certified);
+}
+
+#[test]
+fn certified_mode_needs_a_spherical_product_and_valid_options() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let o = FindOptions3 {
+        method: Method::Certified,
+        ..FindOptions3::new(0.3)
+    };
+    match find_grasps_3d(&q, &o) {
+        Err(GraspError::InvalidOption { name, reason }) => {
+            assert_eq!(name, "method");
+            assert!(reason.contains("spherical product"), "{reason}");
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
+    let mut bad = o.clone();
+    bad.subdivision.max_boxes = 0;
+    assert!(matches!(
+        find_grasps_3d(&spindle(), &bad),
+        Err(GraspError::InvalidOption {
+            name: "subdivision",
+            ..
+        })
+    ));
+    bad.subdivision.max_boxes = 10;
+    bad.subdivision.min_width = f64::NAN;
+    assert!(find_grasps_3d(&spindle(), &bad).is_err());
+}
+
+#[test]
+fn a_tiny_box_budget_is_never_certified() {
+    let o = FindOptions3 {
+        method: Method::Certified,
+        subdivision: antipodal::subdivision::SubdivisionOptions {
+            max_boxes: 3,
+            ..Default::default()
+        },
+        ..FindOptions3::new(0.3)
+    };
+    let c = find_grasps_3d(&spindle(), &o).unwrap();
+    assert!(!c.certified);
+    assert!(
+        !c.subsets[0].how.contains(" 0 unresolved"),
+        "{}",
+        c.subsets[0].how
+    );
 }
