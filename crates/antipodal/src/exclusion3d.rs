@@ -103,20 +103,6 @@ fn deriv(a: &[f64]) -> Vec<f64> {
     PowerN::<1>::univariate(0, a).derivative(0).a
 }
 
-/// `p(1 − s)` in power form.
-fn reversed(a: &[f64]) -> Vec<f64> {
-    let n = a.len();
-    let mut out = vec![0.0; n];
-    for (k, &ak) in a.iter().enumerate() {
-        // (1 − s)^k = Σ_j C(k, j) (−s)^j
-        for j in 0..=k {
-            let c = crate::bernstein::binomial(k, j) * if j % 2 == 0 { 1.0 } else { -1.0 };
-            out[j] += ak * c;
-        }
-    }
-    out
-}
-
 /// Bounds of the section `g` over its whole domain.
 struct SectionBounds {
     gmax: f64,
@@ -163,14 +149,18 @@ fn section_bounds(sp: &SphericalProduct, segs: &[usize]) -> SectionBounds {
 /// parameter measured from the pole inward.
 fn end_segment(sp: &SphericalProduct, k: usize) -> (Vec<f64>, Vec<f64>) {
     let f = sp.profile();
-    let seg = f.segment(if k == 0 { 0 } else { f.n_segments() - 1 });
+    let seg = if k == 0 {
+        *f.segment(0)
+    } else {
+        // the last segment from its control points in reverse order: the same curve run from
+        // the pole inward, with the pole's exact zeros (f1 = 0, f2' = 0) kept exact
+        let q = f.control_points();
+        let l = q.len();
+        crate::bspline::Segment::from_control_points(q[l - 1], q[l - 2], q[l - 3], q[l - 4])
+    };
     let x: Vec<f64> = seg.power.iter().map(|p| p.x).collect();
     let y: Vec<f64> = seg.power.iter().map(|p| p.y).collect();
-    if k == 0 {
-        (x, y)
-    } else {
-        (reversed(&x), reversed(&y))
-    }
+    (x, y)
 }
 
 /// Lemma 1 on one end: the local cap parameter `u'` (measured from the pole), or 0.
@@ -321,18 +311,8 @@ mod tests {
     use super::*;
     use nalgebra::Vector2;
 
-    fn reversed_is_right() -> bool {
-        let a = [1.0, -2.0, 0.5, 3.0];
-        let r = reversed(&a);
-        let p = |c: &[f64], s: f64| c.iter().rev().fold(0.0, |acc, &v| acc * s + v);
-        [0.0, 0.3, 1.0]
-            .iter()
-            .all(|&s| (p(&r, s) - p(&a, 1.0 - s)).abs() < 1e-14)
-    }
-
     #[test]
-    fn reversal_and_ranges() {
-        assert!(reversed_is_right());
+    fn ranges_enclose() {
         let (lo, hi) = range(&[0.0, 0.0, 1.0], -1.0, 2.0, 8);
         assert!(lo <= 0.0 && hi >= 4.0 && lo > -0.1 && hi < 4.1);
     }

@@ -263,7 +263,8 @@ impl<const K: usize> SystemN<K> {
                 moved += (nx - x[k]).abs();
                 x[k] = nx;
             }
-            if !(moved > 1e-17 * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>())) {
+            let small = 1e-17 * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>());
+            if moved.is_nan() || moved <= small {
                 break;
             }
         }
