@@ -14,9 +14,12 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bernstein;
+pub mod bernstein_nd;
 pub mod bspline;
+pub mod certified3d;
 pub mod error;
 pub mod examples;
+pub mod exclusion3d;
 pub mod interval;
 
 pub use bspline::{BSplineCurve, Segment};
@@ -38,6 +41,7 @@ pub mod ranking;
 pub mod regions;
 pub mod spherical_product;
 pub mod subdivision;
+pub mod subdivision_nd;
 pub mod superquadric;
 pub mod superquadric_mesh;
 pub mod surface;
