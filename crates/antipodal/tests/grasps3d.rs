@@ -7,7 +7,7 @@ use antipodal::spherical_product::SphericalProduct;
 use antipodal::superquadric::Superquadric;
 use antipodal::surface::{Loc, Pole, Surface};
 use antipodal::GraspError;
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 
 fn waist() -> SphericalProduct {
     antipodal::examples::waist_object().unwrap()
