@@ -155,3 +155,22 @@ def test_cli_on_3d_files(tmp_path: Path) -> None:
     bad.write_text(json.dumps({"type": "superquadric", "radii": [1, 1, 1], "exponents": [0, 1]}))
     out = run_cli("grasps", str(bad))
     assert out.returncode == 2 and "Traceback" not in out.stderr
+
+
+def test_certified_method_is_offered_and_checked() -> None:
+    import antipodal as ap
+    import numpy as np
+    import pytest
+
+    t = 2 * np.pi * np.arange(4) / 4
+    surf = ap.SphericalProduct.capped([[0, 1.0], [0.8, 0.0], [0, -1.0]], np.c_[np.cos(t), np.sin(t)])
+    # a tiny box budget cannot resolve the contact space: never certified, always honest
+    res = ap.surfaces.find_grasps_3d(surf, mu=0.3, method="certified", max_boxes=50)
+    assert res.certified is False
+    with pytest.raises(ValueError, match="method"):
+        ap.surfaces.find_grasps_3d(surf, method="guess")
+    with pytest.raises(ValueError, match="max_boxes"):
+        ap.surfaces.find_grasps_3d(surf, method="certified", max_boxes=0)
+    sq = ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1))
+    with pytest.raises(ValueError, match="method"):
+        ap.find_grasps(sq, method="certified")

@@ -121,6 +121,14 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--threads", type=_threads, default=None, help="worker threads (default: all cores)")
     p.add_argument("--min-width", type=_nonneg, default=None, metavar="W", help="smallest gripper opening")
     p.add_argument("--max-width", type=_nonneg, default=None, metavar="W", help="largest gripper opening")
+    p.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers (default 0.1)")
+    p.add_argument(
+        "--method",
+        choices=("multistart", "certified"),
+        default="multistart",
+        help="3-D: parallel multistart with the Morse check (default), or certified subdivision "
+        "(spherical products; a slow prototype). 2-D objects are always certified by subdivision.",
+    )
 
 
 def _pt(x: Union[Sequence[float], np.ndarray]) -> str:
@@ -202,6 +210,8 @@ def _solve(obj: Object2D, args: argparse.Namespace) -> GraspResult:
         threads=args.threads,
         min_width=args.min_width,
         max_width=args.max_width,
+        gamma=getattr(args, "gamma", 0.1),
+        method=getattr(args, "method", "multistart"),
     )
 
 

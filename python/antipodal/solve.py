@@ -87,6 +87,7 @@ def find_grasps(
     max_width: Optional[float] = None,
     excluded: Optional[Sequence[Interval]] = None,
     gamma: float = 0.1,
+    method: str = "multistart",
 ) -> GraspResult:
     """Every critical point of the grasping energy E = kappa/2 |p(u1) - p(u2)|^2, certified.
 
@@ -97,14 +98,15 @@ def find_grasps(
     no finger may touch. Filtered points stay in ``critical_points`` (marked ``excluded``) but
     leave ``grasps`` and the global max / min. A 3-D object (:class:`SphericalProduct`,
     :class:`Superquadric`) is solved by :func:`antipodal.surfaces.find_grasps_3d` (soft fingers
-    with torsional friction ``gamma``; each point carries its ``subset`` 'D21'..'D26').
+    with torsional friction ``gamma``; each point carries its ``subset`` 'D21'..'D26'), by
+    ``method`` 'multistart' or 'certified' (see there); 2-D curves are always certified by subdivision.
     """
     from .surfaces import SphericalProduct, Superquadric, find_grasps_3d
 
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if min_width is not None or max_width is not None or excluded is not None:
             raise ValueError("find_grasps: width and excluded-interval filters are 2-D only")
-        return find_grasps_3d(obj, mu, kappa, gamma, threads=threads)
+        return find_grasps_3d(obj, mu, kappa, gamma, threads=threads, method=method)
     pieces = _pieces(obj)
     mu_f = positive(mu, "mu")
     kappa_f = positive(kappa, "kappa")

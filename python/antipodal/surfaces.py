@@ -175,10 +175,25 @@ def find_grasps_3d(
     *,
     threads: Optional[int] = None,
     seed: int = 0,
+    method: str = "multistart",
+    max_boxes: Optional[int] = None,
 ) -> GraspResult:
-    """Every critical pair of E = kappa/2 |s(w1) - s(w2)|^2 on a 3-D object (parallel multistart
-    with the Morse check; ``certified`` says whether the identity holds). ``gamma``: torsional
-    friction of the soft fingers (0 = hard fingers, never force closure in 3-D)."""
+    """Every critical pair of E = kappa/2 |s(w1) - s(w2)|^2 on a 3-D object. ``gamma``: torsional
+    friction of the soft fingers (0 = hard fingers, never force closure in 3-D).
+
+    ``method="multistart"`` (default): parallel multistart with the Morse check; ``certified``
+    says whether the identity holds. ``method="certified"`` (spherical products only): Bernstein
+    subdivision and Krawczyk on the 4-D patch pairs, ``max_boxes`` per pair; ``certified`` then
+    means proved complete. The certified mode is a prototype: on an object of the size of the
+    paper's Example 2 it takes minutes and does not yet close the region next to a saddle-type
+    pole pair, so it reports ``certified=False`` there."""
+    if method not in ("multistart", "certified"):
+        raise ValueError(f"method must be 'multistart' or 'certified', got {method!r}")
+    boxes: Optional[int] = None
+    if max_boxes is not None:
+        boxes = operator.index(max_boxes)
+        if boxes < 1:
+            raise ValueError(f"max_boxes must be a positive integer, got {boxes}")
     if not isinstance(obj, (SphericalProduct, Superquadric)):
         raise ValueError(f"find_grasps_3d: expected a SphericalProduct or a Superquadric, got {type(obj).__name__}")
     g = float(gamma)
@@ -193,5 +208,5 @@ def find_grasps_3d(
     if s < 0:
         raise ValueError(f"seed must be >= 0, got {s}")
     mu_f, kappa_f = positive(mu, "mu"), positive(kappa, "kappa")
-    native = _native.find_grasps_3d(obj.native, mu_f, kappa_f, g, threads=t, seed=s)
+    native = _native.find_grasps_3d(obj.native, mu_f, kappa_f, g, threads=t, seed=s, method=method, max_boxes=boxes)
     return GraspResult.from_native(native, mu_f, kappa_f, surface_spec(obj))

@@ -1,6 +1,7 @@
 //! Bindings of the 3-D core: `SphericalProduct`, `Superquadric`, `find_grasps_3d`.
-use antipodal::grasps3d::{self, CriticalPoint3, FindOptions3, GraspResult3};
+use antipodal::grasps3d::{self, CriticalPoint3, FindOptions3, GraspResult3, Method};
 use antipodal::spherical_product::SphericalProduct;
+use antipodal::subdivision::SubdivisionOptions;
 use antipodal::superquadric::Superquadric;
 use antipodal::surface::{Pole, Surface};
 use antipodal::GraspError;
@@ -305,7 +306,7 @@ pub(crate) fn result_dict<'py>(
 
 /// Every critical pair of E on a 3-D object (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4))]
+#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4, method = "multistart", max_boxes = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn find_grasps_3d<'py>(
     py: Python<'py>,
@@ -316,14 +317,32 @@ pub fn find_grasps_3d<'py>(
     threads: Option<usize>,
     seed: u64,
     starts_per_pair: usize,
+    method: &str,
+    max_boxes: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let method = match method {
+        "multistart" => Method::Multistart,
+        "certified" => Method::Certified,
+        other => {
+            return Err(to_py_err(GraspError::InvalidOption {
+                name: "method",
+                reason: format!("must be 'multistart' or 'certified', got {other:?}"),
+            }))
+        }
+    };
+    let defaults = FindOptions3::new(mu);
     let opts = FindOptions3 {
         kappa,
         gamma,
         threads,
         seed,
         starts_per_pair,
-        ..FindOptions3::new(mu)
+        method,
+        subdivision: SubdivisionOptions {
+            max_boxes: max_boxes.unwrap_or(defaults.subdivision.max_boxes),
+            ..defaults.subdivision
+        },
+        ..defaults
     };
     let t0 = std::time::Instant::now();
     let res = if let Ok(s) = obj.cast::<PySphericalProduct>() {
