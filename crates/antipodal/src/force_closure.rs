@@ -66,6 +66,26 @@ pub fn force_closure<const D: usize>(
     }
 }
 
+/// How far a configuration is from the force-closure region at `μ`: with the chord cosines
+/// `c1, c2` of [`chord_cosines`], `min((c_f − c1)⁺ + (c_f − c2)⁺, (c_f + c1)⁺ + (c_f + c2)⁺)`,
+/// zero exactly on the closure of F⁻ ∪ F⁺ and positive outside; 1 when the points coincide.
+/// It is continuous and piecewise smooth, so its square is a C¹ penalty (TRUST's problem (16)).
+pub fn violation<const D: usize>(
+    x1: &SVector<f64, D>,
+    x2: &SVector<f64, D>,
+    n1: &SVector<f64, D>,
+    n2: &SVector<f64, D>,
+    mu: f64,
+) -> f64 {
+    let Some((c1, c2)) = chord_cosines(x1, x2, n1, n2) else {
+        return 1.0;
+    };
+    let cf = cone_cosine(mu);
+    let squeeze = (cf - c1).max(0.0) + (cf - c2).max(0.0);
+    let expand = (cf + c1).max(0.0) + (cf + c2).max(0.0);
+    squeeze.min(expand)
+}
+
 /// The smallest friction coefficient for which the configuration is force closure, with the
 /// sense it is force closure in: `tan θ` of the larger of the two chord/axis angles `θ`.
 /// `(∞, None)` when no friction makes it force closure (the chord leaves one finger's half-space).

@@ -414,7 +414,7 @@ pub fn newton3<S: Surface + ?Sized>(
 
 /// Snaps contacts within tolerance of a pole onto it, and orders the fingers (finger 1 nearer
 /// the north pole; ties broken by the second parameter).
-fn canonical<S: Surface + ?Sized>(s: &S, l: [Loc; 2]) -> [Loc; 2] {
+pub(crate) fn canonical<S: Surface + ?Sized>(s: &S, l: [Loc; 2]) -> [Loc; 2] {
     let snap = |x: Loc| match s.pole(&x) {
         Some(p) => s.pole_loc(p),
         None => x,

@@ -47,4 +47,5 @@ pub mod superquadric_mesh;
 pub mod surface;
 pub mod tessellation;
 pub mod trust;
+pub mod trust3d;
 pub mod wrench;

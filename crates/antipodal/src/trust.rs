@@ -83,7 +83,46 @@ pub struct TrustResult {
 }
 
 /// Weight of the force-closure penalty of the minimal grasp (E is scaled to order 1).
-const PENALTY: f64 = 100.0;
+pub(crate) const PENALTY: f64 = 100.0;
+
+/// The subenergy factor `1 / (1 + exp(f − f* + a))` of the tunnelling flow: about
+/// `1/(1 + eᵃ)` at the level of the best minimum, exponentially small above it.
+pub(crate) fn subenergy_damping(f: f64, fbest: f64, a: f64) -> f64 {
+    1.0 / (1.0 + (f - fbest + a).exp())
+}
+
+/// The terminal repeller's speed `ρ ∛r` at distance `r` from the best minimiser, floored at
+/// `ρ · 10⁻³` so that the path leaves `x*` (the cube root is non-Lipschitz at 0: in exact
+/// arithmetic the path leaves in finite time).
+pub(crate) fn repeller_speed(rho: f64, r: f64) -> f64 {
+    rho * r.abs().cbrt().max(1e-3)
+}
+
+/// A deterministic xorshift stream of uniform numbers in `[0, 1)` from a seed.
+pub(crate) fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+    let mut st = seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(0x2545_F491_4F6C_DD1D);
+    move || {
+        st ^= st << 13;
+        st ^= st >> 7;
+        st ^= st << 17;
+        (st >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Checks TRUST's flow parameters (finite and > 0).
+pub(crate) fn check_flow(rho: f64, dt: f64, windings: f64) -> Result<()> {
+    for (name, v) in [("rho", rho), ("dt", dt), ("windings", windings)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(GraspError::InvalidOption {
+                name,
+                reason: format!("must be finite and > 0, got {v}"),
+            });
+        }
+    }
+    Ok(())
+}
 
 struct Objective<'a> {
     obj: &'a PlanarObject,
@@ -97,13 +136,7 @@ impl Objective<'_> {
     fn violation(&self, x: &Vector2<f64>) -> f64 {
         let (p1, p2) = (self.obj.piece(0).eval(x.x), self.obj.piece(0).eval(x.y));
         let (n1, n2) = (self.obj.normal(0, x.x), self.obj.normal(0, x.y));
-        let Some((c1, c2)) = crate::force_closure::chord_cosines(&p1, &p2, &n1, &n2) else {
-            return 1.0;
-        };
-        let cf = crate::force_closure::cone_cosine(self.o.mu);
-        let squeeze = (cf - c1).max(0.0) + (cf - c2).max(0.0);
-        let expand = (cf + c1).max(0.0) + (cf + c2).max(0.0);
-        squeeze.min(expand)
+        crate::force_closure::violation(&p1, &p2, &n1, &n2, self.o.mu)
     }
 
     fn f(&self, x: &Vector2<f64>) -> f64 {
@@ -176,14 +209,7 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
             "TRUST runs on one closed curve".into(),
         ));
     }
-    for (name, v) in [("rho", o.rho), ("dt", o.dt), ("windings", o.windings)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name,
-                reason: format!("must be finite and > 0, got {v}"),
-            });
-        }
-    }
+    check_flow(o.rho, o.dt, o.windings)?;
     let c = obj.piece(0);
     let n = c.n_segments() as f64;
     let s = obj.scale();
@@ -198,16 +224,7 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         evals: std::cell::Cell::new(0),
     };
     // seeded start away from the diagonal
-    let mut st = o
-        .seed
-        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        .wrapping_add(0x2545_F491_4F6C_DD1D);
-    let mut rnd = || {
-        st ^= st << 13;
-        st ^= st >> 7;
-        st ^= st << 17;
-        (st >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = unit_stream(o.seed);
     let u2 = rnd() * n;
     let x0 = Vector2::new(u2 + n * (0.25 + 0.5 * rnd()), u2);
     let mut best = ob.local_min(x0);
@@ -230,11 +247,11 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
             continue;
         }
         let g = ob.grad(&x);
-        let damp = 1.0 / (1.0 + (fx - fbest + o.a).exp());
+        let damp = subenergy_damping(fx, fbest, o.a);
         let disp = x - best;
         // repeller along the sweep direction (its component along dir), cube-root strength
         let along = disp.dot(&dir);
-        let rep = dir * (o.rho * along.cbrt().abs().max(1e-3));
+        let rep = dir * repeller_speed(o.rho, along);
         let v = -g * damp + rep;
         let step = v * o.dt;
         travelled += step.dot(&dir).abs();

@@ -381,3 +381,109 @@ fn a_tiny_box_budget_is_never_certified() {
         c.subsets[0].how
     );
 }
+
+// --- TRUST in 3-D ---
+
+use antipodal::trust3d::{trust_3d, TrustOptions3};
+
+#[test]
+fn trust_max_finds_the_long_axis_of_the_ellipsoid() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    for seed in 0..5 {
+        let o = TrustOptions3 {
+            seed,
+            ..TrustOptions3::default()
+        };
+        let r = trust_3d(&q, &o).unwrap();
+        let w = (r.points[0] - r.points[1]).norm();
+        assert!((w - 6.0).abs() < 1e-9, "seed {seed}: width {w}, {r:?}");
+        assert!(r.critical && (r.energy - 18.0).abs() < 1e-8);
+        assert_eq!(on_axis(&r.points[0]), Some(0));
+        // the chain of visited minima of f = −E only goes down in f, i.e. up in E
+        assert!(r.visited.windows(2).all(|p| p[1].1 >= p[0].1 - 1e-12));
+        // deterministic for a seed
+        assert_eq!(trust_3d(&q, &o).unwrap(), r);
+    }
+}
+
+#[test]
+fn trust_on_the_waist_object_ends_at_critical_points_of_the_multistart() {
+    let s = waist();
+    let all = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+    let matches =
+        |p: &[Vector3<f64>; 2]| all.critical_points.iter().find(|c| same_pair(&c.points, p));
+    let gmax = all
+        .critical_points
+        .iter()
+        .map(|c| c.energy)
+        .fold(f64::NEG_INFINITY, f64::max);
+    for seed in 0..3 {
+        let r = trust_3d(
+            &s,
+            &TrustOptions3 {
+                seed,
+                ..TrustOptions3::default()
+            },
+        )
+        .unwrap();
+        assert!(r.critical, "seed {seed}: {r:?}");
+        let c = matches(&r.points).expect("the TRUST max is a critical point");
+        assert_eq!(c.kind, Kind::Max);
+        assert!(
+            (c.energy - gmax).abs() <= 1e-9 * gmax,
+            "seed {seed}: {} vs {gmax}",
+            c.energy
+        );
+        let r = trust_3d(
+            &s,
+            &TrustOptions3 {
+                seed,
+                maximize: false,
+                ..TrustOptions3::default()
+            },
+        )
+        .unwrap();
+        // inside F up to the quadratic penalty's slack (its minimiser lies outside F by
+        // O(|∇E| / P): about one degree of cone angle here), and a critical point of E when
+        // critical
+        let fc = fc_region(&s, &r.locs[0], &r.locs[1], 0.35, 0.1).unwrap();
+        assert!(fc.is_some(), "seed {seed}: the TRUST min left F: {r:?}");
+        if r.critical {
+            let c = matches(&r.points).expect("a critical TRUST min is a critical point");
+            assert!(c.force_closure);
+            let gmin = all.grasps().map(|c| c.energy).fold(f64::INFINITY, f64::min);
+            assert!(c.energy >= gmin - 1e-9);
+        }
+    }
+}
+
+#[test]
+fn trust_3d_rejects_bad_options() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let bad = |o: TrustOptions3| trust_3d(&q, &o).unwrap_err();
+    let d = TrustOptions3::default();
+    assert!(matches!(
+        bad(TrustOptions3 { kappa: 0.0, ..d }),
+        GraspError::InvalidKappa(_)
+    ));
+    assert!(matches!(
+        bad(TrustOptions3 { mu: -1.0, ..d }),
+        GraspError::InvalidFriction(_)
+    ));
+    assert!(matches!(
+        bad(TrustOptions3 { gamma: -0.1, ..d }),
+        GraspError::InvalidTorsion(_)
+    ));
+    assert!(matches!(
+        bad(TrustOptions3 { rho: f64::NAN, ..d }),
+        GraspError::InvalidOption { name: "rho", .. }
+    ));
+    assert!(matches!(
+        bad(TrustOptions3 {
+            maximize: false,
+            gamma: 0.0,
+            ..d
+        }),
+        GraspError::InvalidOption { name: "gamma", .. }
+    ));
+}
