@@ -155,3 +155,31 @@ def test_cli_on_3d_files(tmp_path: Path) -> None:
     bad.write_text(json.dumps({"type": "superquadric", "radii": [1, 1, 1], "exponents": [0, 1]}))
     out = run_cli("grasps", str(bad))
     assert out.returncode == 2 and "Traceback" not in out.stderr
+
+
+def test_trust_on_3d_objects() -> None:
+    ell = ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1))
+    for seed in (0, 1, 2):
+        t = ap.trust(ell, seed=seed)
+        assert isinstance(t, ap.TrustResult)
+        assert t.params.shape == (4,) and t.points.shape == (2, 3)
+        assert t.critical
+        assert np.linalg.norm(t.points[0] - t.points[1]) == pytest.approx(6.0, abs=1e-9)
+        assert t.energy == pytest.approx(18.0)
+        assert all(p.shape == (4,) for p, _ in t.visited)
+    assert ap.trust(ell, seed=4).params.tolist() == ap.trust(ell, seed=4).params.tolist()
+    obj = waist()
+    res = ap.find_grasps(obj, mu=0.3)
+    best = max(c.energy for c in res.critical_points)
+    t = ap.trust(obj, seed=0)
+    assert t.critical and t.energy == pytest.approx(best, rel=1e-9)
+    lo = ap.trust(obj, maximize=False, seed=0)
+    assert lo.points.shape == (2, 3) and lo.energy < best
+    with pytest.raises(ValueError, match="kappa"):
+        ap.trust(ell, kappa=0.0)
+    with pytest.raises(ValueError, match="mu"):
+        ap.trust(ell, mu=-1.0)
+    with pytest.raises(ValueError, match="gamma"):
+        ap.trust(ell, maximize=False, gamma=0.0)
+    with pytest.raises(ValueError, match="gamma"):
+        ap.trust(ell, gamma=float("nan"))

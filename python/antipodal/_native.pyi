@@ -28,6 +28,7 @@ __all__ = [
     "Superquadric",
     "find_grasps_3d",
     "poles",
+    "trust_3d",
     "plan_grasps_2d",
     "plan_grasps_3d",
     "certify_2d",
@@ -391,6 +392,23 @@ def find_grasps_3d(
     ...
 
 def poles(obj: Union[SphericalProduct, Superquadric]) -> tuple[list[float], list[float]]: ...
+
+def trust_3d(
+    obj: Union[SphericalProduct, Superquadric],
+    kappa: float = 1.0,
+    maximize: bool = True,
+    seed: int = 0,
+    max_tunnels: int = 200,
+    mu: float = 0.3,
+    gamma: float = 0.1,
+) -> dict[str, Any]:
+    """TRUST on a 3-D object: the global max of E, or (maximize=False) its min inside the
+    soft-finger force-closure region at ``mu`` (needs ``gamma > 0``).
+
+    Keys as trust_2d, with params [p1, q1, p2, q2] (as find_grasps_3d's), 3-D points, and
+    visited params of length 4. Reports one extremum, never a saddle.
+    """
+    ...
 
 # --- feasibility (issue 5): gripper, interference, certificates, ranking -------------------------
 

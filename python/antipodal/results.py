@@ -288,7 +288,9 @@ class TrustResult:
     """The outcome of the paper's TRUST optimiser: one global extremum and the path to it.
 
     ``critical`` tells whether the point is a critical point of E (an antipodal grasp); for the
-    minimal grasp TRUST may instead stop on the boundary of the force-closure region.
+    minimal grasp TRUST may instead stop on the boundary of the force-closure region. On a
+    curve ``params`` has 2 entries and ``points`` shape (2, 2); on a 3-D object ``params`` is
+    ``[p1, q1, p2, q2]`` and ``points`` has shape (2, 3).
     """
 
     params: FloatArray
@@ -301,11 +303,13 @@ class TrustResult:
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any]) -> TrustResult:
+        k = len(d["params"])
+        dim = 3 if k == 4 else 2
         return cls(
-            params=_arr(d["params"], (2,)),
-            points=_arr(d["points"], (2, 2)),
+            params=_arr(d["params"], (k,)),
+            points=_arr(d["points"], (2, dim)),
             energy=float(d["energy"]),
-            visited=[(_arr(v["params"], (2,)), float(v["energy"])) for v in d.get("visited", [])],
+            visited=[(_arr(v["params"], (k,)), float(v["energy"])) for v in d.get("visited", [])],
             evaluations=int(d.get("evaluations", 0)),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
             critical=bool(d.get("critical", True)),

@@ -5,12 +5,15 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Sequence
-from typing import Optional, Union
+from typing import TYPE_CHECKING, Optional, Union
 
 from . import _native
 from ._curve import BSplineCurve, positive
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult, TrustResult
+
+if TYPE_CHECKING:
+    from .surfaces import SphericalProduct, Superquadric
 
 __all__ = ["find_grasps", "multistart", "trust"]
 
@@ -126,24 +129,43 @@ def find_grasps(
 
 
 def trust(
-    curve: BSplineCurve, kappa: float = 1.0, maximize: bool = True, seed: int = 0, mu: float = 0.3
+    curve: Union[BSplineCurve, SphericalProduct, Superquadric],
+    kappa: float = 1.0,
+    maximize: bool = True,
+    seed: int = 0,
+    mu: float = 0.3,
+    *,
+    gamma: float = 0.1,
 ) -> TrustResult:
     """The paper's TRUST global optimiser (subenergy tunnelling): one global max or min of E.
 
     TRUST only climbs through lower extrema: it reports no saddle and misses most local
     extrema; :func:`find_grasps` finds them all. Provided so the two can be compared. The
     minimal grasp is searched inside the force-closure region at ``mu`` (the paper's problem 16).
+    ``curve`` is a closed curve or a 3-D object (a :class:`SphericalProduct` or
+    :class:`Superquadric`); on a 3-D object the fingers are soft, with torsional friction
+    ``gamma`` (> 0 for the minimal grasp), and the result has 4 params and 3-D points.
     """
-    if not isinstance(curve, BSplineCurve):
-        raise ValueError(f"trust: expected a BSplineCurve, got {type(curve).__name__}")
-    if not curve.closed:
-        raise ValueError("trust: the curve must be closed")
+    from .surfaces import SphericalProduct, Superquadric
+
     try:
         seed_i = operator.index(seed)
     except TypeError:
         raise ValueError(f"seed must be an integer, got {seed!r}") from None
     if seed_i < 0:
         raise ValueError(f"seed must be >= 0, got {seed_i}")
+    if isinstance(curve, (SphericalProduct, Superquadric)):
+        g = float(gamma)
+        if not (math.isfinite(g) and g >= 0.0):
+            raise ValueError(f"gamma must be finite and >= 0, got {gamma!r}")
+        d = _native.trust_3d(
+            curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"), gamma=g
+        )
+        return TrustResult.from_native(d)
+    if not isinstance(curve, BSplineCurve):
+        raise ValueError(f"trust: expected a BSplineCurve or a 3-D object, got {type(curve).__name__}")
+    if not curve.closed:
+        raise ValueError("trust: the curve must be closed")
     d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"))
     return TrustResult.from_native(d)
 

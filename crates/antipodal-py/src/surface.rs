@@ -1,8 +1,9 @@
-//! Bindings of the 3-D core: `SphericalProduct`, `Superquadric`, `find_grasps_3d`.
+//! Bindings of the 3-D core: `SphericalProduct`, `Superquadric`, `find_grasps_3d`, `trust_3d`.
 use antipodal::grasps3d::{self, CriticalPoint3, FindOptions3, GraspResult3};
 use antipodal::spherical_product::SphericalProduct;
 use antipodal::superquadric::Superquadric;
 use antipodal::surface::{Pole, Surface};
+use antipodal::trust3d::{self, TrustOptions3};
 use antipodal::GraspError;
 use nalgebra::{Vector2, Vector3};
 use numpy::ndarray::Array2;
@@ -341,6 +342,60 @@ pub fn find_grasps_3d<'py>(
     result_dict(py, &res, t0.elapsed().as_secs_f64())
 }
 
+/// TRUST on a 3-D object (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (obj, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3, gamma = 0.1))]
+#[allow(clippy::too_many_arguments)]
+pub fn trust_3d<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    kappa: f64,
+    maximize: bool,
+    seed: u64,
+    max_tunnels: usize,
+    mu: f64,
+    gamma: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = TrustOptions3 {
+        kappa,
+        maximize,
+        mu,
+        gamma,
+        seed,
+        max_tunnels,
+        ..Default::default()
+    };
+    let t0 = std::time::Instant::now();
+    let r = if let Ok(s) = obj.cast::<PySphericalProduct>() {
+        let surf = s.get().surf.clone();
+        py.detach(|| trust3d::trust_3d(&surf, &o))
+    } else if let Ok(s) = obj.cast::<PySuperquadric>() {
+        let surf = s.get().surf.clone();
+        py.detach(|| trust3d::trust_3d(&surf, &o))
+    } else {
+        return Err(to_py_err(GraspError::InvalidObject(
+            "trust_3d needs a SphericalProduct or a Superquadric".into(),
+        )));
+    }
+    .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("params", r.params.to_vec())?;
+    d.set_item("points", vec![v3(&r.points[0]), v3(&r.points[1])])?;
+    d.set_item("energy", r.energy)?;
+    let visited = PyList::empty(py);
+    for (p, e) in &r.visited {
+        let v = PyDict::new(py);
+        v.set_item("params", p.to_vec())?;
+        v.set_item("energy", *e)?;
+        visited.append(v)?;
+    }
+    d.set_item("visited", visited)?;
+    d.set_item("evaluations", r.evaluations)?;
+    d.set_item("critical", r.critical)?;
+    d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
+    Ok(d)
+}
+
 /// The pole points of a spherical product or superquadric: `(north, south)`.
 #[pyfunction]
 pub fn poles(obj: &Bound<'_, PyAny>) -> PyResult<([f64; 3], [f64; 3])> {
@@ -364,5 +419,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySuperquadric>()?;
     m.add_function(wrap_pyfunction!(find_grasps_3d, m)?)?;
     m.add_function(wrap_pyfunction!(poles, m)?)?;
+    m.add_function(wrap_pyfunction!(trust_3d, m)?)?;
     Ok(())
 }
