@@ -7,57 +7,17 @@ use antipodal::trust::{trust, TrustOptions};
 use antipodal::GraspError;
 use nalgebra::Vector2;
 use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::convert::{arr, params, points2, rows};
 use crate::to_py_err;
 
 /// A uniform cubic B-spline curve in the plane (see `_native.pyi`).
 #[pyclass(module = "antipodal._native", name = "BSplineCurve", frozen)]
 pub struct PyBSplineCurve {
     pub(crate) obj: PlanarObject,
-}
-
-fn points_from_py(points: &Bound<'_, PyAny>) -> PyResult<Vec<Vector2<f64>>> {
-    let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
-        .extract()
-        .map_err(|_| to_py_err("control points must be an (n, 2) array of floats"))?;
-    let shape = arr.shape().to_vec();
-    if shape.len() != 2 {
-        return Err(to_py_err(format!(
-            "control points must have shape (n, 2), got {shape:?}"
-        )));
-    }
-    if shape[1] != 2 {
-        return Err(to_py_err(GraspError::WrongDimension {
-            expected: 2,
-            got: shape[1],
-        }));
-    }
-    let a = arr.as_array();
-    Ok((0..shape[0])
-        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
-        .collect())
-}
-
-fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    if let Ok(x) = u.extract::<f64>() {
-        return Ok(vec![x]);
-    }
-    let arr: PyReadonlyArray1<'_, f64> = u
-        .extract()
-        .map_err(|_| to_py_err("parameters must be a float or a 1-D array of floats"))?;
-    Ok(arr.as_array().to_vec())
-}
-
-fn to_array2<'py>(py: Python<'py>, rows: &[Vector2<f64>]) -> Bound<'py, PyArray2<f64>> {
-    let mut a = Array2::<f64>::zeros((rows.len(), 2));
-    for (i, r) in rows.iter().enumerate() {
-        a[[i, 0]] = r.x;
-        a[[i, 1]] = r.y;
-    }
-    a.into_pyarray(py)
 }
 
 impl PyBSplineCurve {
@@ -84,11 +44,11 @@ impl PyBSplineCurve {
         f: F,
     ) -> PyResult<Py<PyArray2<f64>>> {
         let us = params(u)?;
-        let rows = us
+        let pts = us
             .iter()
             .map(|&u| self.check_param(u).map(&f))
             .collect::<PyResult<Vec<_>>>()?;
-        Ok(to_array2(py, &rows).unbind())
+        Ok(rows(py, &pts).unbind())
     }
 }
 
@@ -97,7 +57,7 @@ impl PyBSplineCurve {
     #[new]
     #[pyo3(signature = (control_points, closed = true))]
     fn new(py: Python<'_>, control_points: &Bound<'_, PyAny>, closed: bool) -> PyResult<Self> {
-        let pts = points_from_py(control_points)?;
+        let pts = points2(control_points, "control points")?;
         let obj = py
             .detach(|| {
                 if closed {
@@ -112,7 +72,7 @@ impl PyBSplineCurve {
 
     #[getter]
     fn control_points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        to_array2(py, self.curve().control_points())
+        rows(py, self.curve().control_points())
     }
 
     #[getter]
@@ -303,16 +263,12 @@ fn open_object(c: Curve2) -> antipodal::Result<PlanarObject> {
     PlanarObject::from_pieces(vec![c])
 }
 
-fn vec2(v: &Vector2<f64>) -> [f64; 2] {
-    [v.x, v.y]
-}
-
 fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("params", c.params.to_vec())?;
     d.set_item("pieces", c.pieces.to_vec())?;
-    d.set_item("points", vec![vec2(&c.points[0]), vec2(&c.points[1])])?;
-    d.set_item("normals", vec![vec2(&c.normals[0]), vec2(&c.normals[1])])?;
+    d.set_item("points", vec![arr(&c.points[0]), arr(&c.points[1])])?;
+    d.set_item("normals", vec![arr(&c.normals[0]), arr(&c.normals[1])])?;
     d.set_item("energy", c.energy)?;
     d.set_item("width", c.width)?;
     d.set_item("index", c.index)?;
@@ -355,7 +311,7 @@ pub(crate) fn result_dict<'py>(
         let end = |p: [f64; 2], x: &[Vector2<f64>; 2]| -> PyResult<Bound<'py, PyDict>> {
             let e = PyDict::new(py);
             e.set_item("params", p.to_vec())?;
-            e.set_item("points", vec![vec2(&x[0]), vec2(&x[1])])?;
+            e.set_item("points", vec![arr(&x[0]), arr(&x[1])])?;
             Ok(e)
         };
         fd.set_item("start", end(f.start, &f.start_points)?)?;
@@ -383,7 +339,7 @@ pub(crate) fn result_dict<'py>(
 }
 
 /// The planar object made of the given curves: one closed curve, or several open pieces.
-fn object_from_pieces(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
+pub(crate) fn object_from_pieces(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
     match pieces.len() {
         0 => Err(to_py_err(GraspError::InvalidObject(
             "no curve given".into(),
@@ -494,7 +450,7 @@ pub fn trust_2d<'py>(
     let r = py.detach(|| trust(&obj, &o)).map_err(to_py_err)?;
     let d = PyDict::new(py);
     d.set_item("params", r.params.to_vec())?;
-    d.set_item("points", vec![vec2(&r.points[0]), vec2(&r.points[1])])?;
+    d.set_item("points", vec![arr(&r.points[0]), arr(&r.points[1])])?;
     d.set_item("energy", r.energy)?;
     let visited = PyList::empty(py);
     for (p, e) in &r.visited {

@@ -3,7 +3,7 @@
 use antipodal::collision::Blocker;
 use antipodal::grasps2d::{self, FindOptions};
 use antipodal::gripper::{Approach, FingerPose, Fingertip, Gripper};
-use antipodal::planar::{Curve2, PlanarObject};
+
 use antipodal::ranking::{plan_result, PlannedGrasp, RankOptions};
 use antipodal::wrench::{self, Certificate, Contact2, Contact3};
 use antipodal::GraspError;
@@ -11,26 +11,9 @@ use nalgebra::{Vector2, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::curve::{result_dict, PyBSplineCurve};
+use crate::convert::arr;
+use crate::curve::{object_from_pieces, result_dict, PyBSplineCurve};
 use crate::to_py_err;
-
-fn object(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResult<PlanarObject> {
-    match pieces.len() {
-        0 => Err(to_py_err(GraspError::InvalidObject(
-            "no curve given".into(),
-        ))),
-        1 => Ok(pieces[0].obj.clone()),
-        _ => {
-            let curves: Vec<Curve2> = pieces.iter().map(|p| p.obj.piece(0).clone()).collect();
-            if curves.iter().any(|c| c.is_closed()) {
-                return Err(to_py_err(GraspError::InvalidObject(
-                    "several pieces must all be open curves".into(),
-                )));
-            }
-            PlanarObject::from_pieces(curves).map_err(to_py_err)
-        }
-    }
-}
 
 /// A gripper from keyword values (checked by the core).
 #[allow(clippy::too_many_arguments)]
@@ -79,17 +62,17 @@ pub(crate) fn gripper(
     Ok(g)
 }
 
-fn v2(v: &Vector2<f64>) -> [f64; 2] {
-    [v.x, v.y]
-}
-
-fn finger_dict<'py>(py: Python<'py>, f: &FingerPose<2>) -> PyResult<Bound<'py, PyDict>> {
+/// A finger's placement as a dict (2-D or 3-D).
+pub(crate) fn finger_dict<'py, const D: usize>(
+    py: Python<'py>,
+    f: &FingerPose<D>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("contact", v2(&f.contact))?;
-    d.set_item("normal", v2(&f.normal))?;
-    d.set_item("tip_center", v2(&f.tip_center))?;
-    d.set_item("axis", v2(&f.axis))?;
-    d.set_item("body_start", v2(&f.body_start))?;
+    d.set_item("contact", arr(&f.contact))?;
+    d.set_item("normal", arr(&f.normal))?;
+    d.set_item("tip_center", arr(&f.tip_center))?;
+    d.set_item("axis", arr(&f.axis))?;
+    d.set_item("body_start", arr(&f.body_start))?;
     d.set_item("body_length", f.body_length)?;
     d.set_item("body_width", f.body_width)?;
     Ok(d)
@@ -178,7 +161,7 @@ pub fn plan_grasps_2d<'py>(
     origin: Option<[f64; 2]>,
     feasible_first: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let obj = object(&pieces)?;
+    let obj = object_from_pieces(&pieces)?;
     let grip = gripper(
         min_opening,
         max_opening,
@@ -221,7 +204,7 @@ pub fn plan_grasps_2d<'py>(
     d.set_item("tolerance", ctx.tolerance)?;
     d.set_item("error_bound", ctx.obstacle.error_bound())?;
     d.set_item("torque_scale", ctx.torque_scale)?;
-    d.set_item("origin", v2(&ctx.origin))?;
+    d.set_item("origin", arr(&ctx.origin))?;
     d.set_item("elapsed_s", elapsed)?;
     Ok(d)
 }

@@ -3,7 +3,7 @@
 //! the GIL is released during the solve.
 use antipodal::collision::Blocker;
 use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
-use antipodal::gripper::{FingerPose, Gripper};
+use antipodal::gripper::Gripper;
 use antipodal::planning3d::{plan_result_3d, PlannedGrasp3};
 use antipodal::ranking::RankOptions;
 use antipodal::GraspError;
@@ -11,25 +11,11 @@ use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::convert::arr;
+use crate::feasibility::finger_dict;
 use crate::feasibility::{cert_dict, gripper};
 use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
-
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
-fn finger_dict<'py>(py: Python<'py>, f: &FingerPose<3>) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("contact", v3(&f.contact))?;
-    d.set_item("normal", v3(&f.normal))?;
-    d.set_item("tip_center", v3(&f.tip_center))?;
-    d.set_item("axis", v3(&f.axis))?;
-    d.set_item("body_start", v3(&f.body_start))?;
-    d.set_item("body_length", f.body_length)?;
-    d.set_item("body_width", f.body_width)?;
-    Ok(d)
-}
 
 fn planned_dict<'py>(
     py: Python<'py>,
@@ -165,7 +151,7 @@ pub fn plan_grasps_3d<'py>(
     d.set_item("error_bound", ctx.error_bound)?;
     d.set_item("triangles", ctx.triangles)?;
     d.set_item("torque_scale", ctx.torque_scale)?;
-    d.set_item("origin", v3(&ctx.origin))?;
+    d.set_item("origin", arr(&ctx.origin))?;
     d.set_item("elapsed_s", elapsed)?;
     Ok(d)
 }

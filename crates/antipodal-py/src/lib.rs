@@ -2,6 +2,7 @@
 //! converts its arguments, calls the Rust crates with the GIL released, and converts the result.
 use pyo3::prelude::*;
 
+mod convert;
 mod curve;
 mod feasibility;
 mod feasibility3d;

@@ -6,58 +6,12 @@ use antipodal::superquadric::Superquadric;
 use antipodal::surface::{Pole, Surface};
 use antipodal::trust3d::{self, TrustOptions3};
 use antipodal::GraspError;
-use nalgebra::{Vector2, Vector3};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::convert::{arr, params, points2, rows};
 use crate::to_py_err;
-
-fn points2(points: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>>> {
-    let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
-        .extract()
-        .map_err(|_| to_py_err(format!("{name} must be an (n, 2) array of floats")))?;
-    let shape = arr.shape().to_vec();
-    if shape.len() != 2 || shape[1] != 2 {
-        return Err(to_py_err(format!(
-            "{name} must have shape (n, 2), got {shape:?}"
-        )));
-    }
-    let a = arr.as_array();
-    Ok((0..shape[0])
-        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
-        .collect())
-}
-
-fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    if let Ok(x) = u.extract::<f64>() {
-        return Ok(vec![x]);
-    }
-    let arr: PyReadonlyArray1<'_, f64> = u
-        .extract()
-        .map_err(|_| to_py_err("parameters must be a float or a 1-D array of floats"))?;
-    Ok(arr.as_array().to_vec())
-}
-
-fn rows3<'py>(py: Python<'py>, rows: &[Vector3<f64>]) -> Bound<'py, PyArray2<f64>> {
-    let mut a = Array2::<f64>::zeros((rows.len(), 3));
-    for (i, r) in rows.iter().enumerate() {
-        for c in 0..3 {
-            a[[i, c]] = r[c];
-        }
-    }
-    a.into_pyarray(py)
-}
-
-fn rows2<'py>(py: Python<'py>, rows: &[Vector2<f64>]) -> Bound<'py, PyArray2<f64>> {
-    let mut a = Array2::<f64>::zeros((rows.len(), 2));
-    for (i, r) in rows.iter().enumerate() {
-        a[[i, 0]] = r.x;
-        a[[i, 1]] = r.y;
-    }
-    a.into_pyarray(py)
-}
 
 fn pairs(u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
     let (a, b) = (params(u)?, params(v)?);
@@ -110,12 +64,12 @@ impl PySphericalProduct {
 
     #[getter]
     fn profile<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        rows2(py, self.surf.profile().control_points())
+        rows(py, self.surf.profile().control_points())
     }
 
     #[getter]
     fn section<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        rows2(py, self.surf.section().control_points())
+        rows(py, self.surf.section().control_points())
     }
 
     #[getter]
@@ -143,8 +97,8 @@ impl PySphericalProduct {
                 hi: m,
             }));
         }
-        let rows: Vec<_> = uv.iter().map(|&(u, v)| self.surf.eval(u, v)).collect();
-        Ok(rows3(py, &rows))
+        let pts: Vec<_> = uv.iter().map(|&(u, v)| self.surf.eval(u, v)).collect();
+        Ok(rows(py, &pts))
     }
 
     fn normal<'py>(
@@ -153,11 +107,11 @@ impl PySphericalProduct {
         u: &Bound<'_, PyAny>,
         v: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<_> = pairs(u, v)?
+        let pts: Vec<_> = pairs(u, v)?
             .iter()
             .map(|&(u, v)| self.surf.normal_at(u, v))
             .collect();
-        Ok(rows3(py, &rows))
+        Ok(rows(py, &pts))
     }
 
     fn __repr__(&self) -> String {
@@ -198,11 +152,11 @@ impl PySuperquadric {
         eta: &Bound<'_, PyAny>,
         omega: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<_> = pairs(eta, omega)?
+        let pts: Vec<_> = pairs(eta, omega)?
             .iter()
             .map(|&(e, w)| self.surf.eval(e, w))
             .collect();
-        Ok(rows3(py, &rows))
+        Ok(rows(py, &pts))
     }
 
     fn normal<'py>(
@@ -211,11 +165,11 @@ impl PySuperquadric {
         eta: &Bound<'_, PyAny>,
         omega: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<_> = pairs(eta, omega)?
+        let pts: Vec<_> = pairs(eta, omega)?
             .iter()
             .map(|&(e, w)| self.surf.normal_at_point(&self.surf.eval(e, w)))
             .collect();
-        Ok(rows3(py, &rows))
+        Ok(rows(py, &pts))
     }
 
     fn __repr__(&self) -> String {
@@ -227,16 +181,12 @@ impl PySuperquadric {
     }
 }
 
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
 fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("params", c.params.to_vec())?;
     d.set_item("subset", c.subset.as_str())?;
-    d.set_item("points", vec![v3(&c.points[0]), v3(&c.points[1])])?;
-    d.set_item("normals", vec![v3(&c.normals[0]), v3(&c.normals[1])])?;
+    d.set_item("points", vec![arr(&c.points[0]), arr(&c.points[1])])?;
+    d.set_item("normals", vec![arr(&c.normals[0]), arr(&c.normals[1])])?;
     d.set_item("energy", c.energy)?;
     d.set_item("width", c.width)?;
     d.set_item("index", c.index)?;
@@ -282,7 +232,7 @@ pub(crate) fn result_dict<'py>(
         for (p, x) in &f.samples {
             let s = PyDict::new(py);
             s.set_item("params", p.to_vec())?;
-            s.set_item("points", vec![v3(&x[0]), v3(&x[1])])?;
+            s.set_item("points", vec![arr(&x[0]), arr(&x[1])])?;
             samples.append(s)?;
         }
         fd.set_item("samples", samples)?;
@@ -399,7 +349,7 @@ pub fn trust_3d<'py>(
     .map_err(to_py_err)?;
     let d = PyDict::new(py);
     d.set_item("params", r.params.to_vec())?;
-    d.set_item("points", vec![v3(&r.points[0]), v3(&r.points[1])])?;
+    d.set_item("points", vec![arr(&r.points[0]), arr(&r.points[1])])?;
     d.set_item("energy", r.energy)?;
     let visited = PyList::empty(py);
     for (p, e) in &r.visited {
@@ -419,7 +369,7 @@ pub fn trust_3d<'py>(
 #[pyfunction]
 pub fn poles(obj: &Bound<'_, PyAny>) -> PyResult<([f64; 3], [f64; 3])> {
     fn of<S: Surface>(s: &S) -> ([f64; 3], [f64; 3]) {
-        let p = |q: Pole| v3(&s.jet(&s.pole_loc(q)).x);
+        let p = |q: Pole| arr(&s.jet(&s.pole_loc(q)).x);
         (p(Pole::North), p(Pole::South))
     }
     if let Ok(s) = obj.cast::<PySphericalProduct>() {

@@ -1,0 +1,62 @@
+//! Conversions between numpy / Python values and the core's nalgebra types, shared by every
+//! binding module.
+use antipodal::GraspError;
+use nalgebra::{SVector, Vector2};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::to_py_err;
+
+/// An `(n, 2)` float array as planar points; `name` names the argument in the error.
+pub(crate) fn points2(points: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>>> {
+    let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
+        .extract()
+        .map_err(|_| to_py_err(format!("{name} must be an (n, 2) array of floats")))?;
+    let shape = arr.shape().to_vec();
+    if shape.len() != 2 {
+        return Err(to_py_err(format!(
+            "{name} must have shape (n, 2), got {shape:?}"
+        )));
+    }
+    if shape[1] != 2 {
+        return Err(to_py_err(GraspError::WrongDimension {
+            expected: 2,
+            got: shape[1],
+        }));
+    }
+    let a = arr.as_array();
+    Ok((0..shape[0])
+        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
+        .collect())
+}
+
+/// A float or a 1-D float array as a list of parameters.
+pub(crate) fn params(u: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = u.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    let arr: PyReadonlyArray1<'_, f64> = u
+        .extract()
+        .map_err(|_| to_py_err("parameters must be a float or a 1-D array of floats"))?;
+    Ok(arr.as_array().to_vec())
+}
+
+/// Vectors as the rows of a `(k, D)` numpy array.
+pub(crate) fn rows<'py, const D: usize>(
+    py: Python<'py>,
+    rows: &[SVector<f64, D>],
+) -> Bound<'py, PyArray2<f64>> {
+    let mut a = Array2::<f64>::zeros((rows.len(), D));
+    for (i, r) in rows.iter().enumerate() {
+        for c in 0..D {
+            a[[i, c]] = r[c];
+        }
+    }
+    a.into_pyarray(py)
+}
+
+/// A vector as a plain array (a Python list once converted).
+pub(crate) fn arr<const D: usize>(v: &SVector<f64, D>) -> [f64; D] {
+    std::array::from_fn(|c| v[c])
+}
