@@ -28,7 +28,8 @@ use crate::error::Result;
 use crate::exclusion3d::{exclusions, Exclusions};
 use crate::grasps2d::{with_threads, Kind};
 use crate::grasps3d::{
-    classify3, morse_sum, split_families, FindOptions3, GraspResult3, Merged, Subset, SubsetReport,
+    classify3, extrema, morse_sum, split_families, subset_reports, FindOptions3, GraspResult3,
+    Merged,
 };
 use crate::spherical_product::SphericalProduct;
 use crate::subdivision_nd::{BoxN, SystemN};
@@ -254,10 +255,9 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         && points
             .iter()
             .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
-    let count = |s: Subset| points.iter().filter(|c| c.subset == s).count();
-    let mut subsets = vec![SubsetReport {
-        subset: Subset::D21,
-        how: format!(
+    let subsets = subset_reports(
+        &points,
+        format!(
             "certified subdivision (Bernstein, Krawczyk) of {} patch pairs, {boxes} boxes, \
              {unresolved} unresolved, {singular} singular, {d21} roots; diagonal band h0 >= {:.3e}, \
              pole caps u <= {:.4} and u >= {:.4}; pole-pair neighbourhood u <= {:.4} vs \
@@ -280,36 +280,8 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
                 )
             }
         ),
-        found: count(Subset::D21),
-    }];
-    for s in [Subset::D22, Subset::D23, Subset::D24, Subset::D25] {
-        subsets.push(SubsetReport {
-            subset: s,
-            how: "empty by proof: a finger at a pole needs the other finger on the axis, which \
-                  meets the surface only at the poles"
-                .into(),
-            found: count(s),
-        });
-    }
-    subsets.push(SubsetReport {
-        subset: Subset::D26,
-        how: "the pole pair, checked directly".into(),
-        found: count(Subset::D26),
-    });
-    let pick = |better: fn(f64, f64) -> bool| {
-        let mut best: Option<usize> = None;
-        for (k, c) in points.iter().enumerate() {
-            if c.force_closure
-                && c.kind != Kind::Degenerate
-                && best.is_none_or(|b| better(c.energy, points[b].energy))
-            {
-                best = Some(k);
-            }
-        }
-        best
-    };
-    let global_max = pick(|a, b| a > b);
-    let global_min = pick(|a, b| a < b);
+    );
+    let (global_max, global_min) = extrema(&points);
     Ok(GraspResult3 {
         critical_points: points,
         families,

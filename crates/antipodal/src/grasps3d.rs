@@ -648,10 +648,9 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
         && points
             .iter()
             .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
-    let count = |sub: Subset| points.iter().filter(|c| c.subset == sub).count();
-    let mut subsets = vec![SubsetReport {
-        subset: Subset::D21,
-        how: format!(
+    let subsets = subset_reports(
+        &points,
+        format!(
             "multistart Newton: {starts} starts over {npairs} patch pairs in {rounds} round(s){}",
             if s.n_symmetry_planes() > 0 {
                 ", plus restricted searches on the symmetry planes"
@@ -659,36 +658,8 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
                 ""
             }
         ),
-        found: count(Subset::D21),
-    }];
-    for sub in [Subset::D22, Subset::D23, Subset::D24, Subset::D25] {
-        subsets.push(SubsetReport {
-            subset: sub,
-            how: "empty by proof: a finger at a pole needs the other finger on the axis, which \
-                  meets the surface only at the poles"
-                .into(),
-            found: count(sub),
-        });
-    }
-    subsets.push(SubsetReport {
-        subset: Subset::D26,
-        how: "the pole pair, checked directly".into(),
-        found: count(Subset::D26),
-    });
-    let pick = |better: fn(f64, f64) -> bool| {
-        let mut best: Option<usize> = None;
-        for (k, c) in points.iter().enumerate() {
-            if c.force_closure
-                && c.kind != Kind::Degenerate
-                && best.is_none_or(|b| better(c.energy, points[b].energy))
-            {
-                best = Some(k);
-            }
-        }
-        best
-    };
-    let global_max = pick(|a, b| a > b);
-    let global_min = pick(|a, b| a < b);
+    );
+    let (global_max, global_min) = extrema(&points);
     Ok(GraspResult3 {
         critical_points: points,
         families,
@@ -784,4 +755,49 @@ pub(crate) fn split_families(
         }
     }
     (points, fams.into_iter().map(|f| f.2).collect())
+}
+
+/// The per-subset report of a 3-D result: `d21` says how D21 was searched; D22..D25 are empty by
+/// proof (a finger at a pole needs the other on the axis, which meets the surface only at the
+/// poles) and D26 is checked directly.
+pub(crate) fn subset_reports(points: &[CriticalPoint3], d21: String) -> Vec<SubsetReport> {
+    let count = |sub: Subset| points.iter().filter(|c| c.subset == sub).count();
+    let mut subsets = vec![SubsetReport {
+        subset: Subset::D21,
+        how: d21,
+        found: count(Subset::D21),
+    }];
+    for sub in [Subset::D22, Subset::D23, Subset::D24, Subset::D25] {
+        subsets.push(SubsetReport {
+            subset: sub,
+            how: "empty by proof: a finger at a pole needs the other finger on the axis, which \
+                  meets the surface only at the poles"
+                .into(),
+            found: count(sub),
+        });
+    }
+    subsets.push(SubsetReport {
+        subset: Subset::D26,
+        how: "the pole pair, checked directly".into(),
+        found: count(Subset::D26),
+    });
+    subsets
+}
+
+/// Indices of the force-closure, non-degenerate critical points of largest and smallest energy
+/// (the maximal and minimal grasps).
+pub(crate) fn extrema(points: &[CriticalPoint3]) -> (Option<usize>, Option<usize>) {
+    let pick = |better: fn(f64, f64) -> bool| {
+        let mut best: Option<usize> = None;
+        for (k, c) in points.iter().enumerate() {
+            if c.force_closure
+                && c.kind != Kind::Degenerate
+                && best.is_none_or(|b| better(c.energy, points[b].energy))
+            {
+                best = Some(k);
+            }
+        }
+        best
+    };
+    (pick(|a, b| a > b), pick(|a, b| a < b))
 }
