@@ -88,48 +88,60 @@ pub(crate) fn cert_dict<'py>(py: Python<'py>, c: &Certificate) -> PyResult<Bound
     Ok(d)
 }
 
-fn planned_dict<'py>(
-    py: Python<'py>,
-    g: &PlannedGrasp,
-    grip: &Gripper,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let i = &g.interference;
-    d.set_item("index", g.index)?;
-    d.set_item("feasible", g.feasible)?;
-    d.set_item("opening_ok", g.opening_ok)?;
-    d.set_item("collision_free", i.collision_free)?;
-    d.set_item("clearance", i.clearance)?;
-    d.set_item(
-        "tip_clearance",
-        i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>(),
-    )?;
-    d.set_item(
-        "body_clearance",
-        i.fingers.iter().map(|f| f.body).collect::<Vec<_>>(),
-    )?;
-    d.set_item("finger_gap", i.finger_gap)?;
-    d.set_item(
-        "blocked_by",
-        i.blocked_by
-            .iter()
-            .map(Blocker::describe)
-            .collect::<Vec<_>>(),
-    )?;
-    d.set_item("margin", g.margin)?;
-    d.set_item("certificate", cert_dict(py, &g.certificate)?)?;
-    d.set_item("stability", g.stability)?;
-    d.set_item("stable", g.stable)?;
-    let fingers = PyList::empty(py);
-    for k in 0..2 {
-        let f = grip
-            .place(&g.critical.points[k], &g.critical.normals[k])
-            .map_err(to_py_err)?;
-        fingers.append(finger_dict(py, &f)?)?;
-    }
-    d.set_item("fingers", fingers)?;
-    Ok(d)
+/// Defines `fn $name(py, g: &$planned, grip) -> dict` for a planned grasp type (2-D `PlannedGrasp`
+/// or 3-D `PlannedGrasp3`: the same fields over critical points of either dimension).
+macro_rules! planned_dict_fn {
+    ($name:ident, $planned:ty) => {
+        fn $name<'py>(
+            py: Python<'py>,
+            g: &$planned,
+            grip: &Gripper,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            let i = &g.interference;
+            d.set_item("index", g.index)?;
+            d.set_item("feasible", g.feasible)?;
+            d.set_item("opening_ok", g.opening_ok)?;
+            d.set_item("collision_free", i.collision_free)?;
+            d.set_item("clearance", i.clearance)?;
+            d.set_item(
+                "tip_clearance",
+                i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>(),
+            )?;
+            d.set_item(
+                "body_clearance",
+                i.fingers.iter().map(|f| f.body).collect::<Vec<_>>(),
+            )?;
+            d.set_item("finger_gap", i.finger_gap)?;
+            d.set_item(
+                "blocked_by",
+                i.blocked_by
+                    .iter()
+                    .map(Blocker::describe)
+                    .collect::<Vec<_>>(),
+            )?;
+            d.set_item("margin", g.margin)?;
+            d.set_item(
+                "certificate",
+                $crate::feasibility::cert_dict(py, &g.certificate)?,
+            )?;
+            d.set_item("stability", g.stability)?;
+            d.set_item("stable", g.stable)?;
+            let fingers = PyList::empty(py);
+            for k in 0..2 {
+                let f = grip
+                    .place(&g.critical.points[k], &g.critical.normals[k])
+                    .map_err($crate::to_py_err)?;
+                fingers.append($crate::feasibility::finger_dict(py, &f)?)?;
+            }
+            d.set_item("fingers", fingers)?;
+            Ok(d)
+        }
+    };
 }
+pub(crate) use planned_dict_fn;
+
+planned_dict_fn!(planned_dict, PlannedGrasp);
 
 /// Finds every critical point, checks the fingers, certifies and ranks (see `_native.pyi`).
 #[pyfunction]

@@ -12,53 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::arr;
-use crate::feasibility::finger_dict;
-use crate::feasibility::{cert_dict, gripper};
+use crate::feasibility::gripper;
 use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
 
-fn planned_dict<'py>(
-    py: Python<'py>,
-    g: &PlannedGrasp3,
-    grip: &Gripper,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let i = &g.interference;
-    d.set_item("index", g.index)?;
-    d.set_item("feasible", g.feasible)?;
-    d.set_item("opening_ok", g.opening_ok)?;
-    d.set_item("collision_free", i.collision_free)?;
-    d.set_item("clearance", i.clearance)?;
-    d.set_item(
-        "tip_clearance",
-        i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>(),
-    )?;
-    d.set_item(
-        "body_clearance",
-        i.fingers.iter().map(|f| f.body).collect::<Vec<_>>(),
-    )?;
-    d.set_item("finger_gap", i.finger_gap)?;
-    d.set_item(
-        "blocked_by",
-        i.blocked_by
-            .iter()
-            .map(Blocker::describe)
-            .collect::<Vec<_>>(),
-    )?;
-    d.set_item("margin", g.margin)?;
-    d.set_item("certificate", cert_dict(py, &g.certificate)?)?;
-    d.set_item("stability", g.stability)?;
-    d.set_item("stable", g.stable)?;
-    let fingers = PyList::empty(py);
-    for k in 0..2 {
-        let f = grip
-            .place(&g.critical.points[k], &g.critical.normals[k])
-            .map_err(to_py_err)?;
-        fingers.append(finger_dict(py, &f)?)?;
-    }
-    d.set_item("fingers", fingers)?;
-    Ok(d)
-}
+crate::feasibility::planned_dict_fn!(planned_dict, PlannedGrasp3);
 
 /// Plans every critical pair of a 3-D object (see `_native.pyi`).
 #[pyfunction]
