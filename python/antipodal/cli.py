@@ -155,8 +155,11 @@ def format_table(res: GraspResult, title: str = "") -> str:
     if title:
         lines.append(title)
     lines.append(_object_line(res))
+    three_d = res.object["type"] in ("spherical_product", "superquadric")
+    params_head, pw = ("(u1, v1, u2, v2)", 30) if three_d else ("(u1, u2)", 16)
+    xw = 24 if three_d else 17
     head = (
-        f"{'#':>2}  {'kind':<10} {'grasp':<10} {'(u1, u2)':<16} {'p(u1)':<17} {'p(u2)':<17} "
+        f"{'#':>2}  {'kind':<10} {'grasp':<10} {params_head:<{pw}} {'p(u1)':<{xw}} {'p(u2)':<{xw}} "
         f"{'energy':>8} {'width':>7} {'min mu':>7}  {'FC':<3} note"
     )
     lines += [head, "-" * len(head)]
@@ -174,8 +177,8 @@ def format_table(res: GraspResult, title: str = "") -> str:
         if c.pieces != (0, 0) or res.object["type"] == "bspline_pieces":
             notes.append(f"pieces {c.pieces[0]},{c.pieces[1]}")
         lines.append(
-            f"{k + 1:>2}  {c.kind:<10} {c.grasp or '-':<10} {_pt(c.params):<16} {_pt(c.points[0]):<17} "
-            f"{_pt(c.points[1]):<17} {c.energy:>8.4f} {c.width:>7.4f} {c.min_friction:>7.4f}  "
+            f"{k + 1:>2}  {c.kind:<10} {c.grasp or '-':<10} {_pt(c.params):<{pw}} {_pt(c.points[0]):<{xw}} "
+            f"{_pt(c.points[1]):<{xw}} {c.energy:>8.4f} {c.width:>7.4f} {c.min_friction:>7.4f}  "
             f"{'yes' if c.force_closure else 'no':<3} {', '.join(notes)}".rstrip()
         )
     if not res.critical_points:
@@ -184,8 +187,9 @@ def format_table(res: GraspResult, title: str = "") -> str:
     lines.append("")
     lines.append(
         f"certified: {'yes' if res.certified else 'NO'}   Morse sum: {res.morse_sum} ({counts or 'none'})   "
-        f"force-closure grasps: {len(res.grasps)}   boxes: {res.boxes_examined} examined, "
-        f"{res.unresolved_boxes} unresolved   time: {res.elapsed_s * 1e3:.2f} ms"
+        f"force-closure grasps: {len(res.grasps)}   "
+        + ("" if three_d else f"boxes: {res.boxes_examined} examined, {res.unresolved_boxes} unresolved   ")
+        + f"time: {res.elapsed_s * 1e3:.2f} ms"
     )
     if res.families:
         lines.append(f"families (non-isolated critical sets): {len(res.families)}")
