@@ -33,7 +33,7 @@ use crate::force_closure::GraspSense;
 use crate::grasps2d::{with_threads, Kind};
 use crate::grasps3d::{find_grasps_3d, CriticalPoint3, FindOptions3, GraspResult3};
 use crate::gripper::Gripper;
-use crate::ranking::{rank, Criterion, RankOptions, Rankable};
+use crate::ranking::{rank, RankOptions};
 use crate::spherical_product::SphericalProduct;
 use crate::superquadric::Superquadric;
 use crate::surface::Surface;
@@ -120,33 +120,7 @@ pub struct PlannedGrasp3 {
     pub feasible: bool,
 }
 
-impl Rankable for PlannedGrasp3 {
-    fn key_value(&self, c: Criterion) -> f64 {
-        match c {
-            Criterion::Margin => self.margin,
-            Criterion::MinFriction => self.critical.min_friction,
-            Criterion::Width => self.critical.width,
-            Criterion::Energy => self.critical.energy,
-            Criterion::Stability => self.stability,
-            Criterion::Clearance => self.interference.clearance,
-        }
-    }
-    fn is_feasible(&self) -> bool {
-        self.feasible
-    }
-    fn within_opening(&self) -> bool {
-        self.opening_ok
-    }
-    fn is_collision_free(&self) -> bool {
-        self.interference.collision_free
-    }
-    fn is_force_closure(&self) -> bool {
-        self.certificate.force_closure
-    }
-    fn index(&self) -> usize {
-        self.index
-    }
-}
+crate::ranking::impl_rankable!(PlannedGrasp3);
 
 /// The stability margin `λ_min(σH)` of a 3-D critical pair (module docs).
 pub fn stability_margin_3d(hessian: Option<&Matrix4<f64>>, sense: Option<GraspSense>) -> f64 {

@@ -343,33 +343,44 @@ pub trait Rankable {
     fn index(&self) -> usize;
 }
 
-impl Rankable for PlannedGrasp {
-    fn key_value(&self, c: Criterion) -> f64 {
-        match c {
-            Criterion::Margin => self.margin,
-            Criterion::MinFriction => self.critical.min_friction,
-            Criterion::Width => self.critical.width,
-            Criterion::Energy => self.critical.energy,
-            Criterion::Stability => self.stability,
-            Criterion::Clearance => self.interference.clearance,
+/// Implements [`Rankable`] for a planned-grasp type with the fields of [`PlannedGrasp`]
+/// (`margin`, `stability`, `feasible`, `opening_ok`, `index`, `interference`, `certificate`, and a
+/// `critical` point with `min_friction`, `width`, `energy`): the 2-D and 3-D plans share it.
+macro_rules! impl_rankable {
+    ($planned:ty) => {
+        impl $crate::ranking::Rankable for $planned {
+            fn key_value(&self, c: $crate::ranking::Criterion) -> f64 {
+                use $crate::ranking::Criterion;
+                match c {
+                    Criterion::Margin => self.margin,
+                    Criterion::MinFriction => self.critical.min_friction,
+                    Criterion::Width => self.critical.width,
+                    Criterion::Energy => self.critical.energy,
+                    Criterion::Stability => self.stability,
+                    Criterion::Clearance => self.interference.clearance,
+                }
+            }
+            fn is_feasible(&self) -> bool {
+                self.feasible
+            }
+            fn within_opening(&self) -> bool {
+                self.opening_ok
+            }
+            fn is_collision_free(&self) -> bool {
+                self.interference.collision_free
+            }
+            fn is_force_closure(&self) -> bool {
+                self.certificate.force_closure
+            }
+            fn index(&self) -> usize {
+                self.index
+            }
         }
-    }
-    fn is_feasible(&self) -> bool {
-        self.feasible
-    }
-    fn within_opening(&self) -> bool {
-        self.opening_ok
-    }
-    fn is_collision_free(&self) -> bool {
-        self.interference.collision_free
-    }
-    fn is_force_closure(&self) -> bool {
-        self.certificate.force_closure
-    }
-    fn index(&self) -> usize {
-        self.index
-    }
+    };
 }
+pub(crate) use impl_rankable;
+
+impl_rankable!(PlannedGrasp);
 
 /// Sorts and filters planned grasps (module docs). NaN keys go last.
 pub fn rank<G: Rankable>(mut grasps: Vec<G>, opts: &RankOptions) -> Vec<G> {
