@@ -431,18 +431,7 @@ pub fn margin_2d(
     check_contacts(c)?;
     check_origin(origin)?;
     // the cone-edge wrenches at f_n = 1, per contact
-    let w: Vec<[Vector3<f64>; 2]> = c
-        .iter()
-        .map(|c| {
-            let r = c.point - origin;
-            let t = Vector2::new(-c.normal.y, c.normal.x);
-            let e = |s: f64| {
-                let f = -c.normal + t * (s * mu);
-                Vector3::new(f.x, f.y, cross2(&r, &f) / torque_scale)
-            };
-            [e(1.0), e(-1.0)]
-        })
-        .collect();
+    let w = cone_edge_wrenches(c, mu, torque_scale, origin);
     let h =
         |u: &Vector3<f64>| -> f64 { w.iter().map(|[a, b]| u.dot(a).max(u.dot(b)).max(0.0)).sum() };
     let edges = |k: usize| [w[k][0], w[k][1], w[k][0] - w[k][1]];
@@ -539,6 +528,27 @@ pub fn margin_soft_3d(
     Ok(if best > SLACK_TOL { best } else { 0.0 })
 }
 
+/// The wrenches `(f, τ/ℓ)` of the two friction-cone edges of each planar contact at `f_n = 1`:
+/// `f = −n ± μ t`, `τ = (p − o) × f`.
+fn cone_edge_wrenches(
+    c: &[Contact2; 2],
+    mu: f64,
+    torque_scale: f64,
+    origin: &Vector2<f64>,
+) -> Vec<[Vector3<f64>; 2]> {
+    c.iter()
+        .map(|c| {
+            let r = c.point - origin;
+            let t = Vector2::new(-c.normal.y, c.normal.x);
+            let e = |s: f64| {
+                let f = -c.normal + t * (s * mu);
+                Vector3::new(f.x, f.y, cross2(&r, &f) / torque_scale)
+            };
+            [e(1.0), e(-1.0)]
+        })
+        .collect()
+}
+
 /// The largest ball radius `r*` of a planar grasp by brute force over `k²` directions on the
 /// unit sphere of wrench space: an upper bound of [`margin_2d`] that converges to it, for
 /// tests.
@@ -549,18 +559,7 @@ pub fn margin_2d_sampled(
     origin: &Vector2<f64>,
     k: usize,
 ) -> f64 {
-    let w: Vec<[Vector3<f64>; 2]> = c
-        .iter()
-        .map(|c| {
-            let r = c.point - origin;
-            let t = Vector2::new(-c.normal.y, c.normal.x);
-            let e = |s: f64| {
-                let f = -c.normal + t * (s * mu);
-                Vector3::new(f.x, f.y, cross2(&r, &f) / torque_scale)
-            };
-            [e(1.0), e(-1.0)]
-        })
-        .collect();
+    let w = cone_edge_wrenches(c, mu, torque_scale, origin);
     let mut best = f64::INFINITY;
     for i in 0..k {
         let z = -1.0 + 2.0 * (i as f64 + 0.5) / k as f64;
