@@ -1,6 +1,7 @@
 //! The certified mode of the 3-D solver for spherical products: every critical pair of E in D21
 //! proved by Bernstein subdivision and the Krawczyk test on 4-D patch pairs, the other subsets by
-//! the proofs of [`crate::grasps3d`] and [`crate::exclusion3d`].
+//! the proofs of [`crate::grasps3d`] (a finger at a pole is critical only against the other
+//! pole, whose pair is checked directly).
 //!
 //! **The patch-pair system.** On profile segment `i` and section segment `j` the surface is
 //! bicubic in the local `(s, t)`. For a pair of patches, with `d = s(u1, v1) − s(u2, v2)`, the
@@ -16,23 +17,28 @@
 //! `F1 = f1'(0) d_xy · g(v1)` and `F2 = d_xy · g'(v1)` vanish together only if `d_xy = 0`
 //! (`g`, `g'` are independent, R-3), i.e. finger 2 on the axis.
 //!
-//! **Exclusions.** The diagonal (same patch and neighbouring patches, across the seam too), both
-//! fingers near one pole and the neighbourhood of the pole pair are excluded by the proven
-//! regions of [`crate::exclusion3d`]; the pair `(p, p)` is searched on the half `u1 ≥ u2`.
-//! Pairs run in parallel and are merged in pair order (deterministic for any thread count).
+//! **Where it is singular, and what replaces it.** The diagonal (a 2-D root set of `F`) is
+//! removed box by box by Lemma 2 of [`crate::exclusion3d`] (the chord Jacobian), both fingers
+//! near one pole by its Lemma 1; the pair `(p, p)` is searched on the half `u1 ≥ u2`. The pole
+//! pair `{u1 = 0, u2 = m}` (another 2-D root set) is divided out: the square of the two end
+//! segments of the profile is searched in the blown-up systems of [`crate::pole_pair`] instead.
+//! Patch pairs and end-segment systems run in parallel and are merged in job order
+//! (deterministic for any thread count).
 
 use rayon::prelude::*;
 
 use crate::bernstein_nd::PowerN;
 use crate::error::Result;
-use crate::exclusion3d::{exclusions, Exclusions};
+use crate::exclusion3d::{caps, chord_regular, Caps};
 use crate::grasps2d::{with_threads, Kind};
 use crate::grasps3d::{
     classify3, extrema, morse_sum, split_families, subset_reports, FindOptions3, GraspResult3,
     Merged,
 };
+use crate::pole_pair::{pole_pair_system, to_global};
 use crate::spherical_product::SphericalProduct;
-use crate::subdivision_nd::{BoxN, SystemN};
+use crate::subdivision::SubdivisionOptions;
+use crate::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::surface::{pair_derivatives, Loc, Surface};
 
 /// Power coefficients of a component of a cubic segment.
@@ -100,113 +106,136 @@ pub fn patch_pair_system(
     ]
 }
 
-/// What one patch pair produced.
+/// What one patch pair or end-segment system produced.
 #[derive(Debug, Default)]
-struct PairOutput {
+struct JobOutput {
+    /// Candidate roots in global `(u1, v1, u2, v2)`.
     roots: Vec<[f64; 4]>,
     singular: usize,
     unresolved: usize,
     boxes: usize,
-    corner_hits: usize,
 }
 
-/// Whether the global box `(u1, v1, u2, v2)` ranges is excluded, and whether it was excluded by
-/// the (possibly unproved) pole-pair corner.
-fn excluded(e: &Exclusions, h0: f64, n: f64, lo: &[f64; 4], hi: &[f64; 4]) -> (bool, bool) {
-    let north = |k: usize| hi[2 * k] <= e.cap[0];
-    let south = |k: usize| lo[2 * k] >= e.cap[1];
-    if (north(0) && north(1)) || (south(0) && south(1)) {
-        return (true, false);
-    }
-    let cn = |k: usize| hi[2 * k] <= e.corner[0];
-    let cs = |k: usize| lo[2 * k] >= e.corner[1];
-    if (cn(0) && cs(1)) || (cs(0) && cn(1)) {
-        return (true, true);
-    }
-    let in_band = |k: usize| lo[2 * k] >= e.band[0] && hi[2 * k] <= e.band[1];
-    if h0 > 0.0 && (in_band(0) || in_band(1)) {
-        let du = (hi[0] - lo[2]).abs().max((hi[2] - lo[0]).abs());
-        let near = [-n, 0.0, n].iter().any(|&sh| {
-            let dv = (hi[1] - lo[3] - sh).abs().max((hi[3] + sh - lo[1]).abs());
-            du * du + dv * dv < h0 * h0
-        });
-        if near {
-            return (true, false);
+impl JobOutput {
+    fn of<const K: usize>(sub: &SubdivisionN<K>) -> Self {
+        Self {
+            roots: Vec::new(),
+            singular: sub.singular.len(),
+            unresolved: sub.unresolved.len(),
+            boxes: sub.boxes,
         }
     }
-    (false, false)
 }
 
-fn solve_pair(
+/// One unit of parallel work.
+#[derive(Debug, Clone, Copy)]
+enum Job {
+    /// Patch `p` against patch `q ≥ p` (`p = i n + j`).
+    Patches(usize, usize),
+    /// The end-segment square on section segments `(j1, j2)`, in the chart of finger `base`.
+    PolePair { base: usize, j1: usize, j2: usize },
+}
+
+/// The reach `c` of the end-segment square given to [`crate::pole_pair`]: whole end segments
+/// when the profile has three or more, else a part that stays clear of the diagonal.
+fn pole_pair_reach(m: usize) -> f64 {
+    (0.4 * m as f64).min(1.0)
+}
+
+/// Whether the global box `lo..hi` of `(u1, v1, u2, v2)` is left to the blown-up systems of
+/// [`crate::pole_pair`]: one finger within `reach` of the north pole, the other of the south.
+fn in_pole_pair_square(reach: f64, m: f64, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
+    let north = |k: usize| hi[2 * k] <= reach;
+    let south = |k: usize| lo[2 * k] >= m - reach;
+    (north(0) && south(1)) || (south(0) && north(1))
+}
+
+/// Roots of a subdivision inside the unit box (up to `1e-9`), clamped to it.
+fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f64; K]> + '_ {
+    let tol = 1e-9;
+    sub.roots
+        .iter()
+        .filter(move |r| r.x.iter().all(|&x| (-tol..=1.0 + tol).contains(&x)))
+        .map(|r| r.x.map(|v| v.clamp(0.0, 1.0)))
+}
+
+/// Patch `p` against patch `q`.
+fn solve_patches(
     sp: &SphericalProduct,
-    e: &Exclusions,
+    caps: &Caps,
     p: usize,
     q: usize,
-    o: &FindOptions3,
-) -> PairOutput {
+    opts: &SubdivisionOptions,
+) -> JobOutput {
     let n = sp.n();
     let (a, b) = ((p / n, p % n), (q / n, q % n));
-    let sys = SystemN::new(patch_pair_system(sp, a, b).to_vec());
     let base = [a.0 as f64, a.1 as f64, b.0 as f64, b.1 as f64];
-    // Lemma 2 with bounds over these two patches, for adjacent ones (across the seam too)
+    let to_global = |x: &[f64; 4]| -> [f64; 4] { std::array::from_fn(|k| base[k] + x[k]) };
+    let (reach, m) = (pole_pair_reach(sp.m()), sp.m() as f64);
+    if in_pole_pair_square(reach, m, &base, &to_global(&[1.0; 4])) {
+        return JobOutput::default();
+    }
+    // Lemma 2 of exclusion3d is tried on adjacent patches (across the seam too)
     let dj = (a.1 + n - b.1) % n;
     let adjacent = a.0.abs_diff(b.0) <= 1 && (dj <= 1 || dj == n - 1);
-    let h0 = if adjacent {
-        crate::exclusion3d::band_h0(sp, &[a.0, b.0], &[a.1, b.1], e.band).max(e.h0)
-    } else {
-        0.0
-    };
-    let corner = std::cell::Cell::new(0usize);
     let exclude = |bx: &BoxN<4>| {
         if p == q && bx.hi[0] <= bx.lo[2] {
             return true;
         }
-        let mut lo = [0.0; 4];
-        let mut hi = [0.0; 4];
-        for k in 0..4 {
-            lo[k] = base[k] + bx.lo[k];
-            hi[k] = base[k] + bx.hi[k];
-        }
-        let (x, c) = excluded(e, h0, n as f64, &lo, &hi);
-        if c {
-            corner.set(corner.get() + 1);
-        }
-        x
+        let (lo, hi) = (to_global(&bx.lo), to_global(&bx.hi));
+        caps.excludes(&lo, &hi)
+            || in_pole_pair_square(reach, m, &lo, &hi)
+            || (adjacent && chord_regular(sp, &lo, &hi))
     };
-    let sub = sys.solve(&o.subdivision, exclude);
-    let mut out = PairOutput {
-        singular: sub.singular.len(),
-        unresolved: sub.unresolved.len(),
-        boxes: sub.boxes,
-        corner_hits: corner.get(),
-        ..Default::default()
-    };
+    let sys = SystemN::new(patch_pair_system(sp, a, b).to_vec());
+    let sub = sys.solve(opts, exclude);
+    let mut out = JobOutput::of(&sub);
+    out.roots = unit_roots(&sub).map(|x| to_global(&x)).collect();
+    out
+}
+
+/// The end-segment square on section segments `(j1, j2)` in the chart `base` of
+/// [`crate::pole_pair`]. A root on the face `σ = 0` (a degenerate pole pair) is counted as
+/// singular; roots on `λ = 0` (a finger at a pole) are not critical pairs and are dropped.
+fn solve_pole_pair(
+    sp: &SphericalProduct,
+    base: usize,
+    j: [usize; 2],
+    opts: &SubdivisionOptions,
+) -> JobOutput {
+    let c = pole_pair_reach(sp.m());
+    let sys = SystemN::new(pole_pair_system(sp, c, base, j[0], j[1]).to_vec());
+    let sub = sys.solve(opts, |_| false);
+    let mut out = JobOutput::of(&sub);
     let tol = 1e-9;
-    for r in &sub.roots {
-        if r.x.iter().any(|&x| !(-tol..=1.0 + tol).contains(&x)) {
-            continue;
+    for x in unit_roots(&sub) {
+        if x[0] <= tol {
+            out.singular += 1;
+        } else if x[2] > tol {
+            out.roots.push(to_global(sp, c, base, j, &x));
         }
-        let x = r.x.map(|v| v.clamp(0.0, 1.0));
-        out.roots.push([
-            base[0] + x[0],
-            base[1] + x[1],
-            base[2] + x[2],
-            base[3] + x[3],
-        ]);
     }
     out
 }
 
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
 pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<GraspResult3> {
-    let e = exclusions(sp);
-    let np = sp.n_patches();
-    let pairs: Vec<(usize, usize)> = (0..np).flat_map(|p| (p..np).map(move |q| (p, q))).collect();
+    let caps = caps(sp);
+    let (np, n) = (sp.n_patches(), sp.n());
+    let jobs: Vec<Job> = (0..np)
+        .flat_map(|p| (p..np).map(move |q| Job::Patches(p, q)))
+        .chain((0..2).flat_map(|base| {
+            (0..n).flat_map(move |j1| (0..n).map(move |j2| Job::PolePair { base, j1, j2 }))
+        }))
+        .collect();
+    let opts = &o.subdivision;
     let (outputs, threads) = with_threads(o.threads, || {
-        pairs
-            .par_iter()
-            .map(|&(p, q)| solve_pair(sp, &e, p, q, o))
-            .collect::<Vec<PairOutput>>()
+        jobs.par_iter()
+            .map(|&job| match job {
+                Job::Patches(p, q) => solve_patches(sp, &caps, p, q, opts),
+                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts),
+            })
+            .collect::<Vec<JobOutput>>()
     })?;
     let mut merged = Merged::default();
     let tol = 1e-12 * o.kappa * sp.scale() * sp.scale();
@@ -216,14 +245,12 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             merged.push(sp, l);
         }
     }
-    let (mut boxes, mut unresolved, mut singular, mut corner_hits) = (0, 0, 0, 0);
-    let mut d21 = 0;
+    let (mut boxes, mut unresolved, mut singular, mut d21) = (0, 0, 0, 0);
     let m = sp.m() as f64;
     for out in outputs {
         boxes += out.boxes;
         unresolved += out.unresolved;
         singular += out.singular;
-        corner_hits += out.corner_hits;
         for r in out.roots {
             if r[0] <= 0.0 || r[0] >= m || r[2] <= 0.0 || r[2] >= m {
                 continue; // a root of the polynomial extension beyond a pole
@@ -245,40 +272,26 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let morse = morse_sum(&points);
-    let corner_ok = e.corner_proved || corner_hits == 0;
     let certified = morse == 1
         && families.is_empty()
         && unresolved == 0
         && singular == 0
-        && corner_ok
-        && e.h0 > 0.0
         && points
             .iter()
             .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
+    let c = pole_pair_reach(sp.m());
     let subsets = subset_reports(
         &points,
         format!(
-            "certified subdivision (Bernstein, Krawczyk) of {} patch pairs, {boxes} boxes, \
-             {unresolved} unresolved, {singular} singular, {d21} roots; diagonal band h0 >= {:.3e}, \
-             pole caps u <= {:.4} and u >= {:.4}; pole-pair neighbourhood u <= {:.4} vs \
-             u >= {:.4} {}",
-            pairs.len(),
-            e.h0,
-            e.cap[0],
-            e.cap[1],
-            e.corner[0],
-            e.corner[1],
-            if e.corner_proved {
-                format!(
-                    "proved free (|dz| >= {:.4} > 1/kN + 1/kS = {:.4})",
-                    e.corner_margin.0, e.corner_margin.1
-                )
-            } else {
-                format!(
-                    "NOT proved (|dz| >= {:.4}, 1/kN + 1/kS = {:.4})",
-                    e.corner_margin.0, e.corner_margin.1
-                )
-            }
+            "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
+             end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
+             unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by \
+             the chord Jacobian, pole caps u <= {:.4} and u >= {:.4}",
+            np * (np + 1) / 2,
+            2 * n * n,
+            m - c,
+            caps.cap[0],
+            caps.cap[1],
         ),
     );
     let (global_max, global_min) = extrema(&points);

@@ -1,13 +1,11 @@
 //! Proven exclusion regions of the contact space of a spherical product (the 3-D analogue of the
 //! diagonal band of REFERENCE-NOTES §3), which let the certified solver skip the places where the
-//! patch-pair systems are singular: the diagonal `x1 = x2`, both fingers near one pole, and both
-//! fingers near the two poles (the pole pair, a whole 2-D root set `{u1 = 0, u2 = m}` in the
-//! singular `(u, v)` parameters).
+//! patch-pair systems are singular: the diagonal `x1 = x2` and both fingers near one pole. (The
+//! third such place, the pole pair, is divided out in [`crate::pole_pair`].)
 //!
-//! Notation: `s(u, v) = (f1 g1, f1 g2, f2)`, `J = [s_u s_v]`, all bounds taken from Bernstein
-//! coefficients (convex hulls of control points), so they hold on the whole parameter domain:
-//! `|g| ≤ G`, `|g'| ∈ [g'_min, G']`, `|g''| ≤ G''`, `|g × g'| ∈ [c_min, C]`, `|f'| ≥ f'_min`,
-//! `|f'| ≤ F'`, `|f''| ≤ F''`, `0 ≤ f1 ≤ F1`, `|f1'| ≤ F1'`.
+//! Notation: `s(u, v) = (f1 g1, f1 g2, f2)`, `J = [s_u s_v]`; bounds are taken from Bernstein
+//! coefficients (convex hulls of control points), so they hold on the whole parameter range they
+//! are taken over: `|g| ≤ G`, `|g| ≥ g_min`, `|g'| ≤ G'`, `|g × g'| ≥ c_min`.
 //!
 //! **Lemma 1 (caps).** Let `[0, u_c]` be a stretch where `f1' > 0` and
 //! `|f2'| G' < f1' c_min`. There the normal `n ∝ (−f2' g2', f2' g1', f1' g×g')` (up to `f1` and
@@ -18,52 +16,43 @@
 //! (convex) gives `|d_z| ≤ |∇h| |d_xy| < |d_xy|` unless `d = 0`. So no off-diagonal critical pair
 //! has both fingers in `u ≤ u'` (likewise at the south pole).
 //!
-//! **Lemma 2 (band, surface form of `h0 = min|p'| / max|p''|`).** Let `w = w2 − w1` in `(u, v)`
-//! (with `v2` shifted by a multiple of `n` across the seam). Taylor: `s(w2) = s(w1) + J1 w + R`,
-//! `|R| ≤ ½ M2 |w|²`, `M2² = F''² max(G², 1) + 2 F1'² G'² + F1² G''²` (Frobenius bound of
-//! `D²s`). At a critical pair `J1ᵀ d = 0` with `d = −(J1 w + R)`, so
-//! `σ_min(J1)² |w| ≤ |J1ᵀ J1 w| = |J1ᵀ R| ≤ σ_max ½ M2 |w|²`, i.e. `w = 0` or
-//! `|w| ≥ h0 = 2 σ_min² / (σ_max M2)`. With `det JᵀJ = |s_u × s_v|² =
-//! f1² (f2'² |g'|² + f1'² (g × g')²) ≥ f1² min(g'_min², c_min²) f'_min²` and
-//! `trace JᵀJ = |f'|²... ≤ T = F'² max(G², 1) + F1² G'²`: `σ_min² ≥ det / T`, `σ_max² ≤ T`. The
-//! bound needs `f1(u1)` bounded away from 0, so it is used only when one finger is outside the
-//! half-caps `u ∈ [u'/2, m − u'_S/2]` (either finger can serve: `J2ᵀ d = 0` too); Lemma 1 covers
-//! the rest. Boxes within `h0` of the diagonal are excluded.
+//! **Lemma 2 (near-diagonal boxes).** Let `X1`, `X2` be boxes of `(u, v)` (finger 2's `v`
+//! shifted by a multiple of `n` across the seam) with convex hull `H`. For `x1 ∈ X1`,
+//! `x2 ∈ X2` the mean value theorem along the segment gives `d = s(x1) − s(x2) = J̄ w` with
+//! `w = x1 − x2` and `J̄ = ∫₀¹ J(x2 + τ w) dτ`, whose entries lie in the interval hull `[J](H)`.
+//! At a critical pair `J1ᵀ d = 0`, so `(J1ᵀ J̄) w = 0` with `J1 ∈ [J](X1)`. If the interval
+//! determinant of `[J](X1)ᵀ [J](H)` excludes 0, every matrix of the set is regular and `w = 0`:
+//! the box holds no off-diagonal critical pair (the same with finger 2's `J2`). The entries
+//! `f1' g_c`, `f1 g_c'`, `f2'` are products of univariate ranges, so the enclosure is tight, and
+//! the test succeeds on boxes of about `σ_min² / (σ_max M2)` (the surface form of the 2-D band
+//! `h0 = min|p'| / max|p''|`, with the bounds of the box) around any part of the diagonal away
+//! from the poles. Near a pole `s_v = f1 g'` vanishes and the test fails: Lemma 1 covers that.
 //!
-//! **Lemma 3 (the pole pair).** Finger 1 in the north cap `u ≤ u'_N`, finger 2 in the south cap.
-//! With `t_i = n_i,xy / n_i,z`, (3)–(5) say `ξ1 − ξ2 = d_z t1 = d_z t2` (`ξ = f1 g`, the
-//! horizontal position). On the caps `|t| = |f2'| |g'| / (|f1'| |g × g'|) ≥ κ |ξ|` with
-//! `κ = inf |f2'| / (f1 |f1'|) · g'_min / (G C)` (the ratio `f2'/f1` is taken after dividing
-//! out the common root at the pole). Then `|d_z| |t| = |ξ1 − ξ2| ≤ |t| (1/κ_N + 1/κ_S)`, so if
-//! `|d_z| > 1/κ_N + 1/κ_S` on the caps, `t = 0`, `ξ1 = ξ2 = 0`: the pole pair itself (D26) is
-//! the only critical pair there. (This holds when the pole pair is a local maximum of E with some
-//! margin; otherwise the corner stays unproved and the result is not certified.)
-//!
-//! Every bound is rounded toward safety by a relative margin (`1e-9`), far above the rounding of
-//! the Bernstein conversions (≈ 1e-15 relative).
+//! Lemma 1's bounds are rounded toward safety by a relative margin (`1e-9`), far above the
+//! rounding of the Bernstein conversions (≈ 1e-15 relative); Lemma 2 uses outward-rounded
+//! intervals around coefficient ranges widened by `1e-13` of their magnitude.
 
 use crate::bernstein::{power_to_bernstein1, restrict1};
 use crate::bernstein_nd::PowerN;
+use crate::bspline::BSplineCurve;
+use crate::interval::Interval;
+use crate::pole_pair::end_segment;
 use crate::spherical_product::SphericalProduct;
 
-/// The proven regions, in global `(u, v)` parameters.
+/// Lemma 1's caps, in global `u`: no off-diagonal critical pair has both `u ≤ cap[0]`, or both
+/// `u ≥ cap[1]` (`cap = [0, m]` when nothing is proved).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Exclusions {
-    /// Lemma 1: no critical pair has both `u ≤ cap[0]`, or both `u ≥ cap[1]`.
+pub struct Caps {
+    /// The north cap `u ≤ cap[0]` and the south cap `u ≥ cap[1]`.
     pub cap: [f64; 2],
-    /// Lemma 2 applies to a finger with `u` in `[band[0], band[1]]`.
-    pub band: [f64; 2],
-    /// Lemma 2 with bounds over the whole surface (each adjacent patch pair uses its own,
-    /// larger, [`band_h0`]).
-    pub h0: f64,
-    /// The neighbourhood of the pole pair set aside: `u ≤ corner[0]` against `u ≥ corner[1]`
-    /// (the caps when Lemma 3 holds, an eighth of them otherwise).
-    pub corner: [f64; 2],
-    /// Lemma 3 holds: no D21 critical pair has one finger at `u ≤ cap[0]` and the other at
-    /// `u ≥ cap[1]`.
-    pub corner_proved: bool,
-    /// `|d_z|` lower bound and `1/κ_N + 1/κ_S` of Lemma 3 (for the report).
-    pub corner_margin: (f64, f64),
+}
+
+impl Caps {
+    /// Whether both fingers of the global box `lo..hi` of `(u1, v1, u2, v2)` lie in one cap.
+    pub fn excludes(&self, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
+        (hi[0] <= self.cap[0] && hi[2] <= self.cap[0])
+            || (lo[0] >= self.cap[1] && lo[2] >= self.cap[1])
+    }
 }
 
 /// Bernstein bounds (min, max) of a univariate power polynomial on `[a, b]`, from `pieces`
@@ -103,64 +92,44 @@ fn deriv(a: &[f64]) -> Vec<f64> {
     PowerN::<1>::univariate(0, a).derivative(0).a
 }
 
-/// Bounds of the section `g` over its whole domain.
+/// Bounds of the section `g` over its whole domain: `G`, `g_min`, `G'`, `c_min`.
 struct SectionBounds {
     gmax: f64,
     gmin: f64,
-    gp: (f64, f64),
-    gpp: f64,
-    cross: (f64, f64),
+    gp_max: f64,
+    cross_min: f64,
 }
 
-fn section_bounds(sp: &SphericalProduct, segs: &[usize]) -> SectionBounds {
+fn section_bounds(sp: &SphericalProduct) -> SectionBounds {
     let g = sp.section();
     let mut b = SectionBounds {
         gmax: 0.0,
         gmin: f64::INFINITY,
-        gp: (f64::INFINITY, 0.0),
-        gpp: 0.0,
-        cross: (f64::INFINITY, 0.0),
+        gp_max: 0.0,
+        cross_min: f64::INFINITY,
     };
-    for &j in segs {
-        let seg = g.segment(j);
+    for seg in g.segments() {
         b.gmax = seg.bezier.iter().fold(b.gmax, |m, p| m.max(p.norm()));
-        b.gp.1 = seg.hodograph().iter().fold(b.gp.1, |m, p| m.max(p.norm()));
-        b.gp.0 = b.gp.0.min(g.min_speed_lower_bound(j));
-        b.gpp = b.gpp.max(g.max_curvature_vector(j));
+        b.gp_max = seg
+            .hodograph()
+            .iter()
+            .fold(b.gp_max, |m, p| m.max(p.norm()));
         let x: Vec<f64> = seg.power.iter().map(|p| p.x).collect();
         let y: Vec<f64> = seg.power.iter().map(|p| p.y).collect();
         let r2 = add(&mul(&x, &x), &mul(&y, &y), 1.0);
         b.gmin = b.gmin.min(range(&r2, 0.0, 1.0, 8).0.max(0.0).sqrt());
         let cr = add(&mul(&x, &deriv(&y)), &mul(&y, &deriv(&x)), -1.0);
         let (lo, hi) = range(&cr, 0.0, 1.0, 8);
-        let (amin, amax) = if lo > 0.0 {
-            (lo, hi)
+        let amin = if lo > 0.0 {
+            lo
         } else if hi < 0.0 {
-            (-hi, -lo)
+            -hi
         } else {
-            (0.0, lo.abs().max(hi.abs()))
+            0.0
         };
-        b.cross = (b.cross.0.min(amin), b.cross.1.max(amax));
+        b.cross_min = b.cross_min.min(amin);
     }
     b
-}
-
-/// The end segment of the profile at pole `k`, as power coefficients of `(f1, f2)` in the local
-/// parameter measured from the pole inward.
-fn end_segment(sp: &SphericalProduct, k: usize) -> (Vec<f64>, Vec<f64>) {
-    let f = sp.profile();
-    let seg = if k == 0 {
-        *f.segment(0)
-    } else {
-        // the last segment from its control points in reverse order: the same curve run from
-        // the pole inward, with the pole's exact zeros (f1 = 0, f2' = 0) kept exact
-        let q = f.control_points();
-        let l = q.len();
-        crate::bspline::Segment::from_control_points(q[l - 1], q[l - 2], q[l - 3], q[l - 4])
-    };
-    let x: Vec<f64> = seg.power.iter().map(|p| p.x).collect();
-    let y: Vec<f64> = seg.power.iter().map(|p| p.y).collect();
-    (x, y)
 }
 
 /// Lemma 1 on one end: the local cap parameter `u'` (measured from the pole), or 0.
@@ -174,7 +143,7 @@ fn cap_at(f1: &[f64], f2: &[f64], sb: &SectionBounds) -> f64 {
             let b = c * (p + 1) as f64 / pieces as f64;
             let (lo1, _) = range(&d1, a, b, 1);
             let (lo2, hi2) = range(&d2, a, b, 1);
-            lo1 > 0.0 && lo2.abs().max(hi2.abs()) * sb.gp.1 < lo1 * sb.cross.0 * (1.0 - 1e-9)
+            lo1 > 0.0 && lo2.abs().max(hi2.abs()) * sb.gp_max < lo1 * sb.cross_min * (1.0 - 1e-9)
         });
         if ok {
             break;
@@ -199,110 +168,110 @@ fn cap_at(f1: &[f64], f2: &[f64], sb: &SectionBounds) -> f64 {
     lo
 }
 
-/// Lemma 3 on one end: `κ` (0 when nothing is proved), for the local cap `[0, c]`.
-fn kappa_at(f1: &[f64], f2: &[f64], c: f64, sb: &SectionBounds) -> f64 {
-    let d2 = deriv(f2);
-    if f1[0] != 0.0 || d2[0] != 0.0 || c <= 0.0 {
-        return 0.0;
-    }
-    // f2' = s a(s), f1 = s b(s)
-    let a: Vec<f64> = d2[1..].to_vec();
-    let b: Vec<f64> = f1[1..].to_vec();
-    let d1 = deriv(f1);
-    let (alo, ahi) = range(&a, 0.0, c, 16);
-    let amin = if alo > 0.0 {
-        alo
-    } else if ahi < 0.0 {
-        -ahi
+/// An enclosure of component `c` of `p` (`order` 0) or `p'` (`order` 1) over the global
+/// parameters `[a, b]` (any reals for a closed curve, clamped to the domain for an open one), from
+/// the Bernstein coefficients of the segments it meets, widened by their rounding.
+fn curve_range(curve: &BSplineCurve<2>, c: usize, order: usize, a: f64, b: f64) -> Interval {
+    let n = curve.n_segments();
+    let (a, b) = if curve.is_closed() {
+        (a, b)
     } else {
-        return 0.0;
+        (a.clamp(0.0, n as f64), b.clamp(0.0, n as f64))
     };
-    let bmax = range(&b, 0.0, c, 16).1;
-    let (dlo, dhi) = range(&d1, 0.0, c, 16);
-    let dmax = dlo.abs().max(dhi.abs());
-    if !(bmax > 0.0 && dmax > 0.0) {
-        return 0.0;
-    }
-    amin / (bmax * dmax) * sb.gp.0 / (sb.gmax * sb.cross.1) * (1.0 - 1e-9)
-}
-
-/// Lemma 2's `h0` for fingers on profile segments `rows` and section segments `cols` (the
-/// bounds are taken over those segments only, which hold the whole Taylor segment between two
-/// points of adjacent patches); `band` is where `f1` is bounded below.
-pub fn band_h0(sp: &SphericalProduct, rows: &[usize], cols: &[usize], band: [f64; 2]) -> f64 {
-    let sb = section_bounds(sp, cols);
-    let f = sp.profile();
-    let (mut fp, mut fpp, mut f1max, mut f1p, mut fpmin) =
-        (0.0f64, 0.0f64, 0.0f64, 0.0f64, f64::INFINITY);
-    let mut f1min_band = f64::INFINITY;
-    for &i in rows {
-        let seg = f.segment(i);
-        fp = seg.hodograph().iter().fold(fp, |a, p| a.max(p.norm()));
-        f1p = seg.hodograph().iter().fold(f1p, |a, p| a.max(p.x.abs()));
-        f1max = seg.bezier.iter().fold(f1max, |a, p| a.max(p.x.abs()));
-        fpp = fpp.max(f.max_curvature_vector(i));
-        fpmin = fpmin.min(f.min_speed_lower_bound(i));
-        let (a, b) = ((band[0] - i as f64).max(0.0), (band[1] - i as f64).min(1.0));
-        if a < b {
-            let x: Vec<f64> = seg.power.iter().map(|p| p.x).collect();
-            f1min_band = f1min_band.min(range(&x, a, b, 16).0);
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    let mut k = a.floor();
+    loop {
+        let j = if curve.is_closed() {
+            (k as i64).rem_euclid(n as i64) as usize
+        } else {
+            (k as usize).min(n - 1)
+        };
+        let off = if curve.is_closed() { k } else { j as f64 };
+        let (ta, tb) = ((a - off).clamp(0.0, 1.0), (b - off).clamp(0.0, 1.0));
+        let seg = curve.segment(j);
+        let mut coef = [0.0; 4];
+        let len = if order == 0 {
+            for (x, p) in coef.iter_mut().zip(&seg.bezier) {
+                *x = p[c];
+            }
+            4
+        } else {
+            for (x, p) in coef.iter_mut().zip(&seg.hodograph()) {
+                *x = p[c];
+            }
+            3
+        };
+        let mut r = [0.0; 4];
+        restrict1(&coef[..len], ta, tb, &mut r[..len]);
+        let mag = coef[..len].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for &x in &r[..len] {
+            lo = lo.min(x - 1e-13 * mag);
+            hi = hi.max(x + 1e-13 * mag);
+        }
+        k += 1.0;
+        if k >= b {
+            break;
         }
     }
-    if !f1min_band.is_finite() {
-        return 0.0;
-    }
-    let g2 = sb.gmax.powi(2).max(1.0);
-    let t = fp * fp * g2 + f1max * f1max * sb.gp.1 * sb.gp.1;
-    let det = f1min_band.max(0.0).powi(2) * sb.gp.0.min(sb.cross.0).powi(2) * fpmin * fpmin;
-    let m2 =
-        (fpp * fpp * g2 + 2.0 * f1p * f1p * sb.gp.1 * sb.gp.1 + f1max * f1max * sb.gpp * sb.gpp)
-            .sqrt();
-    if m2 > 0.0 && t > 0.0 {
-        (2.0 * (det / t) / (t.sqrt() * m2) * (1.0 - 1e-9)).max(0.0)
-    } else {
-        0.0
-    }
+    Interval::new(lo, hi).inflate(f64::MIN_POSITIVE)
 }
 
-/// The regions of Lemmas 1–3 for `sp`.
-pub fn exclusions(sp: &SphericalProduct) -> Exclusions {
-    let m = sp.m() as f64;
-    let all: Vec<usize> = (0..sp.n()).collect();
-    let sb = section_bounds(sp, &all);
-    let ends = [end_segment(sp, 0), end_segment(sp, 1)];
-    let caps = [
-        cap_at(&ends[0].0, &ends[0].1, &sb),
-        cap_at(&ends[1].0, &ends[1].1, &sb),
+/// `[J] = [s_u s_v]` over the box `u ∈ [ua, ub]`, `v ∈ [va, vb]`: rows x, y, z.
+fn jacobian_range(sp: &SphericalProduct, ua: f64, ub: f64, va: f64, vb: f64) -> [[Interval; 2]; 3] {
+    let (f, g) = (sp.profile(), sp.section());
+    let f1 = curve_range(f, 0, 0, ua, ub);
+    let f1p = curve_range(f, 0, 1, ua, ub);
+    let f2p = curve_range(f, 1, 1, ua, ub);
+    let g1 = curve_range(g, 0, 0, va, vb);
+    let g2 = curve_range(g, 1, 0, va, vb);
+    let g1p = curve_range(g, 0, 1, va, vb);
+    let g2p = curve_range(g, 1, 1, va, vb);
+    [
+        [f1p * g1, f1 * g1p],
+        [f1p * g2, f1 * g2p],
+        [f2p, Interval::point(0.0)],
+    ]
+}
+
+/// Lemma 2: whether the global box `lo..hi` of `(u1, v1, u2, v2)` provably holds no critical pair
+/// off the diagonal. Boxes whose hull is wider than one segment are not tried.
+pub fn chord_regular(sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
+    let n = sp.n() as f64;
+    let width = |sh: f64| hi[1].max(hi[3] + sh) - lo[1].min(lo[3] + sh);
+    let sh = [-n, 0.0, n]
+        .into_iter()
+        .min_by(|&a, &b| width(a).total_cmp(&width(b)))
+        .unwrap_or(0.0);
+    let (ua, ub) = (lo[0].min(lo[2]), hi[0].max(hi[2]));
+    let (va, vb) = (lo[1].min(lo[3] + sh), hi[1].max(hi[3] + sh));
+    if ub - ua > 1.0 || vb - va > 1.0 {
+        return false;
+    }
+    let jbar = jacobian_range(sp, ua, ub, va, vb);
+    let fingers = [
+        (lo[0], hi[0], lo[1], hi[1]),
+        (lo[2], hi[2], lo[3] + sh, hi[3] + sh),
     ];
-    let cap = [caps[0], m - caps[1]];
-    let band = [0.5 * caps[0], m - 0.5 * caps[1]];
-    let rows: Vec<usize> = (0..sp.m()).collect();
-    let h0 = if caps[0] > 0.0 && caps[1] > 0.0 {
-        band_h0(sp, &rows, &all, band)
-    } else {
-        0.0
+    fingers.iter().any(|&(a, b, c, d)| {
+        let j = jacobian_range(sp, a, b, c, d);
+        let m = |p: usize, q: usize| {
+            (0..3).fold(Interval::point(0.0), |acc, r| acc + j[r][p] * jbar[r][q])
+        };
+        let det = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+        !det.contains_zero()
+    })
+}
+
+/// Lemma 1's caps for `sp`.
+pub fn caps(sp: &SphericalProduct) -> Caps {
+    let sb = section_bounds(sp);
+    let at = |k: usize| {
+        let (f1, f2) = end_segment(sp, k);
+        cap_at(&f1, &f2, &sb)
     };
-    // Lemma 3
-    let kn = kappa_at(&ends[0].0, &ends[0].1, caps[0], &sb);
-    let ks = kappa_at(&ends[1].0, &ends[1].1, caps[1], &sb);
-    let zn = range(&ends[0].1, 0.0, caps[0], 8);
-    let zs = range(&ends[1].1, 0.0, caps[1], 8);
-    let dz = (zn.0 - zs.1).max(zs.0 - zn.1);
-    let need = if kn > 0.0 && ks > 0.0 {
-        1.0 / kn + 1.0 / ks
-    } else {
-        f64::INFINITY
-    };
-    let corner_proved = dz > need * (1.0 + 1e-9);
-    // unproved, only a small neighbourhood of the pole pair is set aside (and reported)
-    let shrink = if corner_proved { 1.0 } else { 0.125 };
-    Exclusions {
-        cap,
-        band,
-        h0,
-        corner: [shrink * caps[0], m - shrink * caps[1]],
-        corner_proved,
-        corner_margin: (dz, need),
+    Caps {
+        cap: [at(0), sp.m() as f64 - at(1)],
     }
 }
 
@@ -336,13 +305,11 @@ mod tests {
     }
 
     #[test]
-    fn the_bounds_hold_on_samples() {
+    fn the_caps_are_tilted_less_than_45_degrees() {
         let sp = spindle();
-        let e = exclusions(&sp);
+        let e = caps(&sp);
         let m = sp.m() as f64;
-        assert!(e.cap[0] > 0.0 && e.cap[1] < m && e.h0 > 0.0, "{e:?}");
-        assert!(e.band[0] < e.cap[0] && e.band[1] > e.cap[1]);
-        // Lemma 1: on the caps the normal is within 45° of the axis
+        assert!(e.cap[0] > 0.0 && e.cap[1] < m, "{e:?}");
         for k in 0..=20 {
             for l in 0..12 {
                 let v = l as f64 * sp.n() as f64 / 12.0;
@@ -357,47 +324,73 @@ mod tests {
                 }
             }
         }
-        // Lemma 2: sampled σ_min² / (σ_max M2) stays above the bound h0 / 2
-        for k in 0..=20 {
-            let u = e.band[0] + (e.band[1] - e.band[0]) * k as f64 / 20.0;
-            for l in 0..12 {
-                let d = sp.derivatives(u, l as f64 * 0.5);
-                let gram = nalgebra::Matrix2::new(
-                    d.su.dot(&d.su),
-                    d.su.dot(&d.sv),
-                    d.su.dot(&d.sv),
-                    d.sv.dot(&d.sv),
-                );
-                let ev = gram.symmetric_eigenvalues();
-                let smin2 = ev.min();
-                let smax = ev.max().sqrt();
-                let m2 = (d.suu.norm_squared() + 2.0 * d.suv.norm_squared() + d.svv.norm_squared())
-                    .sqrt();
-                assert!(2.0 * smin2 / (smax * m2) >= e.h0);
-            }
-        }
-        // the spindle's pole pair is its long axis: Lemma 3 proves it isolated
-        assert!(e.corner_proved, "{:?}", e.corner_margin);
+        assert!(e.excludes(&[0.0; 4], &[e.cap[0], 6.0, e.cap[0], 6.0]));
+        assert!(!e.excludes(&[0.0; 4], &[e.cap[0], 6.0, m, 6.0]));
+    }
+
+    /// A small deterministic generator for sample points.
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
     }
 
     #[test]
-    fn a_flat_object_leaves_the_corner_unproved() {
-        // a lens: much wider than tall, the pole pair is the minimum of E
-        let prof = vec![
-            Vector2::new(0.0, 0.3),
-            Vector2::new(1.5, 0.25),
-            Vector2::new(2.0, 0.0),
-            Vector2::new(1.5, -0.25),
-            Vector2::new(0.0, -0.3),
-        ];
-        let sec = (0..6)
-            .map(|k| {
-                let t = 2.0 * std::f64::consts::PI * k as f64 / 6.0;
-                Vector2::new(t.cos(), t.sin())
-            })
-            .collect();
-        let sp = SphericalProduct::capped(prof, sec).unwrap();
-        let e = exclusions(&sp);
-        assert!(!e.corner_proved && e.corner_margin.0 < e.corner_margin.1);
+    fn jacobian_ranges_enclose_samples_across_knots_and_the_seam() {
+        let sp = spindle();
+        let (m, n) = (sp.m() as f64, sp.n() as f64);
+        let mut st = 7;
+        for _ in 0..200 {
+            let (ua, wu) = (lcg(&mut st) * m, lcg(&mut st) * 1.5);
+            let ub = (ua + wu).min(m);
+            // v ranges may start below 0 or end beyond n (a box shifted across the seam)
+            let va = lcg(&mut st) * (n + 2.0) - 1.0;
+            let vb = va + lcg(&mut st) * 1.5;
+            let j = jacobian_range(&sp, ua, ub, va, vb);
+            for _ in 0..20 {
+                let u = ua + (ub - ua) * lcg(&mut st);
+                let v = va + (vb - va) * lcg(&mut st);
+                let d = sp.derivatives(u, v.rem_euclid(n));
+                for r in 0..3 {
+                    assert!(
+                        j[r][0].lo <= d.su[r] && d.su[r] <= j[r][0].hi,
+                        "s_u {u} {v}"
+                    );
+                    assert!(
+                        j[r][1].lo <= d.sv[r] && d.sv[r] <= j[r][1].hi,
+                        "s_v {u} {v}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn small_boxes_around_the_diagonal_are_proved_free() {
+        let sp = spindle();
+        let n = sp.n() as f64;
+        for &(u, v, h) in &[(1.0, 0.5, 0.05), (2.3, 5.99, 0.05), (3.0, 0.0, 0.02)] {
+            let lo = [u - h, v - h, u - h, v - h];
+            let hi = [u + h, v + h, u + h, v + h];
+            assert!(chord_regular(&sp, &lo, &hi), "{u} {v}");
+        }
+        // across the seam: finger 2 written with v near n, finger 1 near 0
+        assert!(chord_regular(
+            &sp,
+            &[2.0, 0.0, 2.0, n - 0.04],
+            &[2.04, 0.04, 2.04, n]
+        ));
+        // boxes at a pole (s_v = 0 there) and wide boxes are not claimed
+        assert!(!chord_regular(
+            &sp,
+            &[0.0, 0.0, 0.0, 0.0],
+            &[0.05, 0.1, 0.05, 0.1]
+        ));
+        assert!(!chord_regular(
+            &sp,
+            &[1.0, 0.0, 1.0, 0.0],
+            &[2.5, 1.0, 2.5, 1.0]
+        ));
     }
 }

@@ -36,6 +36,7 @@ pub mod multistart;
 pub mod pair_system;
 pub mod planar;
 pub mod planning3d;
+pub mod pole_pair;
 pub mod product_mesh;
 pub mod ranking;
 pub mod regions;

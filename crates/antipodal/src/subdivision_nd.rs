@@ -353,7 +353,10 @@ impl<const K: usize> SystemN<K> {
                     std::array::from_fn(|k| (region.lo[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
                 let rhi: [f64; K] =
                     std::array::from_fn(|k| (region.hi[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
-                let ok = (0..K).all(|k| nb.hi[k] > nb.lo[k]);
+                // extrapolating the box's own coefficients to the region is accurate only when
+                // the region is not much larger than the box along every variable (a box thinned
+                // by clipping to 1e-14 would amplify their rounding by (1e-9 / 1e-14)^degree)
+                let ok = (0..K).all(|k| rhi[k] - rlo[k] <= 2.0);
                 let verdict = if ok {
                     let rp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&rlo, &rhi)).collect();
                     self.krawczyk_of(&region, &rp)
