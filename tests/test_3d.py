@@ -7,6 +7,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -174,6 +175,30 @@ def test_certified_method_is_offered_and_checked() -> None:
     sq = ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1))
     with pytest.raises(ValueError, match="method"):
         ap.find_grasps(sq, method="certified")
+
+
+def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path) -> None:
+    s = waist()
+    ms = ap.find_grasps(s, mu=0.3)
+    res = ap.find_grasps(s, mu=0.3, method="certified")
+    assert res.certified is True and res.morse_sum == 1 and not res.families
+    assert res.method == "certified" and ms.method == "multistart"
+    assert "0 unresolved, 0 singular" in res.subsets[0]["how"]
+    assert len(res.critical_points) == len(ms.critical_points)
+    assert all(c.certified for c in res.critical_points)
+    assert not any(c.certified for c in ms.critical_points)
+
+    def key(c: Any) -> tuple[float, ...]:
+        return tuple(np.round(np.sort(np.asarray(c.points).ravel()), 6))
+
+    assert sorted(map(key, res.critical_points)) == sorted(map(key, ms.critical_points))
+    assert {c.subset for c in res.critical_points} == {"D21", "D26"}
+    path = tmp_path / "waist.json"
+    ap.save(s, path)
+    out = run_cli("grasps", str(path), "--method", "certified", "--json")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    assert doc["certified"] is True and doc["method"] == "certified"
 
 
 def test_trust_on_3d_objects() -> None:

@@ -1,9 +1,11 @@
-//! Criterion benchmarks of the 3-D multistart (issue 4): a non-convex spherical product of the
-//! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1), on 1 and 2 threads; the
-//! 1-thread time of each object is the baseline its 2-thread time is compared with.
+//! Criterion benchmarks of the 3-D solvers (issue 4): a non-convex spherical product of the
+//! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1) by multistart, and the
+//! spherical product by the certified subdivision, on 1 and 2 threads; the 1-thread time of each
+//! case is the baseline its 2-thread time is compared with, and the multistart the baseline of
+//! the certified mode.
 use std::hint::black_box;
 
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
+use antipodal::grasps3d::{find_grasps_3d, FindOptions3, Method};
 use antipodal::spherical_product::SphericalProduct;
 use antipodal::superquadric::Superquadric;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -31,6 +33,17 @@ fn bench(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("ellipsoid_3_2_1", threads), &o, |b, o| {
             b.iter(|| black_box(find_grasps_3d(&ell, o).unwrap()))
         });
+        let oc = FindOptions3 {
+            method: Method::Certified,
+            ..o.clone()
+        };
+        // the certified timing counts only when the result is proved complete
+        assert!(find_grasps_3d(&sp, &oc).unwrap().certified);
+        g.bench_with_input(
+            BenchmarkId::new("waist_m4_n8_certified", threads),
+            &oc,
+            |b, o| b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap())),
+        );
     }
     g.finish();
 }

@@ -383,12 +383,14 @@ def find_grasps_3d(
     method: str = "multistart",
     max_boxes: Optional[int] = None,
 ) -> dict[str, Any]:
-    """Every critical pair of E on a 3-D object (parallel multistart, Morse check).
+    """Every critical pair of E on a 3-D object: parallel multistart with the Morse check, or
+    (method='certified', spherical products) Bernstein subdivision with Krawczyk, proved complete.
 
-    Keys as find_grasps_2d, plus method ('multistart'), starts, rounds, morse_expected (1),
+    Keys as find_grasps_2d, plus method ('multistart'|'certified'), starts, rounds, morse_expected (1),
     subsets (list of {subset, how, found}); each critical point has params [u1, v1, u2, v2],
     3-D points/normals, subset ('D21'..'D26'), index (0..4), index_method
-    ('hessian'|'sign_pattern'|'flagged'), residual; families are
+    ('hessian'|'sign_pattern'|'flagged'), residual, certified (proved by the certified mode;
+    False in the multistart one); families are
     {kind: 'degenerate_set', dimension, count, width_min, width_max, grasp, force_closure, samples}.
     """
     ...

@@ -127,7 +127,7 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
         choices=("multistart", "certified"),
         default="multistart",
         help="3-D: parallel multistart with the Morse check (default), or certified subdivision "
-        "(spherical products; a slow prototype). 2-D objects are always certified by subdivision.",
+        "(spherical products: proved complete). 2-D objects are always certified by subdivision.",
     )
 
 
@@ -185,8 +185,11 @@ def format_table(res: GraspResult, title: str = "") -> str:
         lines.append("   (no isolated critical point)")
     counts = ", ".join(f"{res.count(k)} {k}" for k in ("min", "saddle", "max", "degenerate") if res.count(k))
     lines.append("")
+    # what `certified` means depends on the solver: a proof, or (3-D multistart) the Morse identity
+    meaning = {"multistart": " (Morse identity; multistart)", "certified": " (proved: certified subdivision)"}
     lines.append(
-        f"certified: {'yes' if res.certified else 'NO'}   Morse sum: {res.morse_sum} ({counts or 'none'})   "
+        f"certified: {'yes' if res.certified else 'NO'}{meaning.get(res.method, '')}   "
+        f"Morse sum: {res.morse_sum} ({counts or 'none'})   "
         f"force-closure grasps: {len(res.grasps)}   "
         + ("" if three_d else f"boxes: {res.boxes_examined} examined, {res.unresolved_boxes} unresolved   ")
         + f"time: {res.elapsed_s * 1e3:.2f} ms"

@@ -197,8 +197,11 @@ class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
 
     ``certified`` is True only when every subdivision box was resolved and the Morse identity
-    holds; ``morse_sum`` is the sum of (-1)^index either way. ``global_max`` / ``global_min`` are
-    the force-closure critical points of largest / smallest energy that no filter excluded.
+    holds; ``morse_sum`` is the sum of (-1)^index either way (``morse_expected`` the value the
+    identity asks for). ``global_max`` / ``global_min`` are the force-closure critical points of
+    largest / smallest energy that no filter excluded. ``method`` is 'subdivision' (2-D),
+    'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
+    D21..D26 was searched: dicts {subset, how, found}.
     """
 
     critical_points: list[CriticalPoint]
@@ -214,6 +217,9 @@ class GraspResult:
     boxes_examined: int = 0
     elapsed_s: float = 0.0
     threads: int = 1
+    method: str = "subdivision"
+    morse_expected: Optional[int] = None
+    subsets: list[dict[str, Any]] = field(default_factory=list)
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
@@ -233,6 +239,12 @@ class GraspResult:
             boxes_examined=int(d.get("boxes_examined", 0)),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
             threads=int(d.get("threads", 1)),
+            method=str(d.get("method", "subdivision")),
+            morse_expected=None if d.get("morse_expected") is None else int(d["morse_expected"]),
+            subsets=[
+                {"subset": str(s["subset"]), "how": str(s["how"]), "found": int(s["found"])}
+                for s in d.get("subsets", [])
+            ],
         )
 
     @property
@@ -270,6 +282,9 @@ class GraspResult:
             "global_min": self.global_min_index,
             "elapsed_s": self.elapsed_s,
             "threads": self.threads,
+            "method": self.method,
+            "morse_expected": self.morse_expected,
+            "subsets": [dict(s) for s in self.subsets],
         }
 
     def to_json(self, indent: Optional[int] = 1) -> str:

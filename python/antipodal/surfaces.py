@@ -184,9 +184,11 @@ def find_grasps_3d(
     ``method="multistart"`` (default): parallel multistart with the Morse check; ``certified``
     says whether the identity holds. ``method="certified"`` (spherical products only): Bernstein
     subdivision and Krawczyk on the 4-D patch pairs, ``max_boxes`` per pair; ``certified`` then
-    means proved complete. The certified mode is a prototype: on an object of the size of the
-    paper's Example 2 it takes minutes and does not yet close the region next to a saddle-type
-    pole pair, so it reports ``certified=False`` there."""
+    means proved complete, and each critical point's ``certified`` that it is the only root in
+    its Krawczyk box (the pole pair: that its neighbourhood was resolved). The near-diagonal boxes
+    are proved free by the chord Jacobian and the pole pair is divided out by a blow-up of the
+    end segments; an object of the size of the paper's Example 2 is certified in well under a
+    second."""
     if method not in ("multistart", "certified"):
         raise ValueError(f"method must be 'multistart' or 'certified', got {method!r}")
     boxes: Optional[int] = None

@@ -195,7 +195,7 @@ fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, P
     d.set_item("grasp", c.grasp.map(|g| g.as_str()))?;
     d.set_item("min_friction", c.min_friction)?;
     d.set_item("force_closure", c.force_closure)?;
-    d.set_item("certified", false)?;
+    d.set_item("certified", c.certified)?;
     d.set_item("excluded", false)?;
     d.set_item("residual", c.residual)?;
     Ok(d)

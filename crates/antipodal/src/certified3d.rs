@@ -33,7 +33,7 @@ use crate::exclusion3d::{caps, chord_regular, Caps};
 use crate::grasps2d::{with_threads, Kind};
 use crate::grasps3d::{
     classify3, extrema, morse_sum, split_families, subset_reports, FindOptions3, GraspResult3,
-    Merged,
+    Merged, Subset,
 };
 use crate::pole_pair::{pole_pair_system, to_global};
 use crate::spherical_product::SphericalProduct;
@@ -246,11 +246,15 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         }
     }
     let (mut boxes, mut unresolved, mut singular, mut d21) = (0, 0, 0, 0);
+    let mut pole_pair_clean = true;
     let m = sp.m() as f64;
-    for out in outputs {
+    for (out, job) in outputs.into_iter().zip(&jobs) {
         boxes += out.boxes;
         unresolved += out.unresolved;
         singular += out.singular;
+        if matches!(job, Job::PolePair { .. }) && out.unresolved + out.singular > 0 {
+            pole_pair_clean = false;
+        }
         for r in out.roots {
             if r[0] <= 0.0 || r[0] >= m || r[2] <= 0.0 || r[2] >= m {
                 continue; // a root of the polynomial extension beyond a pole
@@ -264,7 +268,17 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             d21 += merged.locs.len() - before;
         }
     }
-    let all: Vec<_> = merged.locs.iter().map(|&l| classify3(sp, l, o)).collect();
+    // every D21 root was proved unique in its Krawczyk box; the pole pair is isolated when its
+    // blown-up neighbourhood was resolved
+    let all: Vec<_> = merged
+        .locs
+        .iter()
+        .map(|&l| {
+            let mut c = classify3(sp, l, o);
+            c.certified = c.subset != Subset::D26 || pole_pair_clean;
+            c
+        })
+        .collect();
     let (mut points, families) = split_families(all, sp.scale());
     points.sort_by(|a, b| {
         a.params

@@ -211,6 +211,9 @@ pub struct CriticalPoint3 {
     pub force_closure: bool,
     /// `max(|d̂ × n1|, |d̂ × n2|)`: how well (3)–(5) hold.
     pub residual: f64,
+    /// Proved by the certified mode: the only root in a Krawczyk box (D21), or the pole pair with
+    /// its blown-up neighbourhood resolved (D26). Always false in the multistart mode.
+    pub certified: bool,
 }
 
 /// A non-isolated set of critical pairs (e.g. every diameter of a sphere).
@@ -475,6 +478,7 @@ pub fn classify3<S: Surface + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -> C
         min_friction,
         force_closure,
         residual: antipodal_residual(&j1.x, &j2.x, &n1, &n2),
+        certified: false,
     }
 }
 

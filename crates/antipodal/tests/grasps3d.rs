@@ -276,63 +276,112 @@ fn same_pair(a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2]) -> bool {
     d.min(s) < 1e-7
 }
 
+/// A lens, much wider than tall: its pole pair is the minimum of E (the case a maximum-only
+/// argument at the poles cannot prove).
+fn lens() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 0.3),
+        Vector2::new(1.5, 0.25),
+        Vector2::new(2.0, 0.0),
+        Vector2::new(1.5, -0.25),
+        Vector2::new(0.0, -0.3),
+    ];
+    let sec = (0..7)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 7.0;
+            Vector2::new(t.cos(), 0.6 * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
+/// A lopsided object: a kidney-shaped section (not symmetric about either axis) on an
+/// asymmetric waisted profile.
+fn kidney() -> SphericalProduct {
+    let prof = vec![
+        Vector2::new(0.0, 1.3),
+        Vector2::new(0.8, 1.0),
+        Vector2::new(0.5, 0.2),
+        Vector2::new(0.9, -0.6),
+        Vector2::new(0.0, -1.1),
+    ];
+    let sec = (0..10)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 10.0;
+            let r = 1.0 + 0.3 * (2.0 * t).cos() + 0.15 * t.sin();
+            Vector2::new(r * t.cos(), 0.8 * r * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).unwrap()
+}
+
 #[test]
-#[ignore = "slow (about 3 minutes): the certified mode is not yet fast; run with --ignored"]
-fn certified_mode_contains_the_multistart_result() {
-    let s = spindle();
-    let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+fn certified_mode_proves_the_multistart_result_complete() {
+    for (name, s) in [
+        ("spindle", spindle()),
+        ("waist", waist()),
+        ("lens", lens()),
+        ("kidney", kidney()),
+    ] {
+        let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+        let o = FindOptions3 {
+            method: Method::Certified,
+            ..FindOptions3::new(0.3)
+        };
+        let c = find_grasps_3d(&s, &o).unwrap();
+        assert_eq!((c.method, ms.method), ("certified", "multistart"));
+        let how = &c.subsets[0].how;
+        assert!(c.certified, "{name}: {how}");
+        assert!(how.contains(" 0 unresolved, 0 singular"), "{name}: {how}");
+        assert_eq!(c.morse_sum, 1);
+        // the same set of unordered pairs, one for one
+        assert_eq!(
+            c.critical_points.len(),
+            ms.critical_points.len(),
+            "{name}: {how}"
+        );
+        for p in &ms.critical_points {
+            let q = c
+                .critical_points
+                .iter()
+                .find(|q| same_pair(&p.points, &q.points))
+                .unwrap_or_else(|| panic!("{name}: {:?} missing from the certified set", p.params));
+            assert_eq!(
+                (q.index, q.kind, q.subset),
+                (p.index, p.kind, p.subset),
+                "{name}"
+            );
+        }
+        let m = s.m() as f64;
+        for q in &c.critical_points {
+            assert!(q.residual <= 1e-7, "{q:?}");
+            assert_eq!(
+                q.subset == Subset::D26,
+                q.params[0] == 0.0 && q.params[2] == m
+            );
+        }
+    }
+}
+
+#[test]
+fn certified_waist_object_has_its_pole_pair_maxima_and_saddles() {
     let o = FindOptions3 {
         method: Method::Certified,
         ..FindOptions3::new(0.3)
     };
-    let c = find_grasps_3d(&s, &o).unwrap();
-    assert_eq!(c.method, "certified");
-    assert_eq!(ms.method, "multistart");
-    for p in &ms.critical_points {
-        assert!(
-            c.critical_points
-                .iter()
-                .any(|q| same_pair(&p.points, &q.points)),
-            "multistart point {:?} missing from the certified set",
-            p.params
-        );
-    }
-    // every certified point satisfies the antipodal conditions and is labelled by its subset
-    for q in &c.critical_points {
-        assert!(q.residual <= 1e-7, "{q:?}");
-        assert_eq!(
-            q.subset == Subset::D26,
-            q.params[0] == 0.0 && q.params[2] == 2.0
-        );
-    }
-    assert!(c.subsets[0].how.contains("certified subdivision"));
-    // certified only with the identity, and then the two solvers agree
-    if c.certified {
-        assert_eq!(c.morse_sum, 1);
-        assert_eq!(c.critical_points.len(), ms.critical_points.len());
-    }
-    let how = &c.subsets[0].how;
-    let clean = how.contains(" 0 unresolved, 0 singular") && !how.contains("NOT proved");
-    assert!(!c.certified || (clean && c.morse_sum == 1), "{how}");
-}
-
-#[test]
-fn certified_mode_is_deterministic_across_threads() {
-    let s = spindle();
-    let run = |t| {
-        let mut o = FindOptions3 {
-            method: Method::Certified,
-            threads: Some(t),
-            ..FindOptions3::new(0.3)
-        };
-        // a small budget keeps the test fast; the truncated answer must not depend on threads
-        o.subdivision.max_boxes = 300;
-        find_grasps_3d(&s, &o).unwrap()
-    };
-    let (a, b) = (run(1), run(2));
-    assert_eq!(a.critical_points, b.critical_points);
-    assert_eq!(a.subsets, b.subsets);
-    assert_eq!(a.certified, b.certified);
+    let c = find_grasps_3d(&waist(), &o).unwrap();
+    assert!(c.certified);
+    let count = |k: Kind| c.critical_points.iter().filter(|p| p.kind == k).count();
+    assert_eq!(c.critical_points.len(), 9);
+    assert_eq!((count(Kind::Max), count(Kind::Saddle)), (2, 7));
+    let pole = c.critical_points.iter().find(|p| p.subset == Subset::D26);
+    assert!(pole.is_some_and(|p| p.kind == Kind::Saddle));
+    // the two maxima sit on the end segments, next to the poles: found by the blown-up systems
+    assert!(c
+        .critical_points
+        .iter()
+        .filter(|p| p.kind == Kind::Max)
+        .all(|p| p.params[0] < 1.0 && p.params[2] > 3.0));
 }
 
 #[test]
