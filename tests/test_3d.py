@@ -94,6 +94,8 @@ def test_invalid_capped_and_superquadrics() -> None:
     sec = np.c_[np.cos(t), np.sin(t)]
     with pytest.raises(ValueError, match="touches or crosses the axis"):
         ap.SphericalProduct.capped([(0, 1), (0.6, 0.7), (-1, 0), (0.6, -0.7), (0, -1)], sec)
+    with pytest.raises(ValueError, match="profile: the curve intersects itself"):
+        ap.SphericalProduct.capped([(0, 1), (0.6, 0.8), (1.2, -0.4), (1.2, 0.4), (0.6, -0.8), (0, -1)], sec)
     with pytest.raises(ValueError, match="shape"):
         ap.SphericalProduct(np.zeros((5, 3)), sec)
     with pytest.raises(ValueError, match="radius a2"):

@@ -44,7 +44,7 @@ pub enum GraspError {
         speed: f64,
     },
     /// A closed curve crosses or touches itself.
-    #[error("the closed curve intersects itself: p({u1:.6}) = p({u2:.6}) = ({x:.6}, {y:.6})")]
+    #[error("the curve intersects itself: p({u1:.6}) = p({u2:.6}) = ({x:.6}, {y:.6})")]
     SelfIntersecting {
         /// First parameter.
         u1: f64,

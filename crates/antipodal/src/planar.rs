@@ -192,68 +192,72 @@ impl PlanarObject {
         force_closure::min_friction(&x1, &x2, &self.normal(k1, u1), &self.normal(k2, u2))
     }
 
-    /// Proves that the closed curve does not meet itself: for every segment pair the chord
-    /// `d = p_i(s) − p_j(t)` has no zero (certified subdivision, bidegree (3, 3)), inside one
-    /// segment `Q(s, t) = 0` has none off the diagonal, and next to the shared knot of adjacent
-    /// segments a band `|u1 − u2| < h0`, `h0 = min|p'| / max|p''|`, holds none (the chord there
-    /// has `d · p'(u1) > 0`). A root, a tangency or an unresolved box is reported as
-    /// [`GraspError::SelfIntersecting`].
+    /// Proves that the closed curve does not meet itself ([`check_simple_curve`]).
     pub fn check_simple(&self) -> Result<()> {
-        let c = &self.pieces[0];
-        let n = c.n_segments();
-        let opts = SubdivisionOptions {
-            min_width: 1e-9,
-            ..Default::default()
-        };
-        for i in 0..n {
-            for j in 0..=i {
-                let (sys, same) = if i == j {
-                    (System2::new(same_segment_chord_system(c.segment(i))), true)
+        check_simple_curve(&self.pieces[0])
+    }
+}
+
+/// Proves that a regular curve (closed or open) does not meet itself: for every segment pair the
+/// chord `d = p_i(s) − p_j(t)` has no zero (certified subdivision, bidegree (3, 3)), inside one
+/// segment `Q(s, t) = 0` has none off the diagonal, and next to the shared knot of adjacent
+/// segments a band `|u1 − u2| < h0`, `h0 = min|p'| / max|p''|`, holds none (the chord there has
+/// `d · p'(u1) > 0`). A root, a tangency or an unresolved box is reported as
+/// [`GraspError::SelfIntersecting`].
+pub fn check_simple_curve(c: &Curve2) -> Result<()> {
+    let n = c.n_segments();
+    let opts = SubdivisionOptions {
+        min_width: 1e-9,
+        ..Default::default()
+    };
+    for i in 0..n {
+        for j in 0..=i {
+            let (sys, same) = if i == j {
+                (System2::new(same_segment_chord_system(c.segment(i))), true)
+            } else {
+                (
+                    System2::new(chord_system(c.segment(i), c.segment(j))),
+                    false,
+                )
+            };
+            let band = diagonal_band(c, i, j);
+            let exclude = |b: &Box2| {
+                if same {
+                    b.s1 <= b.t0
                 } else {
-                    (
-                        System2::new(chord_system(c.segment(i), c.segment(j))),
-                        false,
-                    )
-                };
-                let band = diagonal_band(c, i, j);
-                let exclude = |b: &Box2| {
-                    if same {
-                        b.s1 <= b.t0
-                    } else {
-                        band.excludes(b)
-                    }
-                };
-                let out = sys.solve(&opts, exclude, |_| true);
-                let candidates = out
-                    .roots
-                    .iter()
-                    .map(|r| (r.s, r.t))
-                    .filter(|&(s, t)| {
-                        (-1e-12..=1.0 + 1e-12).contains(&s) && (-1e-12..=1.0 + 1e-12).contains(&t)
-                    })
-                    .chain(
-                        out.singular
-                            .iter()
-                            .chain(&out.unresolved)
-                            .map(|b| b.center()),
-                    );
-                for (s, t) in candidates {
-                    if same || !band.contains_point(s, t) {
-                        let u1 = c.wrap(i as f64 + s);
-                        let u2 = c.wrap(j as f64 + t);
-                        let p = c.eval(u1);
-                        return Err(GraspError::SelfIntersecting {
-                            u1,
-                            u2,
-                            x: p.x,
-                            y: p.y,
-                        });
-                    }
+                    band.excludes(b)
+                }
+            };
+            let out = sys.solve(&opts, exclude, |_| true);
+            let candidates = out
+                .roots
+                .iter()
+                .map(|r| (r.s, r.t))
+                .filter(|&(s, t)| {
+                    (-1e-12..=1.0 + 1e-12).contains(&s) && (-1e-12..=1.0 + 1e-12).contains(&t)
+                })
+                .chain(
+                    out.singular
+                        .iter()
+                        .chain(&out.unresolved)
+                        .map(|b| b.center()),
+                );
+            for (s, t) in candidates {
+                if same || !band.contains_point(s, t) {
+                    let u1 = c.wrap(i as f64 + s);
+                    let u2 = c.wrap(j as f64 + t);
+                    let p = c.eval(u1);
+                    return Err(GraspError::SelfIntersecting {
+                        u1,
+                        u2,
+                        x: p.x,
+                        y: p.y,
+                    });
                 }
             }
         }
-        Ok(())
     }
+    Ok(())
 }
 
 /// The band around the diagonal of a segment pair of one curve that provably holds no critical

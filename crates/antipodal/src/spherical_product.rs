@@ -139,6 +139,8 @@ impl SphericalProduct {
             }
         }
         Self::check_inside(&profile)?;
+        // a star-shaped section meets each ray once, so the surface is simple iff the profile is
+        crate::planar::check_simple_curve(&profile).map_err(in_curve("profile"))?;
         let orient = Self::check_star(&section)?;
         // σ: the sign of the enclosed volume
         let mut ig = 0.0;
@@ -890,6 +892,20 @@ mod tests {
                     ..
                 }
             ),
+            "{e}"
+        );
+        // a profile that crosses itself (a loop, off the axis) makes the surface cross itself
+        let crossing = vec![
+            Vector2::new(0.0, 1.0),
+            Vector2::new(0.6, 0.8),
+            Vector2::new(1.2, -0.4),
+            Vector2::new(1.2, 0.4),
+            Vector2::new(0.6, -0.8),
+            Vector2::new(0.0, -1.0),
+        ];
+        let e = SphericalProduct::capped(crossing, sec.clone()).unwrap_err();
+        assert!(
+            matches!(&e, GraspError::InCurve { curve: "profile", source } if matches!(**source, GraspError::SelfIntersecting { .. })),
             "{e}"
         );
         // capped: pole points must be on the axis; enough points
