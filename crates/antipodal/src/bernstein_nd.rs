@@ -58,6 +58,15 @@ fn collapse<const K: usize>(
     buf[0]
 }
 
+/// Power coefficients of `p'` for a univariate `p = Σ a_k t^k`.
+pub fn derivative_coeffs(a: &[f64]) -> Vec<f64> {
+    a.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, &c)| k as f64 * c)
+        .collect()
+}
+
 fn horner(a: &[f64], t: f64) -> f64 {
     a.iter().rev().fold(0.0, |r, &c| r * t + c)
 }

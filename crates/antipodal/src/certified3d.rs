@@ -27,7 +27,7 @@
 
 use rayon::prelude::*;
 
-use crate::bernstein_nd::PowerN;
+use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::error::Result;
 use crate::exclusion3d::{caps, chord_regular, Caps};
 use crate::grasps2d::{with_threads, Kind};
@@ -53,10 +53,6 @@ fn comp(seg: &crate::bspline::Segment<2>, c: usize) -> [f64; 4] {
 
 fn lift(var: usize, a: &[f64]) -> PowerN<4> {
     PowerN::univariate(var, a)
-}
-
-fn dcoef(a: &[f64; 4]) -> [f64; 3] {
-    [a[1], 2.0 * a[2], 3.0 * a[3]]
 }
 
 /// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
@@ -328,23 +324,9 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
 
     fn waist() -> SphericalProduct {
-        let prof = vec![
-            Vector2::new(0.0, 1.0),
-            Vector2::new(0.7, 0.8),
-            Vector2::new(0.35, 0.0),
-            Vector2::new(0.7, -0.8),
-            Vector2::new(0.0, -1.0),
-        ];
-        let sec = (0..8)
-            .map(|k| {
-                let t = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
-                Vector2::new(t.cos(), 0.7 * t.sin())
-            })
-            .collect();
-        SphericalProduct::capped(prof, sec).unwrap()
+        crate::examples::waist_object().unwrap()
     }
 
     #[test]

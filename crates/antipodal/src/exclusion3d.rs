@@ -33,7 +33,7 @@
 //! intervals around coefficient ranges widened by `1e-13` of their magnitude.
 
 use crate::bernstein::{power_to_bernstein1, restrict1};
-use crate::bernstein_nd::PowerN;
+use crate::bernstein_nd::{derivative_coeffs as deriv, PowerN};
 use crate::bspline::BSplineCurve;
 use crate::interval::Interval;
 use crate::pole_pair::end_segment;
@@ -86,10 +86,6 @@ fn add(a: &[f64], b: &[f64], c: f64) -> Vec<f64> {
     PowerN::<1>::univariate(0, a)
         .add_scaled(c, &PowerN::univariate(0, b))
         .a
-}
-
-fn deriv(a: &[f64]) -> Vec<f64> {
-    PowerN::<1>::univariate(0, a).derivative(0).a
 }
 
 /// Bounds of the section `g` over its whole domain: `G`, `g_min`, `G'`, `c_min`.

@@ -26,7 +26,7 @@
 //! pole is vertical only to the other pole). The two charts cover the square
 //! (`U2 ≤ U1` and `U1 ≤ U2`).
 
-use crate::bernstein_nd::PowerN;
+use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::bspline::Segment;
 use crate::spherical_product::SphericalProduct;
 
@@ -51,14 +51,6 @@ fn compose(p: &[f64], x: &PowerN<4>) -> PowerN<4> {
     p.iter().rev().fold(PowerN::constant(0.0), |acc, &c| {
         acc.mul(x).add_scaled(c, &one)
     })
-}
-
-fn dcoef(a: &[f64]) -> Vec<f64> {
-    a.iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, &c)| k as f64 * c)
-        .collect()
 }
 
 /// The divided system `G` in `(σ, t1, λ, t2) ∈ [0, 1]⁴` for section segments `j1`, `j2`, in the
