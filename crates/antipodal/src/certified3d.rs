@@ -30,10 +30,9 @@ use rayon::prelude::*;
 use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::error::Result;
 use crate::exclusion3d::{caps, chord_regular, Caps};
-use crate::grasps2d::{with_threads, Kind};
+use crate::grasps2d::with_threads;
 use crate::grasps3d::{
-    classify3, extrema, morse_sum, split_families, subset_reports, FindOptions3, GraspResult3,
-    Merged, Subset,
+    assemble, classify3, split_families, FindOptions3, GraspResult3, Merged, Method, Subset,
 };
 use crate::pole_pair::{pole_pair_system, to_global};
 use crate::spherical_product::SphericalProduct;
@@ -275,50 +274,28 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             c
         })
         .collect();
-    let (mut points, families) = split_families(all, sp.scale());
-    points.sort_by(|a, b| {
-        a.params
-            .partial_cmp(&b.params)
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    let morse = morse_sum(&points);
-    let certified = morse == 1
-        && families.is_empty()
-        && unresolved == 0
-        && singular == 0
-        && points
-            .iter()
-            .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
+    let (points, families) = split_families(all, sp.scale());
     let c = pole_pair_reach(sp.m());
-    let subsets = subset_reports(
-        &points,
-        format!(
-            "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
-             end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
-             unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by \
-             the chord Jacobian, pole caps u <= {:.4} and u >= {:.4}",
-            np * (np + 1) / 2,
-            2 * n * n,
-            m - c,
-            caps.cap[0],
-            caps.cap[1],
-        ),
+    let how = format!(
+        "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
+         end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
+         unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by the \
+         chord Jacobian, pole caps u <= {:.4} and u >= {:.4}",
+        np * (np + 1) / 2,
+        2 * n * n,
+        m - c,
+        caps.cap[0],
+        caps.cap[1],
     );
-    let (global_max, global_min) = extrema(&points);
-    Ok(GraspResult3 {
-        critical_points: points,
+    let resolved = unresolved == 0 && singular == 0;
+    Ok(assemble(
+        points,
         families,
-        certified,
-        morse_sum: morse,
-        morse_expected: 1,
-        subsets,
-        method: "certified",
-        starts: 0,
-        rounds: 0,
-        global_max,
-        global_min,
+        resolved,
+        how,
+        Method::Certified,
         threads,
-    })
+    ))
 }
 
 #[cfg(test)]

@@ -641,43 +641,59 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
         }
         per_pair *= 2;
     }
+    let how = format!(
+        "multistart Newton: {starts} starts over {npairs} patch pairs in {rounds} round(s){}",
+        if s.n_symmetry_planes() > 0 {
+            ", plus restricted searches on the symmetry planes"
+        } else {
+            ""
+        }
+    );
+    let mut r = assemble(points, families, true, how, Method::Multistart, threads);
+    (r.starts, r.rounds) = (starts, rounds);
+    Ok(r)
+}
+
+/// The result from its classified points and families, sorted by parameters: `certified` when
+/// the solver's own checks passed (`resolved`), the Morse identity holds (REFERENCE-NOTES §3) and
+/// no point is degenerate or misses the antipodal conditions by more than `1e-7`; `how` is the
+/// search's description for every subset report.
+pub(crate) fn assemble(
+    mut points: Vec<CriticalPoint3>,
+    families: Vec<Family3>,
+    resolved: bool,
+    how: String,
+    method: Method,
+    threads: usize,
+) -> GraspResult3 {
     points.sort_by(|a, b| {
         a.params
             .partial_cmp(&b.params)
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let morse = morse_sum(&points);
-    let certified = morse == 1
+    let certified = resolved
+        && morse == 1
         && families.is_empty()
         && points
             .iter()
             .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
-    let subsets = subset_reports(
-        &points,
-        format!(
-            "multistart Newton: {starts} starts over {npairs} patch pairs in {rounds} round(s){}",
-            if s.n_symmetry_planes() > 0 {
-                ", plus restricted searches on the symmetry planes"
-            } else {
-                ""
-            }
-        ),
-    );
+    let subsets = subset_reports(&points, how);
     let (global_max, global_min) = extrema(&points);
-    Ok(GraspResult3 {
+    GraspResult3 {
         critical_points: points,
         families,
         certified,
         morse_sum: morse,
         morse_expected: 1,
         subsets,
-        method: "multistart",
-        starts,
-        rounds,
+        method: method.as_str(),
+        starts: 0,
+        rounds: 0,
         global_max,
         global_min,
         threads,
-    })
+    }
 }
 
 pub(crate) fn morse_sum(points: &[CriticalPoint3]) -> i64 {
