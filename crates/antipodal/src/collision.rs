@@ -232,21 +232,16 @@ impl Obstacle3 {
     }
 }
 
-/// A finger as parry shapes: (pose, shape) of the tip and of the body.
-type Parts2 = (
-    (p2::math::Pose, p2::shape::SharedShape),
-    Option<(p2::math::Pose, p2::shape::SharedShape)>,
-);
-type Parts3 = (
-    (p3::math::Pose, p3::shape::SharedShape),
-    Option<(p3::math::Pose, p3::shape::SharedShape)>,
-);
+/// A finger as parry shapes: the tip's part and the body's, a part being `(pose, shape)`.
+type Parts<P> = (P, Option<P>);
+type Part2 = (p2::math::Pose, p2::shape::SharedShape);
+type Part3 = (p3::math::Pose, p3::shape::SharedShape);
 
 fn angle(v: &Vector2<f64>) -> f64 {
     v.y.atan2(v.x)
 }
 
-fn parts_2d(f: &FingerPose<2>, tip: &Fingertip) -> Parts2 {
+fn parts_2d(f: &FingerPose<2>, tip: &Fingertip) -> Parts<Part2> {
     use p2::math::Pose;
     use p2::shape::SharedShape;
     let tip = match *tip {
@@ -273,7 +268,7 @@ fn rotation_from_y(a: &Vector3<f64>) -> p3::math::Rotation {
     p3::math::Rotation::from_rotation_arc(p3::math::Vector::Y, v3(a))
 }
 
-fn parts_3d(f: &FingerPose<3>, tip: &Fingertip) -> Parts3 {
+fn parts_3d(f: &FingerPose<3>, tip: &Fingertip) -> Parts<Part3> {
     use p3::math::Pose;
     use p3::shape::SharedShape;
     let tip = match *tip {
@@ -347,36 +342,86 @@ fn verdict(fingers: [FingerClearance; 2], finger_gap: f64, tol: f64, eps: f64) -
     }
 }
 
-fn gap2(a: &Parts2, b: &Parts2) -> Result<f64> {
-    let mut gap = f64::INFINITY;
-    let la: Vec<_> = std::iter::once(&a.0).chain(a.1.as_ref()).collect();
-    let lb: Vec<_> = std::iter::once(&b.0).chain(b.1.as_ref()).collect();
-    for (pa, sa) in &la {
-        for (pb, sb) in &lb {
-            let c = p2::query::contact(pa, sa.as_ref(), pb, sb.as_ref(), f64::MAX)
-                .map_err(|e| GraspError::InvalidObject(format!("parry contact: {e:?}")))?;
-            if let Some(c) = c {
-                gap = gap.min(c.dist);
-            }
-        }
-    }
-    Ok(gap)
+/// What the grasp check needs of an obstacle in `D` dimensions: the finger's parts as parry
+/// shapes, a part's clearance against the object, and the signed distance of two parts.
+trait Obstacle<const D: usize> {
+    /// `(pose, shape)` of one finger part.
+    type Part;
+    fn error_bound(&self) -> f64;
+    fn parts(f: &FingerPose<D>, tip: &Fingertip) -> Parts<Self::Part>;
+    fn part_clearance(&self, p: &Self::Part) -> Result<f64>;
+    /// The signed distance of two parts (negative: overlap depth).
+    fn part_gap(a: &Self::Part, b: &Self::Part) -> Result<Option<f64>>;
 }
 
-fn gap3(a: &Parts3, b: &Parts3) -> Result<f64> {
+impl Obstacle<2> for Obstacle2 {
+    type Part = Part2;
+    fn error_bound(&self) -> f64 {
+        self.error_bound
+    }
+    fn parts(f: &FingerPose<2>, tip: &Fingertip) -> Parts<Part2> {
+        parts_2d(f, tip)
+    }
+    fn part_clearance(&self, p: &Part2) -> Result<f64> {
+        self.clearance(&p.0, p.1.as_ref())
+    }
+    fn part_gap(a: &Part2, b: &Part2) -> Result<Option<f64>> {
+        p2::query::contact(&a.0, a.1.as_ref(), &b.0, b.1.as_ref(), f64::MAX)
+            .map(|c| c.map(|c| c.dist))
+            .map_err(|e| GraspError::InvalidObject(format!("parry contact: {e:?}")))
+    }
+}
+
+impl Obstacle<3> for Obstacle3 {
+    type Part = Part3;
+    fn error_bound(&self) -> f64 {
+        self.error_bound
+    }
+    fn parts(f: &FingerPose<3>, tip: &Fingertip) -> Parts<Part3> {
+        parts_3d(f, tip)
+    }
+    fn part_clearance(&self, p: &Part3) -> Result<f64> {
+        self.clearance(&p.0, p.1.as_ref())
+    }
+    fn part_gap(a: &Part3, b: &Part3) -> Result<Option<f64>> {
+        p3::query::contact(&a.0, a.1.as_ref(), &b.0, b.1.as_ref(), f64::MAX)
+            .map(|c| c.map(|c| c.dist))
+            .map_err(|e| GraspError::InvalidMesh(format!("parry contact: {e:?}")))
+    }
+}
+
+/// Places both fingers at the grasp and checks them against the object and each other.
+fn check_grasp<const D: usize, O: Obstacle<D>>(
+    obs: &O,
+    contacts: &[crate::wrench::Contact<SVector<f64, D>>; 2],
+    gripper: &Gripper,
+    tol: f64,
+) -> Result<Interference> {
+    check_tolerance(tol, obs.error_bound())?;
+    let mut parts = Vec::with_capacity(2);
+    let mut fingers = [FingerClearance {
+        tip: 0.0,
+        body: None,
+    }; 2];
+    for (k, c) in contacts.iter().enumerate() {
+        let pose = gripper.place(&c.point, &c.normal)?;
+        let (tip, body) = O::parts(&pose, &gripper.tip);
+        fingers[k] = FingerClearance {
+            tip: obs.part_clearance(&tip)?,
+            body: body.as_ref().map(|b| obs.part_clearance(b)).transpose()?,
+        };
+        parts.push((tip, body));
+    }
     let mut gap = f64::INFINITY;
-    let la: Vec<_> = std::iter::once(&a.0).chain(a.1.as_ref()).collect();
-    let lb: Vec<_> = std::iter::once(&b.0).chain(b.1.as_ref()).collect();
-    for (pa, sa) in &la {
-        for (pb, sb) in &lb {
-            let c = p3::query::contact(pa, sa.as_ref(), pb, sb.as_ref(), f64::MAX)
-                .map_err(|e| GraspError::InvalidMesh(format!("parry contact: {e:?}")))?;
-            if let Some(c) = c {
-                gap = gap.min(c.dist);
+    let (f1, f2) = (&parts[0], &parts[1]);
+    for a in std::iter::once(&f1.0).chain(&f1.1) {
+        for b in std::iter::once(&f2.0).chain(&f2.1) {
+            if let Some(d) = O::part_gap(a, b)? {
+                gap = gap.min(d);
             }
         }
     }
-    Ok(gap)
+    Ok(verdict(fingers, gap, tol, obs.error_bound()))
 }
 
 /// Places both fingers of `gripper` at a planar grasp and checks them against the object,
@@ -387,27 +432,7 @@ pub fn check_grasp_2d(
     gripper: &Gripper,
     tol: f64,
 ) -> Result<Interference> {
-    check_tolerance(tol, obs.error_bound)?;
-    let mut parts = Vec::with_capacity(2);
-    let mut fingers = [FingerClearance {
-        tip: 0.0,
-        body: None,
-    }; 2];
-    for (k, c) in contacts.iter().enumerate() {
-        let pose = gripper.place(&c.point, &c.normal)?;
-        let p = parts_2d(&pose, &gripper.tip);
-        fingers[k] = FingerClearance {
-            tip: obs.clearance(&p.0 .0, p.0 .1.as_ref())?,
-            body: p
-                .1
-                .as_ref()
-                .map(|(ps, s)| obs.clearance(ps, s.as_ref()))
-                .transpose()?,
-        };
-        parts.push(p);
-    }
-    let gap = gap2(&parts[0], &parts[1])?;
-    Ok(verdict(fingers, gap, tol, obs.error_bound))
+    check_grasp(obs, contacts, gripper, tol)
 }
 
 /// The same for a spatial grasp against a triangle mesh.
@@ -417,27 +442,7 @@ pub fn check_grasp_3d(
     gripper: &Gripper,
     tol: f64,
 ) -> Result<Interference> {
-    check_tolerance(tol, obs.error_bound)?;
-    let mut parts = Vec::with_capacity(2);
-    let mut fingers = [FingerClearance {
-        tip: 0.0,
-        body: None,
-    }; 2];
-    for (k, c) in contacts.iter().enumerate() {
-        let pose = gripper.place(&c.point, &c.normal)?;
-        let p = parts_3d(&pose, &gripper.tip);
-        fingers[k] = FingerClearance {
-            tip: obs.clearance(&p.0 .0, p.0 .1.as_ref())?,
-            body: p
-                .1
-                .as_ref()
-                .map(|(ps, s)| obs.clearance(ps, s.as_ref()))
-                .transpose()?,
-        };
-        parts.push(p);
-    }
-    let gap = gap3(&parts[0], &parts[1])?;
-    Ok(verdict(fingers, gap, tol, obs.error_bound))
+    check_grasp(obs, contacts, gripper, tol)
 }
 
 /// `SVector` helper for callers that hold contacts as slices.
