@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{arr, params, points2, rows};
+use crate::convert::{arr, params, points2, rows, PointKeys, ResultKeys};
 use crate::to_py_err;
 
 /// A uniform cubic B-spline curve in the plane (see `_native.pyi`).
@@ -264,21 +264,23 @@ fn open_object(c: Curve2) -> antipodal::Result<PlanarObject> {
 }
 
 fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("params", c.params.to_vec())?;
+    let d = PointKeys {
+        params: &c.params,
+        points: &c.points,
+        normals: &c.normals,
+        energy: c.energy,
+        width: c.width,
+        index: c.index,
+        kind: c.kind.as_str(),
+        grasp: c.grasp.map(|g| g.as_str()),
+        min_friction: c.min_friction,
+        force_closure: c.force_closure,
+        certified: c.certified,
+        excluded: c.excluded,
+        residual: c.residual,
+    }
+    .dict(py)?;
     d.set_item("pieces", c.pieces.to_vec())?;
-    d.set_item("points", vec![arr(&c.points[0]), arr(&c.points[1])])?;
-    d.set_item("normals", vec![arr(&c.normals[0]), arr(&c.normals[1])])?;
-    d.set_item("energy", c.energy)?;
-    d.set_item("width", c.width)?;
-    d.set_item("index", c.index)?;
-    d.set_item("kind", c.kind.as_str())?;
-    d.set_item("grasp", c.grasp.map(|g| g.as_str()))?;
-    d.set_item("min_friction", c.min_friction)?;
-    d.set_item("force_closure", c.force_closure)?;
-    d.set_item("certified", c.certified)?;
-    d.set_item("excluded", c.excluded)?;
-    d.set_item("residual", c.residual)?;
     let h = &c.hessian;
     d.set_item(
         "hessian",
@@ -292,17 +294,10 @@ pub(crate) fn result_dict<'py>(
     r: &GraspResult,
     elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("certified", r.certified)?;
-    d.set_item("morse_sum", r.morse_sum)?;
-    d.set_item("morse_expected", r.morse_expected)?;
-    d.set_item("unresolved_boxes", r.unresolved_boxes)?;
-    d.set_item("boxes_examined", r.boxes_examined)?;
     let cps = PyList::empty(py);
     for c in &r.critical_points {
         cps.append(point_dict(py, c)?)?;
     }
-    d.set_item("critical_points", cps)?;
     let fams = PyList::empty(py);
     for f in &r.families {
         let fd = PyDict::new(py);
@@ -330,11 +325,18 @@ pub(crate) fn result_dict<'py>(
         fd.set_item("samples", s.into_pyarray(py))?;
         fams.append(fd)?;
     }
-    d.set_item("families", fams)?;
-    d.set_item("global_max", r.global_max)?;
-    d.set_item("global_min", r.global_min)?;
-    d.set_item("elapsed_s", elapsed)?;
-    d.set_item("threads", r.threads)?;
+    let d = ResultKeys {
+        certified: r.certified,
+        morse_sum: r.morse_sum,
+        morse_expected: r.morse_expected,
+        global_max: r.global_max,
+        global_min: r.global_min,
+        elapsed,
+        threads: r.threads,
+    }
+    .dict(py, cps, fams)?;
+    d.set_item("unresolved_boxes", r.unresolved_boxes)?;
+    d.set_item("boxes_examined", r.boxes_examined)?;
     Ok(d)
 }
 

@@ -10,7 +10,7 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{arr, params, points2, rows};
+use crate::convert::{arr, params, points2, rows, PointKeys, ResultKeys};
 use crate::to_py_err;
 
 fn pairs(u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
@@ -182,22 +182,24 @@ impl PySuperquadric {
 }
 
 fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("params", c.params.to_vec())?;
+    let d = PointKeys {
+        params: &c.params,
+        points: &c.points,
+        normals: &c.normals,
+        energy: c.energy,
+        width: c.width,
+        index: c.index,
+        kind: c.kind.as_str(),
+        grasp: c.grasp.map(|g| g.as_str()),
+        min_friction: c.min_friction,
+        force_closure: c.force_closure,
+        certified: c.certified,
+        excluded: false,
+        residual: c.residual,
+    }
+    .dict(py)?;
     d.set_item("subset", c.subset.as_str())?;
-    d.set_item("points", vec![arr(&c.points[0]), arr(&c.points[1])])?;
-    d.set_item("normals", vec![arr(&c.normals[0]), arr(&c.normals[1])])?;
-    d.set_item("energy", c.energy)?;
-    d.set_item("width", c.width)?;
-    d.set_item("index", c.index)?;
-    d.set_item("kind", c.kind.as_str())?;
     d.set_item("index_method", c.index_method.as_str())?;
-    d.set_item("grasp", c.grasp.map(|g| g.as_str()))?;
-    d.set_item("min_friction", c.min_friction)?;
-    d.set_item("force_closure", c.force_closure)?;
-    d.set_item("certified", c.certified)?;
-    d.set_item("excluded", false)?;
-    d.set_item("residual", c.residual)?;
     Ok(d)
 }
 
@@ -206,18 +208,10 @@ pub(crate) fn result_dict<'py>(
     r: &GraspResult3,
     elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("certified", r.certified)?;
-    d.set_item("morse_sum", r.morse_sum)?;
-    d.set_item("morse_expected", r.morse_expected)?;
-    d.set_item("method", r.method)?;
-    d.set_item("starts", r.starts)?;
-    d.set_item("rounds", r.rounds)?;
     let cps = PyList::empty(py);
     for c in &r.critical_points {
         cps.append(point_dict(py, c)?)?;
     }
-    d.set_item("critical_points", cps)?;
     let fams = PyList::empty(py);
     for f in &r.families {
         let fd = PyDict::new(py);
@@ -238,7 +232,19 @@ pub(crate) fn result_dict<'py>(
         fd.set_item("samples", samples)?;
         fams.append(fd)?;
     }
-    d.set_item("families", fams)?;
+    let d = ResultKeys {
+        certified: r.certified,
+        morse_sum: r.morse_sum,
+        morse_expected: Some(r.morse_expected),
+        global_max: r.global_max,
+        global_min: r.global_min,
+        elapsed,
+        threads: r.threads,
+    }
+    .dict(py, cps, fams)?;
+    d.set_item("method", r.method)?;
+    d.set_item("starts", r.starts)?;
+    d.set_item("rounds", r.rounds)?;
     let subs = PyList::empty(py);
     for s in &r.subsets {
         let sd = PyDict::new(py);
@@ -248,10 +254,6 @@ pub(crate) fn result_dict<'py>(
         subs.append(sd)?;
     }
     d.set_item("subsets", subs)?;
-    d.set_item("global_max", r.global_max)?;
-    d.set_item("global_min", r.global_min)?;
-    d.set_item("elapsed_s", elapsed)?;
-    d.set_item("threads", r.threads)?;
     Ok(d)
 }
 
