@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::error::Result;
-use crate::exclusion3d::{caps, chord_regular, Caps};
+use crate::exclusion3d::{chord_regular, PoleCharts};
 use crate::grasps2d::with_threads;
 use crate::grasps3d::{
     assemble, classify3, split_families, FindOptions3, GraspResult3, Merged, Method, Subset,
@@ -157,7 +157,7 @@ fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f6
 /// Patch `p` against patch `q`.
 fn solve_patches(
     sp: &SphericalProduct,
-    caps: &Caps,
+    charts: &PoleCharts,
     p: usize,
     q: usize,
     opts: &SubdivisionOptions,
@@ -178,7 +178,7 @@ fn solve_patches(
             return true;
         }
         let (lo, hi) = (to_global(&bx.lo), to_global(&bx.hi));
-        caps.excludes(&lo, &hi)
+        charts.excludes(sp, &lo, &hi)
             || in_pole_pair_square(reach, m, &lo, &hi)
             || (adjacent && chord_regular(sp, &lo, &hi))
     };
@@ -215,7 +215,7 @@ fn solve_pole_pair(
 
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
 pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<GraspResult3> {
-    let caps = caps(sp);
+    let charts = PoleCharts::new(sp);
     let (np, n) = (sp.n_patches(), sp.n());
     let jobs: Vec<Job> = (0..np)
         .flat_map(|p| (p..np).map(move |q| Job::Patches(p, q)))
@@ -227,7 +227,7 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
     let (outputs, threads) = with_threads(o.threads, || {
         jobs.par_iter()
             .map(|&job| match job {
-                Job::Patches(p, q) => solve_patches(sp, &caps, p, q, opts),
+                Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts),
                 Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts),
             })
             .collect::<Vec<JobOutput>>()
@@ -280,12 +280,12 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
          end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
          unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by the \
-         chord Jacobian, pole caps u <= {:.4} and u >= {:.4}",
+         chord Jacobian, and in the pole charts u <= {:.4} and u >= {:.4}",
         np * (np + 1) / 2,
         2 * n * n,
         m - c,
-        caps.cap[0],
-        caps.cap[1],
+        charts.reach()[0],
+        m - charts.reach()[1],
     );
     let resolved = unresolved == 0 && singular == 0;
     Ok(assemble(

@@ -1,20 +1,30 @@
 //! Proven exclusion regions of the contact space of a spherical product (the 3-D analogue of the
 //! diagonal band of REFERENCE-NOTES §3), which let the certified solver skip the places where the
-//! patch-pair systems are singular: the diagonal `x1 = x2` and both fingers near one pole. (The
-//! third such place, the pole pair, is divided out in [`crate::pole_pair`].)
+//! patch-pair systems are singular: the diagonal `x1 = x2`, in the `(u, v)` parameters and, near
+//! the poles where those parameters degenerate, in the pole charts. (The third such place, the
+//! pole pair, is divided out in [`crate::pole_pair`].)
 //!
-//! Notation: `s(u, v) = (f1 g1, f1 g2, f2)`, `J = [s_u s_v]`; bounds are taken from Bernstein
-//! coefficients (convex hulls of control points), so they hold on the whole parameter range they
-//! are taken over: `|g| ≤ G`, `|g| ≥ g_min`, `|g'| ≤ G'`, `|g × g'| ≥ c_min`.
+//! Notation: `s(u, v) = (f1 g1, f1 g2, f2)`, `J = [s_u s_v]`, `c = g × g' > 0` (R-3, for the
+//! orientation of `g`; the other orientation flips signs that cancel below). Every bound is an
+//! enclosure from Bernstein coefficients (convex hulls of control points) in outward-rounded
+//! interval arithmetic, so it holds on the whole parameter range it is taken over.
 //!
-//! **Lemma 1 (caps).** Let `[0, u_c]` be a stretch where `f1' > 0` and
-//! `|f2'| G' < f1' c_min`. There the normal `n ∝ (−f2' g2', f2' g1', f1' g×g')` (up to `f1` and
-//! sign) is tilted less than 45° from the axis, and the cap is a graph `z = h(x, y)` over a
-//! star-shaped domain containing the disc of radius `r = f1(u_c) min|g|`, with `|∇h| < 1`.
-//! Points with `u ≤ u'` where `f1(u') G ≤ r` lie over that disc. For two such points with
-//! `d = x1 − x2 ∥ n1`: `|d_xy| < |d_z|` (tilt of `n1`), while the mean value theorem on the disc
-//! (convex) gives `|d_z| ≤ |∇h| |d_xy| < |d_xy|` unless `d = 0`. So no off-diagonal critical pair
-//! has both fingers in `u ≤ u'` (likewise at the south pole).
+//! **Lemma 1 (both fingers near one pole, in the pole chart).** On the stretch `U ∈ [0, U_c]`
+//! next to a pole (`U = u` or `m − u`) where `f1' > 0` is proved, `(U, v) ↦ ξ = f1(U) g(v)` is a
+//! bijection onto a star-shaped neighbourhood of the axis and the surface there is the graph
+//! `z = h(ξ)` (a C¹ function, also at the pole: R-2), with
+//! `∇h = φ(U) q(v)`, `φ = f2' / f1'`, `q = (g2', −g1') / c` (from `n ∝ (−f2' g2', f2' g1', f1' c)`).
+//! For two points of the graph, `d = (w, h(ξ1) − h(ξ2))`, `w = ξ1 − ξ2`, and by the mean value
+//! theorem `h(ξ1) − h(ξ2) = ∇h(ζ) · w` for some `ζ` on the segment `[ξ2, ξ1]`. `d` is normal to
+//! the surface at `ξ1` iff `w + (∇h(ζ) · w) ∇h(ξ1) = 0`, i.e. `(I + a bᵀ) w = 0` with
+//! `a = ∇h(ξ1)`, `b = ∇h(ζ)`; `det(I + a bᵀ) = 1 + a · b`. So if `a · b > −1` for every `a` over
+//! finger 1's box and every `b` over a region holding the segment, `w = 0`: no off-diagonal
+//! critical pair (the same with finger 2's `a`). The segment lies in the angular sector of the
+//! two boxes' `v` range when that sector is narrower than π (a sector is convex), else in the
+//! disc of their largest radius `ρ`; in either case `|ζ| ≤ ρ`, so `f1(U_ζ) ≤ ρ / min|g|` over the
+//! sector, which bounds `U_ζ ≤ U_hi`; the test needs `U_hi ≤ U_c` (the segment stays on the
+//! graph). Next to the diagonal `a ≈ b` and `a · b ≈ |a|² ≥ 0`: the test succeeds on boxes of any
+//! size there, which the `(u, v)` test below cannot do as `s_v = f1 g'` vanishes at the pole.
 //!
 //! **Lemma 2 (near-diagonal boxes).** Let `X1`, `X2` be boxes of `(u, v)` (finger 2's `v`
 //! shifted by a multiple of `n` across the seam) with convex hull `H`. For `x1 ∈ X1`,
@@ -28,140 +38,284 @@
 //! `h0 = min|p'| / max|p''|`, with the bounds of the box) around any part of the diagonal away
 //! from the poles. Near a pole `s_v = f1 g'` vanishes and the test fails: Lemma 1 covers that.
 //!
-//! Lemma 1's bounds are rounded toward safety by a relative margin (`1e-9`), far above the
-//! rounding of the Bernstein conversions (≈ 1e-15 relative); Lemma 2 uses outward-rounded
-//! intervals around coefficient ranges widened by `1e-13` of their magnitude.
+//! Coefficient ranges are widened by `1e-13` of their magnitude against the rounding of the
+//! Bernstein conversions (≈ 1e-15 relative) before the outward-rounded interval arithmetic.
 
 use crate::bernstein::{power_to_bernstein1, restrict1};
-use crate::bernstein_nd::{derivative_coeffs as deriv, PowerN};
+use crate::bernstein_nd::derivative_coeffs;
 use crate::bspline::BSplineCurve;
 use crate::interval::Interval;
 use crate::pole_pair::end_segment;
 use crate::spherical_product::SphericalProduct;
 
-/// Lemma 1's caps, in global `u`: no off-diagonal critical pair has both `u ≤ cap[0]`, or both
-/// `u ≥ cap[1]` (`cap = [0, m]` when nothing is proved).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Caps {
-    /// The north cap `u ≤ cap[0]` and the south cap `u ≥ cap[1]`.
-    pub cap: [f64; 2],
-}
-
-impl Caps {
-    /// Whether both fingers of the global box `lo..hi` of `(u1, v1, u2, v2)` lie in one cap.
-    pub fn excludes(&self, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
-        (hi[0] <= self.cap[0] && hi[2] <= self.cap[0])
-            || (lo[0] >= self.cap[1] && lo[2] >= self.cap[1])
-    }
-}
-
-/// Bernstein bounds (min, max) of a univariate power polynomial on `[a, b]`, from `pieces`
-/// sub-intervals.
-fn range(p: &[f64], a: f64, b: f64, pieces: usize) -> (f64, f64) {
+/// An enclosure of the univariate power polynomial `p` over `[a, b]` (within `[0, 1]`).
+fn poly_range(p: &[f64], a: f64, b: f64) -> Interval {
     let n = p.len();
+    if n == 0 {
+        return Interval::point(0.0);
+    }
     let mut bern = [0.0; 16];
     power_to_bernstein1(p, &mut bern[..n]);
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for k in 0..pieces {
-        let x0 = a + (b - a) * k as f64 / pieces as f64;
-        let x1 = a + (b - a) * (k + 1) as f64 / pieces as f64;
-        let mut r = [0.0; 16];
-        restrict1(&bern[..n], x0, x1, &mut r[..n]);
-        for &c in &r[..n] {
-            lo = lo.min(c);
-            hi = hi.max(c);
+    let mut r = [0.0; 16];
+    restrict1(&bern[..n], a, b, &mut r[..n]);
+    let mag = bern[..n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let lo = r[..n].iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = r[..n].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Interval::new(lo, hi).inflate(1e-13 * mag + f64::MIN_POSITIVE)
+}
+
+/// `[x] / [y]` for `0 ∉ [y]`.
+fn div(x: Interval, y: Interval) -> Interval {
+    let q = [x.lo / y.lo, x.lo / y.hi, x.hi / y.lo, x.hi / y.hi];
+    let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Interval::new(lo, hi).inflate(1e-15 * lo.abs().max(hi.abs()))
+}
+
+/// One pole's chart: the end segment from the pole inward and the stretch `[0, reach]` where
+/// `f1' > 0` is proved.
+#[derive(Debug, Clone, PartialEq)]
+struct PoleChart {
+    f1: [f64; 4],
+    f1p: Vec<f64>,
+    f2p: Vec<f64>,
+    reach: f64,
+}
+
+impl PoleChart {
+    fn new(sp: &SphericalProduct, k: usize) -> Self {
+        let (f1, f2) = end_segment(sp, k);
+        let (f1p, f2p) = (derivative_coeffs(&f1), derivative_coeffs(&f2));
+        // the longest stretch [0, c], c = 1, 1/2, 1/4, ..., on which f1' > 0 is proved on each
+        // of 32 pieces
+        let mut reach = 1.0f64;
+        while reach > 1e-6 {
+            let pieces = 32;
+            let ok = (0..pieces).all(|p| {
+                let a = reach * p as f64 / pieces as f64;
+                let b = reach * (p + 1) as f64 / pieces as f64;
+                poly_range(&f1p, a, b).lo > 0.0
+            });
+            if ok {
+                break;
+            }
+            reach *= 0.5;
+        }
+        Self {
+            f1,
+            f1p,
+            f2p,
+            reach: if reach > 1e-6 { reach } else { 0.0 },
         }
     }
-    (lo, hi)
-}
 
-fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    PowerN::<1>::univariate(0, a)
-        .mul(&PowerN::univariate(0, b))
-        .a
-}
-
-fn add(a: &[f64], b: &[f64], c: f64) -> Vec<f64> {
-    PowerN::<1>::univariate(0, a)
-        .add_scaled(c, &PowerN::univariate(0, b))
-        .a
-}
-
-/// Bounds of the section `g` over its whole domain: `G`, `g_min`, `G'`, `c_min`.
-struct SectionBounds {
-    gmax: f64,
-    gmin: f64,
-    gp_max: f64,
-    cross_min: f64,
-}
-
-fn section_bounds(sp: &SphericalProduct) -> SectionBounds {
-    let g = sp.section();
-    let mut b = SectionBounds {
-        gmax: 0.0,
-        gmin: f64::INFINITY,
-        gp_max: 0.0,
-        cross_min: f64::INFINITY,
-    };
-    for seg in g.segments() {
-        b.gmax = seg.bezier.iter().fold(b.gmax, |m, p| m.max(p.norm()));
-        b.gp_max = seg
-            .hodograph()
-            .iter()
-            .fold(b.gp_max, |m, p| m.max(p.norm()));
-        let x: Vec<f64> = seg.power.iter().map(|p| p.x).collect();
-        let y: Vec<f64> = seg.power.iter().map(|p| p.y).collect();
-        let r2 = add(&mul(&x, &x), &mul(&y, &y), 1.0);
-        b.gmin = b.gmin.min(range(&r2, 0.0, 1.0, 8).0.max(0.0).sqrt());
-        let cr = add(&mul(&x, &deriv(&y)), &mul(&y, &deriv(&x)), -1.0);
-        let (lo, hi) = range(&cr, 0.0, 1.0, 8);
-        let amin = if lo > 0.0 {
-            lo
-        } else if hi < 0.0 {
-            -hi
-        } else {
-            0.0
-        };
-        b.cross_min = b.cross_min.min(amin);
+    /// `φ = f2' / f1'` over `[a, b] ⊂ [0, reach]`.
+    fn phi(&self, a: f64, b: f64) -> Interval {
+        div(poly_range(&self.f2p, a, b), poly_range(&self.f1p, a, b))
     }
-    b
+
+    /// The smallest `U ≤ reach` with `f1(U) ≥ r` proved, or `None` (`f1` increases on the chart).
+    fn radius_to_u(&self, r: f64) -> Option<f64> {
+        if poly_range(&self.f1, self.reach, self.reach).lo < r {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0f64, self.reach);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if poly_range(&self.f1, mid, mid).lo >= r {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    }
 }
 
-/// Lemma 1 on one end: the local cap parameter `u'` (measured from the pole), or 0.
-fn cap_at(f1: &[f64], f2: &[f64], sb: &SectionBounds) -> f64 {
-    let (d1, d2) = (deriv(f1), deriv(f2));
-    let mut c = 1.0f64;
-    for _ in 0..30 {
-        let pieces = 16;
-        let ok = (0..pieces).all(|p| {
-            let a = c * p as f64 / pieces as f64;
-            let b = c * (p + 1) as f64 / pieces as f64;
-            let (lo1, _) = range(&d1, a, b, 1);
-            let (lo2, hi2) = range(&d2, a, b, 1);
-            lo1 > 0.0 && lo2.abs().max(hi2.abs()) * sb.gp_max < lo1 * sb.cross_min * (1.0 - 1e-9)
+/// One section segment's `g1'`, `g2'`, `c = g × g'` and `|g|²` as power polynomials.
+#[derive(Debug, Clone, PartialEq)]
+struct SectionPolys {
+    g1p: Vec<f64>,
+    g2p: Vec<f64>,
+    cross: Vec<f64>,
+    r2: Vec<f64>,
+}
+
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+fn poly_add(a: &[f64], b: &[f64], c: f64) -> Vec<f64> {
+    (0..a.len().max(b.len()))
+        .map(|k| a.get(k).copied().unwrap_or(0.0) + c * b.get(k).copied().unwrap_or(0.0))
+        .collect()
+}
+
+impl SectionPolys {
+    fn of(seg: &crate::bspline::Segment<2>) -> Self {
+        let (x, y) = (seg.power.map(|p| p.x), seg.power.map(|p| p.y));
+        let (xp, yp) = (derivative_coeffs(&x), derivative_coeffs(&y));
+        Self {
+            cross: poly_add(&poly_mul(&x, &yp), &poly_mul(&y, &xp), -1.0),
+            r2: poly_add(&poly_mul(&x, &x), &poly_mul(&y, &y), 1.0),
+            g1p: xp,
+            g2p: yp,
+        }
+    }
+
+    /// `q = (g2', −g1') / |c|` and `|g|` over the local `[a, b]`, on pieces of width ≤ 1/4.
+    fn q_and_radius(&self, a: f64, b: f64) -> Option<([Interval; 2], Interval)> {
+        let pieces = ((b - a) * 4.0).ceil().max(1.0) as usize;
+        let mut out: Option<([Interval; 2], Interval)> = None;
+        for k in 0..pieces {
+            let pa = a + (b - a) * k as f64 / pieces as f64;
+            let pb = a + (b - a) * (k + 1) as f64 / pieces as f64;
+            let mut c = poly_range(&self.cross, pa, pb);
+            if c.hi < 0.0 {
+                c = -c;
+            } else if c.lo <= 0.0 {
+                return None;
+            }
+            let q = [
+                div(poly_range(&self.g2p, pa, pb), c),
+                div(-poly_range(&self.g1p, pa, pb), c),
+            ];
+            let r2 = poly_range(&self.r2, pa, pb);
+            let r =
+                Interval::new(r2.lo.max(0.0).sqrt(), r2.hi.sqrt()).inflate(1e-15 * r2.hi.sqrt());
+            out = Some(match out {
+                None => (q, r),
+                Some((q0, r0)) => ([hull(q0[0], q[0]), hull(q0[1], q[1])], hull(r0, r)),
+            });
+        }
+        out
+    }
+}
+
+fn hull(x: Interval, y: Interval) -> Interval {
+    Interval::new(x.lo.min(y.lo), x.hi.max(y.hi))
+}
+
+/// `q` and `|g|` over the global section parameters `v ∈ [a, b]` (any reals: the section is
+/// closed), split at the knots.
+fn section_q(sec: &[SectionPolys], a: f64, b: f64) -> Option<([Interval; 2], Interval)> {
+    let n = sec.len() as i64;
+    let mut out: Option<([Interval; 2], Interval)> = None;
+    let mut k = a.floor();
+    loop {
+        let j = (k as i64).rem_euclid(n) as usize;
+        let (pa, pb) = ((a - k).clamp(0.0, 1.0), (b - k).clamp(0.0, 1.0));
+        let (q, r) = sec[j].q_and_radius(pa, pb)?;
+        out = Some(match out {
+            None => (q, r),
+            Some((q0, r0)) => ([hull(q0[0], q[0]), hull(q0[1], q[1])], hull(r0, r)),
         });
-        if ok {
+        k += 1.0;
+        if k >= b {
             break;
         }
-        c *= 0.5;
     }
-    if c < 1e-8 {
-        return 0.0;
-    }
-    // f1 increases on [0, c]; the disc of radius r = f1(c) min|g| lies under the cap
-    let r = range(f1, c, c, 1).0 * sb.gmin * (1.0 - 1e-9);
-    let target = r / sb.gmax;
-    let (mut lo, mut hi) = (0.0f64, c);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if range(f1, 0.0, mid, 4).1 <= target {
-            lo = mid;
-        } else {
-            hi = mid;
+    out
+}
+
+/// Lemma 1's two pole charts of a spherical product.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoleCharts {
+    charts: [PoleChart; 2],
+    section: Vec<SectionPolys>,
+    /// `sign(g × g')`, for the sector test.
+    orient: f64,
+}
+
+impl PoleCharts {
+    /// The charts of `sp`.
+    pub fn new(sp: &SphericalProduct) -> Self {
+        let g = sp.section();
+        let (p, d) = (g.eval(0.0), g.d1(0.0));
+        Self {
+            charts: [PoleChart::new(sp, 0), PoleChart::new(sp, 1)],
+            section: g.segments().iter().map(SectionPolys::of).collect(),
+            orient: (p.x * d.y - p.y * d.x).signum(),
         }
     }
-    lo
+
+    /// The stretches `u ≤ reach[0]` and `u ≥ m − reach[1]` covered by the charts.
+    pub fn reach(&self) -> [f64; 2] {
+        [self.charts[0].reach, self.charts[1].reach]
+    }
+
+    /// Lemma 1: whether the global box `lo..hi` of `(u1, v1, u2, v2)` provably holds no
+    /// off-diagonal critical pair with both fingers in one pole chart.
+    pub fn excludes(&self, sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
+        let m = sp.m() as f64;
+        let n = sp.n() as f64;
+        for (k, ch) in self.charts.iter().enumerate() {
+            // local U measured from the pole
+            let local = |f: usize| -> (f64, f64) {
+                if k == 0 {
+                    (lo[2 * f], hi[2 * f])
+                } else {
+                    (m - hi[2 * f], m - lo[2 * f])
+                }
+            };
+            let (a1, b1) = local(0);
+            let (a2, b2) = local(1);
+            if !(a1 >= 0.0 && a2 >= 0.0 && b1 <= ch.reach && b2 <= ch.reach) {
+                continue;
+            }
+            // finger 2's v shifted across the seam to sit next to finger 1's
+            let width = |sh: f64| hi[1].max(hi[3] + sh) - lo[1].min(lo[3] + sh);
+            let sh = [-n, 0.0, n]
+                .into_iter()
+                .min_by(|&x, &y| width(x).total_cmp(&width(y)))
+                .unwrap_or(0.0);
+            let (Some((q1, r1)), Some((q2, r2))) = (
+                section_q(&self.section, lo[1], hi[1]),
+                section_q(&self.section, lo[3] + sh, hi[3] + sh),
+            ) else {
+                return false;
+            };
+            let rho = (poly_range(&ch.f1, a1, b1) * r1)
+                .hi
+                .max((poly_range(&ch.f1, a2, b2) * r2).hi);
+            // the region of the chord: the sector of the v hull when it is narrower than π
+            let (va, vb) = (lo[1].min(lo[3] + sh), hi[1].max(hi[3] + sh));
+            let g = sp.section();
+            let (ga, gb) = (g.eval(g.wrap(va)), g.eval(g.wrap(vb)));
+            let narrow = vb - va < n
+                && self.orient * (ga.x * gb.y - ga.y * gb.x) > 1e-15 * ga.norm() * gb.norm();
+            let sector = if narrow {
+                section_q(&self.section, va, vb)
+            } else {
+                section_q(&self.section, 0.0, n)
+            };
+            let Some((qz, rz)) = sector else {
+                return false;
+            };
+            if rz.lo <= 0.0 {
+                return false;
+            }
+            let Some(u_hi) = ch.radius_to_u(rho / rz.lo * (1.0 + 1e-12)) else {
+                return false;
+            };
+            let pz = ch.phi(0.0, u_hi);
+            let bz = [pz * qz[0], pz * qz[1]];
+            let test = |p: Interval, q: [Interval; 2]| {
+                let a = [p * q[0], p * q[1]];
+                (a[0] * bz[0] + a[1] * bz[1]).lo > -1.0
+            };
+            if test(ch.phi(a1, b1), q1) || test(ch.phi(a2, b2), q2) {
+                return true;
+            }
+        }
+        false
+    }
 }
 
 /// An enclosure of component `c` of `p` (`order` 0) or `p'` (`order` 1) over the global
@@ -259,18 +413,6 @@ pub fn chord_regular(sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> boo
     })
 }
 
-/// Lemma 1's caps for `sp`.
-pub fn caps(sp: &SphericalProduct) -> Caps {
-    let sb = section_bounds(sp);
-    let at = |k: usize| {
-        let (f1, f2) = end_segment(sp, k);
-        cap_at(&f1, &f2, &sb)
-    };
-    Caps {
-        cap: [at(0), sp.m() as f64 - at(1)],
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -278,8 +420,10 @@ mod tests {
 
     #[test]
     fn ranges_enclose() {
-        let (lo, hi) = range(&[0.0, 0.0, 1.0], -1.0, 2.0, 8);
-        assert!(lo <= 0.0 && hi >= 4.0 && lo > -0.1 && hi < 4.1);
+        let r = poly_range(&[0.0, 0.0, 1.0], 0.25, 0.5);
+        assert!(r.lo <= 0.0625 && r.hi >= 0.25 && r.lo > 0.06 && r.hi < 0.26);
+        let q = div(Interval::new(1.0, 2.0), Interval::new(4.0, 8.0));
+        assert!(q.lo <= 0.125 && q.hi >= 0.5);
     }
 
     /// A near-ellipsoid spherical product, elongated along its axis.
@@ -298,30 +442,6 @@ mod tests {
             })
             .collect();
         SphericalProduct::capped(prof, sec).unwrap()
-    }
-
-    #[test]
-    fn the_caps_are_tilted_less_than_45_degrees() {
-        let sp = spindle();
-        let e = caps(&sp);
-        let m = sp.m() as f64;
-        assert!(e.cap[0] > 0.0 && e.cap[1] < m, "{e:?}");
-        for k in 0..=20 {
-            for l in 0..12 {
-                let v = l as f64 * sp.n() as f64 / 12.0;
-                for u in [
-                    e.cap[0] * k as f64 / 20.0,
-                    m - (m - e.cap[1]) * k as f64 / 20.0,
-                ] {
-                    if u > 0.0 && u < m {
-                        let n = sp.normal_at(u, v);
-                        assert!(n.z.abs() > n.xy().norm(), "u = {u}");
-                    }
-                }
-            }
-        }
-        assert!(e.excludes(&[0.0; 4], &[e.cap[0], 6.0, e.cap[0], 6.0]));
-        assert!(!e.excludes(&[0.0; 4], &[e.cap[0], 6.0, m, 6.0]));
     }
 
     /// A small deterministic generator for sample points.
@@ -388,5 +508,70 @@ mod tests {
             &[1.0, 0.0, 1.0, 0.0],
             &[2.5, 1.0, 2.5, 1.0]
         ));
+    }
+
+    #[test]
+    fn the_chart_gradient_encloses_the_sampled_slopes() {
+        let sp = spindle();
+        let ch = PoleCharts::new(&sp);
+        let (m, n) = (sp.m() as f64, sp.n() as f64);
+        let reach = ch.reach();
+        assert!(reach[0] > 0.2 && reach[1] > 0.2, "{reach:?}");
+        let mut st = 3;
+        for _ in 0..300 {
+            let k = (lcg(&mut st) * 2.0) as usize;
+            let c = &ch.charts[k];
+            let a = lcg(&mut st) * c.reach;
+            let b = (a + 0.2 * lcg(&mut st)).min(c.reach);
+            let va = lcg(&mut st) * n - 0.5;
+            let vb = va + lcg(&mut st);
+            let (q, r) = section_q(&ch.section, va, vb).unwrap();
+            let phi = c.phi(a, b);
+            for _ in 0..10 {
+                let uu = a + (b - a) * lcg(&mut st);
+                let v = va + (vb - va) * lcg(&mut st);
+                let u = if k == 0 { uu } else { m - uu };
+                if u <= 0.0 || u >= m {
+                    continue;
+                }
+                // the graph's slope from the normal: ∇h = −n_xy / n_z, up to one global sign
+                let nn = sp.normal_at(u, v.rem_euclid(n));
+                let grad = -nn.xy() / nn.z;
+                let sg = if (phi.mid() * q[0].mid()) * grad.x + (phi.mid() * q[1].mid()) * grad.y
+                    >= 0.0
+                {
+                    1.0
+                } else {
+                    -1.0
+                };
+                for (comp, qc) in q.iter().enumerate() {
+                    let e = phi * *qc;
+                    let x = sg * grad[comp];
+                    assert!(
+                        e.lo - 1e-12 <= x && x <= e.hi + 1e-12,
+                        "{u} {v}: {x} not in {e:?}"
+                    );
+                }
+                let rho = sp.eval(u, v.rem_euclid(n)).xy().norm();
+                let f1 = poly_range(&c.f1, uu, uu);
+                let want = f1 * r;
+                assert!(want.lo - 1e-12 <= rho && rho <= want.hi + 1e-12 || f1.hi < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn boxes_on_one_cap_are_proved_free_and_others_are_not_claimed() {
+        let sp = spindle();
+        let ch = PoleCharts::new(&sp);
+        let m = sp.m() as f64;
+        // both fingers next to the north pole, any v: even wide boxes (the cap is a graph)
+        assert!(ch.excludes(&sp, &[0.0, 0.0, 0.0, 0.0], &[0.05, 1.0, 0.05, 1.0]));
+        assert!(ch.excludes(&sp, &[0.1, 2.0, 0.1, 2.1], &[0.12, 2.1, 0.12, 2.2]));
+        // across the seam, at the south pole
+        assert!(ch.excludes(&sp, &[m - 0.1, 0.0, m - 0.1, 5.9], &[m, 0.05, m, 6.0]));
+        // one finger at each pole, or a finger beyond the chart, is never claimed
+        assert!(!ch.excludes(&sp, &[0.0, 0.0, m - 0.1, 0.0], &[0.1, 1.0, m, 1.0]));
+        assert!(!ch.excludes(&sp, &[0.0, 0.0, 1.5, 0.0], &[0.1, 1.0, 1.6, 1.0]));
     }
 }

@@ -536,3 +536,74 @@ fn trust_3d_rejects_bad_options() {
         GraspError::InvalidOption { name: "gamma", .. }
     ));
 }
+
+/// A seeded irregular spherical product: 2–5 interior profile points with jittered radii and
+/// heights, a 5–10 point section with jittered radii and angles (not symmetric about any axis).
+fn random_product(seed: u64) -> Option<SphericalProduct> {
+    let mut st = seed;
+    let mut rnd = || {
+        st = st
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (st >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let interior = 2 + (rnd() * 4.0) as usize;
+    let mut prof = vec![Vector2::new(0.0, 1.0 + 0.3 * rnd())];
+    for k in 0..interior {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5 + 0.3 * (rnd() - 0.5)) / interior as f64;
+        prof.push(Vector2::new(0.2 + 1.2 * rnd(), 0.9 * z));
+    }
+    prof.push(Vector2::new(0.0, -1.0 - 0.3 * rnd()));
+    let n = 5 + (rnd() * 6.0) as usize;
+    let a = 0.6 + 0.5 * rnd();
+    let sec = (0..n)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (rnd() - 0.5)) / n as f64;
+            let r = 1.0 + 0.7 * (rnd() - 0.5);
+            Vector2::new(r * t.cos(), a * r * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).ok()
+}
+
+#[test]
+fn certified_mode_resolves_random_objects_and_agrees_with_the_multistart() {
+    let (mut tried, mut certified) = (0, 0);
+    for seed in 1..=10u64 {
+        let Some(s) = random_product(seed * 7919) else {
+            continue;
+        };
+        tried += 1;
+        let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+        let o = FindOptions3 {
+            method: Method::Certified,
+            ..FindOptions3::new(0.3)
+        };
+        let c = find_grasps_3d(&s, &o).unwrap();
+        let how = &c.subsets[0].how;
+        // every box resolved: the list is proved complete, whatever the Morse check says
+        assert!(how.contains(" 0 unresolved, 0 singular"), "seed {seed}: {how}");
+        assert_eq!(
+            c.critical_points.len(),
+            ms.critical_points.len(),
+            "seed {seed}"
+        );
+        for p in &ms.critical_points {
+            assert!(
+                c.critical_points
+                    .iter()
+                    .any(|q| same_pair(&p.points, &q.points)),
+                "seed {seed}: {:?} missing from the certified set",
+                p.params
+            );
+        }
+        // certified exactly when the consistency checks pass as well
+        let consistent = c.morse_sum == 1
+            && c.critical_points
+                .iter()
+                .all(|p| p.kind != Kind::Degenerate && p.residual <= 1e-7);
+        assert_eq!(c.certified, consistent, "seed {seed}");
+        certified += usize::from(c.certified);
+    }
+    assert!(tried >= 8 && certified >= tried - 2, "{certified} of {tried}");
+}
