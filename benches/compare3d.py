@@ -202,12 +202,11 @@ def _time_ours(
     surf: ap.SphericalProduct, method: str, threads: int | None, repeats: int, warm_up: bool
 ) -> tuple[float, ap.GraspResult]:
     if warm_up:
-        ap.find_grasps(surf, mu=MU, gamma=GAMMA, threads=threads, method=method)  # type: ignore[arg-type]
+        ap.find_grasps(surf, mu=MU, gamma=GAMMA, threads=threads, method=method)
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        # the ignores: find_grasps is annotated with the 2-D objects only, though it dispatches 3-D ones
-        res = ap.find_grasps(surf, mu=MU, gamma=GAMMA, threads=threads, method=method)  # type: ignore[arg-type]
+        res = ap.find_grasps(surf, mu=MU, gamma=GAMMA, threads=threads, method=method)
         times.append(time.perf_counter() - t0)
     return min(times), res  # best of `repeats`: the machine is shared, the minimum is the cost
 

@@ -20,13 +20,15 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import NoReturn, Optional, Union
+from typing import NoReturn, Optional, Union, cast
 
 import numpy as np
 
 from . import __version__, example_path, find_grasps, load
-from .formats import Object2D, to_spec
-from .results import GraspResult
+from ._curve import BSplineCurve
+from .formats import AnyObject, to_spec
+from .results import Family3D, GraspResult
+from .surfaces import SphericalProduct, Superquadric
 
 __all__ = ["main", "format_table", "build_parser"]
 
@@ -197,7 +199,7 @@ def format_table(res: GraspResult, title: str = "") -> str:
     if res.families:
         lines.append(f"families (non-isolated critical sets): {len(res.families)}")
         for k, f in enumerate(res.families):
-            if hasattr(f, "dimension"):
+            if isinstance(f, Family3D):
                 lines.append(f"  F{k + 1}: {f.dimension}-dimensional set, {f.count} points, width {f.width_min:.4f}..{f.width_max:.4f}")
                 continue
             lines.append(
@@ -209,7 +211,7 @@ def format_table(res: GraspResult, title: str = "") -> str:
     return "\n".join(lines)
 
 
-def _solve(obj: Object2D, args: argparse.Namespace) -> GraspResult:
+def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
     return find_grasps(
         obj,
         mu=args.mu,
@@ -239,19 +241,21 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
     else:
         print(format_table(res, title=str(args.object)))
     if args.plot is not None:
-        if res.object["type"] in ("spherical_product", "superquadric"):
-            from .plotting3d import save_surface_figure as save_object_figure
+        if isinstance(obj, (SphericalProduct, Superquadric)):
+            from .plotting3d import save_surface_figure
+
+            path = save_surface_figure(obj, res, args.plot)
         else:
             from .plotting import save_object_figure
 
-        path = save_object_figure(obj, res, args.plot)
+            path = save_object_figure(obj, res, args.plot)
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
 
 def _cmd_example(args: argparse.Namespace) -> int:
     path = example_path()
-    obj = load(path)
+    obj = cast(BSplineCurve, load(path))  # the built-in object is one closed curve
     res = _solve(obj, args)
     print(format_table(res, title="The paper's Example 1 (Chen & Burdick 1993, Table I), every critical point"))
     from .plotting import write_figures

@@ -20,15 +20,19 @@ import json
 import math
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
 from ._curve import BSplineCurve
 
+if TYPE_CHECKING:
+    from .surfaces import Surface3D
+
 __all__ = [
     "FormatError",
     "Object2D",
+    "AnyObject",
     "KNOWN_TYPES",
     "parse",
     "loads",
@@ -38,8 +42,10 @@ __all__ = [
     "save",
 ]
 
-#: What :func:`load` returns: one curve, or the open pieces of an occluded object.
+#: A planar object: one curve, or the open pieces of an occluded object.
 Object2D = Union[BSplineCurve, list[BSplineCurve]]
+#: What :func:`load` returns: a planar object, or a 3-D one (SphericalProduct, Superquadric).
+AnyObject = Union[Object2D, "Surface3D"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -112,7 +118,7 @@ def _closed(spec: Mapping[str, Any], default: bool, where: str) -> bool:
     return closed
 
 
-def parse(spec: Any, source: str = "") -> Object2D:
+def parse(spec: Any, source: str = "") -> AnyObject:
     """Validates an object description (a decoded JSON value) and builds the object.
 
     ``source`` (a file name) prefixes error messages. Raises :class:`FormatError` for a
@@ -158,7 +164,7 @@ def parse(spec: Any, source: str = "") -> Object2D:
     return Superquadric(radii=radii, exponents=exponents)
 
 
-def loads(text: str, source: str = "") -> Object2D:
+def loads(text: str, source: str = "") -> AnyObject:
     """Parses an object from a JSON string."""
     where = f"{source}: " if source else ""
     try:
@@ -168,7 +174,7 @@ def loads(text: str, source: str = "") -> Object2D:
     return parse(spec, source)
 
 
-def load(path: PathLike) -> Object2D:
+def load(path: PathLike) -> AnyObject:
     """Loads an object file. A missing file raises ``FileNotFoundError``; a bad one ``ValueError``."""
     name = os.fspath(path)
     with open(name, encoding="utf-8") as f:
@@ -179,8 +185,8 @@ def load(path: PathLike) -> Object2D:
     return loads(text, name)
 
 
-def to_spec(obj: Object2D, description: str | None = None) -> dict[str, Any]:
-    """The JSON-ready description of a curve or of a list of open pieces."""
+def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
+    """The JSON-ready description of a curve, of a list of open pieces, or of a 3-D object."""
     spec: dict[str, Any]
     if isinstance(obj, BSplineCurve):
         spec = {"type": "bspline_curve", "closed": obj.closed, "control_points": obj.control_points.tolist()}
@@ -199,12 +205,12 @@ def to_spec(obj: Object2D, description: str | None = None) -> dict[str, Any]:
     return spec
 
 
-def dumps(obj: Object2D, description: str | None = None) -> str:
+def dumps(obj: AnyObject, description: str | None = None) -> str:
     """The object as a JSON string (the file format)."""
     return json.dumps(to_spec(obj, description), indent=1)
 
 
-def save(obj: Object2D, path: PathLike, description: str | None = None) -> None:
+def save(obj: AnyObject, path: PathLike, description: str | None = None) -> None:
     """Writes the object to a file in the format that :func:`load` reads."""
     text = dumps(obj, description)
     with open(os.fspath(path), "w", encoding="utf-8") as f:

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 
 from ._curve import BSplineCurve
-from .results import GraspResult
+from .results import Family, GraspResult
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -66,6 +66,11 @@ def _sample(curve: BSplineCurve, per_segment: int = 64) -> np.ndarray:
     return curve.evaluate(u)
 
 
+def _families(res: GraspResult) -> list[Family]:
+    """The planar families (a 2-D result holds no other kind)."""
+    return [f for f in res.families if isinstance(f, Family)]
+
+
 def _scale(pieces: list[BSplineCurve]) -> float:
     pts = np.vstack([_sample(p, 8) for p in pieces])
     return float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0)))
@@ -86,7 +91,7 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
             ends = p.evaluate(np.array(p.domain))
             ax.plot(ends[:, 0], ends[:, 1], "|", color="black", ms=9, zorder=2)
 
-    for k, f in enumerate(res.families):
+    for k, f in enumerate(_families(res)):
         s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
         a = pieces[f.pieces[0]].evaluate(s[:, 0])
         b = pieces[f.pieces[1]].evaluate(s[:, 1])
@@ -144,7 +149,7 @@ def _mark_contact_space(ax: Axes, res: GraspResult, n: float) -> None:
         ax.scatter(pts[:, 1], pts[:, 0], marker=marker, s=60, facecolors=(1.0, 1.0, 1.0, 0.75), edgecolors=color,
                    linewidths=1.5, zorder=5, clip_on=False)
     label: str | None = f"family ({len(res.families)})"
-    for f in res.families:
+    for f in _families(res):
         s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
         for run in _contact_runs(s, n):
             ax.plot(run[:, 0], run[:, 1], color="#d6278a", lw=2.5, zorder=4, label=label)

@@ -121,8 +121,8 @@ def draw_fingers_3d(ax: Any, plan: Any, feasible_only: bool = False) -> None:
                 w, t = plan.gripper.box
                 u, v = _frame(n)
                 for s in (-0.5 * t, 0.5 * t):
-                    q = [c + s * n + 0.5 * w * (a * u + b * v) for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1))]
-                    q = np.array(q)
+                    q = np.array([c + s * n + 0.5 * w * (a * u + b * v)
+                                  for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1))])
                     ax.plot(q[:, 0], q[:, 1], q[:, 2], color=color, lw=1.2, zorder=7)
             length = float(f["body_length"])
             if length > 0:

@@ -201,11 +201,12 @@ class GraspResult:
     identity asks for). ``global_max`` / ``global_min`` are the force-closure critical points of
     largest / smallest energy that no filter excluded. ``method`` is 'subdivision' (2-D),
     'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
-    D21..D26 was searched: dicts {subset, how, found}.
+    D21..D26 was searched: dicts {subset, how, found}. ``families`` holds :class:`Family` arcs
+    (2-D) or :class:`Family3D` sets (3-D).
     """
 
     critical_points: list[CriticalPoint]
-    families: list[Family]
+    families: list[Family | Family3D]
     certified: bool
     morse_sum: int
     mu: float

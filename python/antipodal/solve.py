@@ -81,7 +81,7 @@ def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -
 
 
 def find_grasps(
-    obj: Union[Object2D, Sequence[BSplineCurve]],
+    obj: Union[Object2D, Sequence[BSplineCurve], SphericalProduct, Superquadric],
     mu: float = 0.3,
     kappa: float = 1.0,
     *,

@@ -115,7 +115,7 @@ class Superquadric:
         e = [float(x) for x in exponents]
         if len(r) != 3 or len(e) != 2:
             raise ValueError(f"radii must be 3 numbers and exponents 2, got {list(radii)!r}, {list(exponents)!r}")
-        self._s = _native.Superquadric(tuple(r), tuple(e))
+        self._s = _native.Superquadric((r[0], r[1], r[2]), (e[0], e[1]))
 
     @property
     def native(self) -> _native.Superquadric:

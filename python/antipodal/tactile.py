@@ -46,7 +46,7 @@ Calibration = _native.TactileCalibration
 Reading = _native.TactileReading
 Contact = _native.TactileContact
 
-ContactSpec = Union[Tuple[int, float], Tuple[int, float, float]]
+ContactSpec = Union[Tuple[int, float], Tuple[int, float, Optional[float]]]  # a None force: as if not given
 
 
 def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]]]:
@@ -281,7 +281,7 @@ class SensorArray:
             _contacts(contacts), settle=float(settle), window=float(window), adc_bits=bits, seed=int(seed), **kwargs
         )
 
-    def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Sequence[float]) -> np.ndarray:
+    def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Iterable[float]) -> np.ndarray:
         """Exact line spectrum: sense current per drive volt H(f) (complex) with ``contacts``."""
         return self._native.spectrum(_contacts(contacts), [float(f) for f in frequencies])
 
@@ -363,7 +363,7 @@ def sweep(
         raise ValueError(f"sweep axis '{axis}' is unknown; use one of {', '.join(axes)}")
     out = []
     for v in values:
-        p = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)
+        p: Dict[str, Any] = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)
         extra: Dict[str, Any] = {}
         if axis == "amp_noise":
             extra["amp_noise"] = float(v)
