@@ -582,7 +582,10 @@ fn certified_mode_resolves_random_objects_and_agrees_with_the_multistart() {
         let c = find_grasps_3d(&s, &o).unwrap();
         let how = &c.subsets[0].how;
         // every box resolved: the list is proved complete, whatever the Morse check says
-        assert!(how.contains(" 0 unresolved, 0 singular"), "seed {seed}: {how}");
+        assert!(
+            how.contains(" 0 unresolved, 0 singular"),
+            "seed {seed}: {how}"
+        );
         assert_eq!(
             c.critical_points.len(),
             ms.critical_points.len(),
@@ -605,5 +608,8 @@ fn certified_mode_resolves_random_objects_and_agrees_with_the_multistart() {
         assert_eq!(c.certified, consistent, "seed {seed}");
         certified += usize::from(c.certified);
     }
-    assert!(tried >= 8 && certified >= tried - 2, "{certified} of {tried}");
+    assert!(
+        tried >= 8 && certified >= tried - 2,
+        "{certified} of {tried}"
+    );
 }
