@@ -389,8 +389,9 @@ def find_grasps_3d(
     Keys as find_grasps_2d, plus method ('multistart'|'certified'), starts, rounds, morse_expected (1),
     subsets (list of {subset, how, found}); each critical point has params [u1, v1, u2, v2],
     3-D points/normals, subset ('D21'..'D26'), index (0..4), index_method
-    ('hessian'|'sign_pattern'|'flagged'), residual, certified (proved by the certified mode;
-    False in the multistart one); families are
+    ('hessian'|'sign_pattern'|'flagged'), local_degree (the term in the Morse identity:
+    (-1)**index, or at the pole pair the local degree of grad E; None if unknown), residual,
+    certified (proved by the certified mode; False in the multistart one); families are
     {kind: 'degenerate_set', dimension, count, width_min, width_max, grasp, force_closure, samples}.
     """
     ...

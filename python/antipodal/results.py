@@ -32,7 +32,11 @@ class CriticalPoint:
     'min' | 'saddle' | 'max' | 'degenerate'; ``grasp`` 'squeezing' | 'expanding' | None (normals
     pointing the same way); ``min_friction`` the smallest mu making it force closure;
     ``force_closure`` at the mu of the search; ``excluded`` when a width or interval filter
-    removed it from the grasps; ``certified`` when proved unique in its box.
+    removed it from the grasps; ``certified`` when proved unique in its box. 3-D only:
+    ``subset`` ('D21'..'D26'), ``index_method`` ('hessian' | 'sign_pattern' | 'flagged') and
+    ``local_degree``, the point's term in the Morse identity ((-1)**index at a Morse point; at
+    a spherical product's pole pair, where E is only C1, the local degree of grad E computed in
+    the pole charts, which can be 0 or -2; None when unknown).
     """
 
     params: FloatArray
@@ -50,6 +54,7 @@ class CriticalPoint:
     excluded: bool = False
     subset: Optional[str] = None  # 3-D: 'D21'..'D26'
     index_method: Optional[str] = None  # 3-D: 'hessian' | 'sign_pattern' | 'flagged'
+    local_degree: Optional[int] = None  # 3-D: the term in the Morse identity
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CriticalPoint:
@@ -71,11 +76,14 @@ class CriticalPoint:
             excluded=bool(d.get("excluded", False)),
             subset=d.get("subset"),
             index_method=d.get("index_method"),
+            local_degree=None if d.get("local_degree") is None else int(d["local_degree"]),
         )
 
     def to_dict(self) -> dict[str, Any]:
         mf = self.min_friction
-        extra = {k: v for k, v in (("subset", self.subset), ("index_method", self.index_method)) if v is not None}
+        extra: dict[str, Any] = {}
+        if self.subset is not None:  # 3-D
+            extra = {"subset": self.subset, "index_method": self.index_method, "local_degree": self.local_degree}
         return extra | {
             "params": self.params.tolist(),
             "pieces": list(self.pieces),

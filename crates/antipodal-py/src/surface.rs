@@ -200,6 +200,7 @@ fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, P
     .dict(py)?;
     d.set_item("subset", c.subset.as_str())?;
     d.set_item("index_method", c.index_method.as_str())?;
+    d.set_item("local_degree", c.local_degree)?;
     Ok(d)
 }
 

@@ -214,6 +214,12 @@ pub struct CriticalPoint3 {
     /// Proved by the certified mode: the only root in a Krawczyk box (D21), or the pole pair with
     /// its blown-up neighbourhood resolved (D26). Always false in the multistart mode.
     pub certified: bool,
+    /// The local degree of `∇E` here, the point's term in the Morse identity: `(−1)^index` at a
+    /// Morse point; at the pole pair of a spherical product, where E is only C¹, computed from
+    /// the blown-up pole charts ([`crate::pole_pair::pole_pair_degree`]; it can be 0 or −2
+    /// there, and a point whose sign-pattern index disagrees with it is flagged). `None` when
+    /// unknown (a flagged or degenerate point).
+    pub local_degree: Option<i64>,
 }
 
 /// A non-isolated set of critical pairs (e.g. every diameter of a sphere).
@@ -438,7 +444,23 @@ pub fn classify3<S: Surface + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -> C
     let (n1, n2) = (s.normal(&l[0]), s.normal(&l[1]));
     let d = j1.x - j2.x;
     let (m1, m2) = (s.local_model(&l[0]), s.local_model(&l[1]));
-    let li = local_index(&m1, &m2, &h, &n1, &n2, &d, o.kappa);
+    let mut li = local_index(&m1, &m2, &h, &n1, &n2, &d, o.kappa);
+    let subset = Subset::of(s.pole(&l[0]), s.pole(&l[1]));
+    let parity = |k: usize| if k.is_multiple_of(2) { 1 } else { -1 };
+    let mut local_degree = (!li.degenerate()).then(|| parity(li.index));
+    if subset == Subset::D26 && li.method != IndexMethod::Hessian {
+        let degree = s
+            .as_spherical_product()
+            .and_then(|sp| crate::pole_pair::pole_pair_degree(sp, &o.subdivision));
+        if let Some(deg) = degree {
+            local_degree = Some(deg);
+            if !li.degenerate() && deg != parity(li.index) {
+                // the sign pattern misread a non-Morse point: its index is undecided
+                li.index = 0;
+                li.method = IndexMethod::Flagged;
+            }
+        }
+    }
     let kind = if li.degenerate() {
         Kind::Degenerate
     } else {
@@ -463,7 +485,7 @@ pub fn classify3<S: Surface + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -> C
     let [p1, q1] = s.params(&l[0]);
     let [p2, q2] = s.params(&l[1]);
     CriticalPoint3 {
-        subset: Subset::of(s.pole(&l[0]), s.pole(&l[1])),
+        subset,
         params: [p1, q1, p2, q2],
         locs: l,
         points: [j1.x, j2.x],
@@ -479,6 +501,7 @@ pub fn classify3<S: Surface + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -> C
         force_closure,
         residual: antipodal_residual(&j1.x, &j2.x, &n1, &n2),
         certified: false,
+        local_degree,
     }
 }
 
@@ -632,8 +655,7 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
             .collect();
         (points, families) = split_families(all, s.scale());
         let sum = morse_sum(&points);
-        let ok =
-            sum == 1 && families.is_empty() && points.iter().all(|c| c.kind != Kind::Degenerate);
+        let ok = sum == 1 && families.is_empty() && points.iter().all(|c| c.local_degree.is_some());
         // a genuine non-isolated set (hundreds of converged points) will not go away
         let genuine = families.iter().map(|f| f.count).sum::<usize>() > 100;
         if ok || rounds > o.max_rounds || genuine {
@@ -655,9 +677,9 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
 }
 
 /// The result from its classified points and families, sorted by parameters: `certified` when
-/// the solver's own checks passed (`resolved`), the Morse identity holds (REFERENCE-NOTES §3) and
-/// no point is degenerate or misses the antipodal conditions by more than `1e-7`; `how` is the
-/// search's description for every subset report.
+/// the solver's own checks passed (`resolved`), the Morse identity holds (REFERENCE-NOTES §3,
+/// with every point's local degree known) and no point misses the antipodal conditions by more
+/// than `1e-7`; `how` is the search's description for every subset report.
 pub(crate) fn assemble(
     mut points: Vec<CriticalPoint3>,
     families: Vec<Family3>,
@@ -677,7 +699,7 @@ pub(crate) fn assemble(
         && families.is_empty()
         && points
             .iter()
-            .all(|c| c.kind != Kind::Degenerate && c.residual <= 1e-7);
+            .all(|c| c.local_degree.is_some() && c.residual <= 1e-7);
     let subsets = subset_reports(&points, how);
     let (global_max, global_min) = extrema(&points);
     GraspResult3 {
@@ -696,12 +718,9 @@ pub(crate) fn assemble(
     }
 }
 
+/// The Morse identity's sum: the local degrees of the points (those known).
 pub(crate) fn morse_sum(points: &[CriticalPoint3]) -> i64 {
-    points
-        .iter()
-        .filter(|c| c.kind != Kind::Degenerate)
-        .map(|c| if c.index % 2 == 0 { 1 } else { -1 })
-        .sum()
+    points.iter().filter_map(|c| c.local_degree).sum()
 }
 
 /// Points whose Hessian exists and is singular are grouped, by nullity and width, into

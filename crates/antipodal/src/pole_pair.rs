@@ -25,10 +25,31 @@
 //! `U1, U2 ∈ [0, c]` (the face `λ = 0`, a finger at a pole, holds no critical pair: the chord at a
 //! pole is vertical only to the other pole). The two charts cover the square
 //! (`U2 ≤ U1` and `U1 ≤ U2`).
+//!
+//! **The local degree of the pole pair.** A spherical product is only C¹ at its poles, so the
+//! pole pair may have no Hessian, and its contribution to the Morse identity is the local degree
+//! of `∇E` there (`(−1)^index` at a Morse point, but e.g. −2 at a "monkey saddle"). In the pole
+//! charts (`ξ = f1 g`, the caps as graphs `z = h(ξ)`, `∇h = (f2'/f1') (g2', −g1') / c`,
+//! `c = g × g'`), `∇_ξ E = (d_xy + d_z ∇h_N(ξ1), −d_xy − d_z ∇h_S(ξ2))` is, to first order in
+//! `|ξ|`, `U_base` times the field `L` on the exceptional face `σ = 0`:
+//!
+//! `L = ( c1 b1 D + d_z a1 r1 g1'^⊥,  −(c2 b2 D + d_z a2 r2 g2'^⊥) )`,  `g'^⊥ = (g2', −g1')`,
+//!
+//! (each block multiplied by the positive `c f1'`, which keeps the degree; `D` as above with the
+//! pole values `b_k = f1_k'(0)`, `a_k = f2_k''(0)`, `r = 1` or `λ`), while the face itself is the
+//! sphere of directions `P = (r1 b1 g(v1), r2 b2 g(v2))`. As `L ≠ 0` on the face (the subdivision
+//! above proved it), `deg(∇E, pole pair) = deg(L / |L|)`: for a generic unit `y`, the sum over the
+//! solutions of `L ∥ y` (`L · w_i = 0` for a basis `w_i` of `y^⊥`, `L · y > 0`; three polynomial
+//! equations in `(t1, λ, t2)`, solved by the certified subdivision on every chart and section
+//! segment pair) of `sign det[L, ∂L] · sign det[P, ∂P]`.
+
+use nalgebra::{Matrix4, Vector4};
 
 use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::bspline::Segment;
 use crate::spherical_product::SphericalProduct;
+use crate::subdivision::SubdivisionOptions;
+use crate::subdivision_nd::SystemN;
 
 /// The end segment of the profile at pole `k` (0 north, 1 south) as power coefficients of
 /// `(f1, f2)` in the local parameter measured from the pole inward (the south one from its control
@@ -142,6 +163,170 @@ pub fn to_global(
     ]
 }
 
+/// `L` (the leading part of `∇_ξ E` on the face `σ = 0`) and `P` (the direction) of chart `base`
+/// on section segments `(j1, j2)`, in `(t1, λ, t2)`.
+fn face_maps(
+    sp: &SphericalProduct,
+    base: usize,
+    j1: usize,
+    j2: usize,
+) -> ([PowerN<3>; 4], [PowerN<3>; 4]) {
+    let lambda = PowerN::<3>::univariate(1, &[0.0, 1.0]);
+    let one = PowerN::<3>::constant(1.0);
+    let ends = [end_segment(sp, 0), end_segment(sp, 1)];
+    let dz = ends[0].1[0] - ends[1].1[0];
+    let g = sp.section();
+    let finger = |k: usize, j: usize| {
+        let var = 2 * k;
+        let seg = g.segment(j);
+        let gc = |c: usize| seg.power.map(|p| p[c]);
+        let (gx, gy) = (
+            PowerN::<3>::univariate(var, &gc(0)),
+            PowerN::<3>::univariate(var, &gc(1)),
+        );
+        let (gxp, gyp) = (
+            PowerN::<3>::univariate(var, &dcoef(&gc(0))),
+            PowerN::<3>::univariate(var, &dcoef(&gc(1))),
+        );
+        let c = gx.mul(&gyp).add_scaled(-1.0, &gy.mul(&gxp));
+        let r = if k == base {
+            one.clone()
+        } else {
+            lambda.clone()
+        };
+        // f1 = b U + …, f2' = a U + …
+        let (b, a) = (ends[k].0[1], 2.0 * ends[k].1[2]);
+        (gx, gy, gxp, gyp, c, r, b, a)
+    };
+    let f = [finger(0, j1), finger(1, j2)];
+    let scale = |p: &PowerN<3>, c: f64| PowerN::<3>::constant(0.0).add_scaled(c, p);
+    let dir = |k: usize| {
+        let (gx, gy, _, _, _, r, b, _) = &f[k];
+        [scale(&r.mul(gx), *b), scale(&r.mul(gy), *b)]
+    };
+    let (p1, p2) = (dir(0), dir(1));
+    let d = [
+        p1[0].add_scaled(-1.0, &p2[0]),
+        p1[1].add_scaled(-1.0, &p2[1]),
+    ];
+    let block = |k: usize, sign: f64| {
+        let (_, _, gxp, gyp, c, r, b, a) = &f[k];
+        let perp = [gyp.clone(), scale(gxp, -1.0)];
+        let w = |i: usize| {
+            scale(
+                &scale(&c.mul(&d[i]), *b).add_scaled(dz * a, &r.mul(&perp[i])),
+                sign,
+            )
+        };
+        [w(0), w(1)]
+    };
+    let (l1, l2) = (block(0, 1.0), block(1, -1.0));
+    (
+        [l1[0].clone(), l1[1].clone(), l2[0].clone(), l2[1].clone()],
+        [p1[0].clone(), p1[1].clone(), p2[0].clone(), p2[1].clone()],
+    )
+}
+
+/// `sign det[F, ∂F/∂x0, ∂F/∂x1, ∂F/∂x2]` at `x` and the determinant's size relative to `|F|⁴`.
+fn frame_sign(f: &[PowerN<3>; 4], x: &[f64; 3]) -> (f64, f64) {
+    let cols: Vec<Vector4<f64>> = std::iter::once(None)
+        .chain((0..3).map(Some))
+        .map(|v| {
+            Vector4::from_fn(|r, _| match v {
+                None => f[r].eval(x),
+                Some(k) => f[r].derivative(k).eval(x),
+            })
+        })
+        .collect();
+    let m = Matrix4::from_columns(&cols);
+    let det = m.determinant();
+    let scale = cols.iter().map(|c| c.norm()).product::<f64>();
+    (det.signum(), det.abs() / scale.max(f64::MIN_POSITIVE))
+}
+
+/// The local degree of `∇E` at the pole pair (module docs), or `None` when the count could not
+/// be made safely (an unresolved or singular box, or no generic direction among those tried).
+pub fn pole_pair_degree(sp: &SphericalProduct, opts: &SubdivisionOptions) -> Option<i64> {
+    let n = sp.n();
+    let maps: Vec<_> = (0..2)
+        .flat_map(|base| (0..n).flat_map(move |j1| (0..n).map(move |j2| (base, j1, j2))))
+        .map(|(base, j1, j2)| face_maps(sp, base, j1, j2))
+        .collect();
+    // a few fixed, irrational-looking directions: the first one whose solutions all lie inside
+    // the charts (not on a face shared by two of them) with well-conditioned frames decides
+    let tries = [
+        [0.3170, -0.5483, 0.6021, 0.4849],
+        [-0.4472, 0.2915, 0.3644, -0.7639],
+        [0.6712, 0.1408, -0.5163, 0.5124],
+        [0.1234, 0.8120, 0.4561, -0.3413],
+    ];
+    'dir: for t in tries {
+        let y = Vector4::from_column_slice(&t).normalize();
+        // an orthonormal basis of y⊥
+        let mut w: Vec<Vector4<f64>> = Vec::new();
+        for e in 0..4 {
+            let mut v = Vector4::zeros();
+            v[e] = 1.0;
+            v -= y * y.dot(&v);
+            for u in &w {
+                v -= *u * u.dot(&v);
+            }
+            if v.norm() > 1e-3 && w.len() < 3 {
+                w.push(v.normalize());
+            }
+        }
+        let mut degree = 0i64;
+        for (l, p) in &maps {
+            let comb = |c: &Vector4<f64>| {
+                (0..4).fold(PowerN::<3>::constant(0.0), |acc, r| {
+                    acc.add_scaled(c[r], &l[r])
+                })
+            };
+            let sys = SystemN::new(w.iter().map(comb).collect());
+            let sub = sys.solve(opts, |_| false);
+            if !sub.unresolved.is_empty() || !sub.singular.is_empty() {
+                return None;
+            }
+            let mut seen: Vec<[f64; 3]> = Vec::new();
+            for r in &sub.roots {
+                let x = r.x;
+                let margin = x
+                    .iter()
+                    .map(|v| v.min(1.0 - v))
+                    .fold(f64::INFINITY, f64::min);
+                if margin < -1e-9 {
+                    continue; // outside this chart: another one counts it
+                }
+                if seen
+                    .iter()
+                    .any(|s| (0..3).all(|k| (s[k] - x[k]).abs() < 1e-9))
+                {
+                    continue; // one root from two touching boxes
+                }
+                seen.push(x);
+                let lv = Vector4::from_fn(|k, _| l[k].eval(&x));
+                let size = l
+                    .iter()
+                    .map(|p| p.a.iter().fold(0.0f64, |m, c| m.max(c.abs())));
+                if lv.norm() <= 1e-9 * size.fold(0.0, f64::max) {
+                    return None; // L vanishes on the face: the pole pair is degenerate
+                }
+                if lv.dot(&y) <= 0.0 {
+                    continue;
+                }
+                let (sl, ql) = frame_sign(l, &x);
+                let (sp_, qp) = frame_sign(p, &x);
+                if margin < 1e-7 || ql < 1e-9 || qp < 1e-9 {
+                    continue 'dir; // on a chart face or near-singular: try another direction
+                }
+                degree += (sl * sp_) as i64;
+            }
+        }
+        return Some(degree);
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -177,5 +362,48 @@ mod tests {
                 assert!(p[2] > m - c - 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn the_pole_pair_degree_is_the_morse_term_of_known_pole_pairs() {
+        use nalgebra::Vector2;
+        let opts = SubdivisionOptions::default();
+        // the waist object's pole pair: a saddle of index 3
+        let waist = crate::examples::waist_object().unwrap();
+        assert_eq!(pole_pair_degree(&waist, &opts), Some(-1));
+        let ellipse = |n: usize, b: f64| -> Vec<Vector2<f64>> {
+            (0..n)
+                .map(|k| {
+                    let t = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+                    Vector2::new(t.cos(), b * t.sin())
+                })
+                .collect()
+        };
+        // a spindle: the pole pair is the long axis, the maximum of E (index 4)
+        let spindle = SphericalProduct::capped(
+            vec![
+                Vector2::new(0.0, 1.5),
+                Vector2::new(0.6, 1.0),
+                Vector2::new(0.8, 0.0),
+                Vector2::new(0.6, -1.0),
+                Vector2::new(0.0, -1.5),
+            ],
+            ellipse(6, 0.8),
+        )
+        .unwrap();
+        assert_eq!(pole_pair_degree(&spindle, &opts), Some(1));
+        // a lens: the pole pair is the minimum of E (index 0)
+        let lens = SphericalProduct::capped(
+            vec![
+                Vector2::new(0.0, 0.3),
+                Vector2::new(1.5, 0.25),
+                Vector2::new(2.0, 0.0),
+                Vector2::new(1.5, -0.25),
+                Vector2::new(0.0, -0.3),
+            ],
+            ellipse(7, 0.6),
+        )
+        .unwrap();
+        assert_eq!(pole_pair_degree(&lens, &opts), Some(1));
     }
 }

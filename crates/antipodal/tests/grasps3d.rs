@@ -604,12 +604,42 @@ fn certified_mode_resolves_random_objects_and_agrees_with_the_multistart() {
         let consistent = c.morse_sum == 1
             && c.critical_points
                 .iter()
-                .all(|p| p.kind != Kind::Degenerate && p.residual <= 1e-7);
+                .all(|p| p.local_degree.is_some() && p.residual <= 1e-7);
         assert_eq!(c.certified, consistent, "seed {seed}");
         certified += usize::from(c.certified);
     }
-    assert!(
-        tried >= 8 && certified >= tried - 2,
-        "{certified} of {tried}"
-    );
+    assert!(tried >= 8 && certified == tried, "{certified} of {tried}");
+}
+
+#[test]
+fn non_morse_pole_pairs_get_their_local_degree_and_are_certified() {
+    // seeds of `random_product` whose pole pair is not a Morse point: local degree 0 and −3
+    for (seed, degree) in [(31u64, 0i64), (121, -3)] {
+        let s = random_product(seed * 7919).unwrap();
+        let o = FindOptions3 {
+            method: Method::Certified,
+            ..FindOptions3::new(0.3)
+        };
+        let c = find_grasps_3d(&s, &o).unwrap();
+        let pole = c
+            .critical_points
+            .iter()
+            .find(|p| p.subset == Subset::D26)
+            .expect("the pole pair is critical");
+        assert_eq!(pole.local_degree, Some(degree), "seed {seed}");
+        // no index can give that term: the point is reported as non-Morse (index undecided)
+        assert_eq!(
+            (pole.kind, pole.index_method),
+            (Kind::Degenerate, IndexMethod::Flagged)
+        );
+        assert!(c.certified && c.morse_sum == 1, "seed {seed}");
+        // the multistart agrees, and its Morse check uses the same degree
+        let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+        assert!(ms.certified && ms.critical_points.len() == c.critical_points.len());
+        // Morse points keep their (−1)^index
+        for p in c.critical_points.iter().filter(|p| p.subset != Subset::D26) {
+            let parity = if p.index % 2 == 0 { 1 } else { -1 };
+            assert_eq!(p.local_degree, Some(parity));
+        }
+    }
 }
