@@ -44,6 +44,7 @@
 //! segment pair) of `sign det[L, ∂L] · sign det[P, ∂P]`.
 
 use nalgebra::{Matrix4, Vector4};
+use rayon::prelude::*;
 
 use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::bspline::Segment;
@@ -244,6 +245,75 @@ fn frame_sign(f: &[PowerN<3>; 4], x: &[f64; 3]) -> (f64, f64) {
     (det.signum(), det.abs() / scale.max(f64::MIN_POSITIVE))
 }
 
+/// What one chart and section segment pair contributes to the degree count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Count {
+    /// The signed number of solutions of `L ∥ y` there.
+    Signed(i64),
+    /// A solution on a face shared with another chart, or a near-singular frame: try another `y`.
+    NotGeneric,
+    /// An unresolved box, or `L = 0` on the face (a degenerate pole pair).
+    Failed,
+}
+
+/// The solutions of `L · w_i = 0`, `L · y > 0` on one chart and section segment pair, counted
+/// with `sign det[L, ∂L] · sign det[P, ∂P]`.
+fn count(
+    l: &[PowerN<3>; 4],
+    p: &[PowerN<3>; 4],
+    y: &Vector4<f64>,
+    w: &[Vector4<f64>],
+    opts: &SubdivisionOptions,
+) -> Count {
+    let comb = |c: &Vector4<f64>| {
+        (0..4).fold(PowerN::<3>::constant(0.0), |acc, r| {
+            acc.add_scaled(c[r], &l[r])
+        })
+    };
+    let sys = SystemN::new(w.iter().map(comb).collect());
+    let sub = sys.solve(opts, |_| false);
+    if !sub.unresolved.is_empty() || !sub.singular.is_empty() {
+        return Count::Failed;
+    }
+    let size = l
+        .iter()
+        .flat_map(|q| q.a.iter())
+        .fold(0.0f64, |m, c| m.max(c.abs()));
+    let mut seen: Vec<[f64; 3]> = Vec::new();
+    let mut total = 0;
+    for r in &sub.roots {
+        let x = r.x;
+        let margin = x
+            .iter()
+            .map(|v| v.min(1.0 - v))
+            .fold(f64::INFINITY, f64::min);
+        if margin < -1e-9 {
+            continue; // outside this chart: another one counts it
+        }
+        if seen
+            .iter()
+            .any(|s| (0..3).all(|k| (s[k] - x[k]).abs() < 1e-9))
+        {
+            continue; // one root from two touching boxes
+        }
+        seen.push(x);
+        let lv = Vector4::from_fn(|k, _| l[k].eval(&x));
+        if lv.norm() <= 1e-9 * size {
+            return Count::Failed;
+        }
+        if lv.dot(y) <= 0.0 {
+            continue;
+        }
+        let (sl, ql) = frame_sign(l, &x);
+        let (sp, qp) = frame_sign(p, &x);
+        if margin < 1e-7 || ql < 1e-9 || qp < 1e-9 {
+            return Count::NotGeneric;
+        }
+        total += (sl * sp) as i64;
+    }
+    Count::Signed(total)
+}
+
 /// The local degree of `∇E` at the pole pair (module docs), or `None` when the count could not
 /// be made safely (an unresolved or singular box, or no generic direction among those tried).
 pub fn pole_pair_degree(sp: &SphericalProduct, opts: &SubdivisionOptions) -> Option<i64> {
@@ -260,7 +330,7 @@ pub fn pole_pair_degree(sp: &SphericalProduct, opts: &SubdivisionOptions) -> Opt
         [0.6712, 0.1408, -0.5163, 0.5124],
         [0.1234, 0.8120, 0.4561, -0.3413],
     ];
-    'dir: for t in tries {
+    for t in tries {
         let y = Vector4::from_column_slice(&t).normalize();
         // an orthonormal basis of y⊥
         let mut w: Vec<Vector4<f64>> = Vec::new();
@@ -275,53 +345,24 @@ pub fn pole_pair_degree(sp: &SphericalProduct, opts: &SubdivisionOptions) -> Opt
                 w.push(v.normalize());
             }
         }
-        let mut degree = 0i64;
-        for (l, p) in &maps {
-            let comb = |c: &Vector4<f64>| {
-                (0..4).fold(PowerN::<3>::constant(0.0), |acc, r| {
-                    acc.add_scaled(c[r], &l[r])
-                })
-            };
-            let sys = SystemN::new(w.iter().map(comb).collect());
-            let sub = sys.solve(opts, |_| false);
-            if !sub.unresolved.is_empty() || !sub.singular.is_empty() {
-                return None;
-            }
-            let mut seen: Vec<[f64; 3]> = Vec::new();
-            for r in &sub.roots {
-                let x = r.x;
-                let margin = x
-                    .iter()
-                    .map(|v| v.min(1.0 - v))
-                    .fold(f64::INFINITY, f64::min);
-                if margin < -1e-9 {
-                    continue; // outside this chart: another one counts it
-                }
-                if seen
-                    .iter()
-                    .any(|s| (0..3).all(|k| (s[k] - x[k]).abs() < 1e-9))
-                {
-                    continue; // one root from two touching boxes
-                }
-                seen.push(x);
-                let lv = Vector4::from_fn(|k, _| l[k].eval(&x));
-                let size = l
-                    .iter()
-                    .map(|p| p.a.iter().fold(0.0f64, |m, c| m.max(c.abs())));
-                if lv.norm() <= 1e-9 * size.fold(0.0, f64::max) {
-                    return None; // L vanishes on the face: the pole pair is degenerate
-                }
-                if lv.dot(&y) <= 0.0 {
-                    continue;
-                }
-                let (sl, ql) = frame_sign(l, &x);
-                let (sp_, qp) = frame_sign(p, &x);
-                if margin < 1e-7 || ql < 1e-9 || qp < 1e-9 {
-                    continue 'dir; // on a chart face or near-singular: try another direction
-                }
-                degree += (sl * sp_) as i64;
-            }
+        // per chart and section segment pair: its signed count, or why the direction is unfit
+        let counts: Vec<Count> = maps
+            .par_iter()
+            .map(|(l, p)| count(l, p, &y, &w, opts))
+            .collect();
+        if counts.contains(&Count::Failed) {
+            return None;
         }
+        if counts.contains(&Count::NotGeneric) {
+            continue;
+        }
+        let degree = counts
+            .iter()
+            .map(|c| match c {
+                Count::Signed(k) => *k,
+                _ => 0,
+            })
+            .sum();
         return Some(degree);
     }
     None
