@@ -3,12 +3,15 @@ the command line and the 3-D figure."""
 
 from __future__ import annotations
 
+import copy
 import json
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import jsonschema
 import numpy as np
 import pytest
 
@@ -139,12 +142,13 @@ def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "antipodal", *args], capture_output=True, text=True, timeout=120)
 
 
-def test_cli_on_3d_files(tmp_path: Path) -> None:
+def test_cli_on_3d_files(tmp_path: Path, result_schema: dict) -> None:
     path = tmp_path / "waist.json"
     ap.save(waist(), path)
     out = run_cli("grasps", str(path), "--json", "--threads", "2")
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
+    jsonschema.validate(doc, result_schema)
     assert doc["object"]["type"] == "spherical_product"
     assert doc["certified"] is True and doc["morse_sum"] == 1
     assert {c["subset"] for c in doc["critical_points"]} == {"D21", "D26"}
@@ -179,7 +183,7 @@ def test_certified_method_is_offered_and_checked() -> None:
         ap.find_grasps(sq, method="certified")
 
 
-def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path) -> None:
+def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_schema: dict) -> None:
     s = waist()
     ms = ap.find_grasps(s, mu=0.3)
     res = ap.find_grasps(s, mu=0.3, method="certified")
@@ -200,6 +204,7 @@ def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path) -> None
     out = run_cli("grasps", str(path), "--method", "certified", "--json")
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
+    jsonschema.validate(doc, result_schema)
     assert doc["certified"] is True and doc["method"] == "certified"
 
 
@@ -229,3 +234,131 @@ def test_trust_on_3d_objects() -> None:
         ap.trust(ell, maximize=False, gamma=0.0)
     with pytest.raises(ValueError, match="gamma"):
         ap.trust(ell, gamma=float("nan"))
+
+
+# The JSON schema (python/antipodal/data/result.schema.json) describes 3-D documents too: params
+# (u1, v1, u2, v2), 3-D points and normals, index 0..4, the keys subset / index_method /
+# local_degree on 3-D points only, Family3D sets, and the spherical_product / superquadric specs.
+
+
+@pytest.mark.parametrize(
+    ("make", "method"),
+    [
+        (lambda: ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(0.6, 1.5)), mu=0.3), "multistart"),
+        (lambda: ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3), "multistart"),
+        (lambda: ap.find_grasps(waist(), mu=0.3, method="certified"), "certified"),
+    ],
+    ids=["superquadric-multistart", "sphere-family", "spherical-product-certified"],
+)
+def test_3d_results_validate_against_the_schema(
+    make: Callable[[], ap.GraspResult], method: str, result_schema: dict
+) -> None:
+    res = make()
+    doc = json.loads(res.to_json())
+    assert doc == res.to_dict()
+    jsonschema.validate(doc, result_schema)
+    assert doc["method"] == method and doc["object"]["type"] in ("superquadric", "spherical_product")
+    assert doc["critical_points"] or doc["families"]
+    for c in doc["critical_points"]:
+        assert len(c["params"]) == 4 and {"subset", "index_method", "local_degree"} <= set(c)
+    for f in doc["families"]:
+        assert f["kind"] == "degenerate_set" and all(len(s["params"]) == 4 for s in f["samples"])
+
+
+def test_cli_3d_superquadric_json_validates(tmp_path: Path, result_schema: dict) -> None:
+    path = tmp_path / "sq.json"
+    ap.save(ap.Superquadric(radii=(3, 2, 1), exponents=(0.6, 1.5)), path, description="superquadric")
+    out = run_cli("grasps", str(path), "--json")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    jsonschema.validate(doc, result_schema)
+    assert doc["object"]["type"] == "superquadric" and doc["method"] == "multistart"
+    assert all(len(c["points"][0]) == 3 for c in doc["critical_points"])
+
+
+def test_3d_plan_document_validates(result_schema: dict) -> None:
+    # as the 2-D plan documents (tests/test_feasibility.py), the 3-D ones follow the result schema
+    g = ap.Gripper(max_opening=1.5, radius=0.05, finger_length=0.2)
+    plan = ap.plan_grasps(waist(), mu=0.3, gripper=g, threads=1)
+    doc = json.loads(json.dumps(plan.to_dict(), allow_nan=False))
+    jsonschema.validate(doc, result_schema)
+    cps = doc["critical_points"]
+    assert cps and all({"feasible", "clearance", "margin", "subset"} <= set(c) for c in cps)
+    assert any(c["feasible"] for c in cps) and any(not c["feasible"] for c in cps)
+    assert len(doc["feasibility"]["origin"]) == 3 and doc["feasibility"]["triangles"] > 0
+
+
+@pytest.fixture(scope="module")
+def ellipsoid_doc() -> dict[str, Any]:
+    return ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3).to_dict()
+
+
+def _family3d(cp: dict[str, Any], dimension: int = 2) -> dict[str, Any]:
+    return {"kind": "degenerate_set", "dimension": dimension, "count": 3, "width_min": cp["width"],
+            "width_max": cp["width"], "grasp": "squeezing", "force_closure": True,
+            "samples": [{"params": cp["params"], "points": cp["points"]}]}
+
+
+def _break_3d_point(**changes: Any) -> Callable[[dict[str, Any], dict[str, Any]], dict[str, Any]]:
+    def brk(d2: dict[str, Any], d3: dict[str, Any]) -> dict[str, Any]:
+        d3["critical_points"][0].update(changes)
+        return d3
+
+    return brk
+
+
+def _drop(key: str) -> Callable[[dict[str, Any], dict[str, Any]], dict[str, Any]]:
+    def brk(d2: dict[str, Any], d3: dict[str, Any]) -> dict[str, Any]:
+        del d3["critical_points"][0][key]
+        return d3
+
+    return brk
+
+
+def _with(doc: dict[str, Any], **changes: Any) -> dict[str, Any]:
+    return doc | changes
+
+
+BROKEN: dict[str, Callable[[dict[str, Any], dict[str, Any]], dict[str, Any]]] = {
+    "3d-point-with-2-params": _break_3d_point(params=[0.1, 0.2]),
+    "3d-point-with-2d-points": _break_3d_point(points=[[0.0, 1.0], [0.0, -1.0]]),
+    "3d-point-with-2d-normals": _break_3d_point(normals=[[0.0, 1.0], [0.0, -1.0]]),
+    "3d-point-index-5": _break_3d_point(index=5),
+    "3d-point-bad-subset": _break_3d_point(subset="D27"),
+    "3d-point-bad-index-method": _break_3d_point(index_method="guess"),
+    "3d-point-fractional-local-degree": _break_3d_point(local_degree=0.5),
+    "3d-point-without-subset": _drop("subset"),
+    "3d-point-without-local-degree": _drop("local_degree"),
+    "3d-plan-point-without-margin": _break_3d_point(feasible=True, clearance=0.1),
+    "2d-point-with-subset": lambda d2, d3: (d2["critical_points"][0].update(subset="D21"), d2)[1],
+    "2d-point-with-index-method": lambda d2, d3: (d2["critical_points"][0].update(index_method="hessian"), d2)[1],
+    "2d-point-index-3": lambda d2, d3: (d2["critical_points"][0].update(index=3), d2)[1],
+    "3d-point-in-2d-result": lambda d2, d3: _with(d2, critical_points=d3["critical_points"]),
+    "2d-point-in-3d-result": lambda d2, d3: _with(d3, critical_points=d2["critical_points"]),
+    "family3d-in-2d-result": lambda d2, d3: _with(d2, families=[_family3d(d3["critical_points"][0])]),
+    "family3d-dimension-0": lambda d2, d3: _with(d3, families=[_family3d(d3["critical_points"][0], 0)]),
+    "family3d-sample-with-2-params": lambda d2, d3: _with(
+        d3, families=[_family3d(d3["critical_points"][0]) | {"samples": [{"params": [0.0, 1.0],
+                                                                           "points": [[0.0, 0.0]] * 2}]}]),
+    "3d-result-method-subdivision": lambda d2, d3: _with(d3, method="subdivision"),
+    "2d-result-method-multistart": lambda d2, d3: _with(d2, method="multistart"),
+    "superquadric-exponent-2": lambda d2, d3: _with(d3, object=d3["object"] | {"exponents": [1.0, 2.0]}),
+    "superquadric-2-radii": lambda d2, d3: _with(d3, object=d3["object"] | {"radii": [1.0, 1.0]}),
+    "superquadric-unknown-field": lambda d2, d3: _with(d3, object=d3["object"] | {"colour": 1}),
+    "spherical-product-3d-profile": lambda d2, d3: _with(
+        d3, object={"type": "spherical_product", "profile": [[0.0, 1.0, 0.0]] * 4, "section": [[1.0, 0.0]] * 4}),
+}
+
+
+@pytest.mark.parametrize("name", list(BROKEN))
+def test_schema_rejects_broken_documents(
+    name: str, example_result: ap.GraspResult, ellipsoid_doc: dict[str, Any], result_schema: dict
+) -> None:
+    d2, d3 = example_result.to_dict(), copy.deepcopy(ellipsoid_doc)
+    jsonschema.validate(d2, result_schema)  # both unbroken documents are valid
+    jsonschema.validate(d3, result_schema)
+    # a family3d is valid in a 3-D result, so the family cases fail for the reason they name
+    jsonschema.validate(_with(d3, families=[_family3d(d3["critical_points"][0])]), result_schema)
+    broken = BROKEN[name](d2, d3)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, result_schema)

@@ -7,6 +7,7 @@ import math
 import subprocess
 import sys
 
+import jsonschema
 import pytest
 
 import antipodal as ap
@@ -71,13 +72,14 @@ def test_3d_errors_are_value_errors() -> None:
     assert plan.grasps and not any(p.feasible for p in plan.grasps)
 
 
-def test_cli_3d_plan_json_table_and_figure(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_cli_3d_plan_json_table_and_figure(tmp_path, result_schema: dict) -> None:  # type: ignore[no-untyped-def]
     f = tmp_path / "waist.json"
     f.write_text(json.dumps(surface_spec(waist(), "waist")))
     png = tmp_path / "plan.png"
     run = [sys.executable, "-m", "antipodal", "grasps", str(f), "--gripper-width", "0", "1.5", "--finger-radius", "0.05"]
     out = subprocess.run(run + ["--json"], capture_output=True, text=True, check=True)
     doc = json.loads(out.stdout)
+    jsonschema.validate(doc, result_schema)
     cps = doc["critical_points"]
     assert len(cps) == 9
     assert all(isinstance(c["feasible"], bool) and "clearance" in c and "margin" in c for c in cps)
