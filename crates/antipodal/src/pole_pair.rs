@@ -177,55 +177,53 @@ fn face_maps(
     let ends = [end_segment(sp, 0), end_segment(sp, 1)];
     let dz = ends[0].1[0] - ends[1].1[0];
     let g = sp.section();
+    /// One finger's section polynomials in its variable, its ratio `r` and pole values.
+    struct Face {
+        g: [PowerN<3>; 2],
+        perp: [PowerN<3>; 2],
+        cross: PowerN<3>,
+        r: PowerN<3>,
+        b: f64,
+        a: f64,
+    }
+    let scale = |p: &PowerN<3>, c: f64| PowerN::<3>::constant(0.0).add_scaled(c, p);
     let finger = |k: usize, j: usize| {
         let var = 2 * k;
         let seg = g.segment(j);
         let gc = |c: usize| seg.power.map(|p| p[c]);
-        let (gx, gy) = (
-            PowerN::<3>::univariate(var, &gc(0)),
-            PowerN::<3>::univariate(var, &gc(1)),
-        );
-        let (gxp, gyp) = (
-            PowerN::<3>::univariate(var, &dcoef(&gc(0))),
-            PowerN::<3>::univariate(var, &dcoef(&gc(1))),
-        );
-        let c = gx.mul(&gyp).add_scaled(-1.0, &gy.mul(&gxp));
-        let r = if k == base {
-            one.clone()
-        } else {
-            lambda.clone()
-        };
-        // f1 = b U + …, f2' = a U + …
-        let (b, a) = (ends[k].0[1], 2.0 * ends[k].1[2]);
-        (gx, gy, gxp, gyp, c, r, b, a)
+        let gv = [0, 1].map(|c| PowerN::<3>::univariate(var, &gc(c)));
+        let gp = [0, 1].map(|c| PowerN::<3>::univariate(var, &dcoef(&gc(c))));
+        Face {
+            cross: gv[0].mul(&gp[1]).add_scaled(-1.0, &gv[1].mul(&gp[0])),
+            perp: [gp[1].clone(), scale(&gp[0], -1.0)],
+            g: gv,
+            r: if k == base {
+                one.clone()
+            } else {
+                lambda.clone()
+            },
+            // f1 = b U + …, f2' = a U + …
+            b: ends[k].0[1],
+            a: 2.0 * ends[k].1[2],
+        }
     };
     let f = [finger(0, j1), finger(1, j2)];
-    let scale = |p: &PowerN<3>, c: f64| PowerN::<3>::constant(0.0).add_scaled(c, p);
-    let dir = |k: usize| {
-        let (gx, gy, _, _, _, r, b, _) = &f[k];
-        [scale(&r.mul(gx), *b), scale(&r.mul(gy), *b)]
-    };
+    let dir = |k: usize| f[k].g.clone().map(|gc| scale(&f[k].r.mul(&gc), f[k].b));
     let (p1, p2) = (dir(0), dir(1));
     let d = [
         p1[0].add_scaled(-1.0, &p2[0]),
         p1[1].add_scaled(-1.0, &p2[1]),
     ];
     let block = |k: usize, sign: f64| {
-        let (_, _, gxp, gyp, c, r, b, a) = &f[k];
-        let perp = [gyp.clone(), scale(gxp, -1.0)];
-        let w = |i: usize| {
-            scale(
-                &scale(&c.mul(&d[i]), *b).add_scaled(dz * a, &r.mul(&perp[i])),
-                sign,
-            )
-        };
-        [w(0), w(1)]
+        let h = &f[k];
+        [0, 1].map(|i| {
+            let w = scale(&h.cross.mul(&d[i]), h.b).add_scaled(dz * h.a, &h.r.mul(&h.perp[i]));
+            scale(&w, sign)
+        })
     };
-    let (l1, l2) = (block(0, 1.0), block(1, -1.0));
-    (
-        [l1[0].clone(), l1[1].clone(), l2[0].clone(), l2[1].clone()],
-        [p1[0].clone(), p1[1].clone(), p2[0].clone(), p2[1].clone()],
-    )
+    let ([l0, l1], [l2, l3]) = (block(0, 1.0), block(1, -1.0));
+    let ([q0, q1], [q2, q3]) = (p1, p2);
+    ([l0, l1, l2, l3], [q0, q1, q2, q3])
 }
 
 /// `sign det[F, ∂F/∂x0, ∂F/∂x1, ∂F/∂x2]` at `x` and the determinant's size relative to `|F|⁴`.
