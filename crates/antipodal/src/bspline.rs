@@ -41,6 +41,11 @@ impl<const D: usize> Segment<D> {
         }
     }
 
+    /// Power coefficients `[a0, a1, a2, a3]` of component `c`.
+    pub fn power_component(&self, c: usize) -> [f64; 4] {
+        self.power.map(|p| p[c])
+    }
+
     /// `p(t)`.
     pub fn eval(&self, t: f64) -> Vector<D> {
         let [a0, a1, a2, a3] = self.power;

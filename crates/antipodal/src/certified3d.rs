@@ -40,16 +40,6 @@ use crate::subdivision::SubdivisionOptions;
 use crate::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::surface::{pair_derivatives, Loc, Surface};
 
-/// Power coefficients of a component of a cubic segment.
-fn comp(seg: &crate::bspline::Segment<2>, c: usize) -> [f64; 4] {
-    [
-        seg.power[0][c],
-        seg.power[1][c],
-        seg.power[2][c],
-        seg.power[3][c],
-    ]
-}
-
 fn lift(var: usize, a: &[f64]) -> PowerN<4> {
     PowerN::univariate(var, a)
 }
@@ -65,8 +55,8 @@ pub fn patch_pair_system(
     let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
     // finger k: variables (2k, 2k + 1)
     let parts = |fs: &crate::bspline::Segment<2>, gs: &crate::bspline::Segment<2>, k: usize| {
-        let (f1, f2) = (comp(fs, 0), comp(fs, 1));
-        let (g1, g2) = (comp(gs, 0), comp(gs, 1));
+        let (f1, f2) = (fs.power_component(0), fs.power_component(1));
+        let (g1, g2) = (gs.power_component(0), gs.power_component(1));
         let (u, v) = (2 * k, 2 * k + 1);
         let x = lift(u, &f1).mul(&lift(v, &g1));
         let y = lift(u, &f1).mul(&lift(v, &g2));

@@ -42,34 +42,69 @@
 //! Bernstein conversions (≈ 1e-15 relative) before the outward-rounded interval arithmetic.
 
 use crate::bernstein::{power_to_bernstein1, restrict1};
-use crate::bernstein_nd::derivative_coeffs;
+use crate::bernstein_nd::{derivative_coeffs, PowerN};
 use crate::bspline::BSplineCurve;
 use crate::interval::Interval;
 use crate::pole_pair::end_segment;
 use crate::spherical_product::SphericalProduct;
 
-/// An enclosure of the univariate power polynomial `p` over `[a, b]` (within `[0, 1]`).
-fn poly_range(p: &[f64], a: f64, b: f64) -> Interval {
-    let n = p.len();
+/// An enclosure over `[a, b]` (within `[0, 1]`) of the polynomial with Bernstein coefficients
+/// `bern`, widened by `1e-13` of their magnitude against rounding.
+fn bern_range(bern: &[f64], a: f64, b: f64) -> Interval {
+    let n = bern.len();
     if n == 0 {
         return Interval::point(0.0);
     }
-    let mut bern = [0.0; 16];
-    power_to_bernstein1(p, &mut bern[..n]);
     let mut r = [0.0; 16];
-    restrict1(&bern[..n], a, b, &mut r[..n]);
-    let mag = bern[..n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    restrict1(bern, a, b, &mut r[..n]);
+    let mag = bern.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let lo = r[..n].iter().copied().fold(f64::INFINITY, f64::min);
     let hi = r[..n].iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Interval::new(lo, hi).inflate(1e-13 * mag + f64::MIN_POSITIVE)
 }
 
-/// `[x] / [y]` for `0 ∉ [y]`.
-fn div(x: Interval, y: Interval) -> Interval {
-    let q = [x.lo / y.lo, x.lo / y.hi, x.hi / y.lo, x.hi / y.hi];
-    let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Interval::new(lo, hi).inflate(1e-15 * lo.abs().max(hi.abs()))
+/// The same for the univariate power polynomial `p`.
+fn poly_range(p: &[f64], a: f64, b: f64) -> Interval {
+    let mut bern = [0.0; 16];
+    power_to_bernstein1(p, &mut bern[..p.len()]);
+    bern_range(&bern[..p.len()], a, b)
+}
+
+/// The pieces of the global parameter range `[a, b]` of a curve with `n` segments: each as the
+/// segment index and the local `[ta, tb]` (a closed curve wraps, an open one is clamped to
+/// `[0, n]`). At least one piece, also for `a = b`.
+fn knot_pieces(n: usize, closed: bool, a: f64, b: f64) -> Vec<(usize, f64, f64)> {
+    let (a, b) = if closed {
+        (a, b)
+    } else {
+        (a.clamp(0.0, n as f64), b.clamp(0.0, n as f64))
+    };
+    let mut out = Vec::new();
+    let mut k = a.floor();
+    loop {
+        let j = if closed {
+            (k as i64).rem_euclid(n as i64) as usize
+        } else {
+            (k as usize).min(n - 1)
+        };
+        let off = if closed { k } else { j as f64 };
+        out.push((j, (a - off).clamp(0.0, 1.0), (b - off).clamp(0.0, 1.0)));
+        k += 1.0;
+        if k >= b {
+            break;
+        }
+    }
+    out
+}
+
+/// Finger 2's `v` shift (a multiple of `n`, across the seam) that puts its range next to
+/// finger 1's in the global box `lo..hi`.
+fn seam_shift(n: f64, lo: &[f64; 4], hi: &[f64; 4]) -> f64 {
+    let width = |sh: f64| hi[1].max(hi[3] + sh) - lo[1].min(lo[3] + sh);
+    [-n, 0.0, n]
+        .into_iter()
+        .min_by(|&x, &y| width(x).total_cmp(&width(y)))
+        .unwrap_or(0.0)
 }
 
 /// One pole's chart: the end segment from the pole inward and the stretch `[0, reach]` where
@@ -111,7 +146,7 @@ impl PoleChart {
 
     /// `φ = f2' / f1'` over `[a, b] ⊂ [0, reach]`.
     fn phi(&self, a: f64, b: f64) -> Interval {
-        div(poly_range(&self.f2p, a, b), poly_range(&self.f1p, a, b))
+        poly_range(&self.f2p, a, b).div(&poly_range(&self.f1p, a, b))
     }
 
     /// The smallest `U ≤ reach` with `f1(U) ≥ r` proved, or `None` (`f1` increases on the chart).
@@ -141,84 +176,57 @@ struct SectionPolys {
     r2: Vec<f64>,
 }
 
-fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            out[i + j] += x * y;
-        }
-    }
-    out
-}
+/// `q` and `|g|` of one piece of the section.
+type SectionRange = ([Interval; 2], Interval);
 
-fn poly_add(a: &[f64], b: &[f64], c: f64) -> Vec<f64> {
-    (0..a.len().max(b.len()))
-        .map(|k| a.get(k).copied().unwrap_or(0.0) + c * b.get(k).copied().unwrap_or(0.0))
-        .collect()
+fn join(acc: Option<SectionRange>, (q, r): SectionRange) -> SectionRange {
+    match acc {
+        None => (q, r),
+        Some((q0, r0)) => ([q0[0].hull(&q[0]), q0[1].hull(&q[1])], r0.hull(&r)),
+    }
 }
 
 impl SectionPolys {
     fn of(seg: &crate::bspline::Segment<2>) -> Self {
-        let (x, y) = (seg.power.map(|p| p.x), seg.power.map(|p| p.y));
-        let (xp, yp) = (derivative_coeffs(&x), derivative_coeffs(&y));
+        let p = |c: usize| PowerN::<1>::univariate(0, &seg.power_component(c));
+        let (x, y) = (p(0), p(1));
+        let (xp, yp) = (x.derivative(0), y.derivative(0));
         Self {
-            cross: poly_add(&poly_mul(&x, &yp), &poly_mul(&y, &xp), -1.0),
-            r2: poly_add(&poly_mul(&x, &x), &poly_mul(&y, &y), 1.0),
-            g1p: xp,
-            g2p: yp,
+            cross: x.mul(&yp).add_scaled(-1.0, &y.mul(&xp)).a,
+            r2: x.mul(&x).add_scaled(1.0, &y.mul(&y)).a,
+            g1p: xp.a,
+            g2p: yp.a,
         }
     }
 
-    /// `q = (g2', −g1') / |c|` and `|g|` over the local `[a, b]`, on pieces of width ≤ 1/4.
-    fn q_and_radius(&self, a: f64, b: f64) -> Option<([Interval; 2], Interval)> {
-        let pieces = ((b - a) * 4.0).ceil().max(1.0) as usize;
-        let mut out: Option<([Interval; 2], Interval)> = None;
-        for k in 0..pieces {
-            let pa = a + (b - a) * k as f64 / pieces as f64;
-            let pb = a + (b - a) * (k + 1) as f64 / pieces as f64;
-            let mut c = poly_range(&self.cross, pa, pb);
-            if c.hi < 0.0 {
-                c = -c;
-            } else if c.lo <= 0.0 {
-                return None;
-            }
-            let q = [
-                div(poly_range(&self.g2p, pa, pb), c),
-                div(-poly_range(&self.g1p, pa, pb), c),
-            ];
-            let r2 = poly_range(&self.r2, pa, pb);
-            let r =
-                Interval::new(r2.lo.max(0.0).sqrt(), r2.hi.sqrt()).inflate(1e-15 * r2.hi.sqrt());
-            out = Some(match out {
-                None => (q, r),
-                Some((q0, r0)) => ([hull(q0[0], q[0]), hull(q0[1], q[1])], hull(r0, r)),
-            });
+    /// `q = (g2', −g1') / |c|` and `|g|` over the local `[a, b]`; `None` when `c` may vanish.
+    fn range(&self, a: f64, b: f64) -> Option<SectionRange> {
+        let mut c = poly_range(&self.cross, a, b);
+        if c.hi < 0.0 {
+            c = -c;
+        } else if c.lo <= 0.0 {
+            return None;
         }
-        out
+        let q = [
+            poly_range(&self.g2p, a, b).div(&c),
+            (-poly_range(&self.g1p, a, b)).div(&c),
+        ];
+        let r2 = poly_range(&self.r2, a, b);
+        let r = Interval::new(r2.lo.max(0.0).sqrt(), r2.hi.sqrt()).inflate(1e-15 * r2.hi.sqrt());
+        Some((q, r))
     }
-}
-
-fn hull(x: Interval, y: Interval) -> Interval {
-    Interval::new(x.lo.min(y.lo), x.hi.max(y.hi))
 }
 
 /// `q` and `|g|` over the global section parameters `v ∈ [a, b]` (any reals: the section is
-/// closed), split at the knots.
-fn section_q(sec: &[SectionPolys], a: f64, b: f64) -> Option<([Interval; 2], Interval)> {
-    let n = sec.len() as i64;
-    let mut out: Option<([Interval; 2], Interval)> = None;
-    let mut k = a.floor();
-    loop {
-        let j = (k as i64).rem_euclid(n) as usize;
-        let (pa, pb) = ((a - k).clamp(0.0, 1.0), (b - k).clamp(0.0, 1.0));
-        let (q, r) = sec[j].q_and_radius(pa, pb)?;
-        out = Some(match out {
-            None => (q, r),
-            Some((q0, r0)) => ([hull(q0[0], q[0]), hull(q0[1], q[1])], hull(r0, r)),
-        });
-        k += 1.0;
-        if k >= b {
-            break;
+/// closed), on pieces split at the knots and no wider than 1/4.
+fn section_q(sec: &[SectionPolys], a: f64, b: f64) -> Option<SectionRange> {
+    let mut out = None;
+    for (j, ta, tb) in knot_pieces(sec.len(), true, a, b) {
+        let pieces = ((tb - ta) * 4.0).ceil().max(1.0) as usize;
+        for k in 0..pieces {
+            let pa = ta + (tb - ta) * k as f64 / pieces as f64;
+            let pb = ta + (tb - ta) * (k + 1) as f64 / pieces as f64;
+            out = Some(join(out, sec[j].range(pa, pb)?));
         }
     }
     out
@@ -229,6 +237,8 @@ fn section_q(sec: &[SectionPolys], a: f64, b: f64) -> Option<([Interval; 2], Int
 pub struct PoleCharts {
     charts: [PoleChart; 2],
     section: Vec<SectionPolys>,
+    /// `q` and `|g|` over the whole section (the chord's region when the sector is too wide).
+    whole: Option<SectionRange>,
     /// `sign(g × g')`, for the sector test.
     orient: f64,
 }
@@ -238,9 +248,11 @@ impl PoleCharts {
     pub fn new(sp: &SphericalProduct) -> Self {
         let g = sp.section();
         let (p, d) = (g.eval(0.0), g.d1(0.0));
+        let section: Vec<SectionPolys> = g.segments().iter().map(SectionPolys::of).collect();
         Self {
             charts: [PoleChart::new(sp, 0), PoleChart::new(sp, 1)],
-            section: g.segments().iter().map(SectionPolys::of).collect(),
+            whole: section_q(&section, 0.0, sp.n() as f64),
+            section,
             orient: (p.x * d.y - p.y * d.x).signum(),
         }
     }
@@ -255,6 +267,8 @@ impl PoleCharts {
     pub fn excludes(&self, sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
         let m = sp.m() as f64;
         let n = sp.n() as f64;
+        // finger 2's v shifted across the seam to sit next to finger 1's
+        let sh = seam_shift(n, lo, hi);
         for (k, ch) in self.charts.iter().enumerate() {
             // local U measured from the pole
             let local = |f: usize| -> (f64, f64) {
@@ -269,12 +283,6 @@ impl PoleCharts {
             if !(a1 >= 0.0 && a2 >= 0.0 && b1 <= ch.reach && b2 <= ch.reach) {
                 continue;
             }
-            // finger 2's v shifted across the seam to sit next to finger 1's
-            let width = |sh: f64| hi[1].max(hi[3] + sh) - lo[1].min(lo[3] + sh);
-            let sh = [-n, 0.0, n]
-                .into_iter()
-                .min_by(|&x, &y| width(x).total_cmp(&width(y)))
-                .unwrap_or(0.0);
             let (Some((q1, r1)), Some((q2, r2))) = (
                 section_q(&self.section, lo[1], hi[1]),
                 section_q(&self.section, lo[3] + sh, hi[3] + sh),
@@ -293,7 +301,7 @@ impl PoleCharts {
             let sector = if narrow {
                 section_q(&self.section, va, vb)
             } else {
-                section_q(&self.section, 0.0, n)
+                self.whole
             };
             let Some((qz, rz)) = sector else {
                 return false;
@@ -322,49 +330,19 @@ impl PoleCharts {
 /// parameters `[a, b]` (any reals for a closed curve, clamped to the domain for an open one), from
 /// the Bernstein coefficients of the segments it meets, widened by their rounding.
 fn curve_range(curve: &BSplineCurve<2>, c: usize, order: usize, a: f64, b: f64) -> Interval {
-    let n = curve.n_segments();
-    let (a, b) = if curve.is_closed() {
-        (a, b)
-    } else {
-        (a.clamp(0.0, n as f64), b.clamp(0.0, n as f64))
-    };
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    let mut k = a.floor();
-    loop {
-        let j = if curve.is_closed() {
-            (k as i64).rem_euclid(n as i64) as usize
-        } else {
-            (k as usize).min(n - 1)
-        };
-        let off = if curve.is_closed() { k } else { j as f64 };
-        let (ta, tb) = ((a - off).clamp(0.0, 1.0), (b - off).clamp(0.0, 1.0));
-        let seg = curve.segment(j);
-        let mut coef = [0.0; 4];
-        let len = if order == 0 {
-            for (x, p) in coef.iter_mut().zip(&seg.bezier) {
-                *x = p[c];
-            }
-            4
-        } else {
-            for (x, p) in coef.iter_mut().zip(&seg.hodograph()) {
-                *x = p[c];
-            }
-            3
-        };
-        let mut r = [0.0; 4];
-        restrict1(&coef[..len], ta, tb, &mut r[..len]);
-        let mag = coef[..len].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        for &x in &r[..len] {
-            lo = lo.min(x - 1e-13 * mag);
-            hi = hi.max(x + 1e-13 * mag);
-        }
-        k += 1.0;
-        if k >= b {
-            break;
-        }
-    }
-    Interval::new(lo, hi).inflate(f64::MIN_POSITIVE)
+    knot_pieces(curve.n_segments(), curve.is_closed(), a, b)
+        .into_iter()
+        .map(|(j, ta, tb)| {
+            let seg = curve.segment(j);
+            let coef: Vec<f64> = if order == 0 {
+                seg.bezier.iter().map(|p| p[c]).collect()
+            } else {
+                seg.hodograph().iter().map(|p| p[c]).collect()
+            };
+            bern_range(&coef, ta, tb)
+        })
+        .reduce(|x, y| x.hull(&y))
+        .unwrap_or(Interval::point(0.0))
 }
 
 /// `[J] = [s_u s_v]` over the box `u ∈ [ua, ub]`, `v ∈ [va, vb]`: rows x, y, z.
@@ -387,12 +365,7 @@ fn jacobian_range(sp: &SphericalProduct, ua: f64, ub: f64, va: f64, vb: f64) -> 
 /// Lemma 2: whether the global box `lo..hi` of `(u1, v1, u2, v2)` provably holds no critical pair
 /// off the diagonal. Boxes whose hull is wider than one segment are not tried.
 pub fn chord_regular(sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
-    let n = sp.n() as f64;
-    let width = |sh: f64| hi[1].max(hi[3] + sh) - lo[1].min(lo[3] + sh);
-    let sh = [-n, 0.0, n]
-        .into_iter()
-        .min_by(|&a, &b| width(a).total_cmp(&width(b)))
-        .unwrap_or(0.0);
+    let sh = seam_shift(sp.n() as f64, lo, hi);
     let (ua, ub) = (lo[0].min(lo[2]), hi[0].max(hi[2]));
     let (va, vb) = (lo[1].min(lo[3] + sh), hi[1].max(hi[3] + sh));
     if ub - ua > 1.0 || vb - va > 1.0 {
@@ -422,7 +395,7 @@ mod tests {
     fn ranges_enclose() {
         let r = poly_range(&[0.0, 0.0, 1.0], 0.25, 0.5);
         assert!(r.lo <= 0.0625 && r.hi >= 0.25 && r.lo > 0.06 && r.hi < 0.26);
-        let q = div(Interval::new(1.0, 2.0), Interval::new(4.0, 8.0));
+        let q = Interval::new(1.0, 2.0).div(&Interval::new(4.0, 8.0));
         assert!(q.lo <= 0.125 && q.hi >= 0.5);
     }
 

@@ -75,6 +75,28 @@ impl Interval {
         (lo <= hi).then_some(Interval { lo, hi })
     }
 
+    /// The smallest interval holding both.
+    pub fn hull(&self, other: &Interval) -> Interval {
+        Interval {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// `self / other` for `0 ∉ other`, widened by `1e-15` of its size against rounding.
+    pub fn div(&self, other: &Interval) -> Interval {
+        debug_assert!(!other.contains_zero(), "interval division by {other:?}");
+        let q = [
+            self.lo / other.lo,
+            self.lo / other.hi,
+            self.hi / other.lo,
+            self.hi / other.hi,
+        ];
+        let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Interval::new(lo, hi).inflate(1e-15 * lo.abs().max(hi.abs()))
+    }
+
     /// The interval grown by `r` on each side, rounded outward.
     pub fn inflate(&self, r: f64) -> Self {
         Self {

@@ -64,7 +64,7 @@ pub fn end_segment(sp: &SphericalProduct, k: usize) -> ([f64; 4], [f64; 4]) {
         let l = q.len();
         Segment::from_control_points(q[l - 1], q[l - 2], q[l - 3], q[l - 4])
     };
-    (seg.power.map(|p| p.x), seg.power.map(|p| p.y))
+    (seg.power_component(0), seg.power_component(1))
 }
 
 /// `p(x)` for a univariate power polynomial `p` and a polynomial `x` (Horner).
@@ -107,7 +107,7 @@ pub fn pole_pair_system(
         let f2p = dcoef(&f2);
         let seg = g.segment(j);
         let var = 2 * k + 1;
-        let gc = |c: usize| seg.power.map(|p| p[c]);
+        let gc = |c: usize| seg.power_component(c);
         Finger {
             b: compose(&f1[1..], &u),
             a: compose(&f2p[1..], &u),
@@ -190,7 +190,7 @@ fn face_maps(
     let finger = |k: usize, j: usize| {
         let var = 2 * k;
         let seg = g.segment(j);
-        let gc = |c: usize| seg.power.map(|p| p[c]);
+        let gc = |c: usize| seg.power_component(c);
         let gv = [0, 1].map(|c| PowerN::<3>::univariate(var, &gc(c)));
         let gp = [0, 1].map(|c| PowerN::<3>::univariate(var, &dcoef(&gc(c))));
         Face {
