@@ -255,15 +255,17 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
     }
     // every D21 root was proved unique in its Krawczyk box; the pole pair is isolated when its
     // blown-up neighbourhood was resolved
-    let all: Vec<_> = merged
-        .locs
-        .iter()
-        .map(|&l| {
-            let mut c = classify3(sp, l, o);
-            c.certified = c.subset != Subset::D26 || pole_pair_clean;
-            c
-        })
-        .collect();
+    let (all, _) = with_threads(o.threads, || {
+        merged
+            .locs
+            .par_iter()
+            .map(|&l| {
+                let mut c = classify3(sp, l, o);
+                c.certified = c.subset != Subset::D26 || pole_pair_clean;
+                c
+            })
+            .collect::<Vec<_>>()
+    })?;
     let (points, families) = split_families(all, sp.scale());
     let c = pole_pair_reach(sp.m());
     let how = format!(

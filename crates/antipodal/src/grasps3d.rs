@@ -621,6 +621,7 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
     let mut per_pair = o.starts_per_pair;
     let mut points;
     let mut families;
+    let mut classified: Vec<CriticalPoint3> = Vec::new();
     loop {
         let seed = o.seed ^ (rounds as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         let (found, _) = with_threads(o.threads, || multistart_round(s, o, per_pair, seed))?;
@@ -648,12 +649,15 @@ pub fn find_grasps_3d<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Result<Gr
                 }
             }
         }
-        let all: Vec<CriticalPoint3> = merged
-            .locs
-            .par_iter()
-            .map(|&l| classify3(s, l, o))
-            .collect();
-        (points, families) = split_families(all, s.scale());
+        // merged only grows: classify the pairs this round added (on the requested threads)
+        let (new, _) = with_threads(o.threads, || {
+            merged.locs[classified.len()..]
+                .par_iter()
+                .map(|&l| classify3(s, l, o))
+                .collect::<Vec<CriticalPoint3>>()
+        })?;
+        classified.extend(new);
+        (points, families) = split_families(classified.clone(), s.scale());
         let sum = morse_sum(&points);
         let ok = sum == 1 && families.is_empty() && points.iter().all(|c| c.local_degree.is_some());
         // a genuine non-isolated set (hundreds of converged points) will not go away
