@@ -13,40 +13,28 @@
 // Index loops mirror the sums of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-pub mod bernstein;
-pub mod bernstein_nd;
-pub mod bspline;
-pub mod certified3d;
 pub mod error;
-pub mod examples;
-pub mod exclusion3d;
-pub mod interval;
+pub mod fit;
+pub mod geometry;
+pub mod grasp;
+pub mod numeric;
+pub mod planar;
+pub mod planning;
+pub mod spatial;
 
 pub use bspline::{BSplineCurve, Segment};
 pub use error::{GraspError, Result};
-pub mod collision;
-pub mod energy;
-pub mod families;
-pub mod force_closure;
-pub mod grasps2d;
-pub mod grasps3d;
-pub mod gripper;
-pub mod local_index;
-pub mod multistart;
-pub mod pair_system;
-pub mod planar;
-pub mod planning3d;
-pub mod pole_pair;
-pub mod product_mesh;
-pub mod ranking;
-pub mod regions;
-pub mod spherical_product;
-pub mod subdivision;
-pub mod subdivision_nd;
-pub mod superquadric;
-pub mod superquadric_mesh;
-pub mod surface;
-pub mod tessellation;
-pub mod trust;
-pub mod trust3d;
-pub mod wrench;
+
+// The flat module paths of earlier versions, kept working.
+pub use geometry::mesh::{product_mesh, superquadric_mesh, tessellation};
+pub use geometry::{bspline, examples, spherical_product, superquadric, surface};
+pub use grasp::{energy, force_closure, local_index};
+pub use numeric::{bernstein, bernstein_nd, interval, subdivision, subdivision_nd};
+pub use planar::solver as grasps2d;
+pub use planar::{families, multistart, pair_system, regions, trust};
+pub use planning::spatial as planning3d;
+pub use planning::{collision, gripper, ranking, wrench};
+pub use spatial::certified as certified3d;
+pub use spatial::certified::{exclusion as exclusion3d, pole_pair};
+pub use spatial::solver as grasps3d;
+pub use spatial::trust as trust3d;

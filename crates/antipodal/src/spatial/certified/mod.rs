@@ -25,6 +25,9 @@
 //! Patch pairs and end-segment systems run in parallel and are merged in job order
 //! (deterministic for any thread count).
 
+pub mod exclusion;
+pub mod pole_pair;
+
 use rayon::prelude::*;
 
 use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};

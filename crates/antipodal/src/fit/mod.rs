@@ -1,0 +1,1 @@
+//! Fitting object models to measured data (images, masks, point clouds).
