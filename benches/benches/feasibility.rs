@@ -7,22 +7,24 @@
 //! check, certify, rank) against the 3-D multistart alone.
 use std::hint::black_box;
 
-use antipodal::collision::{check_grasp_2d, check_grasp_3d, Obstacle2};
-use antipodal::force_closure::force_closure;
-use antipodal::grasps2d::{find_grasps, FindOptions};
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
-use antipodal::gripper::Gripper;
-use antipodal::planar::PlanarObject;
-use antipodal::planning3d::{contacts_of, plan_grasps_3d, PlanContext3};
-use antipodal::ranking::{plan_grasps, RankOptions};
-use antipodal::spherical_product::SphericalProduct;
-use antipodal::superquadric::Superquadric;
-use antipodal::tessellation::Tessellate;
-use antipodal::wrench::{
+use antipodal::geometry::PlanarObject;
+use antipodal::geometry::SphericalProduct;
+use antipodal::geometry::Superquadric;
+use antipodal::geometry::Tessellate;
+use antipodal::grasp::force_closure;
+use antipodal::planar::{find_grasps, FindOptions};
+use antipodal::planning::Gripper;
+use antipodal::planning::{
     certify_2d, certify_soft_3d, margin_2d, margin_soft_3d, Contact2, Contact3,
 };
+use antipodal::planning::{check_grasp_2d, check_grasp_3d, Obstacle2};
+use antipodal::planning::{contacts_of, plan_grasps_3d, PlanContext3};
+use antipodal::planning::{plan_grasps, RankOptions};
+use antipodal::spatial::{find_grasps_3d, FindOptions3};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::{Vector2, Vector3};
+use rand_chacha::rand_core::{Rng as _, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 fn example1() -> PlanarObject {
     let pts = [
@@ -38,21 +40,21 @@ fn example1() -> PlanarObject {
     PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
 }
 
-struct Lcg(u64);
-impl Lcg {
+/// Seeded uniform numbers in `[0, 1)` (ChaCha8, the generator of the crates).
+struct Uniform(ChaCha8Rng);
+impl Uniform {
+    fn seeded(seed: u64) -> Self {
+        Self(ChaCha8Rng::seed_from_u64(seed))
+    }
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
 const N: usize = 256;
 
 fn configs_2d(obj: &PlanarObject) -> Vec<[Contact2; 2]> {
-    let mut r = Lcg(7);
+    let mut r = Uniform::seeded(7);
     let hi = obj.piece(0).domain().1;
     (0..N)
         .map(|_| {
@@ -66,7 +68,7 @@ fn configs_2d(obj: &PlanarObject) -> Vec<[Contact2; 2]> {
 }
 
 fn configs_3d() -> Vec<[Contact3; 2]> {
-    let mut r = Lcg(11);
+    let mut r = Uniform::seeded(11);
     let mut v = || Vector3::new(r.next() - 0.5, r.next() - 0.5, r.next() - 0.5);
     (0..N)
         .map(|_| {
@@ -232,7 +234,7 @@ fn bench(c: &mut Criterion) {
 }
 
 fn waist() -> SphericalProduct {
-    antipodal::examples::waist_object().unwrap()
+    antipodal::geometry::examples::waist_object().unwrap()
 }
 
 fn bench3d(c: &mut Criterion) {

@@ -3,11 +3,11 @@
 //! and TRUST alternatives on Example 1 as baselines measured in the same run.
 use std::hint::black_box;
 
-use antipodal::examples;
-use antipodal::grasps2d::{find_grasps, FindOptions};
-use antipodal::multistart::{multistart, MultistartOptions};
-use antipodal::planar::PlanarObject;
-use antipodal::trust::{trust, TrustOptions};
+use antipodal::geometry::examples;
+use antipodal::geometry::PlanarObject;
+use antipodal::planar::{find_grasps, FindOptions};
+use antipodal::planar::{multistart, MultistartOptions};
+use antipodal::planar::{trust, TrustOptions};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn example1() -> PlanarObject {

@@ -5,13 +5,13 @@
 //! the certified mode.
 use std::hint::black_box;
 
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3, Method};
-use antipodal::spherical_product::SphericalProduct;
-use antipodal::superquadric::Superquadric;
+use antipodal::geometry::SphericalProduct;
+use antipodal::geometry::Superquadric;
+use antipodal::spatial::{find_grasps_3d, FindOptions3, Method};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn waist() -> SphericalProduct {
-    antipodal::examples::waist_object().unwrap()
+    antipodal::geometry::examples::waist_object().unwrap()
 }
 
 fn bench(c: &mut Criterion) {

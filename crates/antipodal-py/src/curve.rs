@@ -1,9 +1,9 @@
 //! Bindings of the 2-D core: `BSplineCurve`, `find_grasps_2d`, `trust_2d`.
-use antipodal::grasps2d::{self, CriticalPoint, Excluded, FindOptions, GraspResult};
-use antipodal::multistart::{multistart, MultistartOptions};
-use antipodal::planar::{Curve2, PlanarObject};
-use antipodal::regions::{region_map, Region};
-use antipodal::trust::{trust, TrustOptions};
+use antipodal::geometry::{Curve2, PlanarObject};
+use antipodal::planar::{self, CriticalPoint, Excluded, FindOptions, GraspResult};
+use antipodal::planar::{multistart, MultistartOptions};
+use antipodal::planar::{region_map, Region};
+use antipodal::planar::{trust, TrustOptions};
 use antipodal::GraspError;
 use nalgebra::Vector2;
 use numpy::ndarray::{Array1, Array2};
@@ -153,7 +153,7 @@ impl PyBSplineCurve {
         }
         let mut out = Vec::with_capacity(a.len());
         for (&x, &y) in a.iter().zip(&b) {
-            out.push(grasps2d::energy_at(
+            out.push(planar::energy_at(
                 &self.obj,
                 0,
                 self.check_param(x)?,
@@ -174,7 +174,7 @@ impl PyBSplineCurve {
         kappa: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
-        let g = grasps2d::gradient_at(
+        let g = planar::gradient_at(
             &self.obj,
             0,
             self.check_param(u1)?,
@@ -194,7 +194,7 @@ impl PyBSplineCurve {
         kappa: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         antipodal::error::check_kappa(kappa).map_err(to_py_err)?;
-        let h = grasps2d::hessian_at(
+        let h = planar::hessian_at(
             &self.obj,
             0,
             self.check_param(u1)?,
@@ -422,7 +422,7 @@ pub fn find_grasps_2d<'py>(
     };
     let t0 = std::time::Instant::now();
     let res = py
-        .detach(|| grasps2d::find_grasps(&obj, &opts))
+        .detach(|| planar::find_grasps(&obj, &opts))
         .map_err(to_py_err)?;
     result_dict(py, &res, t0.elapsed().as_secs_f64())
 }

@@ -1,11 +1,11 @@
 //! Bindings of the feasibility layer: `plan_grasps_2d`, `certify_2d`, `certify_soft_3d`,
 //! `margin_2d`, `margin_soft_3d`. Conversions only; the GIL is released during every solve.
-use antipodal::collision::Blocker;
-use antipodal::grasps2d::{self, FindOptions};
-use antipodal::gripper::{Approach, FingerPose, Fingertip, Gripper};
+use antipodal::planar::{self, FindOptions};
+use antipodal::planning::Blocker;
+use antipodal::planning::{Approach, FingerPose, Fingertip, Gripper};
 
-use antipodal::ranking::{plan_result, PlannedGrasp, RankOptions};
-use antipodal::wrench::{self, Certificate, Contact2, Contact3};
+use antipodal::planning::{self, Certificate, Contact2, Contact3};
+use antipodal::planning::{plan_result, PlannedGrasp, RankOptions};
 use antipodal::GraspError;
 use nalgebra::{Vector2, Vector3};
 use pyo3::prelude::*;
@@ -199,9 +199,9 @@ pub fn plan_grasps_2d<'py>(
     let t0 = std::time::Instant::now();
     let (res, planned, ctx) = py
         .detach(|| -> antipodal::Result<_> {
-            let res = grasps2d::find_grasps(&obj, &find)?;
+            let res = planar::find_grasps(&obj, &find)?;
             let planned = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
-            let ctx = antipodal::ranking::PlanContext::new(&obj, &grip, &opts)?;
+            let ctx = antipodal::planning::PlanContext::new(&obj, &grip, &opts)?;
             Ok((res, planned, ctx))
         })
         .map_err(to_py_err)?;
@@ -247,7 +247,7 @@ pub fn certify_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = contacts2(points, normals);
     let r = py
-        .detach(|| wrench::certify_2d(&c, mu, torque_scale))
+        .detach(|| planning::certify_2d(&c, mu, torque_scale))
         .map_err(to_py_err)?;
     cert_dict(py, &r)
 }
@@ -265,7 +265,7 @@ pub fn certify_soft_3d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = contacts3(points, normals);
     let r = py
-        .detach(|| wrench::certify_soft_3d(&c, mu, gamma, torque_scale))
+        .detach(|| planning::certify_soft_3d(&c, mu, gamma, torque_scale))
         .map_err(to_py_err)?;
     cert_dict(py, &r)
 }
@@ -282,7 +282,7 @@ pub fn margin_2d(
     origin: [f64; 2],
 ) -> PyResult<f64> {
     let c = contacts2(points, normals);
-    py.detach(|| wrench::margin_2d(&c, mu, torque_scale, &Vector2::from(origin)))
+    py.detach(|| planning::margin_2d(&c, mu, torque_scale, &Vector2::from(origin)))
         .map_err(to_py_err)
 }
 
@@ -299,7 +299,7 @@ pub fn margin_soft_3d(
     origin: [f64; 3],
 ) -> PyResult<f64> {
     let c = contacts3(points, normals);
-    py.detach(|| wrench::margin_soft_3d(&c, mu, gamma, torque_scale, &Vector3::from(origin)))
+    py.detach(|| planning::margin_soft_3d(&c, mu, gamma, torque_scale, &Vector3::from(origin)))
         .map_err(to_py_err)
 }
 

@@ -1,11 +1,12 @@
 //! Bindings of the 3-D planner: `plan_grasps_3d` (find, fingers, interference, soft-finger
 //! certificate and margin, ranking) on a spherical product or superquadric. Conversions only;
 //! the GIL is released during the solve.
-use antipodal::collision::Blocker;
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3};
-use antipodal::gripper::Gripper;
-use antipodal::planning3d::{plan_result_3d, PlannedGrasp3};
-use antipodal::ranking::RankOptions;
+use antipodal::planning::Blocker;
+use antipodal::planning::Gripper;
+use antipodal::planning::RankOptions;
+use antipodal::planning::{plan_result_3d, PlannedGrasp};
+use antipodal::spatial::{find_grasps_3d, FindOptions3};
+use antipodal::CriticalPoint3;
 use antipodal::GraspError;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -16,7 +17,7 @@ use crate::feasibility::gripper;
 use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
 
-crate::feasibility::planned_dict_fn!(planned_dict, PlannedGrasp3);
+crate::feasibility::planned_dict_fn!(planned_dict, PlannedGrasp<CriticalPoint3>);
 
 /// Plans every critical pair of a 3-D object (see `_native.pyi`).
 #[pyfunction]
@@ -67,7 +68,7 @@ pub fn plan_grasps_3d<'py>(
     let mut opts = RankOptions::by(rank).map_err(to_py_err)?;
     opts.feasible_first = feasible_first;
     opts.torque_scale = torque_scale;
-    opts.origin_3d = origin.map(|o| Vector3::new(o[0], o[1], o[2]));
+    opts.origin = origin.map(|o| Vector3::new(o[0], o[1], o[2]));
     let find = FindOptions3 {
         kappa,
         gamma,

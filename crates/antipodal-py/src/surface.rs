@@ -1,10 +1,10 @@
 //! Bindings of the 3-D core: `SphericalProduct`, `Superquadric`, `find_grasps_3d`, `trust_3d`.
-use antipodal::grasps3d::{self, CriticalPoint3, FindOptions3, GraspResult3, Method};
-use antipodal::spherical_product::SphericalProduct;
-use antipodal::subdivision::SubdivisionOptions;
-use antipodal::superquadric::Superquadric;
-use antipodal::surface::{Pole, Surface};
-use antipodal::trust3d::{self, TrustOptions3};
+use antipodal::geometry::SphericalProduct;
+use antipodal::geometry::Superquadric;
+use antipodal::geometry::{Pole, Surface};
+use antipodal::grasp::TrustOptions;
+use antipodal::numeric::SubdivisionOptions;
+use antipodal::spatial::{self, CriticalPoint3, FindOptions3, GraspResult3, Method};
 use antipodal::GraspError;
 use numpy::PyArray2;
 use pyo3::prelude::*;
@@ -301,10 +301,10 @@ pub fn find_grasps_3d<'py>(
     let t0 = std::time::Instant::now();
     let res = if let Ok(s) = obj.cast::<PySphericalProduct>() {
         let surf = s.get().surf.clone();
-        py.detach(|| grasps3d::find_grasps_3d(&surf, &opts))
+        py.detach(|| spatial::find_grasps_3d(&surf, &opts))
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
         let surf = s.get().surf.clone();
-        py.detach(|| grasps3d::find_grasps_3d(&surf, &opts))
+        py.detach(|| spatial::find_grasps_3d(&surf, &opts))
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "find_grasps_3d needs a SphericalProduct or a Superquadric".into(),
@@ -328,7 +328,7 @@ pub fn trust_3d<'py>(
     mu: f64,
     gamma: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let o = TrustOptions3 {
+    let o = TrustOptions {
         kappa,
         maximize,
         mu,
@@ -340,10 +340,10 @@ pub fn trust_3d<'py>(
     let t0 = std::time::Instant::now();
     let r = if let Ok(s) = obj.cast::<PySphericalProduct>() {
         let surf = s.get().surf.clone();
-        py.detach(|| trust3d::trust_3d(&surf, &o))
+        py.detach(|| spatial::trust_3d(&surf, &o))
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
         let surf = s.get().surf.clone();
-        py.detach(|| trust3d::trust_3d(&surf, &o))
+        py.detach(|| spatial::trust_3d(&surf, &o))
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "trust_3d needs a SphericalProduct or a Superquadric".into(),

@@ -1,8 +1,8 @@
 //! The certified 3-D mode on the waist object of the benchmarks, with its report:
 //! `cargo run --release -p antipodal --example certified3d [threads]`.
 
-use antipodal::examples::waist_object;
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3, Method};
+use antipodal::geometry::examples::waist_object;
+use antipodal::spatial::{find_grasps_3d, FindOptions3, Method};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let threads = std::env::args().nth(1).map(|t| t.parse()).transpose()?;

@@ -1,9 +1,10 @@
 mod common;
 
-use antipodal::force_closure::GraspSense;
-use antipodal::grasps2d::{find_grasps, FindOptions, GraspResult, Kind};
-use antipodal::planar::PlanarObject;
+use antipodal::geometry::PlanarObject;
+use antipodal::grasp::GraspSense;
+use antipodal::planar::{find_grasps, FindOptions, GraspResult};
 use antipodal::GraspError;
+use antipodal::Kind;
 use nalgebra::{Rotation2, Vector2};
 
 fn solve(points: Vec<Vector2<f64>>) -> GraspResult {
@@ -181,7 +182,7 @@ fn every_error_variant_is_reachable() {
     ));
     assert!(matches!(
         bad(FindOptions {
-            excluded: vec![antipodal::grasps2d::Excluded {
+            excluded: vec![antipodal::planar::Excluded {
                 piece: 3,
                 lo: 0.0,
                 hi: 1.0
@@ -220,7 +221,7 @@ fn filters_and_selection() {
     // excluding the parameter interval around one contact removes that grasp from the selection
     let u = gmax.params[1];
     let o = FindOptions {
-        excluded: vec![antipodal::grasps2d::Excluded {
+        excluded: vec![antipodal::planar::Excluded {
             piece: 0,
             lo: (u - 0.05).max(0.0),
             hi: u + 0.05,
@@ -275,7 +276,7 @@ fn open_pieces_of_an_occluded_object() {
 
 mod random_curves {
     use super::*;
-    use antipodal::multistart::{multistart, MultistartOptions};
+    use antipodal::planar::{multistart, MultistartOptions};
     use proptest::prelude::*;
 
     proptest! {

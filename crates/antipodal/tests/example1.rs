@@ -1,7 +1,8 @@
 mod common;
 
-use antipodal::force_closure::GraspSense;
-use antipodal::grasps2d::{find_grasps, FindOptions, Kind};
+use antipodal::grasp::GraspSense;
+use antipodal::planar::{find_grasps, FindOptions};
+use antipodal::Kind;
 
 #[test]
 fn paper_example1_table_one_and_four_saddles() {
@@ -52,9 +53,9 @@ fn trust_reaches_the_global_max_of_example1_but_not_the_saddles() {
     let obj = common::example1();
     let mut best = 0.0f64;
     for seed in 0..4 {
-        let r = antipodal::trust::trust(
+        let r = antipodal::planar::trust(
             &obj,
-            &antipodal::trust::TrustOptions {
+            &antipodal::planar::TrustOptions {
                 seed,
                 ..Default::default()
             },
@@ -85,9 +86,9 @@ fn trust_minimal_grasp_stays_in_the_force_closure_region() {
     let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
     let mut critical_runs = 0;
     for seed in 0..6 {
-        let r = antipodal::trust::trust(
+        let r = antipodal::planar::trust(
             &obj,
-            &antipodal::trust::TrustOptions {
+            &antipodal::planar::TrustOptions {
                 seed,
                 maximize: false,
                 ..Default::default()

@@ -2,14 +2,14 @@
 //! the paper's Example 1 with a gripper too small for its global maximum, and 3-D meshes.
 mod common;
 
-use antipodal::collision::{check_grasp_3d, Blocker, Obstacle2, Obstacle3};
-use antipodal::force_closure::GraspSense;
-use antipodal::grasps2d::{find_grasps, FindOptions};
-use antipodal::gripper::{Approach, Fingertip, Gripper};
-use antipodal::planar::PlanarObject;
-use antipodal::ranking::{plan_grasps, plan_result, Criterion, PlannedGrasp, RankOptions};
-use antipodal::tessellation::{Tessellate, TriangleMesh};
-use antipodal::wrench::Contact3;
+use antipodal::geometry::PlanarObject;
+use antipodal::geometry::{Tessellate, TriangleMesh};
+use antipodal::grasp::GraspSense;
+use antipodal::planar::{find_grasps, FindOptions};
+use antipodal::planning::Contact3;
+use antipodal::planning::{check_grasp_3d, Blocker, Obstacle2, Obstacle3};
+use antipodal::planning::{plan_grasps, plan_result, Criterion, PlannedGrasp, RankOptions};
+use antipodal::planning::{Approach, Fingertip, Gripper};
 use antipodal::GraspError;
 use nalgebra::{Vector2, Vector3};
 
@@ -302,20 +302,20 @@ fn pipeline_errors_name_the_problem() {
     let poly = obj.tessellate(0.1).unwrap();
     let obs = Obstacle2::new(&poly).unwrap();
     let c = [
-        antipodal::wrench::Contact2 {
+        antipodal::planning::Contact2 {
             point: Vector2::new(0.0, 0.0),
             normal: Vector2::x(),
         },
-        antipodal::wrench::Contact2 {
+        antipodal::planning::Contact2 {
             point: Vector2::new(1.0, 0.0),
             normal: -Vector2::x(),
         },
     ];
     assert!(matches!(
-        antipodal::collision::check_grasp_2d(&obs, &c, &g, 0.5 * poly.error_bound),
+        antipodal::planning::check_grasp_2d(&obs, &c, &g, 0.5 * poly.error_bound),
         Err(GraspError::InvalidOption { name: "tolerance", reason }) if reason.contains("finer")
     ));
-    assert!(Obstacle2::new(&antipodal::tessellation::Polygon {
+    assert!(Obstacle2::new(&antipodal::geometry::Polygon {
         vertices: vec![Vector2::zeros(); 2],
         error_bound: 0.0
     })

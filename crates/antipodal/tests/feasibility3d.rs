@@ -2,26 +2,26 @@
 //! the exact surfaces), finger interference on the waisted spherical product (thick fingers
 //! blocked in the waist, thin ones not, with the penetration derived from the exact surface),
 //! analytic soft-finger margins on a sphere and an ellipsoid, ranking, and every error path.
-use antipodal::collision::Obstacle3;
-use antipodal::force_closure::GraspSense;
-use antipodal::grasps2d::Kind;
-use antipodal::grasps3d::{classify3, find_grasps_3d, FindOptions3, GraspResult3};
-use antipodal::gripper::{Fingertip, Gripper};
-use antipodal::planning3d::{
-    plan_grasps_3d, plan_one_3d, plan_result_3d, stability_margin_3d, PlanContext3, PlannedGrasp3,
-    VolumeCentroid,
+use antipodal::geometry::SphericalProduct;
+use antipodal::geometry::Superquadric;
+use antipodal::geometry::{Pole, Surface};
+use antipodal::geometry::{Tessellate, TriangleMesh};
+use antipodal::grasp::stability_margin;
+use antipodal::grasp::GraspSense;
+use antipodal::planning::Obstacle3;
+use antipodal::planning::RankOptions;
+use antipodal::planning::{
+    plan_grasps_3d, plan_one_3d, plan_result_3d, PlanContext3, PlannedGrasp, VolumeCentroid,
 };
-use antipodal::ranking::{RankOptions, Rankable};
-use antipodal::spherical_product::SphericalProduct;
-use antipodal::superquadric::Superquadric;
-use antipodal::surface::{Pole, Surface};
-use antipodal::tessellation::{Tessellate, TriangleMesh};
+use antipodal::planning::{Fingertip, Gripper};
+use antipodal::spatial::{classify3, find_grasps_3d, FindOptions3, GraspResult3};
 use antipodal::GraspError;
+use antipodal::{CriticalPoint3, Kind};
 use nalgebra::{Matrix4, Vector2, Vector3};
 use std::f64::consts::PI;
 
 fn waist() -> SphericalProduct {
-    antipodal::examples::waist_object().unwrap()
+    antipodal::geometry::examples::waist_object().unwrap()
 }
 
 /// An egg-shaped product with an off-centre section: its centroid is nowhere special.
@@ -317,7 +317,7 @@ fn ellipsoid_axis_margins_and_ranking() {
 /// largest `r − |x − c|` over dense samples `x` of the surface near the contact.
 fn ball_penetration(
     s: &SphericalProduct,
-    c: &antipodal::grasps3d::CriticalPoint3,
+    c: &antipodal::spatial::CriticalPoint3,
     k: usize,
     r: f64,
 ) -> f64 {
@@ -363,7 +363,7 @@ fn at_waist(res: &GraspResult3) -> (usize, usize) {
     }
 }
 
-fn by_index(p: &[PlannedGrasp3], i: usize) -> &PlannedGrasp3 {
+fn by_index(p: &[PlannedGrasp<CriticalPoint3>], i: usize) -> &PlannedGrasp<CriticalPoint3> {
     p.iter().find(|g| g.index == i).unwrap()
 }
 
@@ -519,7 +519,7 @@ fn waist_plan_is_deterministic_and_consistent() {
         if c.hessian.is_none() {
             assert!(p.stability.is_nan());
         }
-        assert_eq!(p.key_value(antipodal::ranking::Criterion::Width), c.width);
+        assert_eq!(p.key_value(antipodal::planning::Criterion::Width), c.width);
     }
     // the pole pairs (width 1.87) are outside the opening: ranked after the feasible ones
     let first_infeasible = p1.iter().position(|p| !p.feasible).unwrap();
@@ -535,18 +535,15 @@ fn waist_plan_is_deterministic_and_consistent() {
 }
 
 #[test]
-fn stability_margin_3d_signs() {
+fn stability_margin_signs_in_3d() {
     let h = Matrix4::from_diagonal(&nalgebra::Vector4::new(2.0, 1.0, 3.0, 4.0));
+    assert_eq!(stability_margin(Some(&h), Some(GraspSense::Squeezing)), 1.0);
     assert_eq!(
-        stability_margin_3d(Some(&h), Some(GraspSense::Squeezing)),
-        1.0
-    );
-    assert_eq!(
-        stability_margin_3d(Some(&h), Some(GraspSense::Expanding)),
+        stability_margin(Some(&h), Some(GraspSense::Expanding)),
         -4.0
     );
-    assert!(stability_margin_3d(Some(&h), None).is_nan());
-    assert!(stability_margin_3d(None, Some(GraspSense::Squeezing)).is_nan());
+    assert!(stability_margin(Some(&h), None).is_nan());
+    assert!(stability_margin::<4>(None, Some(GraspSense::Squeezing)).is_nan());
 }
 
 #[test]
@@ -555,24 +552,15 @@ fn planner_errors_are_named() {
     let mut g = Gripper::round(0.0, 10.0, 0.1, 0.5);
     g.tolerance = Some(0.05);
     let o = FindOptions3::new(0.3);
-    let planar = RankOptions {
-        origin: Some(Vector2::zeros()),
-        ..Default::default()
-    };
-    assert!(matches!(
-        PlanContext3::new(&q, &g, &planar),
-        Err(GraspError::InvalidOption { name: "origin", reason }) if reason.contains("origin_3d")
-    ));
+    // a planar torque reference for a 3-D object does not compile (`RankOptions<3>::origin` is a
+    // `Vector3`; the doctest of `RankOptions` checks it)
     let nan = RankOptions {
-        origin_3d: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
+        origin: Some(Vector3::new(f64::NAN, 0.0, 0.0)),
         ..Default::default()
     };
     assert!(matches!(
         PlanContext3::new(&q, &g, &nan),
-        Err(GraspError::InvalidOption {
-            name: "origin_3d",
-            ..
-        })
+        Err(GraspError::InvalidOption { name: "origin", .. })
     ));
     let zero = RankOptions {
         torque_scale: Some(0.0),

@@ -1,16 +1,17 @@
 //! The 3-D acceptance tests of issue 4: ellipsoids, superquadrics, a non-convex spherical
 //! product, a sphere, and every failure path of the 3-D options.
-use antipodal::grasps2d::Kind;
-use antipodal::grasps3d::{fc_region, find_grasps_3d, FindOptions3, Method, Subset};
-use antipodal::local_index::IndexMethod;
-use antipodal::spherical_product::SphericalProduct;
-use antipodal::superquadric::Superquadric;
-use antipodal::surface::{Loc, Pole, Surface};
+use antipodal::geometry::examples::random_product;
+use antipodal::geometry::SphericalProduct;
+use antipodal::geometry::Superquadric;
+use antipodal::geometry::{Loc, Pole, Surface};
+use antipodal::grasp::IndexMethod;
+use antipodal::spatial::{fc_region, find_grasps_3d, FindOptions3, Method, Subset};
 use antipodal::GraspError;
+use antipodal::Kind;
 use nalgebra::{Vector2, Vector3};
 
 fn waist() -> SphericalProduct {
-    antipodal::examples::waist_object().unwrap()
+    antipodal::geometry::examples::waist_object().unwrap()
 }
 
 fn on_axis(p: &Vector3<f64>) -> Option<usize> {
@@ -150,7 +151,7 @@ fn non_convex_spherical_product() {
         let d = (c.points[0] - c.points[1]).normalize();
         let squeezing = c.normals[0].dot(&d) > 0.0 && -c.normals[1].dot(&d) > 0.0;
         assert_eq!(
-            c.grasp == Some(antipodal::force_closure::GraspSense::Squeezing),
+            c.grasp == Some(antipodal::grasp::GraspSense::Squeezing),
             squeezing
         );
     }
@@ -178,7 +179,7 @@ fn a_sphere_is_one_degenerate_family() {
 fn soft_finger_force_closure() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
     let (a, b) = (Loc::new(0, 0.0, 0.0), Loc::new(1, 0.0, 0.0));
-    use antipodal::force_closure::GraspSense;
+    use antipodal::grasp::GraspSense;
     assert_eq!(
         fc_region(&q, &a, &b, 0.3, 0.1).unwrap(),
         Some(GraspSense::Squeezing)
@@ -416,7 +417,7 @@ fn certified_mode_needs_a_spherical_product_and_valid_options() {
 fn a_tiny_box_budget_is_never_certified() {
     let o = FindOptions3 {
         method: Method::Certified,
-        subdivision: antipodal::subdivision::SubdivisionOptions {
+        subdivision: antipodal::numeric::SubdivisionOptions {
             max_boxes: 3,
             ..Default::default()
         },
@@ -433,15 +434,16 @@ fn a_tiny_box_budget_is_never_certified() {
 
 // --- TRUST in 3-D ---
 
-use antipodal::trust3d::{trust_3d, TrustOptions3};
+use antipodal::grasp::TrustOptions;
+use antipodal::spatial::trust_3d;
 
 #[test]
 fn trust_max_finds_the_long_axis_of_the_ellipsoid() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
     for seed in 0..5 {
-        let o = TrustOptions3 {
+        let o = TrustOptions {
             seed,
-            ..TrustOptions3::default()
+            ..TrustOptions::default()
         };
         let r = trust_3d(&q, &o).unwrap();
         let w = (r.points[0] - r.points[1]).norm();
@@ -469,9 +471,9 @@ fn trust_on_the_waist_object_ends_at_critical_points_of_the_multistart() {
     for seed in 0..3 {
         let r = trust_3d(
             &s,
-            &TrustOptions3 {
+            &TrustOptions {
                 seed,
-                ..TrustOptions3::default()
+                ..TrustOptions::default()
             },
         )
         .unwrap();
@@ -485,10 +487,10 @@ fn trust_on_the_waist_object_ends_at_critical_points_of_the_multistart() {
         );
         let r = trust_3d(
             &s,
-            &TrustOptions3 {
+            &TrustOptions {
                 seed,
                 maximize: false,
-                ..TrustOptions3::default()
+                ..TrustOptions::default()
             },
         )
         .unwrap();
@@ -509,61 +511,32 @@ fn trust_on_the_waist_object_ends_at_critical_points_of_the_multistart() {
 #[test]
 fn trust_3d_rejects_bad_options() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
-    let bad = |o: TrustOptions3| trust_3d(&q, &o).unwrap_err();
-    let d = TrustOptions3::default();
+    let bad = |o: TrustOptions| trust_3d(&q, &o).unwrap_err();
+    let d = TrustOptions::default();
     assert!(matches!(
-        bad(TrustOptions3 { kappa: 0.0, ..d }),
+        bad(TrustOptions { kappa: 0.0, ..d }),
         GraspError::InvalidKappa(_)
     ));
     assert!(matches!(
-        bad(TrustOptions3 { mu: -1.0, ..d }),
+        bad(TrustOptions { mu: -1.0, ..d }),
         GraspError::InvalidFriction(_)
     ));
     assert!(matches!(
-        bad(TrustOptions3 { gamma: -0.1, ..d }),
+        bad(TrustOptions { gamma: -0.1, ..d }),
         GraspError::InvalidTorsion(_)
     ));
     assert!(matches!(
-        bad(TrustOptions3 { rho: f64::NAN, ..d }),
+        bad(TrustOptions { rho: f64::NAN, ..d }),
         GraspError::InvalidOption { name: "rho", .. }
     ));
     assert!(matches!(
-        bad(TrustOptions3 {
+        bad(TrustOptions {
             maximize: false,
             gamma: 0.0,
             ..d
         }),
         GraspError::InvalidOption { name: "gamma", .. }
     ));
-}
-
-/// A seeded irregular spherical product: 2–5 interior profile points with jittered radii and
-/// heights, a 5–10 point section with jittered radii and angles (not symmetric about any axis).
-fn random_product(seed: u64) -> Option<SphericalProduct> {
-    let mut st = seed;
-    let mut rnd = || {
-        st = st
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (st >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let interior = 2 + (rnd() * 4.0) as usize;
-    let mut prof = vec![Vector2::new(0.0, 1.0 + 0.3 * rnd())];
-    for k in 0..interior {
-        let z = 1.0 - 2.0 * (k as f64 + 0.5 + 0.3 * (rnd() - 0.5)) / interior as f64;
-        prof.push(Vector2::new(0.2 + 1.2 * rnd(), 0.9 * z));
-    }
-    prof.push(Vector2::new(0.0, -1.0 - 0.3 * rnd()));
-    let n = 5 + (rnd() * 6.0) as usize;
-    let a = 0.6 + 0.5 * rnd();
-    let sec = (0..n)
-        .map(|k| {
-            let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (rnd() - 0.5)) / n as f64;
-            let r = 1.0 + 0.7 * (rnd() - 0.5);
-            Vector2::new(r * t.cos(), a * r * t.sin())
-        })
-        .collect();
-    SphericalProduct::capped(prof, sec).ok()
 }
 
 #[test]
@@ -611,11 +584,68 @@ fn certified_mode_resolves_random_objects_and_agrees_with_the_multistart() {
     assert!(tried >= 8 && certified == tried, "{certified} of {tried}");
 }
 
+/// Two irregular spherical products (profile, section) whose pole pair is not a Morse point
+/// (local degree 0 for `31`, −3 for `121`), found among seeded random draws of the shape of
+/// [`random_product`].
+fn non_morse_pole_pair_object(which: u64) -> SphericalProduct {
+    let v = |p: &[(f64, f64)]| {
+        p.iter()
+            .map(|&(x, y)| Vector2::new(x, y))
+            .collect::<Vec<_>>()
+    };
+    type Points = &'static [(f64, f64)];
+    let (prof, sec): (Points, Points) = match which {
+        31 => (
+            &[
+                (0.0, 1.0295435027682633),
+                (1.384951676358917, 0.7213564729482428),
+                (1.0455610259814592, 0.3985607593207809),
+                (0.25589063493465475, 0.01121236215416337),
+                (0.6806233483035458, -0.3598569142720732),
+                (0.26727542921764796, -0.6748285885117672),
+                (0.0, -1.0486619291170998),
+            ],
+            &[
+                (1.0718877213727451, 0.05557433237880625),
+                (0.596464783248177, 0.7559901745038975),
+                (-0.06548283097218663, 0.8439116880072131),
+                (-0.4522979994246413, 0.4909595216956836),
+                (-1.0004208686754792, 0.042503958275848526),
+                (-0.689758354516714, -0.8472679768990202),
+                (0.07004500267162798, -1.3487004015357198),
+                (0.7756047673858824, -0.6313773054122414),
+            ],
+        ),
+        121 => (
+            &[
+                (0.0, 1.0460934615144015),
+                (1.1047678335592415, 0.3890222518269876),
+                (1.1980659272159504, -0.5220407563743853),
+                (0.0, -1.2788845494778194),
+            ],
+            &[
+                (1.098158315673683, -0.05070857466274794),
+                (0.6012049340795136, 0.3780236282337988),
+                (0.3197670926320222, 1.2128662413416655),
+                (-0.3217975753104243, 1.253557534410195),
+                (-0.5761105632963451, 0.4181595281012876),
+                (-0.9964021199767344, -0.07072462788556615),
+                (-0.9908430811644621, -0.7490709460957307),
+                (-0.2769609645446937, -0.7995235408117266),
+                (0.2815165618565583, -0.7656683088663935),
+                (0.9738095174180844, -0.7080872487939245),
+            ],
+        ),
+        _ => unreachable!("no such fixture"),
+    };
+    SphericalProduct::capped(v(prof), v(sec)).unwrap()
+}
+
 #[test]
 fn non_morse_pole_pairs_get_their_local_degree_and_are_certified() {
-    // seeds of `random_product` whose pole pair is not a Morse point: local degree 0 and −3
+    // irregular spherical products whose pole pair is not a Morse point: local degree 0 and −3
     for (seed, degree) in [(31u64, 0i64), (121, -3)] {
-        let s = random_product(seed * 7919).unwrap();
+        let s = non_morse_pole_pair_object(seed);
         let o = FindOptions3 {
             method: Method::Certified,
             ..FindOptions3::new(0.3)

@@ -3,9 +3,9 @@
 //! point/normal pairs (3-D soft fingers).
 mod common;
 
-use antipodal::force_closure::{chord_cosines, cone_cosine, force_closure};
-use antipodal::planar::PlanarObject;
-use antipodal::wrench::{
+use antipodal::geometry::PlanarObject;
+use antipodal::grasp::{chord_cosines, cone_cosine, force_closure};
+use antipodal::planning::{
     certify_2d, certify_soft_3d, grasp_matrix_soft_3d, margin_2d, margin_soft_3d, Contact2,
     Contact3,
 };

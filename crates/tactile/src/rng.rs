@@ -1,58 +1,37 @@
-//! A small deterministic random number generator (SplitMix64 seeding a xoshiro256++ stream),
-//! so that the same seed gives the same result on every platform and thread count.
+//! The seeded random stream of the simulator: ChaCha8 (`rand_chacha`), so that the same seed
+//! gives the same result on every platform and thread count.
 
-/// SplitMix64 step: the standard seeding mixer.
-fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+use rand_chacha::rand_core::{Rng as _, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
-/// Mixes a seed and a stream index into an independent seed (for scenario `i` of a run).
+/// An independent seed for scenario `stream` of a run with `seed`: the first word of ChaCha
+/// stream `stream` of `seed`.
 pub fn derive_seed(seed: u64, stream: u64) -> u64 {
-    let mut s = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03);
-    splitmix64(&mut s);
-    splitmix64(&mut s)
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(stream);
+    r.next_u64()
 }
 
-/// xoshiro256++ generator (Blackman & Vigna), seeded through SplitMix64.
+/// A ChaCha8 generator with the simulator's draws (uniform, ranges, unbiased integers, normal
+/// deviates, distinct choices).
 #[derive(Debug, Clone)]
 pub struct Rng {
-    s: [u64; 4],
+    inner: ChaCha8Rng,
     spare_normal: Option<f64>,
 }
 
 impl Rng {
     /// A generator whose whole stream is fixed by `seed`.
     pub fn new(seed: u64) -> Self {
-        let mut sm = seed;
-        let s = [
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-        ];
         Rng {
-            s,
+            inner: ChaCha8Rng::seed_from_u64(seed),
             spare_normal: None,
         }
     }
 
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        let result = (self.s[0].wrapping_add(self.s[3]))
-            .rotate_left(23)
-            .wrapping_add(self.s[0]);
-        let t = self.s[1] << 17;
-        self.s[2] ^= self.s[0];
-        self.s[3] ^= self.s[1];
-        self.s[1] ^= self.s[2];
-        self.s[0] ^= self.s[3];
-        self.s[2] ^= t;
-        self.s[3] = self.s[3].rotate_left(45);
-        result
+        self.inner.next_u64()
     }
 
     /// Uniform in [0, 1) with 53 random bits.

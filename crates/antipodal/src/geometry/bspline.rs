@@ -9,8 +9,8 @@
 
 use nalgebra::SVector;
 
-use crate::bernstein::restrict1;
 use crate::error::{GraspError, Result};
+use crate::numeric::bernstein::restrict1;
 
 /// A point or vector of the curve's space.
 pub type Vector<const D: usize> = SVector<f64, D>;

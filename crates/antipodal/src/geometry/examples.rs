@@ -3,6 +3,10 @@
 
 use nalgebra::Vector2;
 
+use crate::error::Result;
+use crate::geometry::spherical_product::SphericalProduct;
+use crate::util::rng::Rng;
+
 /// Control points of the paper's Example 1 (an 8-segment closed B-spline, listed clockwise),
 /// reconstructed from its Table I (REFERENCE-NOTES §4).
 pub fn paper_example1() -> Vec<Vector2<f64>> {
@@ -33,17 +37,10 @@ pub fn ellipse(n: usize, a: f64, b: f64) -> Vec<Vector2<f64>> {
 }
 
 /// A random star-shaped closed control polygon with `n` points: angles jittered by ±0.15 of a
-/// step, radii in [0.7, 1.3]; deterministic in `seed` (a linear congruential generator).
+/// step, radii in [0.7, 1.3]; deterministic in `seed`.
 pub fn random_star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
-    let mut s = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    let mut next = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((s >> 11) as f64) / ((1u64 << 53) as f64)
-    };
+    let mut rng = Rng::new(seed);
+    let mut next = || rng.uniform();
     (0..n)
         .map(|k| {
             let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (next() - 0.5)) / n as f64;
@@ -53,10 +50,35 @@ pub fn random_star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
         .collect()
 }
 
+/// A seeded irregular spherical product: 2–5 interior profile points with jittered radii and
+/// heights, a 5–10 point section with jittered radii and angles (not symmetric about any
+/// axis); `None` when the draw is not a valid surface.
+pub fn random_product(seed: u64) -> Option<SphericalProduct> {
+    let mut rng = Rng::new(seed);
+    let mut rnd = || rng.uniform();
+    let interior = 2 + (rnd() * 4.0) as usize;
+    let mut prof = vec![Vector2::new(0.0, 1.0 + 0.3 * rnd())];
+    for k in 0..interior {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5 + 0.3 * (rnd() - 0.5)) / interior as f64;
+        prof.push(Vector2::new(0.2 + 1.2 * rnd(), 0.9 * z));
+    }
+    prof.push(Vector2::new(0.0, -1.0 - 0.3 * rnd()));
+    let n = 5 + (rnd() * 6.0) as usize;
+    let a = 0.6 + 0.5 * rnd();
+    let sec = (0..n)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.3 * (rnd() - 0.5)) / n as f64;
+            let r = 1.0 + 0.7 * (rnd() - 0.5);
+            Vector2::new(r * t.cos(), a * r * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).ok()
+}
+
 /// The waisted spherical product of the 3-D tests and benchmarks (the size of the paper's
 /// Example 2: m = 4 profile segments, n = 8 section segments): a pole-capped profile through
 /// (0.7, 0.8), (0.35, 0), (0.7, −0.8) and an elliptic section with semi-axes 1 and 0.7.
-pub fn waist_object() -> crate::Result<crate::spherical_product::SphericalProduct> {
+pub fn waist_object() -> Result<SphericalProduct> {
     let profile = vec![
         Vector2::new(0.0, 1.0),
         Vector2::new(0.7, 0.8),
@@ -64,5 +86,5 @@ pub fn waist_object() -> crate::Result<crate::spherical_product::SphericalProduc
         Vector2::new(0.7, -0.8),
         Vector2::new(0.0, -1.0),
     ];
-    crate::spherical_product::SphericalProduct::capped(profile, ellipse(8, 1.0, 0.7))
+    SphericalProduct::capped(profile, ellipse(8, 1.0, 0.7))
 }

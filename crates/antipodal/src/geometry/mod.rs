@@ -1,9 +1,18 @@
-//! Object models: B-spline curves, planar objects, surfaces and their meshes.
+//! Object models: B-spline curves, planar objects, closed surfaces (spherical products,
+//! superquadrics) seen through charts, their polygons and meshes with proven distance bounds,
+//! and built-in examples.
 
-pub mod bspline;
+pub(crate) mod bspline;
 pub mod examples;
-pub mod mesh;
-pub mod planar;
-pub mod spherical_product;
-pub mod superquadric;
-pub mod surface;
+pub(crate) mod mesh;
+pub(crate) mod planar;
+pub(crate) mod spherical_product;
+pub(crate) mod superquadric;
+pub(crate) mod surface;
+
+pub use bspline::{Aabb, BSplineCurve, CurveBounds, Segment, Vector};
+pub use mesh::tessellation::{Polygon, Tessellate, TriangleMesh};
+pub use planar::{Curve2, PlanarObject};
+pub use spherical_product::{SphericalProduct, SurfaceDerivatives};
+pub use superquadric::Superquadric;
+pub use surface::{pair_derivatives, Loc, LocalModel, Pole, Surface};

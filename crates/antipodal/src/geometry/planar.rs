@@ -6,11 +6,11 @@
 
 use nalgebra::Vector2;
 
-use crate::bspline::BSplineCurve;
 use crate::error::{GraspError, Result};
-use crate::force_closure::{self, GraspSense};
-use crate::pair_system::{chord_system, same_segment_chord_system};
-use crate::subdivision::{Box2, SubdivisionOptions, System2};
+use crate::geometry::bspline::BSplineCurve;
+use crate::grasp::force_closure::{self, GraspSense};
+use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2};
+use crate::planar::pair_system::{chord_system, same_segment_chord_system};
 
 /// A planar B-spline curve.
 pub type Curve2 = BSplineCurve<2>;

@@ -24,11 +24,11 @@
 
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
 
-use crate::bernstein::{power_to_bernstein1, restrict1};
-use crate::bspline::BSplineCurve;
-use crate::energy::ContactJet;
 use crate::error::{GraspError, Result};
-use crate::surface::{Loc, LocalModel, Pole, Surface};
+use crate::geometry::bspline::BSplineCurve;
+use crate::geometry::surface::{Loc, LocalModel, Pole, Surface};
+use crate::grasp::energy::ContactJet;
+use crate::numeric::bernstein::{power_to_bernstein1, restrict1};
 
 const PARAM: u8 = 0;
 const NORTH: u8 = 1;
@@ -140,7 +140,7 @@ impl SphericalProduct {
         }
         Self::check_inside(&profile)?;
         // a star-shaped section meets each ray once, so the surface is simple iff the profile is
-        crate::planar::check_simple_curve(&profile).map_err(in_curve("profile"))?;
+        crate::geometry::planar::check_simple_curve(&profile).map_err(in_curve("profile"))?;
         let orient = Self::check_star(&section)?;
         // σ: the sign of the enclosed volume
         let mut ig = 0.0;
@@ -699,10 +699,6 @@ impl Surface for SphericalProduct {
         vec![[self.pole_loc(Pole::North), self.pole_loc(Pole::South)]]
     }
 
-    fn as_spherical_product(&self) -> Option<&SphericalProduct> {
-        Some(self)
-    }
-
     fn describe(&self) -> String {
         format!("spherical product, m = {}, n = {}", self.m(), self.n())
     }
@@ -722,7 +718,7 @@ mod tests {
     }
 
     fn waist() -> SphericalProduct {
-        crate::examples::waist_object().unwrap()
+        crate::geometry::examples::waist_object().unwrap()
     }
 
     #[test]

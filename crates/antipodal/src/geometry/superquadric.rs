@@ -20,9 +20,9 @@
 
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector3};
 
-use crate::energy::ContactJet;
 use crate::error::{GraspError, Result};
-use crate::surface::{Loc, LocalModel, Pole, Surface};
+use crate::geometry::surface::{Loc, LocalModel, Pole, Surface};
+use crate::grasp::energy::ContactJet;
 
 /// Cells per face side for the multistart stratification.
 const CELLS: usize = 2;

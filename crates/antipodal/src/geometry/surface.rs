@@ -3,14 +3,14 @@
 //! local shape at points where the surface is not C².
 //!
 //! A contact is a [`Loc`]: a chart and two chart coordinates. Each chart is a regular
-//! parameterisation, so the generic energy of [`crate::energy`] (with `D = 3`, `P = 2`) applies
+//! parameterisation, so the generic energy of [`crate::grasp::energy`] (with `D = 3`, `P = 2`) applies
 //! unchanged: `∂E/∂w1 = κ J1ᵀ d`, `∂E/∂w2 = −κ J2ᵀ d` (eq. 19 differentiated as eqs. 14–15).
 //! A spherical product uses its `(u, v)` parameters away from the poles and, around each pole,
 //! the surface as a graph over its tangent plane; a superquadric uses six cube-sphere charts.
 
 use nalgebra::{Matrix2, Matrix4, Vector3, Vector4};
 
-use crate::energy::{self, ContactJet};
+use crate::grasp::energy::{self, ContactJet};
 
 /// A contact location: chart number and chart coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,11 +121,6 @@ pub trait Surface: Sync + Send {
     }
     /// A short description ("spherical product m = 4, n = 8").
     fn describe(&self) -> String;
-    /// The surface as a spherical product, if it is one (the certified mode needs its
-    /// polynomial patches).
-    fn as_spherical_product(&self) -> Option<&crate::spherical_product::SphericalProduct> {
-        None
-    }
 }
 
 /// `E`, `∇E` and the Hessian of E in the chart coordinates of the two contacts

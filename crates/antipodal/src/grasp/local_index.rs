@@ -19,7 +19,7 @@
 
 use nalgebra::{DMatrix, Matrix2, Matrix4, Vector3};
 
-use crate::surface::LocalModel;
+use crate::geometry::surface::LocalModel;
 
 /// How a Morse index was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

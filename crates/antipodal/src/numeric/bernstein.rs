@@ -128,7 +128,7 @@ impl Power2 {
     }
 
     /// Converts to Bernstein form on the unit square.
-    pub fn to_bernstein(&self) -> Poly2 {
+    pub fn to_bernstein(self) -> Poly2 {
         let mut tmp = [[0.0; N]; N];
         // convert along t for each power of s
         for k in 0..=self.p {
@@ -153,6 +153,7 @@ impl Power2 {
     }
 
     /// Value at (s, t) (Horner in both variables).
+    #[cfg(test)]
     pub fn eval(&self, s: f64, t: f64) -> f64 {
         let mut r = 0.0;
         for k in (0..=self.p).rev() {

@@ -1,5 +1,5 @@
 //! Tensor-product polynomials in `K` variables on the unit box `[0, 1]^K`, in power and in
-//! Bernstein form (the `K`-variate generalisation of [`crate::bernstein`]).
+//! Bernstein form (the `K`-variate generalisation of [`crate::numeric::bernstein`]).
 //!
 //! A polynomial of multidegree `(p_1, .., p_K)` is
 //! `f(x) = Σ_I c_I B_{i_1}^{p_1}(x_1) ⋯ B_{i_K}^{p_K}(x_K)`. Every univariate operation of the 2-D
@@ -12,9 +12,9 @@
 //!   axis; the convex hull of their lower and upper envelopes bounds where `f` can vanish.
 //!
 //! Coefficients are stored row-major (the last variable varies fastest). Degrees per variable are
-//! at most [`MAX_DEG_N`] (the buffers of [`crate::bernstein::restrict1`]).
+//! at most [`MAX_DEG_N`] (the buffers of [`crate::numeric::bernstein::restrict1`]).
 
-use crate::bernstein::{hull_zero_crossing, power_to_bernstein1, restrict1};
+use crate::numeric::bernstein::{hull_zero_crossing, power_to_bernstein1, restrict1};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -233,7 +233,7 @@ pub struct PolyN<const K: usize> {
 }
 
 fn de_casteljau(c: &[f64], t: f64) -> f64 {
-    crate::bernstein::eval1(c, t)
+    crate::numeric::bernstein::eval1(c, t)
 }
 
 impl<const K: usize> PolyN<K> {
@@ -327,7 +327,7 @@ impl<const K: usize> PolyN<K> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bernstein::Power2;
+    use crate::numeric::bernstein::Power2;
 
     /// f = 1 − 3 x0 + 2 x0² x1 x2 − 0.5 x2³ + x1 x2
     fn sample() -> PowerN<3> {

@@ -11,8 +11,8 @@
 //! are enclosed with outward-rounded interval arithmetic from the Bernstein coefficients on `X`,
 //! widened by a bound of their own rounding error.
 
-use crate::bernstein::{Poly2, Power2};
-use crate::interval::Interval;
+use crate::numeric::bernstein::{Poly2, Power2};
+use crate::numeric::interval::Interval;
 
 /// A box `[s0, s1] × [t0, t1]` in the unit square.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,5 @@
 //! Certified enumeration of the roots of a square polynomial system `f_1 = … = f_K = 0` on the
-//! unit box `[0, 1]^K`: the `K`-variable form of [`crate::subdivision`] (Bernstein subdivision
+//! unit box `[0, 1]^K`: the `K`-variable form of [`crate::numeric::subdivision`] (Bernstein subdivision
 //! with projected-polyhedron pruning, a Krawczyk test that proves exactly one root in each final
 //! box, Newton polishing), used for the 4-variable patch-pair systems of a surface.
 //!
@@ -17,9 +17,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::bernstein_nd::{PolyN, PowerN};
-use crate::interval::Interval;
-use crate::subdivision::SubdivisionOptions;
+use crate::numeric::bernstein_nd::{PolyN, PowerN};
+use crate::numeric::interval::Interval;
+use crate::numeric::subdivision::SubdivisionOptions;
 
 /// A box `Π [lo_k, hi_k]`.
 #[derive(Debug, Clone, Copy, PartialEq)]

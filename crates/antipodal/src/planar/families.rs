@@ -10,10 +10,10 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::force_closure::GraspSense;
-use crate::grasps2d::{classify, gradient_at, hessian_at, normalize, FindOptions};
-use crate::planar::PlanarObject;
-use crate::subdivision::{Box2, System2};
+use crate::geometry::planar::PlanarObject;
+use crate::numeric::subdivision::{Box2, System2};
+use crate::planar::contact_space::{classify, gradient_at, hessian_at, normalize};
+use crate::planar::{Family, FindOptions};
 
 /// A box of the contact space set aside as possibly meeting a non-isolated critical set.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,35 +26,6 @@ pub struct SingularBox {
     pub u1: (f64, f64),
     /// Range of `u2`.
     pub u2: (f64, f64),
-}
-
-/// A non-isolated set of critical points: an arc of antipodal chords.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Family {
-    /// The pieces of the two fingers.
-    pub pieces: [usize; 2],
-    /// One end of the arc, `(u1, u2)`.
-    pub start: [f64; 2],
-    /// The other end.
-    pub end: [f64; 2],
-    /// Contact points at the start.
-    pub start_points: [Vector2<f64>; 2],
-    /// Contact points at the end.
-    pub end_points: [Vector2<f64>; 2],
-    /// Length of the arc in the contact space (parameter units).
-    pub length: f64,
-    /// Smallest gripper opening along the arc.
-    pub width_min: f64,
-    /// Largest gripper opening along the arc.
-    pub width_max: f64,
-    /// Grasp sense (at the middle of the arc).
-    pub grasp: Option<GraspSense>,
-    /// Force closure at the requested μ (at the middle of the arc).
-    pub force_closure: bool,
-    /// Whether the arc closes on itself.
-    pub closed_loop: bool,
-    /// Points along the arc, `(u1, u2)` in the reporting convention.
-    pub samples: Vec<[f64; 2]>,
 }
 
 /// What tracing produced.

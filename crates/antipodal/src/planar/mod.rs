@@ -1,11 +1,295 @@
-//! The 2-D solver: every critical point of the grasping energy on a planar object.
+//! The 2-D solver: every critical point of the grasping energy on a planar object (paper
+//! Secs. II–III and V-A), its data types and the assembly of its answer.
+//!
+//! - [`solver`]: certified subdivision of every segment pair ([`find_grasps`]);
+//! - [`contact_space`]: the segment pairs, E and its derivatives at a configuration, the
+//!   reporting convention and the classification of a critical point;
+//! - [`families`]: non-isolated arcs of critical chords (parallel straight edges);
+//! - [`multistart`]: the uncertified multistart Newton; [`trust`]: the paper's TRUST;
+//! - [`regions`]: exact maps of the force-closure regions; [`pair_system`]: the polynomial
+//!   systems of a segment pair.
 
-pub mod families;
-pub mod multistart;
-pub mod pair_system;
-pub mod regions;
-pub mod solver;
-pub mod trust;
+use nalgebra::{Matrix2, Vector2};
 
-// Transitional: the old `crate::planar` path (now `geometry::planar`).
-pub use crate::geometry::planar::*;
+use crate::error::{check_kappa, check_mu, GraspError, Result};
+use crate::geometry::planar::PlanarObject;
+use crate::grasp::critical::{self, parity, CriticalPointLike, Kind};
+use crate::grasp::force_closure::GraspSense;
+use crate::numeric::subdivision::SubdivisionOptions;
+
+pub(crate) mod contact_space;
+pub(crate) mod families;
+pub(crate) mod multistart;
+pub(crate) mod pair_system;
+pub(crate) mod regions;
+pub(crate) mod solver;
+pub(crate) mod trust;
+
+pub use crate::grasp::trust::TrustOptions;
+pub use contact_space::{energy_at, gradient_at, hessian_at};
+pub use multistart::{multistart, MultistartOptions};
+pub use regions::{region_map, Region, RegionBox};
+pub use solver::find_grasps;
+pub use trust::{trust, TrustResult};
+
+/// A parameter interval where no finger may be placed (occluded or unreachable, paper Sec. III).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Excluded {
+    /// The piece it belongs to.
+    pub piece: usize,
+    /// Lower parameter.
+    pub lo: f64,
+    /// Upper parameter.
+    pub hi: f64,
+}
+
+/// Options of [`find_grasps`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FindOptions {
+    /// Friction coefficient μ (> 0).
+    pub mu: f64,
+    /// Spring constant κ (> 0) of E.
+    pub kappa: f64,
+    /// Number of worker threads; `None` uses rayon's global pool.
+    pub threads: Option<usize>,
+    /// Smallest gripper opening: grasps narrower than this are marked `excluded`.
+    pub min_width: Option<f64>,
+    /// Largest gripper opening.
+    pub max_width: Option<f64>,
+    /// Parameter intervals no finger may touch.
+    pub excluded: Vec<Excluded>,
+    /// Tuning of the subdivision.
+    pub subdivision: SubdivisionOptions,
+}
+
+impl FindOptions {
+    /// Options with friction `mu`, κ = 1 and everything else at its default.
+    pub fn new(mu: f64) -> Self {
+        Self {
+            mu,
+            kappa: 1.0,
+            threads: None,
+            min_width: None,
+            max_width: None,
+            excluded: Vec::new(),
+            subdivision: SubdivisionOptions::default(),
+        }
+    }
+
+    fn validate(&self, obj: &PlanarObject) -> Result<()> {
+        check_mu(self.mu)?;
+        check_kappa(self.kappa)?;
+        if self.threads == Some(0) {
+            return Err(GraspError::InvalidOption {
+                name: "threads",
+                reason: "must be at least 1".into(),
+            });
+        }
+        for (name, w) in [("min_width", self.min_width), ("max_width", self.max_width)] {
+            if let Some(w) = w {
+                if !(w.is_finite() && w >= 0.0) {
+                    return Err(GraspError::InvalidOption {
+                        name,
+                        reason: format!("must be finite and >= 0, got {w}"),
+                    });
+                }
+            }
+        }
+        if let (Some(a), Some(b)) = (self.min_width, self.max_width) {
+            if a > b {
+                return Err(GraspError::InvalidOption {
+                    name: "min_width",
+                    reason: format!("min_width {a} exceeds max_width {b}"),
+                });
+            }
+        }
+        for e in &self.excluded {
+            if e.piece >= obj.pieces().len() {
+                return Err(GraspError::InvalidOption {
+                    name: "excluded",
+                    reason: format!(
+                        "piece {} does not exist (the object has {})",
+                        e.piece,
+                        obj.pieces().len()
+                    ),
+                });
+            }
+            let (lo, hi) = obj.piece(e.piece).domain();
+            if !(e.lo.is_finite() && e.hi.is_finite() && e.lo <= e.hi && e.lo >= lo && e.hi <= hi) {
+                return Err(GraspError::InvalidOption {
+                    name: "excluded",
+                    reason: format!(
+                        "interval [{}, {}] must be ordered and inside [{lo}, {hi}]",
+                        e.lo, e.hi
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One critical point of E: a candidate antipodal grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalPoint {
+    /// The pieces the two fingers are on (both 0 for a closed curve).
+    pub pieces: [usize; 2],
+    /// `(u1, u2)`, with `(piece1, u1) > (piece2, u2)`.
+    pub params: [f64; 2],
+    /// The contact points.
+    pub points: [Vector2<f64>; 2],
+    /// The outward unit normals.
+    pub normals: [Vector2<f64>; 2],
+    /// `E = ½ κ |d|²`.
+    pub energy: f64,
+    /// `|d|`, the gripper opening.
+    pub width: f64,
+    /// The Hessian of E.
+    pub hessian: Matrix2<f64>,
+    /// Morse index (negative eigenvalues of the Hessian).
+    pub index: usize,
+    /// Morse type.
+    pub kind: Kind,
+    /// Squeezing, expanding, or `None` when the normals point the same way.
+    pub grasp: Option<GraspSense>,
+    /// Smallest friction coefficient making it force closure.
+    pub min_friction: f64,
+    /// Force closure at the requested μ.
+    pub force_closure: bool,
+    /// Proved to be the only critical point in a box (Krawczyk).
+    pub certified: bool,
+    /// Rejected by a width or excluded-interval filter.
+    pub excluded: bool,
+    /// `|∇E|` at the reported parameters.
+    pub residual: f64,
+}
+
+/// The complete answer of [`find_grasps`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspResult {
+    /// Every isolated critical point, sorted by `(pieces, params)`.
+    pub critical_points: Vec<CriticalPoint>,
+    /// Non-isolated sets (arcs of critical chords).
+    pub families: Vec<Family>,
+    /// True only when every box was resolved, no point is degenerate, no family was found and
+    /// the Morse identity holds.
+    pub certified: bool,
+    /// `Σ (−1)^index` over the isolated non-degenerate critical points.
+    pub morse_sum: i64,
+    /// What the identity demands: `Some(0)` for a closed curve, `None` for open pieces (no
+    /// identity applies to a surface with boundary).
+    pub morse_expected: Option<i64>,
+    /// Boxes left unresolved (neither certified, excluded nor part of a family).
+    pub unresolved_boxes: usize,
+    /// Boxes examined by the subdivision.
+    pub boxes_examined: usize,
+    /// Index of the force-closure, not excluded, critical point of largest energy (the maximal grasp).
+    pub global_max: Option<usize>,
+    /// Index of the one of smallest energy (the minimal grasp).
+    pub global_min: Option<usize>,
+    /// Worker threads used.
+    pub threads: usize,
+}
+
+impl GraspResult {
+    /// The force-closure critical points not excluded by a filter: the antipodal grasps.
+    pub fn grasps(&self) -> impl Iterator<Item = &CriticalPoint> {
+        self.critical_points
+            .iter()
+            .filter(|c| c.force_closure && !c.excluded)
+    }
+}
+
+/// A non-isolated set of critical points: an arc of antipodal chords.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Family {
+    /// The pieces of the two fingers.
+    pub pieces: [usize; 2],
+    /// One end of the arc, `(u1, u2)`.
+    pub start: [f64; 2],
+    /// The other end.
+    pub end: [f64; 2],
+    /// Contact points at the start.
+    pub start_points: [Vector2<f64>; 2],
+    /// Contact points at the end.
+    pub end_points: [Vector2<f64>; 2],
+    /// Length of the arc in the contact space (parameter units).
+    pub length: f64,
+    /// Smallest gripper opening along the arc.
+    pub width_min: f64,
+    /// Largest gripper opening along the arc.
+    pub width_max: f64,
+    /// Grasp sense (at the middle of the arc).
+    pub grasp: Option<GraspSense>,
+    /// Force closure at the requested μ (at the middle of the arc).
+    pub force_closure: bool,
+    /// Whether the arc closes on itself.
+    pub closed_loop: bool,
+    /// Points along the arc, `(u1, u2)` in the reporting convention.
+    pub samples: Vec<[f64; 2]>,
+}
+
+impl CriticalPointLike for CriticalPoint {
+    fn energy(&self) -> f64 {
+        self.energy
+    }
+    fn width(&self) -> f64 {
+        self.width
+    }
+    fn min_friction(&self) -> f64 {
+        self.min_friction
+    }
+    fn kind(&self) -> Kind {
+        self.kind
+    }
+    fn grasp(&self) -> Option<GraspSense> {
+        self.grasp
+    }
+    fn local_degree(&self) -> Option<i64> {
+        (self.kind != Kind::Degenerate).then(|| parity(self.index))
+    }
+    /// Force closure and not excluded by a filter (the maximal and minimal grasps).
+    fn is_extremum_candidate(&self) -> bool {
+        self.force_closure && !self.excluded
+    }
+}
+
+/// The answer from the classified points (sorted here by `(pieces, params)`) and the traced
+/// families: the Morse sum against the identity of a closed curve (`Σ (−1)^index = 0`,
+/// docs/critical-points.md), `certified` when nothing is unresolved, degenerate or
+/// non-isolated and the identity holds, and the global extrema.
+pub(crate) fn assemble(
+    obj: &PlanarObject,
+    mut points: Vec<CriticalPoint>,
+    families: Vec<Family>,
+    unresolved: usize,
+    boxes: usize,
+    threads: usize,
+) -> GraspResult {
+    points.sort_by(|a, b| {
+        (a.pieces, a.params[0], a.params[1])
+            .partial_cmp(&(b.pieces, b.params[0], b.params[1]))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let morse_sum = critical::morse_sum(&points);
+    let morse_expected = obj.is_closed().then_some(0);
+    let certified = unresolved == 0
+        && families.is_empty()
+        && points
+            .iter()
+            .all(|c| c.certified && c.kind != Kind::Degenerate)
+        && morse_expected.is_none_or(|m| m == morse_sum);
+    let (global_max, global_min) = critical::extrema(&points);
+    GraspResult {
+        critical_points: points,
+        families,
+        certified,
+        morse_sum,
+        morse_expected,
+        unresolved_boxes: unresolved,
+        boxes_examined: boxes,
+        global_max,
+        global_min,
+        threads,
+    }
+}

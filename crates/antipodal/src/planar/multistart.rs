@@ -8,11 +8,13 @@ use nalgebra::Vector2;
 use rayon::prelude::*;
 
 use crate::error::{GraspError, Result};
-use crate::grasps2d::{
-    classify, gradient_at, hessian_at, normalize, pairs, same_config, with_threads, CriticalPoint,
-    FindOptions, Pair,
+use crate::geometry::planar::PlanarObject;
+use crate::planar::contact_space::{
+    classify, gradient_at, hessian_at, normalize, pairs, same_config, Pair,
 };
-use crate::planar::PlanarObject;
+use crate::planar::{CriticalPoint, FindOptions};
+use crate::util::rng::Rng;
+use crate::util::threads::with_threads;
 
 /// Options of [`multistart`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,13 +35,6 @@ impl Default for MultistartOptions {
             max_iter: 40,
         }
     }
-}
-
-pub(crate) fn splitmix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// Critical points found by multistart Newton (uncertified: `certified = false` on each).
@@ -65,11 +60,8 @@ pub fn multistart(
             .par_iter()
             .enumerate()
             .map(|(ci, &Pair { k1, i, k2, j })| {
-                let mut st = splitmix(o.seed ^ (ci as u64).wrapping_mul(0xA24B_AED4_963E_E407));
-                let mut rnd = || {
-                    st = splitmix(st);
-                    (st >> 11) as f64 / (1u64 << 53) as f64
-                };
+                let mut rng = Rng::stream(o.seed, ci as u64);
+                let mut rnd = || rng.uniform();
                 let mut out = Vec::new();
                 for a in 0..k {
                     for b in 0..k {

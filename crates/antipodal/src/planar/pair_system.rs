@@ -11,8 +11,8 @@
 
 use nalgebra::SVector;
 
-use crate::bernstein::Power2;
-use crate::bspline::Segment;
+use crate::geometry::bspline::Segment;
+use crate::numeric::bernstein::Power2;
 
 type V<const D: usize> = SVector<f64, D>;
 

@@ -8,10 +8,10 @@
 //! F⁺ where all four are negative. Their Bernstein coefficients bound them on any box, so a box
 //! is proved inside, proved outside, or straddles the region's boundary.
 
-use crate::bernstein::Poly2;
 use crate::error::{check_mu, GraspError, Result};
-use crate::pair_system::{dot_s, dot_t};
-use crate::planar::PlanarObject;
+use crate::geometry::planar::PlanarObject;
+use crate::numeric::bernstein::Poly2;
+use crate::planar::pair_system::{dot_s, dot_t};
 use nalgebra::Vector2;
 
 /// Where a box lies with respect to a region.
@@ -137,10 +137,10 @@ pub fn region_map(obj: &PlanarObject, mu: f64, depth: u32) -> Result<Vec<RegionB
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::force_closure::GraspSense;
+    use crate::grasp::force_closure::GraspSense;
 
     fn blob() -> PlanarObject {
-        PlanarObject::closed(crate::examples::paper_example1()).unwrap()
+        PlanarObject::closed(crate::geometry::examples::paper_example1()).unwrap()
     }
 
     #[test]

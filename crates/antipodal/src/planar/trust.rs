@@ -21,48 +21,13 @@
 
 use nalgebra::Vector2;
 
-use crate::error::{check_kappa, GraspError, Result};
-use crate::grasps2d::{energy_at, gradient_at, hessian_at};
-use crate::planar::PlanarObject;
-
-/// Options of [`trust`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrustOptions {
-    /// Spring constant κ.
-    pub kappa: f64,
-    /// Search the maximal grasp (true) or the minimal one (false).
-    pub maximize: bool,
-    /// Friction coefficient of the force-closure constraint of the minimal grasp.
-    pub mu: f64,
-    /// Seed of the starting point.
-    pub seed: u64,
-    /// Largest number of tunnelling phases (local descents after the first).
-    pub max_tunnels: usize,
-    /// Repeller strength ρ.
-    pub rho: f64,
-    /// Subenergy shift a.
-    pub a: f64,
-    /// Euler step of the tunnelling flow.
-    pub dt: f64,
-    /// Number of windings of the sweep around the torus.
-    pub windings: f64,
-}
-
-impl Default for TrustOptions {
-    fn default() -> Self {
-        Self {
-            kappa: 1.0,
-            maximize: true,
-            mu: 0.3,
-            seed: 0,
-            max_tunnels: 200,
-            rho: 8.0,
-            a: 2.0,
-            dt: 0.01,
-            windings: 6.0,
-        }
-    }
-}
+use crate::error::{GraspError, Result};
+use crate::geometry::planar::PlanarObject;
+use crate::grasp::trust::{
+    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, PENALTY,
+};
+use crate::planar::contact_space::{energy_at, gradient_at, hessian_at};
+use crate::util::rng::Rng;
 
 /// The outcome of [`trust`].
 #[derive(Debug, Clone, PartialEq)]
@@ -82,48 +47,6 @@ pub struct TrustResult {
     pub critical: bool,
 }
 
-/// Weight of the force-closure penalty of the minimal grasp (E is scaled to order 1).
-pub(crate) const PENALTY: f64 = 100.0;
-
-/// The subenergy factor `1 / (1 + exp(f − f* + a))` of the tunnelling flow: about
-/// `1/(1 + eᵃ)` at the level of the best minimum, exponentially small above it.
-pub(crate) fn subenergy_damping(f: f64, fbest: f64, a: f64) -> f64 {
-    1.0 / (1.0 + (f - fbest + a).exp())
-}
-
-/// The terminal repeller's speed `ρ ∛r` at distance `r` from the best minimiser, floored at
-/// `ρ · 10⁻³` so that the path leaves `x*` (the cube root is non-Lipschitz at 0: in exact
-/// arithmetic the path leaves in finite time).
-pub(crate) fn repeller_speed(rho: f64, r: f64) -> f64 {
-    rho * r.abs().cbrt().max(1e-3)
-}
-
-/// A deterministic xorshift stream of uniform numbers in `[0, 1)` from a seed.
-pub(crate) fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
-    let mut st = seed
-        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        .wrapping_add(0x2545_F491_4F6C_DD1D);
-    move || {
-        st ^= st << 13;
-        st ^= st >> 7;
-        st ^= st << 17;
-        (st >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// Checks TRUST's flow parameters (finite and > 0).
-pub(crate) fn check_flow(rho: f64, dt: f64, windings: f64) -> Result<()> {
-    for (name, v) in [("rho", rho), ("dt", dt), ("windings", windings)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name,
-                reason: format!("must be finite and > 0, got {v}"),
-            });
-        }
-    }
-    Ok(())
-}
-
 struct Objective<'a> {
     obj: &'a PlanarObject,
     o: TrustOptions,
@@ -136,7 +59,7 @@ impl Objective<'_> {
     fn violation(&self, x: &Vector2<f64>) -> f64 {
         let (p1, p2) = (self.obj.piece(0).eval(x.x), self.obj.piece(0).eval(x.y));
         let (n1, n2) = (self.obj.normal(0, x.x), self.obj.normal(0, x.y));
-        crate::force_closure::violation(&p1, &p2, &n1, &n2, self.o.mu)
+        crate::grasp::force_closure::violation(&p1, &p2, &n1, &n2, self.o.mu)
     }
 
     fn f(&self, x: &Vector2<f64>) -> f64 {
@@ -155,61 +78,32 @@ impl Objective<'_> {
         if self.o.maximize {
             -g
         } else {
-            // the penalty's gradient by central differences (it is only piecewise smooth)
-            let h = 1e-7;
-            let p = |y: Vector2<f64>| PENALTY * self.violation(&y).powi(2);
-            let dx = (p(x + Vector2::new(h, 0.0)) - p(x - Vector2::new(h, 0.0))) / (2.0 * h);
-            let dy = (p(x + Vector2::new(0.0, h)) - p(x - Vector2::new(0.0, h))) / (2.0 * h);
-            g + Vector2::new(dx, dy)
+            let p = |y: &Vector2<f64>| PENALTY * self.violation(y).powi(2);
+            g + penalty_gradient(x, p, |y, w| y + w)
         }
     }
 
     /// Backtracking descent to a local minimiser (Newton steps where the Hessian of E helps).
-    fn local_min(&self, mut x: Vector2<f64>) -> Vector2<f64> {
-        let mut fx = self.f(&x);
-        for _ in 0..500 {
-            let g = self.grad(&x);
-            if g.norm() < 1e-12 {
-                break;
+    fn local_min(&self, x: Vector2<f64>) -> Vector2<f64> {
+        let newton = |x: &Vector2<f64>, g: &Vector2<f64>| {
+            if !self.o.maximize {
+                return None;
             }
-            let mut dir = -g;
-            if self.o.maximize {
-                let h = -hessian_at(self.obj, 0, x.x, 0, x.y, self.o.kappa) / self.norm;
-                if let Some(c) = h.cholesky() {
-                    dir = -c.solve(&g);
-                }
-            }
-            let mut step = 1.0f64.min(0.5 / dir.norm().max(1e-300));
-            let mut moved = false;
-            while step > 1e-14 {
-                let y = x + dir * step;
-                let fy = self.f(&y);
-                if fy < fx - 1e-4 * step * g.dot(&-dir).max(0.0) {
-                    x = y;
-                    fx = fy;
-                    moved = true;
-                    break;
-                }
-                step *= 0.5;
-            }
-            if !moved {
-                break;
-            }
-        }
-        x
+            let h = -hessian_at(self.obj, 0, x.x, 0, x.y, self.o.kappa) / self.norm;
+            h.cholesky().map(|c| -c.solve(g))
+        };
+        descend(x, |x| self.f(x), |x| self.grad(x), newton, |x, w| x + w)
     }
 }
 
 /// Runs TRUST on a closed curve; see the module documentation.
 pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
-    check_kappa(o.kappa)?;
-    crate::error::check_mu(o.mu)?;
+    o.validate(false)?;
     if !obj.is_closed() {
         return Err(GraspError::InvalidObject(
             "TRUST runs on one closed curve".into(),
         ));
     }
-    check_flow(o.rho, o.dt, o.windings)?;
     let c = obj.piece(0);
     let n = c.n_segments() as f64;
     let s = obj.scale();
@@ -224,7 +118,8 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
         evals: std::cell::Cell::new(0),
     };
     // seeded start away from the diagonal
-    let mut rnd = unit_stream(o.seed);
+    let mut rng = Rng::new(o.seed);
+    let mut rnd = || rng.uniform();
     let u2 = rnd() * n;
     let x0 = Vector2::new(u2 + n * (0.25 + 0.5 * rnd()), u2);
     let mut best = ob.local_min(x0);

@@ -3,7 +3,7 @@
 //! converted at its boundary and nothing of parry leaks out.
 //!
 //! # What is measured
-//! Each finger ([`crate::gripper::FingerPose`]) is a tip (disc/ball, or box pad) and a body
+//! Each finger ([`crate::planning::gripper::FingerPose`]) is a tip (disc/ball, or box pad) and a body
 //! (a rectangle in 2-D, a cylinder in 3-D). For a finger *part* `S` and the tessellated object
 //! `T` (polygon or triangle mesh) the **clearance** is
 //!
@@ -32,9 +32,9 @@ use parry2d_f64 as p2;
 use parry3d_f64 as p3;
 
 use crate::error::{GraspError, Result};
-use crate::gripper::{FingerPose, Fingertip, Gripper};
-use crate::tessellation::{Polygon, TriangleMesh};
-use crate::wrench::{Contact2, Contact3};
+use crate::geometry::mesh::tessellation::{Polygon, TriangleMesh};
+use crate::planning::gripper::{FingerPose, Fingertip, Gripper};
+use crate::planning::wrench::{Contact2, Contact3};
 
 /// What stops a grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -393,7 +393,7 @@ impl Obstacle<3> for Obstacle3 {
 /// Places both fingers at the grasp and checks them against the object and each other.
 fn check_grasp<const D: usize, O: Obstacle<D>>(
     obs: &O,
-    contacts: &[crate::wrench::Contact<SVector<f64, D>>; 2],
+    contacts: &[crate::planning::wrench::Contact<SVector<f64, D>>; 2],
     gripper: &Gripper,
     tol: f64,
 ) -> Result<Interference> {
@@ -443,15 +443,4 @@ pub fn check_grasp_3d(
     tol: f64,
 ) -> Result<Interference> {
     check_grasp(obs, contacts, gripper, tol)
-}
-
-/// `SVector` helper for callers that hold contacts as slices.
-pub fn contact_from<const D: usize>(
-    point: &SVector<f64, D>,
-    normal: &SVector<f64, D>,
-) -> crate::wrench::Contact<SVector<f64, D>> {
-    crate::wrench::Contact {
-        point: *point,
-        normal: *normal,
-    }
 }

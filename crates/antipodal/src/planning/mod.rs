@@ -1,7 +1,25 @@
-//! From critical points to executable grasps: gripper, collision, wrench certificates, ranking.
+//! From critical points to executable grasps: the parallel-jaw gripper ([`gripper`]), the
+//! interference check against a tessellation ([`collision`]), force-closure certificates and
+//! wrench margins ([`wrench`]), ranking ([`ranking`]), and the pipelines on planar objects
+//! ([`planar`]) and surfaces ([`spatial`]).
 
-pub mod collision;
-pub mod gripper;
-pub mod ranking;
-pub mod spatial;
-pub mod wrench;
+pub(crate) mod collision;
+pub(crate) mod gripper;
+pub(crate) mod planar;
+pub(crate) mod ranking;
+pub(crate) mod spatial;
+pub(crate) mod wrench;
+
+pub use collision::{
+    check_grasp_2d, check_grasp_3d, Blocker, FingerClearance, Interference, Obstacle2, Obstacle3,
+};
+pub use gripper::{Approach, FingerPose, Fingertip, Gripper};
+pub use planar::{area_centroid, plan_grasps, plan_one, plan_result, PlanContext};
+pub use ranking::{rank, Criterion, PlannedGrasp, RankKey, RankOptions};
+pub use spatial::{
+    contacts_of, plan_grasps_3d, plan_one_3d, plan_result_3d, PlanContext3, VolumeCentroid,
+};
+pub use wrench::{
+    certify_2d, certify_soft_3d, grasp_matrix_2d, grasp_matrix_soft_3d, margin_2d, margin_soft_3d,
+    Certificate, Contact, Contact2, Contact3,
+};

@@ -1,31 +1,23 @@
-//! From critical points to a ranked list of executable grasps: find, check, certify, rank.
+//! Ranking planned grasps, 2-D or 3-D: the criteria, the options, the planned-grasp type and
+//! the order.
 //!
-//! # Stability (paper Sec. II-C)
-//! With compliant fingers that squeeze (a spring pulling the tips together, energy
-//! `E = ½ κ |d|²`), a squeezing grasp is stable when it is a local minimum of `E`; with fingers
-//! that push apart, an expanding grasp is stable when it is a local maximum (the paper's minimal
-//! and maximal grasps). Both say that `σE`, `σ = +1` squeezing and `−1` expanding, has a strict
-//! local minimum, so the **stability margin** is `λ_min(σ H)`, `H` the Hessian of `E`: positive
-//! exactly for the stable grasps, larger for stiffer ones.
-//!
-//! # Ranking
 //! Each critical point is planned ([`PlannedGrasp`]): its gripper opening, its interference
-//! ([`crate::collision`]), its clarabel certificate and margin ([`crate::wrench`]). A grasp is
-//! **feasible** when it is force closure (certificate), not excluded by the search options, within
-//! the jaws' opening and collision free. The order is by the user's keys ([`RankKey`]), after
-//! `feasible first` when [`RankOptions::feasible_first`] (default), ties broken by the critical
-//! point's index, so the order never depends on the number of threads.
-use nalgebra::{Matrix2, Vector2};
+//! ([`crate::planning::collision`]), its clarabel certificate and margin
+//! ([`crate::planning::wrench`]). A grasp is **feasible** when it is force closure
+//! (certificate), not excluded by the search options, within the jaws' opening and collision
+//! free. The order is by the user's keys ([`RankKey`]), after `feasible first` when
+//! [`RankOptions::feasible_first`] (default), ties broken by the critical point's index, so the
+//! order never depends on the number of threads.
+use nalgebra::SVector;
 use rayon::prelude::*;
 
-use crate::collision::{check_grasp_2d, Interference, Obstacle2};
 use crate::error::{GraspError, Result};
-use crate::force_closure::GraspSense;
-use crate::grasps2d::{find_grasps, with_threads, CriticalPoint, FindOptions, GraspResult, Kind};
-use crate::gripper::Gripper;
-use crate::planar::PlanarObject;
-use crate::tessellation::Tessellate;
-use crate::wrench::{certify_2d, margin_2d, Certificate, Contact2};
+use crate::grasp::critical::{is_stable, CriticalPointLike};
+use crate::planar::CriticalPoint;
+use crate::planning::collision::Interference;
+use crate::planning::gripper::Gripper;
+use crate::planning::wrench::Certificate;
+use crate::util::threads::with_threads;
 
 /// A ranking criterion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,9 +90,18 @@ impl RankKey {
     }
 }
 
-/// How to rank and filter planned grasps.
+/// How to rank and filter planned grasps on an object in `D` dimensions (2 or 3: the torque
+/// reference is a point of the object's space, so a planar one cannot reach a 3-D planner):
+///
+/// ```compile_fail
+/// use antipodal::planning::{PlanContext3, RankOptions};
+/// use antipodal::{Gripper, Superquadric};
+/// let q = Superquadric::new([1.0, 1.0, 1.0], [0.8, 0.8]).unwrap();
+/// let planar = RankOptions::<2> { origin: Some(nalgebra::Vector2::zeros()), ..Default::default() };
+/// let _ = PlanContext3::new(&q, &Gripper::round(0.0, 10.0, 0.1, 0.5), &planar);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct RankOptions {
+pub struct RankOptions<const D: usize = 2> {
     /// Sort keys, most significant first (default: margin).
     pub keys: Vec<RankKey>,
     /// Put feasible grasps before the others (default true).
@@ -113,13 +114,12 @@ pub struct RankOptions {
     pub filter_force_closure: bool,
     /// Torque scale `ℓ` of the margin; `None`: the object's size.
     pub torque_scale: Option<f64>,
-    /// Torque reference of the margin; `None`: the object's area centroid.
-    pub origin: Option<Vector2<f64>>,
-    /// Torque reference of a 3-D margin ([`crate::planning3d`]); `None`: the volume centroid.
-    pub origin_3d: Option<nalgebra::Vector3<f64>>,
+    /// Torque reference of the margin, in the object's space (`D = 2` or `3`); `None`: the
+    /// centroid of the area or volume the object bounds.
+    pub origin: Option<SVector<f64, D>>,
 }
 
-impl Default for RankOptions {
+impl<const D: usize> Default for RankOptions<D> {
     fn default() -> Self {
         Self {
             keys: vec![RankKey {
@@ -132,12 +132,11 @@ impl Default for RankOptions {
             filter_force_closure: false,
             torque_scale: None,
             origin: None,
-            origin_3d: None,
         }
     }
 }
 
-impl RankOptions {
+impl<const D: usize> RankOptions<D> {
     /// Options ranking by comma-separated keys, e.g. `"margin,-width"`.
     pub fn by(keys: &str) -> Result<Self> {
         let keys = keys
@@ -158,241 +157,89 @@ impl RankOptions {
     }
 }
 
-/// A critical point with everything a planner needs to execute it.
+/// A critical point (2-D [`crate::planar::CriticalPoint`] or 3-D
+/// [`crate::spatial::CriticalPoint3`]) with everything a planner needs to execute it.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PlannedGrasp {
-    /// Index of the critical point in [`GraspResult::critical_points`].
+pub struct PlannedGrasp<C = CriticalPoint> {
+    /// Index of the critical point in its search result's `critical_points`.
     pub index: usize,
     /// The critical point.
-    pub critical: CriticalPoint,
+    pub critical: C,
     /// Within the gripper's opening range.
     pub opening_ok: bool,
     /// The interference check.
     pub interference: Interference,
-    /// The clarabel force-closure certificate at the search's μ.
+    /// The clarabel force-closure certificate at the search's μ (and γ in 3-D).
     pub certificate: Certificate,
-    /// The exact wrench margin (0 when not force closure).
+    /// The exact wrench margin (0 when not force closure; module docs of
+    /// [`crate::planning::wrench`]).
     pub margin: f64,
-    /// `λ_min(σH)` (module docs); `NaN` when the sense is undefined.
+    /// `λ_min(σH)` ([`crate::grasp::critical::stability_margin`]); NaN without a Hessian or a
+    /// sense.
     pub stability: f64,
     /// Stable in the paper's sense: a squeezing local minimum or an expanding local maximum.
     pub stable: bool,
-    /// Force closure, not excluded, within the opening, collision free.
+    /// Force closure, not excluded by the search, within the opening, collision free.
     pub feasible: bool,
 }
 
-/// The stability margin `λ_min(σH)` of a critical point (module docs).
-pub fn stability_margin(hessian: &Matrix2<f64>, sense: Option<GraspSense>) -> f64 {
-    let s = match sense {
-        Some(GraspSense::Squeezing) => 1.0,
-        Some(GraspSense::Expanding) => -1.0,
-        None => return f64::NAN,
-    };
-    let h = hessian * s;
-    let h = (h + h.transpose()) * 0.5;
-    h.symmetric_eigenvalues().min()
-}
-
-/// The centroid of the region an object bounds, exact: `C = (∮ ½x² dy, −∮ ½y² dx) / A` by
-/// 5-point Gauss–Legendre per cubic segment (exact to degree 9; the integrands have degree 8),
-/// the closing chords of open pieces included.
-pub fn area_centroid(obj: &PlanarObject) -> Vector2<f64> {
-    const X: [f64; 5] = [
-        -0.906_179_845_938_664,
-        -0.538_469_310_105_683,
-        0.0,
-        0.538_469_310_105_683,
-        0.906_179_845_938_664,
-    ];
-    const W: [f64; 5] = [
-        0.236_926_885_056_189,
-        0.478_628_670_499_366,
-        0.568_888_888_888_889,
-        0.478_628_670_499_366,
-        0.236_926_885_056_189,
-    ];
-    let mut m = Vector2::zeros();
-    let mut add = |p: Vector2<f64>, d: Vector2<f64>, w: f64| {
-        m.x += w * 0.5 * p.x * p.x * d.y;
-        m.y -= w * 0.5 * p.y * p.y * d.x;
-    };
-    for c in obj.pieces() {
-        for s in c.segments() {
-            for k in 0..5 {
-                let t = 0.5 * (X[k] + 1.0);
-                add(s.eval(t), s.d1(t), 0.5 * W[k]);
-            }
+impl<C: CriticalPointLike> PlannedGrasp<C> {
+    /// The plan of critical point `index` from its checks: the opening against the gripper,
+    /// stability from the point's sense and type, feasibility from all of them (`excluded`: the
+    /// search's own filters rejected the point).
+    pub(crate) fn new(
+        index: usize,
+        critical: C,
+        checks: (Interference, Certificate, f64),
+        stability: f64,
+        excluded: bool,
+        gripper: &Gripper,
+    ) -> Self {
+        let (interference, certificate, margin) = checks;
+        let opening_ok = gripper.opening_ok(critical.width());
+        let stable = is_stable(critical.grasp(), critical.kind());
+        let feasible =
+            certificate.force_closure && !excluded && opening_ok && interference.collision_free;
+        Self {
+            index,
+            critical,
+            opening_ok,
+            interference,
+            certificate,
+            margin,
+            stability,
+            stable,
+            feasible,
         }
     }
-    if !obj.is_closed() {
-        let ends: Vec<_> = obj
-            .pieces()
-            .iter()
-            .map(|c| (c.eval(0.0), c.eval(c.domain().1)))
-            .collect();
-        for k in 0..ends.len() {
-            let a = ends[k].1;
-            let b = ends[(k + 1) % ends.len()].0;
-            for j in 0..5 {
-                let t = 0.5 * (X[j] + 1.0);
-                add(a + (b - a) * t, b - a, 0.5 * W[j]);
-            }
-        }
-    }
-    m / obj.signed_area()
-}
 
-/// Everything the planner needs of an object, built once and shared by the workers.
-#[derive(Debug, Clone)]
-pub struct PlanContext {
-    /// The tessellated object.
-    pub obstacle: Obstacle2,
-    /// The tolerated penetration.
-    pub tolerance: f64,
-    /// `ℓ` of the margin.
-    pub torque_scale: f64,
-    /// The torque reference.
-    pub origin: Vector2<f64>,
-}
-
-impl PlanContext {
-    /// Tessellates `obj` to a quarter of the gripper's tolerance.
-    pub fn new(obj: &PlanarObject, gripper: &Gripper, rank: &RankOptions) -> Result<Self> {
-        gripper.validate()?;
-        let tolerance = gripper.tolerance_for(obj.scale());
-        let poly = obj.tessellate(0.25 * tolerance)?;
-        let torque_scale = rank.torque_scale.unwrap_or(obj.scale());
-        if !(torque_scale.is_finite() && torque_scale > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name: "torque_scale",
-                reason: format!("must be finite and > 0, got {torque_scale}"),
-            });
-        }
-        let origin = rank.origin.unwrap_or_else(|| area_centroid(obj));
-        if !(origin.x.is_finite() && origin.y.is_finite()) {
-            return Err(GraspError::InvalidOption {
-                name: "origin",
-                reason: "the torque reference point has a non-finite coordinate".into(),
-            });
-        }
-        Ok(Self {
-            obstacle: Obstacle2::new(&poly)?,
-            tolerance,
-            torque_scale,
-            origin,
-        })
-    }
-}
-
-/// Plans one critical point: opening, interference, certificate, margin, stability.
-pub fn plan_one(
-    ctx: &PlanContext,
-    index: usize,
-    c: &CriticalPoint,
-    mu: f64,
-    gripper: &Gripper,
-) -> Result<PlannedGrasp> {
-    let contacts = [
-        Contact2 {
-            point: c.points[0],
-            normal: c.normals[0],
-        },
-        Contact2 {
-            point: c.points[1],
-            normal: c.normals[1],
-        },
-    ];
-    let interference = check_grasp_2d(&ctx.obstacle, &contacts, gripper, ctx.tolerance)?;
-    let certificate = certify_2d(&contacts, mu, ctx.torque_scale)?;
-    let margin = margin_2d(&contacts, mu, ctx.torque_scale, &ctx.origin)?;
-    let opening_ok = gripper.opening_ok(c.width);
-    let stability = stability_margin(&c.hessian, c.grasp);
-    let stable = matches!(
-        (c.grasp, c.kind),
-        (Some(GraspSense::Squeezing), Kind::Min) | (Some(GraspSense::Expanding), Kind::Max)
-    );
-    let feasible =
-        certificate.force_closure && !c.excluded && opening_ok && interference.collision_free;
-    Ok(PlannedGrasp {
-        index,
-        critical: c.clone(),
-        opening_ok,
-        interference,
-        certificate,
-        margin,
-        stability,
-        stable,
-        feasible,
-    })
-}
-
-/// What [`rank`] needs of a planned grasp, 2-D or 3-D: its criteria, its verdicts and the
-/// critical point's index (the final tie-break).
-pub trait Rankable {
     /// The value of a criterion (NaN when undefined).
-    fn key_value(&self, c: Criterion) -> f64;
-    /// Feasible (force closure, within the opening, collision free, not excluded).
-    fn is_feasible(&self) -> bool;
-    /// Within the jaws' opening.
-    fn within_opening(&self) -> bool;
-    /// Collision free.
-    fn is_collision_free(&self) -> bool;
-    /// Certified force closure.
-    fn is_force_closure(&self) -> bool;
-    /// The critical point's index.
-    fn index(&self) -> usize;
-}
-
-/// Implements [`Rankable`] for a planned-grasp type with the fields of [`PlannedGrasp`]
-/// (`margin`, `stability`, `feasible`, `opening_ok`, `index`, `interference`, `certificate`, and a
-/// `critical` point with `min_friction`, `width`, `energy`): the 2-D and 3-D plans share it.
-macro_rules! impl_rankable {
-    ($planned:ty) => {
-        impl $crate::ranking::Rankable for $planned {
-            fn key_value(&self, c: $crate::ranking::Criterion) -> f64 {
-                use $crate::ranking::Criterion;
-                match c {
-                    Criterion::Margin => self.margin,
-                    Criterion::MinFriction => self.critical.min_friction,
-                    Criterion::Width => self.critical.width,
-                    Criterion::Energy => self.critical.energy,
-                    Criterion::Stability => self.stability,
-                    Criterion::Clearance => self.interference.clearance,
-                }
-            }
-            fn is_feasible(&self) -> bool {
-                self.feasible
-            }
-            fn within_opening(&self) -> bool {
-                self.opening_ok
-            }
-            fn is_collision_free(&self) -> bool {
-                self.interference.collision_free
-            }
-            fn is_force_closure(&self) -> bool {
-                self.certificate.force_closure
-            }
-            fn index(&self) -> usize {
-                self.index
-            }
+    pub fn key_value(&self, c: Criterion) -> f64 {
+        match c {
+            Criterion::Margin => self.margin,
+            Criterion::MinFriction => self.critical.min_friction(),
+            Criterion::Width => self.critical.width(),
+            Criterion::Energy => self.critical.energy(),
+            Criterion::Stability => self.stability,
+            Criterion::Clearance => self.interference.clearance,
         }
-    };
+    }
 }
-pub(crate) use impl_rankable;
-
-impl_rankable!(PlannedGrasp);
 
 /// Sorts and filters planned grasps (module docs). NaN keys go last.
-pub fn rank<G: Rankable>(mut grasps: Vec<G>, opts: &RankOptions) -> Vec<G> {
+pub fn rank<C: CriticalPointLike, const D: usize>(
+    mut grasps: Vec<PlannedGrasp<C>>,
+    opts: &RankOptions<D>,
+) -> Vec<PlannedGrasp<C>> {
     grasps.retain(|g| {
-        (g.within_opening() || !opts.filter_opening)
-            && (g.is_collision_free() || !opts.filter_interference)
-            && (g.is_force_closure() || !opts.filter_force_closure)
+        (g.opening_ok || !opts.filter_opening)
+            && (g.interference.collision_free || !opts.filter_interference)
+            && (g.certificate.force_closure || !opts.filter_force_closure)
     });
     grasps.sort_by(|a, b| {
         use std::cmp::Ordering;
-        if opts.feasible_first && a.is_feasible() != b.is_feasible() {
-            return b.is_feasible().cmp(&a.is_feasible());
+        if opts.feasible_first && a.feasible != b.feasible {
+            return b.feasible.cmp(&a.feasible);
         }
         for k in &opts.keys {
             let (x, y) = (a.key_value(k.criterion), b.key_value(k.criterion));
@@ -413,43 +260,30 @@ pub fn rank<G: Rankable>(mut grasps: Vec<G>, opts: &RankOptions) -> Vec<G> {
                 return o;
             }
         }
-        a.index().cmp(&b.index())
+        a.index.cmp(&b.index)
     });
     grasps
 }
 
-/// Plans every critical point of an existing search result, in parallel (rayon, on
-/// `threads` workers or the global pool), and ranks them.
-pub fn plan_result(
-    obj: &PlanarObject,
-    res: &GraspResult,
-    mu: f64,
-    gripper: &Gripper,
-    opts: &RankOptions,
+/// Plans every point in parallel (rayon, on `threads` workers or the global pool) with
+/// `plan(index, point)`, and ranks the plans.
+pub(crate) fn plan_and_rank<C, const D: usize>(
+    points: &[C],
+    opts: &RankOptions<D>,
     threads: Option<usize>,
-) -> Result<Vec<PlannedGrasp>> {
-    crate::error::check_mu(mu)?;
-    let ctx = PlanContext::new(obj, gripper, opts)?;
+    plan: impl Fn(usize, &C) -> Result<PlannedGrasp<C>> + Sync,
+) -> Result<Vec<PlannedGrasp<C>>>
+where
+    C: CriticalPointLike + Sync + Send,
+{
     let (planned, _) = with_threads(threads, || {
-        res.critical_points
+        points
             .par_iter()
             .enumerate()
-            .map(|(i, c)| plan_one(&ctx, i, c, mu, gripper))
+            .map(|(i, c)| plan(i, c))
             .collect::<Result<Vec<_>>>()
     })?;
     Ok(rank(planned?, opts))
-}
-
-/// The pipeline: find every critical point ([`find_grasps`]), check, certify and rank them.
-pub fn plan_grasps(
-    obj: &PlanarObject,
-    find: &FindOptions,
-    gripper: &Gripper,
-    opts: &RankOptions,
-) -> Result<Vec<PlannedGrasp>> {
-    gripper.validate()?;
-    let res = find_grasps(obj, find)?;
-    plan_result(obj, &res, find.mu, gripper, opts, find.threads)
 }
 
 #[cfg(test)]
@@ -462,30 +296,13 @@ mod tests {
         assert_eq!(k.criterion, Criterion::Width);
         assert!(k.reverse);
         assert!(matches!(
-            RankOptions::by("margin,bogus"),
+            RankOptions::<2>::by("margin,bogus"),
             Err(GraspError::InvalidOption { name: "rank", reason }) if reason.contains("bogus")
         ));
-        assert!(RankOptions::by(" , ").is_err());
-        assert_eq!(RankOptions::by("stability,energy").unwrap().keys.len(), 2);
-    }
-
-    #[test]
-    fn stability_sign() {
-        let h = Matrix2::new(2.0, 0.0, 0.0, 1.0);
-        assert_eq!(stability_margin(&h, Some(GraspSense::Squeezing)), 1.0);
-        assert_eq!(stability_margin(&h, Some(GraspSense::Expanding)), -2.0);
-        assert!(stability_margin(&h, None).is_nan());
-    }
-
-    #[test]
-    fn centroid_of_a_shifted_ellipse() {
-        let pts: Vec<_> = (0..12)
-            .map(|k| {
-                let th = 2.0 * std::f64::consts::PI * k as f64 / 12.0;
-                Vector2::new(3.0 + 2.0 * th.cos(), -1.0 + th.sin())
-            })
-            .collect();
-        let c = area_centroid(&PlanarObject::closed(pts).unwrap());
-        assert!((c - Vector2::new(3.0, -1.0)).norm() < 1e-12, "{c}");
+        assert!(RankOptions::<2>::by(" , ").is_err());
+        assert_eq!(
+            RankOptions::<2>::by("stability,energy").unwrap().keys.len(),
+            2
+        );
     }
 }

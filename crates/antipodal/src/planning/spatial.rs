@@ -1,12 +1,13 @@
-//! Executable grasps on 3-D objects (issue 5 for spherical products and superquadrics): find
+//! The spatial pipeline, for spherical products and superquadrics: find
 //! every critical pair ([`find_grasps_3d`]), place the gripper's fingers, check them against a
-//! tessellation with a proven error bound ([`crate::collision::check_grasp_3d`]), certify soft-
-//! finger force closure and compute the wrench margin ([`crate::wrench::certify_soft_3d`],
-//! [`crate::wrench::margin_soft_3d`]), and rank with the criteria of [`crate::ranking`].
+//! tessellation with a proven error bound ([`crate::planning::collision::check_grasp_3d`]), certify soft-
+//! finger force closure and compute the wrench margin ([`crate::planning::wrench::certify_soft_3d`],
+//! [`crate::planning::wrench::margin_soft_3d`]), and rank with the criteria of
+//! [`crate::planning::ranking`].
 //!
 //! # Torque reference and scale
 //! The margin's torques are taken about the solid's **volume centroid** `o`
-//! ([`VolumeCentroid`]) unless [`RankOptions::origin_3d`] is given, and divided by the torque
+//! ([`VolumeCentroid`]) unless [`RankOptions::origin`] is given, and divided by the torque
 //! scale `ℓ`: [`RankOptions::torque_scale`], or by default the object's radius about `o`,
 //! `ℓ = max_v |v − o|` over the mesh vertices (which lie on the surface), so that a scaled torque
 //! is the force that would produce it at the object's farthest point.
@@ -21,24 +22,22 @@
 //!
 //! # Feasibility and order
 //! A grasp is feasible when the clarabel certificate says force closure, its width is within the
-//! jaws' opening and the fingers are collision free. [`rank`] orders them (feasible first, then
+//! jaws' opening and the fingers are collision free. [`crate::planning::ranking::rank`] orders them (feasible first, then
 //! the keys, ties by the critical point's index), so the output never depends on the number of
 //! threads.
-use nalgebra::{Matrix4, Vector3};
-use rayon::prelude::*;
+use nalgebra::Vector3;
 
-use crate::collision::{check_grasp_3d, Interference, Obstacle3};
 use crate::error::{check_gamma, check_mu, GraspError, Result};
-use crate::force_closure::GraspSense;
-use crate::grasps2d::{with_threads, Kind};
-use crate::grasps3d::{find_grasps_3d, CriticalPoint3, FindOptions3, GraspResult3};
-use crate::gripper::Gripper;
-use crate::ranking::{rank, RankOptions};
-use crate::spherical_product::SphericalProduct;
-use crate::superquadric::Superquadric;
-use crate::surface::Surface;
-use crate::tessellation::{Tessellate, TriangleMesh};
-use crate::wrench::{certify_soft_3d, margin_soft_3d, Certificate, Contact3};
+use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
+use crate::geometry::spherical_product::SphericalProduct;
+use crate::geometry::superquadric::Superquadric;
+use crate::grasp::critical::stability_margin;
+use crate::planning::collision::{check_grasp_3d, Obstacle3};
+use crate::planning::gripper::Gripper;
+use crate::planning::ranking::{plan_and_rank, PlannedGrasp, RankOptions};
+use crate::planning::wrench::{certify_soft_3d, margin_soft_3d, Contact3};
+use crate::spatial::solver::find_grasps_3d;
+use crate::spatial::{CriticalPoint3, FindOptions3, GraspResult3, Searchable};
 
 /// 6-point Gauss–Legendre on `[0, 1]`: exact for polynomials of degree ≤ 11.
 const GAUSS6: [(f64, f64); 6] = [
@@ -96,47 +95,6 @@ impl VolumeCentroid for Superquadric {
     }
 }
 
-/// A 3-D critical pair with everything a planner needs to execute it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannedGrasp3 {
-    /// Index of the critical point in [`GraspResult3::critical_points`].
-    pub index: usize,
-    /// The critical point.
-    pub critical: CriticalPoint3,
-    /// Within the gripper's opening range.
-    pub opening_ok: bool,
-    /// The interference check.
-    pub interference: Interference,
-    /// The soft-finger certificate at the search's μ and γ.
-    pub certificate: Certificate,
-    /// The cross-polytope wrench margin (0 when not force closure; module docs of
-    /// [`crate::wrench`]).
-    pub margin: f64,
-    /// `λ_min(σH)` (module docs); NaN without Hessian or sense.
-    pub stability: f64,
-    /// A squeezing local minimum or an expanding local maximum.
-    pub stable: bool,
-    /// Force closure, within the opening, collision free.
-    pub feasible: bool,
-}
-
-crate::ranking::impl_rankable!(PlannedGrasp3);
-
-/// The stability margin `λ_min(σH)` of a 3-D critical pair (module docs).
-pub fn stability_margin_3d(hessian: Option<&Matrix4<f64>>, sense: Option<GraspSense>) -> f64 {
-    let s = match sense {
-        Some(GraspSense::Squeezing) => 1.0,
-        Some(GraspSense::Expanding) => -1.0,
-        None => return f64::NAN,
-    };
-    let Some(h) = hessian else {
-        return f64::NAN;
-    };
-    let h = h * s;
-    let h = (h + h.transpose()) * 0.5;
-    h.symmetric_eigenvalues().min()
-}
-
 /// Everything the 3-D planner needs of an object, built once and shared by the workers.
 #[derive(Debug, Clone)]
 pub struct PlanContext3 {
@@ -156,24 +114,17 @@ pub struct PlanContext3 {
 
 impl PlanContext3 {
     /// Tessellates `obj` to a quarter of the gripper's tolerance (module docs for `o`, `ℓ`).
-    pub fn new<S>(obj: &S, gripper: &Gripper, opts: &RankOptions) -> Result<Self>
+    pub fn new<S>(obj: &S, gripper: &Gripper, opts: &RankOptions<3>) -> Result<Self>
     where
-        S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+        S: Searchable + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
     {
         gripper.validate()?;
-        if opts.origin.is_some() {
-            return Err(GraspError::InvalidOption {
-                name: "origin",
-                reason: "a planar torque reference was given for a 3-D object: use origin_3d"
-                    .into(),
-            });
-        }
         let tolerance = gripper.tolerance_for(obj.scale());
         let mesh = obj.tessellate(0.25 * tolerance)?;
-        let origin = opts.origin_3d.unwrap_or_else(|| obj.volume_centroid());
+        let origin = opts.origin.unwrap_or_else(|| obj.volume_centroid());
         if !origin.iter().all(|v| v.is_finite()) {
             return Err(GraspError::InvalidOption {
-                name: "origin_3d",
+                name: "origin",
                 reason: "the torque reference point has a non-finite coordinate".into(),
             });
         }
@@ -216,29 +167,22 @@ pub fn plan_one_3d(
     mu: f64,
     gamma: f64,
     gripper: &Gripper,
-) -> Result<PlannedGrasp3> {
+) -> Result<PlannedGrasp<CriticalPoint3>> {
     let contacts = contacts_of(c);
-    let interference = check_grasp_3d(&ctx.obstacle, &contacts, gripper, ctx.tolerance)?;
-    let certificate = certify_soft_3d(&contacts, mu, gamma, ctx.torque_scale)?;
-    let margin = margin_soft_3d(&contacts, mu, gamma, ctx.torque_scale, &ctx.origin)?;
-    let opening_ok = gripper.opening_ok(c.width);
-    let stability = stability_margin_3d(c.hessian.as_ref(), c.grasp);
-    let stable = matches!(
-        (c.grasp, c.kind),
-        (Some(GraspSense::Squeezing), Kind::Min) | (Some(GraspSense::Expanding), Kind::Max)
+    let checks = (
+        check_grasp_3d(&ctx.obstacle, &contacts, gripper, ctx.tolerance)?,
+        certify_soft_3d(&contacts, mu, gamma, ctx.torque_scale)?,
+        margin_soft_3d(&contacts, mu, gamma, ctx.torque_scale, &ctx.origin)?,
     );
-    let feasible = certificate.force_closure && opening_ok && interference.collision_free;
-    Ok(PlannedGrasp3 {
+    let stability = stability_margin(c.hessian.as_ref(), c.grasp);
+    Ok(PlannedGrasp::new(
         index,
-        critical: c.clone(),
-        opening_ok,
-        interference,
-        certificate,
-        margin,
+        c.clone(),
+        checks,
         stability,
-        stable,
-        feasible,
-    })
+        false,
+        gripper,
+    ))
 }
 
 /// Plans every critical pair of an existing 3-D search result in parallel (rayon, on `threads`
@@ -250,35 +194,31 @@ pub fn plan_result_3d<S>(
     mu: f64,
     gamma: f64,
     gripper: &Gripper,
-    opts: &RankOptions,
+    opts: &RankOptions<3>,
     threads: Option<usize>,
-) -> Result<(Vec<PlannedGrasp3>, PlanContext3)>
+) -> Result<(Vec<PlannedGrasp<CriticalPoint3>>, PlanContext3)>
 where
-    S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+    S: Searchable + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
 {
     check_mu(mu)?;
     check_gamma(gamma)?;
     let ctx = PlanContext3::new(obj, gripper, opts)?;
-    let (planned, _) = with_threads(threads, || {
-        res.critical_points
-            .par_iter()
-            .enumerate()
-            .map(|(i, c)| plan_one_3d(&ctx, i, c, mu, gamma, gripper))
-            .collect::<Result<Vec<_>>>()
+    let planned = plan_and_rank(&res.critical_points, opts, threads, |i, c| {
+        plan_one_3d(&ctx, i, c, mu, gamma, gripper)
     })?;
-    Ok((rank(planned?, opts), ctx))
+    Ok((planned, ctx))
 }
 
-/// The pipeline on a 3-D object: find every critical pair (the 3-D multistart), check, certify
+/// The pipeline on a 3-D object: find every critical pair ([`find_grasps_3d`]), check, certify
 /// and rank them.
 pub fn plan_grasps_3d<S>(
     obj: &S,
     find: &FindOptions3,
     gripper: &Gripper,
-    opts: &RankOptions,
-) -> Result<Vec<PlannedGrasp3>>
+    opts: &RankOptions<3>,
+) -> Result<Vec<PlannedGrasp<CriticalPoint3>>>
 where
-    S: Surface + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+    S: Searchable + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
 {
     gripper.validate()?;
     let res = find_grasps_3d(obj, find)?;

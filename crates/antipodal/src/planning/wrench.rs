@@ -30,7 +30,7 @@
 //! does not scale with `γ`) solved with clarabel; force closure ⟺ `s* > 0` and `rank G` full (3 or 6). For two fingers
 //! the internal forces of a point-contact grasp are `f_1 = −f_2 = λ d̂` along the chord
 //! `d = x_1 − x_2`, so `s* > 0` ⟺ the chord lies strictly inside both cones: this is exactly
-//! the core's chord-in-cones test (eqs. 7–10, [`crate::force_closure`]) in either sense.
+//! the core's chord-in-cones test (eqs. 7–10, [`crate::grasp::force_closure`]) in either sense.
 //!
 //! Soft fingers are different, and the difference is real, not numerical. The internal forces
 //! are `f_1 = −f_2 = f` with torsions `τ_1, τ_2` such that `d × f + τ_1 n_1 + τ_2 n_2 = 0`: when
@@ -549,34 +549,34 @@ fn cone_edge_wrenches(
         .collect()
 }
 
-/// The largest ball radius `r*` of a planar grasp by brute force over `k²` directions on the
-/// unit sphere of wrench space: an upper bound of [`margin_2d`] that converges to it, for
-/// tests.
-pub fn margin_2d_sampled(
-    c: &[Contact2; 2],
-    mu: f64,
-    torque_scale: f64,
-    origin: &Vector2<f64>,
-    k: usize,
-) -> f64 {
-    let w = cone_edge_wrenches(c, mu, torque_scale, origin);
-    let mut best = f64::INFINITY;
-    for i in 0..k {
-        let z = -1.0 + 2.0 * (i as f64 + 0.5) / k as f64;
-        for j in 0..2 * k {
-            let ph = std::f64::consts::PI * j as f64 / k as f64;
-            let s = (1.0 - z * z).sqrt();
-            let u = Vector3::new(s * ph.cos(), s * ph.sin(), z);
-            let h: f64 = w.iter().map(|[a, b]| u.dot(a).max(u.dot(b)).max(0.0)).sum();
-            best = best.min(h);
-        }
-    }
-    best
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The largest ball radius `r*` of a planar grasp by brute force over `k²` directions on the
+    /// unit sphere of wrench space: an upper bound of [`margin_2d`] that converges to it, for
+    /// tests.
+    fn margin_2d_sampled(
+        c: &[Contact2; 2],
+        mu: f64,
+        torque_scale: f64,
+        origin: &Vector2<f64>,
+        k: usize,
+    ) -> f64 {
+        let w = cone_edge_wrenches(c, mu, torque_scale, origin);
+        let mut best = f64::INFINITY;
+        for i in 0..k {
+            let z = -1.0 + 2.0 * (i as f64 + 0.5) / k as f64;
+            for j in 0..2 * k {
+                let ph = std::f64::consts::PI * j as f64 / k as f64;
+                let s = (1.0 - z * z).sqrt();
+                let u = Vector3::new(s * ph.cos(), s * ph.sin(), z);
+                let h: f64 = w.iter().map(|[a, b]| u.dot(a).max(u.dot(b)).max(0.0)).sum();
+                best = best.min(h);
+            }
+        }
+        best
+    }
 
     fn c2(x: f64, y: f64, nx: f64, ny: f64) -> Contact2 {
         let n = Vector2::new(nx, ny).normalize();

@@ -1,14 +1,14 @@
 //! TRUST (subenergy tunnelling with a terminal repeller, the paper's ref. [4]) on a closed
 //! surface: the global maximum of E, or its minimum inside the force-closure region, over the
 //! contact space `S² × S²` seen through the [`Surface`] charts (so the path crosses the poles).
-//! This is the 3-D counterpart of [`crate::trust`]; the subenergy factor, the repeller speed,
+//! This is the 3-D counterpart of [`crate::planar::trust`]; the subenergy factor, the repeller speed,
 //! the seeded stream and the force-closure penalty are shared with it.
 //!
 //! **Objective.** `f = −E/(κ s²)` for the maximal grasp, `f = E/(κ s²) + P v²` for the minimal
-//! one, `v` the violation of the soft-finger cone test at μ ([`crate::force_closure::violation`];
+//! one, `v` the violation of the soft-finger cone test at μ ([`crate::grasp::force_closure::violation`];
 //! zero inside F, so the minima of E inside F are unchanged). Derivatives are taken in the
 //! chart coordinates `w = (a1, b1, a2, b2)` of the two contacts: `∂E/∂w1 = κ J1ᵀ d`,
-//! `∂E/∂w2 = −κ J2ᵀ d` (the generic [`crate::energy`] with D = 3, P = 2); the penalty's gradient
+//! `∂E/∂w2 = −κ J2ᵀ d` (the generic [`crate::grasp::energy`] with D = 3, P = 2); the penalty's gradient
 //! by central differences (it is only piecewise smooth).
 //!
 //! **Flow.** With the best local minimiser `x*` and `f* = f(x*)`, each finger moves by
@@ -32,58 +32,20 @@
 
 use nalgebra::{Matrix3x2, Vector3, Vector4};
 
-use crate::error::{check_gamma, check_kappa, check_mu, GraspError, Result};
-use crate::grasps3d::{canonical, newton3};
-use crate::surface::{pair_derivatives, pair_gradient, Loc, Surface};
-use crate::trust::{check_flow, repeller_speed, subenergy_damping, unit_stream, PENALTY};
-
-/// Options of [`trust_3d`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrustOptions3 {
-    /// Spring constant κ.
-    pub kappa: f64,
-    /// Search the maximal grasp (true) or the minimal one inside F (false).
-    pub maximize: bool,
-    /// Friction coefficient of the force-closure constraint of the minimal grasp.
-    pub mu: f64,
-    /// Torsional friction γ (must be > 0 for the minimal grasp).
-    pub gamma: f64,
-    /// Seed of the starting point.
-    pub seed: u64,
-    /// Largest number of tunnelling phases (local descents after the first).
-    pub max_tunnels: usize,
-    /// Repeller strength ρ.
-    pub rho: f64,
-    /// Subenergy shift a.
-    pub a: f64,
-    /// Euler step of the tunnelling flow.
-    pub dt: f64,
-    /// Number of turns of the sweep.
-    pub windings: f64,
-}
-
-impl Default for TrustOptions3 {
-    fn default() -> Self {
-        Self {
-            kappa: 1.0,
-            maximize: true,
-            mu: 0.3,
-            gamma: 0.1,
-            seed: 0,
-            max_tunnels: 200,
-            rho: 8.0,
-            a: 2.0,
-            dt: 0.01,
-            windings: 6.0,
-        }
-    }
-}
+use crate::error::Result;
+use crate::geometry::surface::{pair_derivatives, pair_gradient, Loc, Surface};
+use crate::grasp::trust::{
+    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, PENALTY,
+};
+use crate::spatial::classify::canonical;
+use crate::spatial::solver::newton3;
+use crate::util::rng::Rng;
 
 /// The outcome of [`trust_3d`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrustResult3 {
     /// The user-facing parameters `(p1, q1, p2, q2)` (as in
-    /// [`crate::grasps3d::CriticalPoint3::params`]), finger 1 nearer the north pole.
+    /// [`crate::spatial::solver::CriticalPoint3::params`]), finger 1 nearer the north pole.
     pub params: [f64; 4],
     /// The contacts in the surface's charts.
     pub locs: [Loc; 2],
@@ -103,7 +65,7 @@ type Conf = [Loc; 2];
 
 struct Objective<'a, S: Surface + ?Sized> {
     s: &'a S,
-    o: TrustOptions3,
+    o: TrustOptions,
     norm: f64,
     evals: std::cell::Cell<usize>,
 }
@@ -121,7 +83,7 @@ impl<S: Surface + ?Sized> Objective<'_, S> {
     fn violation(&self, x: &Conf) -> f64 {
         let (p1, p2) = (self.s.jet(&x[0]).x, self.s.jet(&x[1]).x);
         let (n1, n2) = (self.s.normal(&x[0]), self.s.normal(&x[1]));
-        crate::force_closure::violation(&p1, &p2, &n1, &n2, self.o.mu)
+        crate::grasp::force_closure::violation(&p1, &p2, &n1, &n2, self.o.mu)
     }
 
     fn penalty(&self, x: &Conf) -> f64 {
@@ -131,7 +93,7 @@ impl<S: Surface + ?Sized> Objective<'_, S> {
     fn f(&self, x: &Conf) -> f64 {
         self.evals.set(self.evals.get() + 1);
         let (a, b) = (self.s.jet(&x[0]), self.s.jet(&x[1]));
-        let e = crate::energy::energy(&a, &b, self.o.kappa) / self.norm;
+        let e = crate::grasp::energy::energy(&a, &b, self.o.kappa) / self.norm;
         if self.o.maximize {
             -e
         } else {
@@ -145,53 +107,27 @@ impl<S: Surface + ?Sized> Objective<'_, S> {
         if self.o.maximize {
             return -g;
         }
-        let h = 1e-7;
-        let mut gp = g;
-        for k in 0..4 {
-            let mut e = Vector4::zeros();
-            e[k] = h;
-            gp[k] +=
-                (self.penalty(&self.moved(x, &e)) - self.penalty(&self.moved(x, &-e))) / (2.0 * h);
-        }
-        gp
+        g + penalty_gradient(x, |y| self.penalty(y), |y, w| self.moved(y, w))
     }
 
     /// Backtracking descent to a local minimiser of f (Newton steps where the Hessian of ±E is
     /// positive definite and the penalty is inactive).
-    fn local_min(&self, mut x: Conf) -> Conf {
-        let mut fx = self.f(&x);
-        for _ in 0..500 {
-            let g = self.grad(&x);
-            if g.norm() < 1e-12 {
-                break;
+    fn local_min(&self, x: Conf) -> Conf {
+        let newton = |x: &Conf, g: &Vector4<f64>| {
+            if !(self.o.maximize || self.violation(x) == 0.0) {
+                return None;
             }
-            let mut dir = -g;
-            if self.o.maximize || self.violation(&x) == 0.0 {
-                let (_, _, h) =
-                    pair_derivatives(&self.s.jet(&x[0]), &self.s.jet(&x[1]), self.o.kappa);
-                let h = if self.o.maximize { -h } else { h } / self.norm;
-                if let Some(c) = h.cholesky() {
-                    dir = -c.solve(&g);
-                }
-            }
-            let mut step = 1.0f64.min(0.5 / dir.norm().max(1e-300));
-            let mut moved = false;
-            while step > 1e-14 {
-                let y = self.moved(&x, &(dir * step));
-                let fy = self.f(&y);
-                if fy < fx - 1e-4 * step * g.dot(&-dir).max(0.0) {
-                    x = y;
-                    fx = fy;
-                    moved = true;
-                    break;
-                }
-                step *= 0.5;
-            }
-            if !moved {
-                break;
-            }
-        }
-        x
+            let (_, _, h) = pair_derivatives(&self.s.jet(&x[0]), &self.s.jet(&x[1]), self.o.kappa);
+            let h = if self.o.maximize { -h } else { h } / self.norm;
+            h.cholesky().map(|c| -c.solve(g))
+        };
+        descend(
+            x,
+            |x| self.f(x),
+            |x| self.grad(x),
+            newton,
+            |x, w| self.moved(x, w),
+        )
     }
 }
 
@@ -241,19 +177,8 @@ fn chart_push(
 }
 
 /// Runs TRUST on a sphere-like surface; see the module documentation.
-pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions3) -> Result<TrustResult3> {
-    check_kappa(o.kappa)?;
-    check_mu(o.mu)?;
-    check_gamma(o.gamma)?;
-    check_flow(o.rho, o.dt, o.windings)?;
-    if !o.maximize && o.gamma == 0.0 {
-        return Err(GraspError::InvalidOption {
-            name: "gamma",
-            reason: "the minimal grasp is searched inside the force-closure region, which is \
-                     empty for hard fingers (gamma = 0) in 3-D"
-                .into(),
-        });
-    }
+pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions) -> Result<TrustResult3> {
+    o.validate(true)?;
     let scale = s.scale();
     let ob = Objective {
         s,
@@ -261,7 +186,8 @@ pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions3) -> Result<TrustRe
         norm: o.kappa * scale * scale,
         evals: std::cell::Cell::new(0),
     };
-    let mut rnd = unit_stream(o.seed);
+    let mut rng = Rng::new(o.seed);
+    let mut rnd = || rng.uniform();
     let np = s.n_patches();
     let pick = |r: f64| ((r * np as f64) as usize).min(np - 1);
     let (p, q) = (pick(rnd()), pick(rnd()));
@@ -330,12 +256,12 @@ pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions3) -> Result<TrustRe
         params: params(&best),
         locs: best,
         points: [j1.x, j2.x],
-        energy: crate::energy::energy(&j1, &j2, o.kappa),
+        energy: crate::grasp::energy::energy(&j1, &j2, o.kappa),
         visited: visited
             .into_iter()
             .map(|(v, _)| {
                 let v = canonical(s, v);
-                let e = crate::energy::energy(&s.jet(&v[0]), &s.jet(&v[1]), o.kappa);
+                let e = crate::grasp::energy::energy(&s.jet(&v[0]), &s.jet(&v[1]), o.kappa);
                 (params(&v), e)
             })
             .collect(),

@@ -1,7 +1,9 @@
 #![allow(dead_code, unused_imports)]
-use antipodal::planar::PlanarObject;
+use antipodal::geometry::PlanarObject;
 
-pub use antipodal::examples::{ellipse, paper_example1 as example1_points, random_star as star};
+pub use antipodal::geometry::examples::{
+    ellipse, paper_example1 as example1_points, random_star as star,
+};
 
 pub fn example1() -> PlanarObject {
     PlanarObject::closed(example1_points()).unwrap()

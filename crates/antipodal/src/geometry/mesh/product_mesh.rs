@@ -1,5 +1,5 @@
 //! A closed, outward-oriented triangle mesh of a spherical product with a proven Hausdorff
-//! bound (the interference check of [`crate::collision`] widens its verdicts by it).
+//! bound (the interference check of [`crate::planning::collision`] widens its verdicts by it).
 //!
 //! # The patches are bicubic Bézier patches
 //! On a profile segment `i` (local `s ∈ [0, 1]`) and a section segment `j` (local `t`), with the
@@ -45,10 +45,10 @@
 //! `σ < 0`, so every triangle is counter-clockwise seen from outside.
 use nalgebra::{Vector2, Vector3};
 
-use crate::bspline::restrict_points;
 use crate::error::{GraspError, Result};
-use crate::spherical_product::SphericalProduct;
-use crate::tessellation::{Tessellate, TriangleMesh};
+use crate::geometry::bspline::restrict_points;
+use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
+use crate::geometry::spherical_product::SphericalProduct;
 
 /// Largest number of mesh vertices a tessellation may produce.
 pub const MAX_MESH_VERTICES: usize = 2_000_000;
@@ -135,7 +135,7 @@ impl Tessellate for SphericalProduct {
         }
         let prof = self.profile();
         let sec = self.section();
-        let size = crate::surface::Surface::scale(self);
+        let size = crate::geometry::surface::Surface::scale(self);
         if tol < 1e-12 * size {
             return Err(too_fine(tol));
         }

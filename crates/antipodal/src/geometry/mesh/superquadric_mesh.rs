@@ -40,8 +40,8 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{GraspError, Result};
-use crate::superquadric::Superquadric;
-use crate::tessellation::{Tessellate, TriangleMesh};
+use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
+use crate::geometry::superquadric::Superquadric;
 
 /// Largest number of mesh vertices a tessellation may produce.
 pub const MAX_MESH_VERTICES: usize = 2_000_000;

@@ -1,5 +1,5 @@
 //! Polygons and triangle meshes of objects, with a proven bound on their distance from the
-//! exact boundary (the interference check of [`crate::collision`] accounts for it).
+//! exact boundary (the interference check of [`crate::planning::collision`] accounts for it).
 //!
 //! # The chordal bound of a cubic piece
 //! A cubic Bézier piece with points `B_0..B_3` lies in their convex hull. The distance to the
@@ -9,17 +9,17 @@
 //! continuously from `B_0` to `B_3`, so it passes through the line through `q` normal to the
 //! chord, at a point at most `δ` from that line's foot `q`. Hence the Hausdorff distance between
 //! piece and chord is at most `δ`. Each B-spline segment's Bézier points (held exactly by
-//! [`crate::bspline::Segment`]) are split by de Casteljau at `t = ½` until `δ ≤ tol`; the
+//! [`crate::geometry::bspline::Segment`]) are split by de Casteljau at `t = ½` until `δ ≤ tol`; the
 //! polygon of the chord endpoints (which lie on the curve) is within `max δ ≤ tol` of the
 //! curve, and the reported `error_bound` is that maximum.
 //!
 //! For open pieces (an object seen as arcs) the boundary is closed by straight chords from each
-//! piece's end to the next one's start, as for the area of [`crate::planar::signed_area`]; those
+//! piece's end to the next one's start, as for the area of [`crate::geometry::planar::signed_area`]; those
 //! chords are exact.
 use nalgebra::{Vector2, Vector3};
 
 use crate::error::{GraspError, Result};
-use crate::planar::PlanarObject;
+use crate::geometry::planar::PlanarObject;
 
 /// A closed polygon approximating a planar object's boundary.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,7 +43,7 @@ pub struct TriangleMesh {
 }
 
 /// Objects that can be tessellated with a bound on the deviation: the 3-D surfaces implement it
-/// to use [`crate::collision::check_grasp_3d`].
+/// to use [`crate::planning::collision::check_grasp_3d`].
 pub trait Tessellate {
     /// The approximation: a polygon for planar objects, a mesh for surfaces.
     type Output;

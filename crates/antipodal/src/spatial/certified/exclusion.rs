@@ -2,7 +2,7 @@
 //! diagonal band of REFERENCE-NOTES §3), which let the certified solver skip the places where the
 //! patch-pair systems are singular: the diagonal `x1 = x2`, in the `(u, v)` parameters and, near
 //! the poles where those parameters degenerate, in the pole charts. (The third such place, the
-//! pole pair, is divided out in [`crate::pole_pair`].)
+//! pole pair, is divided out in [`crate::spatial::certified::pole_pair`].)
 //!
 //! Notation: `s(u, v) = (f1 g1, f1 g2, f2)`, `J = [s_u s_v]`, `c = g × g' > 0` (R-3, for the
 //! orientation of `g`; the other orientation flips signs that cancel below). Every bound is an
@@ -41,12 +41,12 @@
 //! Coefficient ranges are widened by `1e-13` of their magnitude against the rounding of the
 //! Bernstein conversions (≈ 1e-15 relative) before the outward-rounded interval arithmetic.
 
-use crate::bernstein::{power_to_bernstein1, restrict1};
-use crate::bernstein_nd::{derivative_coeffs, PowerN};
-use crate::bspline::BSplineCurve;
-use crate::interval::Interval;
-use crate::pole_pair::end_segment;
-use crate::spherical_product::SphericalProduct;
+use crate::geometry::bspline::BSplineCurve;
+use crate::geometry::spherical_product::SphericalProduct;
+use crate::numeric::bernstein::{power_to_bernstein1, restrict1};
+use crate::numeric::bernstein_nd::{derivative_coeffs, PowerN};
+use crate::numeric::interval::Interval;
+use crate::spatial::certified::pole_pair::end_segment;
 
 /// An enclosure over `[a, b]` (within `[0, 1]`) of the polynomial with Bernstein coefficients
 /// `bern`, widened by `1e-13` of their magnitude against rounding.
@@ -187,7 +187,7 @@ fn join(acc: Option<SectionRange>, (q, r): SectionRange) -> SectionRange {
 }
 
 impl SectionPolys {
-    fn of(seg: &crate::bspline::Segment<2>) -> Self {
+    fn of(seg: &crate::geometry::bspline::Segment<2>) -> Self {
         let p = |c: usize| PowerN::<1>::univariate(0, &seg.power_component(c));
         let (x, y) = (p(0), p(1));
         let (xp, yp) = (x.derivative(0), y.derivative(0));
@@ -389,6 +389,7 @@ pub fn chord_regular(sp: &SphericalProduct, lo: &[f64; 4], hi: &[f64; 4]) -> boo
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::util::rng::Rng;
     use nalgebra::Vector2;
 
     #[test]
@@ -417,29 +418,21 @@ mod tests {
         SphericalProduct::capped(prof, sec).unwrap()
     }
 
-    /// A small deterministic generator for sample points.
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     #[test]
     fn jacobian_ranges_enclose_samples_across_knots_and_the_seam() {
         let sp = spindle();
         let (m, n) = (sp.m() as f64, sp.n() as f64);
-        let mut st = 7;
+        let mut st = Rng::new(7);
         for _ in 0..200 {
-            let (ua, wu) = (lcg(&mut st) * m, lcg(&mut st) * 1.5);
+            let (ua, wu) = (st.uniform() * m, st.uniform() * 1.5);
             let ub = (ua + wu).min(m);
             // v ranges may start below 0 or end beyond n (a box shifted across the seam)
-            let va = lcg(&mut st) * (n + 2.0) - 1.0;
-            let vb = va + lcg(&mut st) * 1.5;
+            let va = st.uniform() * (n + 2.0) - 1.0;
+            let vb = va + st.uniform() * 1.5;
             let j = jacobian_range(&sp, ua, ub, va, vb);
             for _ in 0..20 {
-                let u = ua + (ub - ua) * lcg(&mut st);
-                let v = va + (vb - va) * lcg(&mut st);
+                let u = ua + (ub - ua) * st.uniform();
+                let v = va + (vb - va) * st.uniform();
                 let d = sp.derivatives(u, v.rem_euclid(n));
                 for r in 0..3 {
                     assert!(
@@ -490,19 +483,19 @@ mod tests {
         let (m, n) = (sp.m() as f64, sp.n() as f64);
         let reach = ch.reach();
         assert!(reach[0] > 0.2 && reach[1] > 0.2, "{reach:?}");
-        let mut st = 3;
+        let mut st = Rng::new(3);
         for _ in 0..300 {
-            let k = (lcg(&mut st) * 2.0) as usize;
+            let k = (st.uniform() * 2.0) as usize;
             let c = &ch.charts[k];
-            let a = lcg(&mut st) * c.reach;
-            let b = (a + 0.2 * lcg(&mut st)).min(c.reach);
-            let va = lcg(&mut st) * n - 0.5;
-            let vb = va + lcg(&mut st);
+            let a = st.uniform() * c.reach;
+            let b = (a + 0.2 * st.uniform()).min(c.reach);
+            let va = st.uniform() * n - 0.5;
+            let vb = va + st.uniform();
             let (q, r) = section_q(&ch.section, va, vb).unwrap();
             let phi = c.phi(a, b);
             for _ in 0..10 {
-                let uu = a + (b - a) * lcg(&mut st);
-                let v = va + (vb - va) * lcg(&mut st);
+                let uu = a + (b - a) * st.uniform();
+                let v = va + (vb - va) * st.uniform();
                 let u = if k == 0 { uu } else { m - uu };
                 if u <= 0.0 || u >= m {
                     continue;

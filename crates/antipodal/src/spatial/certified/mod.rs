@@ -1,6 +1,6 @@
 //! The certified mode of the 3-D solver for spherical products: every critical pair of E in D21
 //! proved by Bernstein subdivision and the Krawczyk test on 4-D patch pairs, the other subsets by
-//! the proofs of [`crate::grasps3d`] (a finger at a pole is critical only against the other
+//! the proofs of [`crate::spatial::solver`] (a finger at a pole is critical only against the other
 //! pole, whose pair is checked directly).
 //!
 //! **The patch-pair system.** On profile segment `i` and section segment `j` the surface is
@@ -18,30 +18,42 @@
 //! (`g`, `g'` are independent, R-3), i.e. finger 2 on the axis.
 //!
 //! **Where it is singular, and what replaces it.** The diagonal (a 2-D root set of `F`) is
-//! removed box by box by Lemma 2 of [`crate::exclusion3d`] (the chord Jacobian), both fingers
+//! removed box by box by Lemma 2 of [`crate::spatial::certified::exclusion`] (the chord Jacobian), both fingers
 //! near one pole by its Lemma 1; the pair `(p, p)` is searched on the half `u1 ≥ u2`. The pole
 //! pair `{u1 = 0, u2 = m}` (another 2-D root set) is divided out: the square of the two end
-//! segments of the profile is searched in the blown-up systems of [`crate::pole_pair`] instead.
+//! segments of the profile is searched in the blown-up systems of [`crate::spatial::certified::pole_pair`] instead.
 //! Patch pairs and end-segment systems run in parallel and are merged in job order
 //! (deterministic for any thread count).
 
-pub mod exclusion;
-pub mod pole_pair;
+pub(crate) mod exclusion;
+pub(crate) mod pole_pair;
 
 use rayon::prelude::*;
 
-use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::error::Result;
-use crate::exclusion3d::{chord_regular, PoleCharts};
-use crate::grasps2d::with_threads;
-use crate::grasps3d::{
-    assemble, classify3, split_families, FindOptions3, GraspResult3, Merged, Method, Subset,
+use crate::geometry::spherical_product::SphericalProduct;
+use crate::geometry::surface::{pair_derivatives, Loc, Surface};
+use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
+use crate::numeric::subdivision::SubdivisionOptions;
+use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
+use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
+use crate::spatial::certified::pole_pair::{pole_pair_system, to_global};
+use crate::spatial::classify::{classify3, Merged};
+use crate::spatial::{
+    assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
 };
-use crate::pole_pair::{pole_pair_system, to_global};
-use crate::spherical_product::SphericalProduct;
-use crate::subdivision::SubdivisionOptions;
-use crate::subdivision_nd::{BoxN, SubdivisionN, SystemN};
-use crate::surface::{pair_derivatives, Loc, Surface};
+use crate::util::threads::with_threads;
+
+/// A spherical product has both: polynomial patches for the certified search, and blown-up pole
+/// charts for the degree at the pole pair.
+impl Searchable for SphericalProduct {
+    fn find_certified(&self, o: &FindOptions3) -> Option<Result<GraspResult3>> {
+        Some(find_grasps_certified(self, o))
+    }
+    fn pole_pair_degree(&self, opts: &SubdivisionOptions) -> Option<i64> {
+        pole_pair::pole_pair_degree(self, opts)
+    }
+}
 
 fn lift(var: usize, a: &[f64]) -> PowerN<4> {
     PowerN::univariate(var, a)
@@ -57,7 +69,9 @@ pub fn patch_pair_system(
     let (f, g) = (sp.profile(), sp.section());
     let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
     // finger k: variables (2k, 2k + 1)
-    let parts = |fs: &crate::bspline::Segment<2>, gs: &crate::bspline::Segment<2>, k: usize| {
+    let parts = |fs: &crate::geometry::bspline::Segment<2>,
+                 gs: &crate::geometry::bspline::Segment<2>,
+                 k: usize| {
         let (f1, f2) = (fs.power_component(0), fs.power_component(1));
         let (g1, g2) = (gs.power_component(0), gs.power_component(1));
         let (u, v) = (2 * k, 2 * k + 1);
@@ -124,14 +138,14 @@ enum Job {
     PolePair { base: usize, j1: usize, j2: usize },
 }
 
-/// The reach `c` of the end-segment square given to [`crate::pole_pair`]: whole end segments
+/// The reach `c` of the end-segment square given to [`crate::spatial::certified::pole_pair`]: whole end segments
 /// when the profile has three or more, else a part that stays clear of the diagonal.
 fn pole_pair_reach(m: usize) -> f64 {
     (0.4 * m as f64).min(1.0)
 }
 
 /// Whether the global box `lo..hi` of `(u1, v1, u2, v2)` is left to the blown-up systems of
-/// [`crate::pole_pair`]: one finger within `reach` of the north pole, the other of the south.
+/// [`crate::spatial::certified::pole_pair`]: one finger within `reach` of the north pole, the other of the south.
 fn in_pole_pair_square(reach: f64, m: f64, lo: &[f64; 4], hi: &[f64; 4]) -> bool {
     let north = |k: usize| hi[2 * k] <= reach;
     let south = |k: usize| lo[2 * k] >= m - reach;
@@ -183,7 +197,7 @@ fn solve_patches(
 }
 
 /// The end-segment square on section segments `(j1, j2)` in the chart `base` of
-/// [`crate::pole_pair`]. A root on the face `σ = 0` (a degenerate pole pair) is counted as
+/// [`crate::spatial::certified::pole_pair`]. A root on the face `σ = 0` (a degenerate pole pair) is counted as
 /// singular; roots on `λ = 0` (a finger at a pole) are not critical pairs and are dropped.
 fn solve_pole_pair(
     sp: &SphericalProduct,
@@ -298,7 +312,7 @@ mod tests {
     use super::*;
 
     fn waist() -> SphericalProduct {
-        crate::examples::waist_object().unwrap()
+        crate::geometry::examples::waist_object().unwrap()
     }
 
     #[test]

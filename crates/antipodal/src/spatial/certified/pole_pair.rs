@@ -3,9 +3,9 @@
 //! the pole pair is divided out of the gradient system.
 //!
 //! **Why.** In the `(u, v)` parameters the pole pair `{u1 = 0, u2 = m}` is a whole 2-D set
-//! (every `v1`, `v2`) on which the reduced patch-pair system of [`crate::certified3d`]
+//! (every `v1`, `v2`) on which the reduced patch-pair system of [`crate::spatial::certified`]
 //! vanishes, so subdivision cannot resolve the boxes next to it; Lemma 3 of
-//! [`crate::exclusion3d`] closes it only when the pole pair is a maximum with some margin.
+//! [`crate::spatial::certified::exclusion`] closes it only when the pole pair is a maximum with some margin.
 //!
 //! **The blow-up.** Let `U1 = u1` and `U2 = m − u2` be the distances (in parameter) from the
 //! poles, and write each end segment as `f1 = U b(U)`, `f2' = U a(U)` (R-2: `f1 = 0` and
@@ -13,7 +13,7 @@
 //! `d_xy = f1(U1) g(v1) − f1(U2) g(v2) = U1 b1 g(v1) − U2 b2 g(v2)`. In the chart
 //! `U1 = c σ`, `U2 = λ U1` (`σ, λ ∈ [0, 1]`; the other chart swaps the fingers' roles) every
 //! component of the gradient of E (eqs. 14–15 with `s_v` divided by `f1` as in
-//! [`crate::certified3d`]) has the factor `U1`; with `D = b1 g(v1) − λ b2 g(v2)` and
+//! [`crate::spatial::certified`]) has the factor `U1`; with `D = b1 g(v1) − λ b2 g(v2)` and
 //! `d_z = f2(U1) − f2(U2)` the divided system is
 //!
 //! `G = ( D · f1'(U1) g(v1) + d_z a1,  D · g'(v1),  D · f1'(U2) g(v2) + λ d_z a2,  D · g'(v2) )`,
@@ -46,11 +46,11 @@
 use nalgebra::{Matrix4, Vector4};
 use rayon::prelude::*;
 
-use crate::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
-use crate::bspline::Segment;
-use crate::spherical_product::SphericalProduct;
-use crate::subdivision::SubdivisionOptions;
-use crate::subdivision_nd::SystemN;
+use crate::geometry::bspline::Segment;
+use crate::geometry::spherical_product::SphericalProduct;
+use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
+use crate::numeric::subdivision::SubdivisionOptions;
+use crate::numeric::subdivision_nd::SystemN;
 
 /// The end segment of the profile at pole `k` (0 north, 1 south) as power coefficients of
 /// `(f1, f2)` in the local parameter measured from the pole inward (the south one from its control
@@ -372,7 +372,7 @@ mod tests {
 
     #[test]
     fn the_divided_system_is_the_gradient_over_u1() {
-        let sp = crate::examples::waist_object().unwrap();
+        let sp = crate::geometry::examples::waist_object().unwrap();
         let m = sp.m() as f64;
         for (base, j1, j2) in [(0, 0, 3), (1, 5, 5), (0, 7, 2)] {
             let c = 0.8;
@@ -408,7 +408,7 @@ mod tests {
         use nalgebra::Vector2;
         let opts = SubdivisionOptions::default();
         // the waist object's pole pair: a saddle of index 3
-        let waist = crate::examples::waist_object().unwrap();
+        let waist = crate::geometry::examples::waist_object().unwrap();
         assert_eq!(pole_pair_degree(&waist, &opts), Some(-1));
         let ellipse = |n: usize, b: f64| -> Vec<Vector2<f64>> {
             (0..n)

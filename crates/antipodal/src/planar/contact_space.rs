@@ -1,0 +1,166 @@
+//! The contact space of a planar object: its segment pairs, E and its derivatives at a
+//! configuration `(piece1, u1, piece2, u2)`, the reporting convention (parameters wrapped,
+//! `(piece1, u1) > (piece2, u2)`) and the classification of a critical point (Morse index,
+//! grasp sense, minimal friction, force closure).
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::geometry::planar::PlanarObject;
+use crate::grasp::critical::{chord_sense, Kind};
+use crate::grasp::energy::{curve_gradient, curve_hessian, curve_jet, morse_index, ContactJet};
+use crate::grasp::force_closure;
+use crate::planar::{CriticalPoint, FindOptions};
+
+/// One segment pair of the contact space: segment `i` of piece `k1` for finger 1, segment `j` of
+/// piece `k2` for finger 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Pair {
+    pub k1: usize,
+    pub i: usize,
+    pub k2: usize,
+    pub j: usize,
+}
+
+/// The segment pairs `(k1, i) ≥ (k2, j)` of an object.
+pub(crate) fn pairs(obj: &PlanarObject) -> Vec<Pair> {
+    let mut out = Vec::new();
+    for k1 in 0..obj.pieces().len() {
+        for i in 0..obj.piece(k1).n_segments() {
+            for k2 in 0..=k1 {
+                let jmax = if k2 == k1 {
+                    i
+                } else {
+                    obj.piece(k2).n_segments() - 1
+                };
+                for j in 0..=jmax {
+                    out.push(Pair { k1, i, k2, j });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The jet of piece `k` at `u`.
+pub(crate) fn jet(obj: &PlanarObject, k: usize, u: f64) -> ContactJet<2, 1> {
+    let (p, d1, d2) = obj.piece(k).jet(u);
+    curve_jet(p, d1, d2)
+}
+
+/// `∇E` at a configuration.
+pub fn gradient_at(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    kappa: f64,
+) -> Vector2<f64> {
+    curve_gradient(&jet(obj, k1, u1), &jet(obj, k2, u2), kappa)
+}
+
+/// The Hessian of E at a configuration.
+pub fn hessian_at(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    kappa: f64,
+) -> Matrix2<f64> {
+    curve_hessian(&jet(obj, k1, u1), &jet(obj, k2, u2), kappa)
+}
+
+/// E at a configuration.
+pub fn energy_at(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64, kappa: f64) -> f64 {
+    0.5 * kappa * (obj.piece(k1).eval(u1) - obj.piece(k2).eval(u2)).norm_squared()
+}
+
+/// Whether two configurations in the reporting convention are the same critical point (within
+/// `1e-7` in each parameter, along the circle for a closed curve), also with the fingers swapped:
+/// near the seam of a closed curve one grasp can be written `(n − ε, v − ε)` or `(v, 0)`.
+pub(crate) fn same_config(
+    obj: &PlanarObject,
+    a: &(usize, f64, usize, f64),
+    b: &(usize, f64, usize, f64),
+) -> bool {
+    let close = |k: usize, x: f64, y: f64| obj.piece(k).param_distance(x, y) < 1e-7;
+    let direct = a.0 == b.0 && a.2 == b.2 && close(a.0, a.1, b.1) && close(a.2, a.3, b.3);
+    let swapped = a.0 == b.2 && a.2 == b.0 && close(a.0, a.1, b.3) && close(a.2, a.3, b.1);
+    direct || swapped
+}
+
+/// Puts a configuration in the reporting convention: parameters wrapped into the domain and
+/// `(piece1, u1) > (piece2, u2)`.
+pub(crate) fn normalize(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+) -> (usize, f64, usize, f64) {
+    let w = |k: usize, u: f64| {
+        let c = obj.piece(k);
+        let v = c.wrap(u);
+        if c.is_closed() && (c.domain().1 - v).abs() < 1e-9 {
+            0.0
+        } else {
+            v
+        }
+    };
+    let (a, b) = (w(k1, u1), w(k2, u2));
+    if (k1, a) >= (k2, b) {
+        (k1, a, k2, b)
+    } else {
+        (k2, b, k1, a)
+    }
+}
+
+/// Classifies a critical configuration.
+pub(crate) fn classify(
+    obj: &PlanarObject,
+    k1: usize,
+    u1: f64,
+    k2: usize,
+    u2: f64,
+    o: &FindOptions,
+    certified: bool,
+) -> CriticalPoint {
+    let a = jet(obj, k1, u1);
+    let b = jet(obj, k2, u2);
+    let h = curve_hessian(&a, &b, o.kappa);
+    let g = curve_gradient(&a, &b, o.kappa);
+    let (index, degenerate) = morse_index(&h, 1e-10);
+    let kind = Kind::of_index(index, 2, degenerate);
+    let n1 = obj.normal(k1, u1);
+    let n2 = obj.normal(k2, u2);
+    let d = a.x - b.x;
+    let width = d.norm();
+    let (min_friction, sense) = force_closure::min_friction(&a.x, &b.x, &n1, &n2);
+    let fc = force_closure::force_closure(&a.x, &b.x, &n1, &n2, o.mu).is_some();
+    let grasp = chord_sense(&d, &n1, &n2);
+    debug_assert!(sense.is_none() || sense == grasp || min_friction > 1.0);
+    let excluded = o.min_width.is_some_and(|w| width < w)
+        || o.max_width.is_some_and(|w| width > w)
+        || o.excluded.iter().any(|e| {
+            (e.piece == k1 && u1 >= e.lo && u1 <= e.hi)
+                || (e.piece == k2 && u2 >= e.lo && u2 <= e.hi)
+        });
+    CriticalPoint {
+        pieces: [k1, k2],
+        params: [u1, u2],
+        points: [a.x, b.x],
+        normals: [n1, n2],
+        energy: 0.5 * o.kappa * width * width,
+        width,
+        hessian: h,
+        index,
+        kind,
+        grasp,
+        min_friction,
+        force_closure: fc,
+        certified,
+        excluded,
+        residual: g.norm(),
+    }
+}

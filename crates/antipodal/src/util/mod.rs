@@ -1,0 +1,4 @@
+//! Plumbing shared by the solvers: thread pools and the one seeded random stream.
+
+pub(crate) mod rng;
+pub(crate) mod threads;
