@@ -2,7 +2,7 @@
 """Our certified solver against the baseline a Python user would otherwise write.
 
 The baseline: ``scipy.optimize.root`` on grad E (computed in numpy from the B-spline formulas of
-REFERENCE-NOTES §1, not from our native module) from many random starts in every segment pair,
+docs/conventions.md, not from our native module) from many random starts in every segment pair,
 roots de-duplicated modulo the finger swap, the diagonal excluded. Both run in one process on the
 same objects: the paper's Example 1 and seeded random star-shaped curves of 8, 16, 32 segments.
 Recall is measured against the union of what both found (matched within 1e-6 in parameters).

@@ -4,7 +4,7 @@
 The objects are spherical products s(u, v) = (f1(u) g1(v), f1(u) g2(v), f2(u)): an open uniform
 cubic B-spline profile f (u in [0, m]) capped on the axis at both poles, and a closed section g
 (v in [0, n)). The baseline: ``scipy.optimize.root`` (hybr, analytic Jacobian) on grad E in
-(u1, v1, u2, v2), computed in numpy from the B-spline formulas of REFERENCE-NOTES §1, not from
+(u1, v1, u2, v2), computed in numpy from the B-spline formulas of docs/conventions.md, not from
 our native module, from random starts in every unordered pair of patches (profile segment x
 section segment); roots outside [0, m] in u are rejected, the diagonal is excluded, and the roots
 are de-duplicated by their contact points (an unordered pair of 3-D points, within 1e-6), which

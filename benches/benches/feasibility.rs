@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the feasibility layer (issue 5): clarabel certificates per second
+//! Criterion benchmarks of the feasibility layer: clarabel certificates per second
 //! (2-D point contacts, 3-D soft fingers) against the core's chord-in-cones test, interference
 //! checks against a brute-force point-to-edge loop, and the full pipeline (find, check, certify,
 //! rank) on the paper's Example 1 against the search alone — every baseline in the same run.

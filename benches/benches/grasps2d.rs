@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the 2-D certified enumeration (issue 2): the paper's Example 1 and
+//! Criterion benchmarks of the 2-D certified enumeration: the paper's Example 1 and
 //! random star-shaped curves of 8–64 segments, on 1 thread and on all threads; the multistart
 //! and TRUST alternatives on Example 1 as baselines measured in the same run.
 use std::hint::black_box;

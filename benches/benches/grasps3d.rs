@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the 3-D solvers (issue 4): a non-convex spherical product of the
+//! Criterion benchmarks of the 3-D solvers: a non-convex spherical product of the
 //! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1) by multistart, and the
 //! spherical product by the certified subdivision, on 1 and 2 threads; the 1-thread time of each
 //! case is the baseline its 2-thread time is compared with, and the multistart the baseline of

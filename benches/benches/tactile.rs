@@ -1,4 +1,4 @@
-//! Benchmarks of the tactile crate on the SENSOR-MODEL §6 design (8 elements, 10 kHz x1.3,
+//! Benchmarks of the tactile crate on the docs/tactile-model.md §6 design (8 elements, 10 kHz x1.3,
 //! L = 10 mH, 2 ms settle, 5 ms window, 12-bit ADC, +-2 % tolerances, calibrated).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;

@@ -101,7 +101,7 @@ pub enum GraspError {
         source: Box<GraspError>,
     },
     /// the profile does not start or end on the axis (`f1 ≠ 0` at a pole).
-    #[error("profile: the pole at u = {u} is off the axis: f1({u}) = {r:.6e} (R-2 needs f1 = 0 at both ends; mirror the end control points, REFERENCE-NOTES §1)")]
+    #[error("profile: the pole at u = {u} is off the axis: f1({u}) = {r:.6e} (R-2 needs f1 = 0 at both ends; mirror the end control points, docs/conventions.md)")]
     ProfileEndOffAxis {
         /// The end parameter (0 or m).
         u: f64,

@@ -1,4 +1,4 @@
-//! Issue 5 on 3-D objects: tessellations with proven bounds (checked against dense sampling of
+//! The 3-D planner: tessellations with proven bounds (checked against dense sampling of
 //! the exact surfaces), finger interference on the waisted spherical product (thick fingers
 //! blocked in the waist, thin ones not, with the penetration derived from the exact surface),
 //! analytic soft-finger margins on a sphere and an ellipsoid, ranking, and every error path.

@@ -1,4 +1,4 @@
-//! The 3-D acceptance tests of issue 4: ellipsoids, superquadrics, a non-convex spherical
+//! The 3-D acceptance tests: ellipsoids, superquadrics, a non-convex spherical
 //! product, a sphere, and every failure path of the 3-D options.
 use antipodal::geometry::examples::random_product;
 use antipodal::geometry::SphericalProduct;

@@ -1,6 +1,6 @@
 //! Uniform cubic B-spline curves (closed and open), generic over the dimension of the space.
 //!
-//! Conventions of REFERENCE-NOTES §1: a closed curve with `n` control points `P_0..P_{n-1}` has
+//! Conventions of docs/conventions.md: a closed curve with `n` control points `P_0..P_{n-1}` has
 //! `n` segments and parameter `u ∈ [0, n)`; segment `i = ⌊u⌋`, local `t = u - i`, and
 //! `p(u) = [t³ t² t 1] · M · [P_i; P_{i+1}; P_{i+2}; P_{i+3}]` (indices mod n) with the uniform
 //! B-spline basis matrix `M`. An open curve with `m + 3` points has `m` segments, `u ∈ [0, m]`.

@@ -8,7 +8,7 @@ use crate::geometry::spherical_product::SphericalProduct;
 use crate::util::rng::Rng;
 
 /// Control points of the paper's Example 1 (an 8-segment closed B-spline, listed clockwise),
-/// reconstructed from its Table I (REFERENCE-NOTES §4).
+/// reconstructed from its Table I (docs/example1.md).
 pub fn paper_example1() -> Vec<Vector2<f64>> {
     [
         (-0.3845, 0.3564),

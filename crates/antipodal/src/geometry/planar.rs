@@ -2,7 +2,7 @@
 //! occluded object seen as arcs, paper Sec. V-A), with its orientation established.
 //!
 //! The outward normal is `n = σ (y', −x') / |p'|` with `σ = sign(A)` the sign of the enclosed
-//! area (REFERENCE-NOTES §1): never guessed from the listing order.
+//! area (docs/conventions.md): never guessed from the listing order.
 
 use nalgebra::Vector2;
 
@@ -262,7 +262,7 @@ pub fn check_simple_curve(c: &Curve2) -> Result<()> {
 
 /// The band around the diagonal of a segment pair of one curve that provably holds no critical
 /// point and no self-intersection: `|u1 − u2| < h0` with `h0 = min|p'| / max|p''|` over the two
-/// segments (REFERENCE-NOTES §3). Only adjacent segments (sharing a knot, also across the seam of
+/// segments (docs/critical-points.md). Only adjacent segments (sharing a knot, also across the seam of
 /// a closed curve) have one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiagonalBand {

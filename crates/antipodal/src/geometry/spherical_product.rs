@@ -1,4 +1,4 @@
-//! Spherical-product B-spline surfaces (paper Sec. V-B, eq. 21 in Barr's form, REFERENCE-NOTES §1):
+//! Spherical-product B-spline surfaces (paper Sec. V-B, eq. 21 in Barr's form, docs/conventions.md):
 //! `s(u, v) = (f1(u) g1(v), f1(u) g2(v), f2(u))` with an open uniform cubic profile
 //! `f = (f1, f2)`, `u ∈ [0, m]` (f1 the distance from the axis, f2 the height) and a closed one
 //! `g`, `v ∈ [0, n)`.
@@ -222,7 +222,7 @@ impl SphericalProduct {
     /// Builds a pole-capped profile from `points = [top pole, interior..., bottom pole]` in
     /// `(r, z)`: the first and last points must lie on the axis (r = 0); the end control points
     /// are the mirror images of the second and the second-to-last across the axis, so that
-    /// `f1 = 0` and `f2' = 0` at both poles (REFERENCE-NOTES §1). `points.len()` = m + 1.
+    /// `f1 = 0` and `f2' = 0` at both poles (docs/conventions.md). `points.len()` = m + 1.
     pub fn capped(points: Vec<Vector2<f64>>, section: Vec<Vector2<f64>>) -> Result<Self> {
         if points.len() < 3 {
             return Err(GraspError::InCurve {

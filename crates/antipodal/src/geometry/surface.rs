@@ -60,7 +60,7 @@ pub enum LocalModel {
         bends: f64,
     },
     /// `h = ½ c(θ) r²`, positively homogeneous of degree 2 but not in general a quadratic form
-    /// (a pole of a spherical product, REFERENCE-NOTES §3). `c` is sampled at `θ_k = 2πk/N` in
+    /// (a pole of a spherical product, docs/critical-points.md). `c` is sampled at `θ_k = 2πk/N` in
     /// the orthonormal tangent basis `(e_x, e_y)`; `quadratic` holds `S` when `c(θ) = eᵀ S e`
     /// exactly (the Hessian exists).
     Conic {

@@ -12,6 +12,10 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::grasp::force_closure::GraspSense;
 
+/// A Hessian eigenvalue within this fraction of the largest one (in magnitude) counts as zero:
+/// the critical point is degenerate. The same in 2-D and 3-D.
+pub const DEGENERATE_EIGENVALUE: f64 = 1e-9;
+
 /// The Morse type of a critical point of E.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {

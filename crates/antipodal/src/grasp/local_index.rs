@@ -1,6 +1,6 @@
-//! The Morse index of a critical pair where E may have no Hessian (paper Sec. IV; REFERENCE-NOTES
-//! §3: a spherical product is C¹ but not C² at its poles; a superquadric with an exponent above
-//! 1 only C¹ on its symmetry planes).
+//! The Morse index of a critical pair where E may have no Hessian (paper Sec. IV;
+//! docs/critical-points.md: a spherical product is C¹ but not C² at its poles; a superquadric
+//! with an exponent above 1 only C¹ on its symmetry planes).
 //!
 //! At a critical pair the chord `d = L n̂` is normal to both tangent planes. In common tangent
 //! coordinates `δ1, δ2` and with each surface a graph `h_k` along `n̂`,
@@ -20,6 +20,7 @@
 use nalgebra::{DMatrix, Matrix2, Matrix4, Vector3};
 
 use crate::geometry::surface::LocalModel;
+use crate::grasp::critical::DEGENERATE_EIGENVALUE;
 
 /// How a Morse index was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -126,7 +127,7 @@ pub fn local_index(
                         h[(r + 2, c + 2)] += m2[(r, c)];
                     }
                 }
-                let (index, nullity) = eigen_index(&(h * kappa), 1e-9);
+                let (index, nullity) = eigen_index(&(h * kappa), DEGENERATE_EIGENVALUE);
                 return LocalIndex {
                     index,
                     nullity,
@@ -174,7 +175,7 @@ pub fn local_index(
             if h.iter().any(|v| !v.is_finite()) {
                 return flagged();
             }
-            let (index, nullity) = eigen_index(&h, 1e-9);
+            let (index, nullity) = eigen_index(&h, DEGENERATE_EIGENVALUE);
             let index = index + extra;
             if nullity > 0 && flat[0] > 0 {
                 // the null directions move both fingers together along their flat directions,
@@ -255,7 +256,7 @@ fn nearest_quadratic(phi1: &[f64], phi2: &[f64], kappa: f64) -> Option<LocalInde
     if bound.is_nan() || 1.5 * bound >= lmin {
         return None;
     }
-    let (index, nullity) = eigen_index(&(h * kappa), 1e-9);
+    let (index, nullity) = eigen_index(&(h * kappa), DEGENERATE_EIGENVALUE);
     (nullity == 0).then_some(LocalIndex {
         index,
         nullity,

@@ -90,6 +90,10 @@ impl TrustOptions {
     }
 }
 
+/// TRUST's end point is a critical point of E when `|∇E| ≤ CRITICAL_GRADIENT · κ s²` after
+/// polishing (on a curve and on a surface).
+pub(crate) const CRITICAL_GRADIENT: f64 = 1e-9;
+
 /// Weight `P` of the force-closure penalty of the minimal grasp (E is scaled to order 1).
 pub(crate) const PENALTY: f64 = 100.0;
 

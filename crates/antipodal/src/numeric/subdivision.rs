@@ -95,6 +95,45 @@ pub struct CertifiedRoot {
     pub residual: f64,
 }
 
+// Tolerances of the certified subdivision, shared by the 2-variable solver here and the
+// K-variable one ([`crate::numeric::subdivision_nd`]); values relative to an equation's scale
+// (its largest power coefficient) or to the unit box. Where the two solvers differ, the
+// K-variable value comes first in its name's comment.
+
+/// A root on a box's edge, polished to within its conditioning, may land this far (unit box)
+/// outside; the solvers that cut their domain into cells merge it with its twin next door.
+pub(crate) const EDGE_ROOT: f64 = 1e-9;
+/// Half-width, relative to the equation's scale, of the value and derivative enclosures of the
+/// Krawczyk test (rounding of a Bernstein evaluation). `4e-14` in K variables: degrees up to
+/// 15 per variable and four variables carry about four times the rounding of degree ≤ 5 in two.
+pub(crate) const KRAWCZYK_ROUNDING: f64 = 1e-14;
+/// The K-variable value of [`KRAWCZYK_ROUNDING`].
+pub(crate) const KRAWCZYK_ROUNDING_ND: f64 = 4e-14;
+/// A box is pruned when an equation's Bernstein range misses 0 by more than this (relative).
+/// The K-variable solver prunes at its enclosure's rounding, [`KRAWCZYK_ROUNDING_ND`]; the
+/// 2-variable one keeps a margin of ten times its enclosure's, which its tests were tuned with.
+pub(crate) const PRUNE: f64 = 1e-13;
+/// The midpoint Jacobian is singular when `|det| ≤ SINGULAR_DET · ‖M‖²`.
+pub(crate) const SINGULAR_DET: f64 = 1e-14;
+/// Newton's polishing stops when a step moves less than this (relative to `1 + |x|`).
+pub(crate) const NEWTON_STALL: f64 = 1e-17;
+/// Only equations whose coefficients exceed this (relative) are used to clip a box: smaller
+/// ones are rounding noise.
+pub(crate) const CLIP_NOISE: f64 = 1e-9;
+/// A clip is widened by this (unit box) against rounding.
+pub(crate) const CLIP_PAD: f64 = 1e-9;
+/// The Krawczyk test box is grown by this fraction of its larger side and by
+/// [`KRAWCZYK_GROW_ABS`], so that a box clipped to a sliver against a root on its edge (or
+/// corner) stays wide enough to be proved.
+pub(crate) const KRAWCZYK_GROW: f64 = 0.05;
+/// The absolute part of the growth of the Krawczyk test box.
+pub(crate) const KRAWCZYK_GROW_ABS: f64 = 1e-9;
+/// Boxes narrower than this (unit box) get a Krawczyk test.
+pub(crate) const KRAWCZYK_WIDTH: f64 = 0.25;
+/// A clip that keeps less than this fraction of a side is clipped again; otherwise the box is
+/// bisected.
+pub(crate) const CLIP_AGAIN: f64 = 0.7;
+
 /// Tuning of the subdivision.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SubdivisionOptions {
@@ -177,7 +216,7 @@ impl System2 {
         let mut jx = [[Interval::point(0.0); 2]; 2];
         for k in 0..2 {
             let r = self.bern[k].restrict(x.s0, x.s1, x.t0, x.t1);
-            let eps = 1e-14 * self.scale[k];
+            let eps = KRAWCZYK_ROUNDING * self.scale[k];
             let v = r.eval(0.5, 0.5);
             fy[k] = Interval::around(v, eps);
             let (a, b) = r.ds_bounds();
@@ -195,7 +234,7 @@ impl System2 {
             .max(m[0][1].abs())
             .max(m[1][0].abs())
             .max(m[1][1].abs());
-        if det.is_nan() || det.abs() <= 1e-14 * norm * norm {
+        if det.is_nan() || det.abs() <= SINGULAR_DET * norm * norm {
             return Krawczyk::Unknown;
         }
         let y = [
@@ -246,7 +285,7 @@ impl System2 {
             let moved = (ns - s).abs() + (nt - t).abs();
             s = ns;
             t = nt;
-            if moved <= 1e-17 * (1.0 + s.abs() + t.abs()) {
+            if moved <= NEWTON_STALL * (1.0 + s.abs() + t.abs()) {
                 break;
             }
         }
@@ -301,14 +340,14 @@ impl System2 {
             let mut cs = (0.0f64, 1.0f64);
             let mut ct = (0.0f64, 1.0f64);
             for k in 0..2 {
-                let tol = 1e-13 * self.scale[k];
+                let tol = PRUNE * self.scale[k];
                 let (lo, hi) = f[k].bounds();
                 if lo > tol || hi < -tol {
                     pruned = true;
                     break;
                 }
                 // Only clip functions whose coefficients are clearly away from rounding noise.
-                if f[k].scale() > 1e-9 * self.scale[k] {
+                if f[k].scale() > CLIP_NOISE * self.scale[k] {
                     match (f[k].clip_s(tol), f[k].clip_t(tol)) {
                         (Some(a), Some(c)) => {
                             cs = (cs.0.max(a.0), cs.1.min(a.1));
@@ -325,7 +364,7 @@ impl System2 {
                 continue;
             }
             // widen the clip against rounding, then intersect
-            let pad = 1e-9;
+            let pad = CLIP_PAD;
             let cs = ((cs.0 - pad).max(0.0), (cs.1 + pad).min(1.0));
             let ct = ((ct.0 - pad).max(0.0), (ct.1 + pad).min(1.0));
             if cs.0 > cs.1 || ct.0 > ct.1 {
@@ -334,10 +373,8 @@ impl System2 {
             let nb = b.sub(cs, ct);
             let shrink = (cs.1 - cs.0).min(ct.1 - ct.0);
             let w = nb.max_width();
-            // The test box is grown by 5 % of its larger side and by 1e-9, so that a box clipped to
-            // a sliver against a root on its edge (or corner) stays wide enough to be proved.
-            let region = nb.inflate(0.05, 1e-9);
-            if w < 0.25 {
+            let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);
+            if w < KRAWCZYK_WIDTH {
                 match self.krawczyk(&region) {
                     Krawczyk::Unique(k) => {
                         let (s0, t0) = k.center();
@@ -354,7 +391,7 @@ impl System2 {
                     Krawczyk::Unknown => {}
                 }
             }
-            if shrink < 0.7 && w > opts.min_width {
+            if shrink < CLIP_AGAIN && w > opts.min_width {
                 stack.push(nb);
                 continue;
             }

@@ -19,7 +19,10 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::numeric::bernstein_nd::{PolyN, PowerN};
 use crate::numeric::interval::Interval;
-use crate::numeric::subdivision::SubdivisionOptions;
+use crate::numeric::subdivision::{
+    SubdivisionOptions, CLIP_AGAIN, CLIP_NOISE, CLIP_PAD, KRAWCZYK_GROW, KRAWCZYK_GROW_ABS,
+    KRAWCZYK_ROUNDING_ND, KRAWCZYK_WIDTH, NEWTON_STALL,
+};
 
 /// A box `Π [lo_k, hi_k]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,7 +169,7 @@ impl<const K: usize> SystemN<K> {
         let half = [0.5; K];
         for r in 0..K {
             let p = &polys[r];
-            let eps = 4e-14 * self.scale[r];
+            let eps = KRAWCZYK_ROUNDING_ND * self.scale[r];
             fy[r] = Interval::around(p.eval(&half), eps);
             for c in 0..K {
                 let (a, b) = p.diff_bounds(c);
@@ -263,7 +266,7 @@ impl<const K: usize> SystemN<K> {
                 moved += (nx - x[k]).abs();
                 x[k] = nx;
             }
-            let small = 1e-17 * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>());
+            let small = NEWTON_STALL * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>());
             if moved.is_nan() || moved <= small {
                 break;
             }
@@ -306,13 +309,13 @@ impl<const K: usize> SystemN<K> {
             let mut pruned = false;
             for r in 0..K {
                 let f = &polys[r];
-                let tol = 4e-14 * self.scale[r];
+                let tol = KRAWCZYK_ROUNDING_ND * self.scale[r];
                 let (lo, hi) = f.bounds();
                 if lo > tol || hi < -tol {
                     pruned = true;
                     break;
                 }
-                if f.scale() > 1e-9 * self.scale[r] {
+                if f.scale() > CLIP_NOISE * self.scale[r] {
                     for (k, ck) in clip.iter_mut().enumerate() {
                         match f.clip(k, tol) {
                             Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
@@ -330,7 +333,7 @@ impl<const K: usize> SystemN<K> {
             if pruned {
                 continue;
             }
-            let pad = 1e-9;
+            let pad = CLIP_PAD;
             for c in clip.iter_mut() {
                 *c = ((c.0 - pad).max(0.0), (c.1 + pad).min(1.0));
             }
@@ -347,8 +350,8 @@ impl<const K: usize> SystemN<K> {
             };
             let shrink = clip.iter().map(|c| c.1 - c.0).fold(1.0, f64::min);
             let w = nb.max_width();
-            let region = nb.inflate(0.05, 1e-9);
-            if w < 0.25 {
+            let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);
+            if w < KRAWCZYK_WIDTH {
                 let rlo: [f64; K] =
                     std::array::from_fn(|k| (region.lo[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
                 let rhi: [f64; K] =
@@ -377,7 +380,7 @@ impl<const K: usize> SystemN<K> {
                     KrawczykN::Unknown => {}
                 }
             }
-            if shrink < 0.7 && w > opts.min_width {
+            if shrink < CLIP_AGAIN && w > opts.min_width {
                 stack.push((nb, np));
                 continue;
             }

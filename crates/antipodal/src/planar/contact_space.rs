@@ -6,10 +6,10 @@
 use nalgebra::{Matrix2, Vector2};
 
 use crate::geometry::planar::PlanarObject;
-use crate::grasp::critical::{chord_sense, Kind};
+use crate::grasp::critical::{chord_sense, Kind, DEGENERATE_EIGENVALUE};
 use crate::grasp::energy::{curve_gradient, curve_hessian, curve_jet, morse_index, ContactJet};
 use crate::grasp::force_closure;
-use crate::planar::{CriticalPoint, FindOptions};
+use crate::planar::{CriticalPoint, FindOptions, SAME_POINT, SEAM};
 
 /// One segment pair of the contact space: segment `i` of piece `k1` for finger 1, segment `j` of
 /// piece `k2` for finger 2.
@@ -77,14 +77,14 @@ pub fn energy_at(obj: &PlanarObject, k1: usize, u1: f64, k2: usize, u2: f64, kap
 }
 
 /// Whether two configurations in the reporting convention are the same critical point (within
-/// `1e-7` in each parameter, along the circle for a closed curve), also with the fingers swapped:
+/// [`SAME_POINT`] in each parameter, along the circle for a closed curve), also with the fingers swapped:
 /// near the seam of a closed curve one grasp can be written `(n − ε, v − ε)` or `(v, 0)`.
 pub(crate) fn same_config(
     obj: &PlanarObject,
     a: &(usize, f64, usize, f64),
     b: &(usize, f64, usize, f64),
 ) -> bool {
-    let close = |k: usize, x: f64, y: f64| obj.piece(k).param_distance(x, y) < 1e-7;
+    let close = |k: usize, x: f64, y: f64| obj.piece(k).param_distance(x, y) < SAME_POINT;
     let direct = a.0 == b.0 && a.2 == b.2 && close(a.0, a.1, b.1) && close(a.2, a.3, b.3);
     let swapped = a.0 == b.2 && a.2 == b.0 && close(a.0, a.1, b.3) && close(a.2, a.3, b.1);
     direct || swapped
@@ -102,7 +102,7 @@ pub(crate) fn normalize(
     let w = |k: usize, u: f64| {
         let c = obj.piece(k);
         let v = c.wrap(u);
-        if c.is_closed() && (c.domain().1 - v).abs() < 1e-9 {
+        if c.is_closed() && (c.domain().1 - v).abs() < SEAM {
             0.0
         } else {
             v
@@ -130,7 +130,7 @@ pub(crate) fn classify(
     let b = jet(obj, k2, u2);
     let h = curve_hessian(&a, &b, o.kappa);
     let g = curve_gradient(&a, &b, o.kappa);
-    let (index, degenerate) = morse_index(&h, 1e-10);
+    let (index, degenerate) = morse_index(&h, DEGENERATE_EIGENVALUE);
     let kind = Kind::of_index(index, 2, degenerate);
     let n1 = obj.normal(k1, u1);
     let n2 = obj.normal(k2, u2);

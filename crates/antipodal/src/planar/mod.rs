@@ -32,6 +32,25 @@ pub use regions::{region_map, Region, RegionBox};
 pub use solver::find_grasps;
 pub use trust::{trust, TrustResult};
 
+// Tolerances of the 2-D solver. Parameters are in segment units, lengths relative to the
+// object's scale `s`, gradients to `κ s²`.
+
+/// Two configurations closer than this in each parameter are one critical point.
+pub(crate) const SAME_POINT: f64 = 1e-7;
+/// A parameter this close to the end of a closed curve's domain is wrapped to 0.
+pub(crate) const SEAM: f64 = 1e-9;
+/// Fingers closer than this (relative to `s`) are on one point: the diagonal, not a grasp.
+/// Certified roots are exact to rounding, hence far tighter than the 3-D multistart's
+/// `DIAGONAL` (`1e-6`), which must reject Newton iterates collapsing onto the diagonal.
+pub(crate) const COINCIDENT: f64 = 1e-9;
+/// The multistart's Newton stops when a step is shorter than this (parameters).
+pub(crate) const MULTISTART_STEP: f64 = 1e-14;
+/// The multistart keeps a point only farther than this from the diagonal (parameters).
+pub(crate) const MULTISTART_DIAGONAL: f64 = 1e-6;
+/// The multistart keeps a point only where `|∇E| < MULTISTART_GRADIENT · κ s²`. Looser than
+/// the 3-D Newton's `1e-12`: the 2-D iteration stops on the step length instead.
+pub(crate) const MULTISTART_GRADIENT: f64 = 1e-10;
+
 /// A parameter interval where no finger may be placed (occluded or unreachable, paper Sec. III).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Excluded {

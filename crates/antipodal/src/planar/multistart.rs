@@ -12,7 +12,10 @@ use crate::geometry::planar::PlanarObject;
 use crate::planar::contact_space::{
     classify, gradient_at, hessian_at, normalize, pairs, same_config, Pair,
 };
-use crate::planar::{CriticalPoint, FindOptions};
+use crate::planar::{
+    CriticalPoint, FindOptions, COINCIDENT, MULTISTART_DIAGONAL, MULTISTART_GRADIENT,
+    MULTISTART_STEP,
+};
 use crate::util::rng::Rng;
 use crate::util::threads::with_threads;
 
@@ -90,16 +93,21 @@ pub fn multistart(
                             if open(k1, x.x) || open(k2, x.y) {
                                 break;
                             }
-                            if step.norm() < 1e-14 {
+                            if step.norm() < MULTISTART_STEP {
                                 ok = true;
                                 break;
                             }
                         }
                         let g = gradient_at(obj, k1, x.x, k2, x.y, kappa);
-                        let off = k1 != k2 || obj.piece(k1).param_distance(x.x, x.y) > 1e-6;
+                        let off = k1 != k2
+                            || obj.piece(k1).param_distance(x.x, x.y) > MULTISTART_DIAGONAL;
                         let wide = (obj.piece(k1).eval(x.x) - obj.piece(k2).eval(x.y)).norm()
-                            > 1e-9 * scale;
-                        if ok && g.norm() < 1e-10 * kappa * scale * scale && off && wide {
+                            > COINCIDENT * scale;
+                        if ok
+                            && g.norm() < MULTISTART_GRADIENT * kappa * scale * scale
+                            && off
+                            && wide
+                        {
                             out.push(normalize(obj, k1, x.x, k2, x.y));
                         }
                     }

@@ -3,7 +3,7 @@
 //!
 //! For segments `p_i(s) = Σ A_k s^k`, `p_j(t) = Σ B_k t^k` and `d = p_i(s) − p_j(t)`:
 //! - the gradient of E (eqs. 14–15, without κ): `F1 = d · p_i'(s)` of bidegree (5, 3) and
-//!   `F2 = −d · p_j'(t)` of bidegree (3, 5) (REFERENCE-NOTES §3, Bezout bound 25);
+//!   `F2 = −d · p_j'(t)` of bidegree (3, 5) (docs/critical-points.md, Bezout bound 25);
 //! - inside one segment, `d = (s − t) Q(s, t)` with `Q = A1 + A2 (s + t) + A3 (s² + s t + t²)`;
 //!   the off-diagonal critical points solve `Q · p'(s) = 0`, `Q · p'(t) = 0`, of bidegrees (4, 2)
 //!   and (2, 4) — the factor `s − t` is divided out, so the diagonal is no longer a root set;

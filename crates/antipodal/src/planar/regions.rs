@@ -3,7 +3,7 @@
 //!
 //! With unit tangent τ and outward normal n (both scaled by |p'|, which does not change signs),
 //! the chord `d` is inside finger 1's cone around `n1` iff `(μ n1 ± τ1) · d > 0`, and inside finger
-//! 2's cone around `−n2` iff `(−μ n2 ± τ2) · d > 0` (REFERENCE-NOTES §2). These four functions are
+//! 2's cone around `−n2` iff `(−μ n2 ± τ2) · d > 0` (docs/force-closure.md). These four functions are
 //! polynomials of bidegree (5, 3) or (3, 5) on a segment pair: F⁻ is where all four are positive,
 //! F⁺ where all four are negative. Their Bernstein coefficients bound them on any box, so a box
 //! is proved inside, proved outside, or straddles the region's boundary.

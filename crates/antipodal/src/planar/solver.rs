@@ -8,7 +8,7 @@
 //! diagonal is divided out inside one segment and excluded by a proven band next to a shared
 //! knot. Pairs run in parallel (rayon) and are collected in pair order, so the output does not
 //! depend on the number of threads. The result is checked against the Morse identity
-//! `Σ (−1)^index = 0` of the closed curve (REFERENCE-NOTES §3).
+//! `Σ (−1)^index = 0` of the closed curve (docs/critical-points.md).
 //!
 //! Parallel straight edges give arcs of critical chords, where the Hessian is singular and no box
 //! can be certified: such boxes are set aside, and each arc is traced by predictor–corrector
@@ -19,11 +19,11 @@ use rayon::prelude::*;
 use crate::error::Result;
 use crate::geometry::planar::{diagonal_band, PlanarObject};
 use crate::grasp::critical::Kind;
-use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2};
+use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
 use crate::planar::contact_space::{classify, normalize, pairs, same_config, Pair};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
-use crate::planar::{assemble, CriticalPoint, FindOptions, GraspResult};
+use crate::planar::{assemble, CriticalPoint, FindOptions, GraspResult, COINCIDENT};
 use crate::util::threads::with_threads;
 
 /// Everything one pair's subdivision produced, in global parameters.
@@ -59,9 +59,7 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
         boxes: sub.boxes,
         ..Default::default()
     };
-    // A root on a cell's edge is polished to within its conditioning (≈ 1e-12 for near-circles)
-    // and may land a hair outside; its twin in the neighbouring cell is merged with it later.
-    let tol = 1e-9;
+    let tol = EDGE_ROOT;
     for r in &sub.roots {
         if r.s < -tol || r.s > 1.0 + tol || r.t < -tol || r.t > 1.0 + tol {
             continue; // the root of the polynomial extension lies outside this pair
@@ -113,7 +111,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         }
     }
     // Both fingers on one point (open pieces that meet end to end) is the diagonal, not a grasp.
-    let coincident = 1e-9 * obj.scale();
+    let coincident = COINCIDENT * obj.scale();
     let apart = |c: &CriticalPoint| c.width > coincident;
     let mut points: Vec<CriticalPoint> = roots
         .iter()

@@ -24,7 +24,8 @@ use nalgebra::Vector2;
 use crate::error::{GraspError, Result};
 use crate::geometry::planar::PlanarObject;
 use crate::grasp::trust::{
-    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, PENALTY,
+    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
+    PENALTY,
 };
 use crate::planar::contact_space::{energy_at, gradient_at, hessian_at};
 use crate::util::rng::Rng;
@@ -165,7 +166,8 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
     if (p - best).norm() < 0.05 && c.param_distance(p.x, p.y) > 0.5 * h0 {
         best = p;
     }
-    let critical = gradient_at(obj, 0, best.x, 0, best.y, o.kappa).norm() <= 1e-9 * o.kappa * s * s
+    let critical = gradient_at(obj, 0, best.x, 0, best.y, o.kappa).norm()
+        <= CRITICAL_GRADIENT * o.kappa * s * s
         && c.param_distance(best.x, best.y) > 0.5 * h0;
     let norm = |v: Vector2<f64>| {
         let (a, b) = (c.wrap(v.x), c.wrap(v.y));

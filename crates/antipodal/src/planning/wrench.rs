@@ -19,7 +19,7 @@
 //! * 3-D soft finger: `‖(f_t1, f_t2)‖ ≤ μ f_n` (`SOC(3)`) and `|τ_n| ≤ γ f_n` (`SOC(2)`), with
 //!   the torsional coefficient `γ` a length.
 //!
-//! # The certificate (survey §6.3)
+//! # The certificate (docs/numerics.md)
 //! A grasp is force closure iff `G` is onto and some internal force (`G c = 0`) lies strictly
 //! inside every contact cone (Murray, Li & Sastry, Prop. 5.4). Strictness is measured by the
 //! SOCP

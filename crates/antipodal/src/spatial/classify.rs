@@ -9,7 +9,9 @@ use crate::geometry::surface::{antipodal_residual, pair_derivatives, Loc, LocalM
 use crate::grasp::critical::{chord_sense, parity, Kind};
 use crate::grasp::force_closure::{self, GraspSense};
 use crate::grasp::local_index::{local_index, IndexMethod};
-use crate::spatial::{CriticalPoint3, FindOptions3, Searchable, Subset};
+use crate::spatial::{
+    CriticalPoint3, FindOptions3, Searchable, Subset, DIAGONAL, POLAR_TIE, SAME_PAIR,
+};
 
 /// The force-closure test of any configuration (regions G⁻, G⁺): soft fingers, chord inside
 /// both friction cones (paper Sec. IV).
@@ -44,7 +46,7 @@ pub(crate) fn canonical<S: Surface + ?Sized>(s: &S, l: [Loc; 2]) -> [Loc; 2] {
     };
     let (a, b) = (snap(l[0]), snap(l[1]));
     let (pa, pb) = (s.polar(&a), s.polar(&b));
-    if pa < pb - 1e-12 || ((pa - pb).abs() <= 1e-12 && s.params(&a)[1] <= s.params(&b)[1]) {
+    if pa < pb - POLAR_TIE || ((pa - pb).abs() <= POLAR_TIE && s.params(&a)[1] <= s.params(&b)[1]) {
         [a, b]
     } else {
         [b, a]
@@ -111,8 +113,8 @@ impl Merged {
     pub(crate) fn push<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2]) {
         let l = canonical(s, l);
         let x = [s.jet(&l[0]).x, s.jet(&l[1]).x];
-        let tol = 1e-7 * s.scale();
-        if (x[0] - x[1]).norm() <= 1e-6 * s.scale() {
+        let tol = SAME_PAIR * s.scale();
+        if (x[0] - x[1]).norm() <= DIAGONAL * s.scale() {
             return;
         }
         let dup = self.points.iter().any(|y| {

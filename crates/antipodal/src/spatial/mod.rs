@@ -31,6 +31,27 @@ pub use classify::{classify3, fc_region};
 pub use solver::{find_grasps_3d, newton3};
 pub use trust::{trust_3d, TrustResult3};
 
+// Tolerances of the 3-D solver. Lengths relative to the object's scale `s`, gradients to
+// `κ s²`.
+
+/// Newton converges when `|∇E| ≤ NEWTON_GRADIENT · κ s²` and its last step is below
+/// [`NEWTON_STEP`]; a structurally known pair (the pole pair) is critical at the same level.
+pub(crate) const NEWTON_GRADIENT: f64 = 1e-12;
+/// The last Newton step (chart units) must be this short too: near a degenerate point `|∇E|`
+/// is small long before the iterate is close.
+pub(crate) const NEWTON_STEP: f64 = 1e-9;
+/// Configurations with fingers closer than this (relative to `s`) have collapsed onto the
+/// diagonal and are discarded (see the 2-D `COINCIDENT` for why this is looser there).
+pub(crate) const DIAGONAL: f64 = 1e-6;
+/// Two critical pairs whose contact points differ by less than this in total (relative to
+/// `s`) are one.
+pub(crate) const SAME_PAIR: f64 = 1e-7;
+/// A certified result needs every point's antipodal residual `max(|d̂ × n1|, |d̂ × n2|)` below
+/// this.
+pub(crate) const ANTIPODAL_RESIDUAL: f64 = 1e-7;
+/// Polar positions this close are a tie when ordering the fingers.
+pub(crate) const POLAR_TIE: f64 = 1e-12;
+
 /// A surface the 3-D solver can search: its charts ([`Surface`]) and what only some surfaces
 /// have, the certified search (polynomial patches) and the local degree of `∇E` at the pole
 /// pair. Both default to "not available": a new surface needs only `impl Searchable for S {}`.
@@ -327,7 +348,7 @@ impl CriticalPointLike for CriticalPoint3 {
 }
 
 /// The result from its classified points and families, sorted by parameters: `certified` when
-/// the solver's own checks passed (`resolved`), the Morse identity holds (REFERENCE-NOTES §3,
+/// the solver's own checks passed (`resolved`), the Morse identity holds (docs/critical-points.md,
 /// with every point's local degree known) and no point misses the antipodal conditions by more
 /// than `1e-7`; `how` is the search's description for every subset report.
 pub(crate) fn assemble(
@@ -349,7 +370,7 @@ pub(crate) fn assemble(
         && families.is_empty()
         && points
             .iter()
-            .all(|c| c.local_degree.is_some() && c.residual <= 1e-7);
+            .all(|c| c.local_degree.is_some() && c.residual <= ANTIPODAL_RESIDUAL);
     let subsets = subset_reports(&points, how);
     let (global_max, global_min) = critical::extrema(&points);
     GraspResult3 {
@@ -400,7 +421,7 @@ pub(crate) fn split_families(
             (Some(h), Kind::Degenerate) if c.index_method == IndexMethod::Hessian => {
                 crate::grasp::local_index::eigen_index(
                     &DMatrix::from_column_slice(4, 4, h.as_slice()),
-                    1e-9,
+                    crate::grasp::critical::DEGENERATE_EIGENVALUE,
                 )
                 .1
             }

@@ -19,7 +19,7 @@
 //! Each grasp is reported once, finger 1 nearer the north pole (the paper's `u1 < u2`).
 //!
 //! **Completeness.** For a surface homeomorphic to a sphere, `Σ (−1)^index = 1` over the
-//! unordered off-diagonal critical pairs when all are non-degenerate (REFERENCE-NOTES §3). When
+//! unordered off-diagonal critical pairs when all are non-degenerate (docs/critical-points.md). When
 //! the sum is wrong the solver adds rounds of starts (twice as many per pair each round, new
 //! seed) up to `max_rounds`; `certified` is true only when the identity holds, no point is
 //! degenerate or flagged, and no family was found. Multistart results satisfying the identity
@@ -33,6 +33,7 @@ use crate::geometry::surface::{pair_derivatives, Loc, Surface};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, CriticalPoint3, FindOptions3, GraspResult3, Method, Searchable,
+    DIAGONAL, NEWTON_GRADIENT, NEWTON_STEP,
 };
 use crate::util::rng::Rng;
 use crate::util::threads::with_threads;
@@ -48,7 +49,7 @@ pub fn newton3<S: Surface + ?Sized>(
     max_iter: usize,
 ) -> Option<[Loc; 2]> {
     let scale = s.scale();
-    let tol = 1e-12 * kappa * scale * scale;
+    let tol = NEWTON_GRADIENT * kappa * scale * scale;
     let eval = |l: &[Loc; 2]| {
         let (a, b) = (s.jet(&l[0]), s.jet(&l[1]));
         let (_, g, h) = pair_derivatives(&a, &b, kappa);
@@ -80,10 +81,10 @@ pub fn newton3<S: Surface + ?Sized>(
     // small long before the iterate is close
     let mut last_step = f64::INFINITY;
     for _ in 0..max_iter {
-        if w.is_nan() || w <= 1e-6 * scale || !gn.is_finite() {
+        if w.is_nan() || w <= DIAGONAL * scale || !gn.is_finite() {
             return None;
         }
-        if gn <= tol && last_step <= 1e-9 {
+        if gn <= tol && last_step <= NEWTON_STEP {
             return Some(l);
         }
         let idx: Vec<usize> = (0..4).filter(|&i| fr[i]).collect();
@@ -143,7 +144,7 @@ pub fn newton3<S: Surface + ?Sized>(
             }
         }
     }
-    (gn <= tol && last_step <= 1e-9 && w > 1e-6 * scale).then_some(l)
+    (gn <= tol && last_step <= NEWTON_STEP && w > DIAGONAL * scale).then_some(l)
 }
 
 /// Runs `starts` seeded starts on every patch pair (round `round` of the search).
@@ -215,7 +216,7 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
     }
     let mut merged = Merged::default();
     // D26 and other structurally known pairs, checked like any candidate
-    let tol = 1e-12 * o.kappa * s.scale() * s.scale();
+    let tol = NEWTON_GRADIENT * o.kappa * s.scale() * s.scale();
     for l in s.special_pairs() {
         let (a, b) = (s.jet(&l[0]), s.jet(&l[1]));
         let g = pair_derivatives(&a, &b, o.kappa).1;

@@ -35,10 +35,12 @@ use nalgebra::{Matrix3x2, Vector3, Vector4};
 use crate::error::Result;
 use crate::geometry::surface::{pair_derivatives, pair_gradient, Loc, Surface};
 use crate::grasp::trust::{
-    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, PENALTY,
+    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
+    PENALTY,
 };
 use crate::spatial::classify::canonical;
 use crate::spatial::solver::newton3;
+use crate::spatial::DIAGONAL;
 use crate::util::rng::Rng;
 
 /// The outcome of [`trust_3d`].
@@ -245,8 +247,8 @@ pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions) -> Result<TrustRes
     let best = canonical(s, best);
     let (j1, j2) = (s.jet(&best[0]), s.jet(&best[1]));
     let width = (j1.x - j2.x).norm();
-    let critical = width > 1e-6 * scale
-        && pair_gradient(&j1, &j2, o.kappa).norm() <= 1e-9 * o.kappa * scale * scale;
+    let critical = width > DIAGONAL * scale
+        && pair_gradient(&j1, &j2, o.kappa).norm() <= CRITICAL_GRADIENT * o.kappa * scale * scale;
     let params = |x: &Conf| {
         let [p1, q1] = s.params(&x[0]);
         let [p2, q2] = s.params(&x[1]);

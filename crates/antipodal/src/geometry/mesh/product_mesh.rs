@@ -45,13 +45,13 @@
 //! `σ < 0`, so every triangle is counter-clockwise seen from outside.
 use nalgebra::{Vector2, Vector3};
 
-use crate::error::{GraspError, Result};
+use crate::error::Result;
 use crate::geometry::bspline::restrict_points;
+use crate::geometry::mesh::refine::{
+    bisect, check_tolerance, split_directions, too_fine, widen, MAX_MESH_VERTICES,
+};
 use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
 use crate::geometry::spherical_product::SphericalProduct;
-
-/// Largest number of mesh vertices a tessellation may produce.
-pub const MAX_MESH_VERTICES: usize = 2_000_000;
 
 /// The control net `P_kl` of the patch over profile Bézier points `f` and section points `g`.
 pub fn patch_net(f: &[Vector2<f64>; 4], g: &[Vector2<f64>; 4]) -> [[Vector3<f64>; 4]; 4] {
@@ -108,41 +108,18 @@ fn nodes(breaks: &[Vec<f64>]) -> Vec<Node> {
     out
 }
 
-fn bad_tol(tol: f64) -> GraspError {
-    GraspError::InvalidOption {
-        name: "tessellation tolerance",
-        reason: format!("must be finite and > 0, got {tol}"),
-    }
-}
-
-fn too_fine(tol: f64) -> GraspError {
-    GraspError::InvalidOption {
-        name: "tessellation tolerance",
-        reason: format!(
-            "{tol} is too fine for this surface (more than {MAX_MESH_VERTICES} vertices, or \
-             below rounding)"
-        ),
-    }
-}
-
 impl Tessellate for SphericalProduct {
     type Output = TriangleMesh;
 
     /// The mesh of the module docs, with `error_bound ≤ tol`.
     fn tessellate(&self, tol: f64) -> Result<TriangleMesh> {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(bad_tol(tol));
-        }
+        let size = crate::geometry::surface::Surface::scale(self);
+        check_tolerance(tol, size)?;
         let prof = self.profile();
         let sec = self.section();
-        let size = crate::geometry::surface::Surface::scale(self);
-        if tol < 1e-12 * size {
-            return Err(too_fine(tol));
-        }
         let (m, n) = (prof.n_segments(), sec.n_segments());
         let mut ub: Vec<Vec<f64>> = vec![vec![0.0, 0.5, 1.0]; m];
         let mut vb: Vec<Vec<f64>> = vec![vec![0.0, 0.5, 1.0]; n];
-        let slack = |d: f64| d * (1.0 + 1e-12) + 4.0 * f64::EPSILON * size;
         loop {
             let nu: usize = ub.iter().map(|b| b.len() - 1).sum();
             let nv: usize = vb.iter().map(|b| b.len() - 1).sum();
@@ -185,17 +162,13 @@ impl Tessellate for SphericalProduct {
                                 vert(a, b + 1),
                             ];
                             let (dev, ds, dt) = cell_deviation(&net, &corners);
-                            let dev = slack(dev);
+                            let dev = widen(dev, size);
                             worst = worst.max(dev);
                             if dev > tol {
                                 any = true;
-                                let big = ds.max(dt);
-                                if ds >= 0.5 * big {
-                                    split_u[i][ki] = true;
-                                }
-                                if dt >= 0.5 * big {
-                                    split_v[j][kj] = true;
-                                }
+                                let (su, sv) = split_directions(ds, dt);
+                                split_u[i][ki] |= su;
+                                split_v[j][kj] |= sv;
                             }
                             b += 1;
                         }
@@ -206,26 +179,12 @@ impl Tessellate for SphericalProduct {
             if !any {
                 return Ok(assemble(self, nu, nv, &vert, worst));
             }
-            let refine = |b: &mut Vec<Vec<f64>>, s: &[Vec<bool>]| -> Result<()> {
-                for (bi, si) in b.iter_mut().zip(s) {
-                    let mut nb = Vec::with_capacity(2 * bi.len());
-                    for k in 0..bi.len() - 1 {
-                        nb.push(bi[k]);
-                        if si[k] {
-                            let mid = 0.5 * (bi[k] + bi[k + 1]);
-                            if !(mid > bi[k] && mid < bi[k + 1]) {
-                                return Err(too_fine(tol));
-                            }
-                            nb.push(mid);
-                        }
-                    }
-                    nb.push(1.0);
-                    *bi = nb;
-                }
-                Ok(())
-            };
-            refine(&mut ub, &split_u)?;
-            refine(&mut vb, &split_v)?;
+            for (b, split) in ub.iter_mut().zip(&split_u) {
+                bisect(b, split, tol)?;
+            }
+            for (b, split) in vb.iter_mut().zip(&split_v) {
+                bisect(b, split, tol)?;
+            }
         }
     }
 }

@@ -39,12 +39,12 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{GraspError, Result};
+use crate::error::Result;
+use crate::geometry::mesh::refine::{
+    bisect, check_tolerance, split_directions, too_fine, widen, MAX_MESH_VERTICES,
+};
 use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
 use crate::geometry::superquadric::Superquadric;
-
-/// Largest number of mesh vertices a tessellation may produce.
-pub const MAX_MESH_VERTICES: usize = 2_000_000;
 
 /// The bound `h / cos_min` of the module docs for one triangle with grid directions `d`,
 /// surface vertices `v` and outward unit normals `n` there; `∞` when `R` is unbounded.
@@ -141,28 +141,13 @@ impl Tessellate for Superquadric {
     /// The mesh of the module docs, with `error_bound ≤ tol`.
     fn tessellate(&self, tol: f64) -> Result<TriangleMesh> {
         let size = self.radii().iter().copied().fold(0.0, f64::max) * 3f64.sqrt();
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name: "tessellation tolerance",
-                reason: format!("must be finite and > 0, got {tol}"),
-            });
-        }
-        let too_fine = || GraspError::InvalidOption {
-            name: "tessellation tolerance",
-            reason: format!(
-                "{tol} is too fine for this surface (more than {MAX_MESH_VERTICES} vertices, or \
-                 below rounding)"
-            ),
-        };
-        if tol < 1e-12 * size {
-            return Err(too_fine());
-        }
+        check_tolerance(tol, size)?;
         let mut grids: [Vec<f64>; 3] = std::array::from_fn(|_| vec![-1.0, -0.5, 0.0, 0.5, 1.0]);
         loop {
             let k3 = grids.clone().map(|g| g.len() - 1);
             let nvert = 2 * (k3[0] * k3[1] + k3[1] * k3[2] + k3[2] * k3[0]) + 2;
             if nvert > MAX_MESH_VERTICES {
-                return Err(too_fine());
+                return Err(too_fine(tol));
             }
             let mut index: HashMap<[usize; 3], u32> = HashMap::new();
             let mut vertices = Vec::new();
@@ -215,8 +200,7 @@ impl Tessellate for Superquadric {
                     let v = [vertices[g(0)], vertices[g(1)], vertices[g(2)]];
                     let dd = [dirs[g(0)], dirs[g(1)], dirs[g(2)]];
                     let nn = [normals[g(0)], normals[g(1)], normals[g(2)]];
-                    let bound = convex_triangle_bound(&dd, &v, &nn) * (1.0 + 1e-12)
-                        + 4.0 * f64::EPSILON * size;
+                    let bound = widen(convex_triangle_bound(&dd, &v, &nn), size);
                     worst = worst.max(bound);
                     failed |= bound > tol;
                     let outward = (v[1] - v[0]).cross(&(v[2] - v[0])).dot(&v[0]) > 0.0;
@@ -231,13 +215,9 @@ impl Tessellate for Superquadric {
                     };
                     let sa = sag(q[0], q[1]).max(sag(q[3], q[2]));
                     let sb = sag(q[0], q[3]).max(sag(q[1], q[2]));
-                    let big = sa.max(sb);
-                    if sa >= 0.5 * big {
-                        split[o[0]][i] = true;
-                    }
-                    if sb >= 0.5 * big {
-                        split[o[1]][j] = true;
-                    }
+                    let (s0, s1) = split_directions(sa, sb);
+                    split[o[0]][i] |= s0;
+                    split[o[1]][j] |= s1;
                 }
             }
             if !split.iter().flatten().any(|&s| s) {
@@ -248,19 +228,7 @@ impl Tessellate for Superquadric {
                 });
             }
             for (grid, split) in grids.iter_mut().zip(&split) {
-                let mut ng = Vec::with_capacity(2 * grid.len());
-                for k in 0..grid.len() - 1 {
-                    ng.push(grid[k]);
-                    if split[k] {
-                        let mid = 0.5 * (grid[k] + grid[k + 1]);
-                        if !(mid > grid[k] && mid < grid[k + 1]) {
-                            return Err(too_fine());
-                        }
-                        ng.push(mid);
-                    }
-                }
-                ng.push(1.0);
-                *grid = ng;
+                bisect(grid, split, tol)?;
             }
         }
     }

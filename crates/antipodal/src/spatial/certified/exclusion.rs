@@ -1,5 +1,5 @@
 //! Proven exclusion regions of the contact space of a spherical product (the 3-D analogue of the
-//! diagonal band of REFERENCE-NOTES §3), which let the certified solver skip the places where the
+//! diagonal band of docs/critical-points.md), which let the certified solver skip the places where the
 //! patch-pair systems are singular: the diagonal `x1 = x2`, in the `(u, v)` parameters and, near
 //! the poles where those parameters degenerate, in the pole charts. (The third such place, the
 //! pole pair, is divided out in [`crate::spatial::certified::pole_pair`].)

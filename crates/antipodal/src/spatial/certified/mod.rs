@@ -34,13 +34,14 @@ use crate::error::Result;
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
-use crate::numeric::subdivision::SubdivisionOptions;
+use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
 use crate::spatial::certified::pole_pair::{pole_pair_system, to_global};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
+    NEWTON_GRADIENT,
 };
 use crate::util::threads::with_threads;
 
@@ -154,7 +155,7 @@ fn in_pole_pair_square(reach: f64, m: f64, lo: &[f64; 4], hi: &[f64; 4]) -> bool
 
 /// Roots of a subdivision inside the unit box (up to `1e-9`), clamped to it.
 fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f64; K]> + '_ {
-    let tol = 1e-9;
+    let tol = EDGE_ROOT;
     sub.roots
         .iter()
         .filter(move |r| r.x.iter().all(|&x| (-tol..=1.0 + tol).contains(&x)))
@@ -209,7 +210,7 @@ fn solve_pole_pair(
     let sys = SystemN::new(pole_pair_system(sp, c, base, j[0], j[1]).to_vec());
     let sub = sys.solve(opts, |_| false);
     let mut out = JobOutput::of(&sub);
-    let tol = 1e-9;
+    let tol = EDGE_ROOT;
     for x in unit_roots(&sub) {
         if x[0] <= tol {
             out.singular += 1;
@@ -240,7 +241,7 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             .collect::<Vec<JobOutput>>()
     })?;
     let mut merged = Merged::default();
-    let tol = 1e-12 * o.kappa * sp.scale() * sp.scale();
+    let tol = NEWTON_GRADIENT * o.kappa * sp.scale() * sp.scale();
     for l in sp.special_pairs() {
         let g = pair_derivatives(&sp.jet(&l[0]), &sp.jet(&l[1]), o.kappa).1;
         if g.norm() <= tol {
