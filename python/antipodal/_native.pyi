@@ -4,7 +4,7 @@ The Python package wraps these in friendlier objects; users normally import ``an
 Every error raised here is an :class:`AntipodalError`, a subclass of :class:`ValueError`.
 """
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -101,7 +101,7 @@ def find_grasps_2d(
         grasp ('squeezing'|'expanding'|None), min_friction, force_closure (bool at mu),
         certified (bool: proved unique in its box), excluded (bool: filtered by width/interval)
       families: list of dicts with keys kind ('arc'), pieces, start {params, points}, end {params, points},
-        length (in contact space), width_min, width_max, grasp, force_closure, samples (k, 2) params along it
+        length (in contact space), width_min, width_max, grasp, force_closure, samples: [u1, u2] params along it
       global_max, global_min: index into critical_points of the force-closure point of largest /
         smallest energy among those not excluded, or None
       elapsed_s: float, threads: int
@@ -421,25 +421,19 @@ def plan_grasps_2d(
     pieces: Sequence[BSplineCurve],
     mu: float,
     *,
+    gripper: Mapping[str, Any],
     kappa: float = 1.0,
     threads: Optional[int] = None,
     rank: str = "margin",
-    min_opening: float = 0.0,
-    max_opening: float = ...,
-    tip: str = "round",
-    radius: float = 0.01,
-    width: float = 0.02,
-    thickness: float = 0.01,
-    finger_length: float = 0.0,
-    body_width: Optional[float] = None,
-    approach: Optional[Sequence[float]] = None,
-    cone_half_angle: Optional[float] = None,
-    tolerance: Optional[float] = None,
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
 ) -> dict[str, Any]:
     """find_grasps_2d, then every critical point checked, certified and ranked.
+
+    gripper: the dict of Gripper.native_kwargs() (min_opening, max_opening, tip "round" or
+      "box", radius, width, thickness, finger_length, body_width, approach, cone_half_angle,
+      tolerance; missing keys take Gripper's defaults).
 
     Returns {result: the dict of find_grasps_2d, planned: list (rank order) of dicts with keys
       index, feasible, opening_ok, collision_free, clearance, tip_clearance [2],
@@ -454,23 +448,13 @@ def plan_grasps_3d(
     obj: Union[SphericalProduct, Superquadric],
     mu: float,
     *,
+    gripper: Mapping[str, Any],
     gamma: float = 0.1,
     kappa: float = 1.0,
     threads: Optional[int] = None,
     seed: int = 0,
     starts_per_pair: int = 4,
     rank: str = "margin",
-    min_opening: float = 0.0,
-    max_opening: float = ...,
-    tip: str = "round",
-    radius: float = 0.01,
-    width: float = 0.02,
-    thickness: float = 0.01,
-    finger_length: float = 0.0,
-    body_width: Optional[float] = None,
-    approach: Optional[Sequence[float]] = None,
-    cone_half_angle: Optional[float] = None,
-    tolerance: Optional[float] = None,
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,

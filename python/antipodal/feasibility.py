@@ -322,7 +322,7 @@ def plan_grasps(
         torque_scale=ts,
         origin=org,
         feasible_first=bool(feasible_first),
-        **g.native_kwargs(),
+        gripper=g.native_kwargs(),
     )
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
     spec = to_spec(pieces[0] if single else pieces)
@@ -364,7 +364,7 @@ def _plan_3d(
         torque_scale=ts,
         origin=org,
         feasible_first=bool(feasible_first),
-        **g.native_kwargs(),
+        gripper=g.native_kwargs(),
     )
     res = GraspResult.from_native(d["result"], mu, kappa, surface_spec(obj))
     grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]

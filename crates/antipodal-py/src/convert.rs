@@ -5,7 +5,8 @@ use nalgebra::{SVector, Vector2};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
+use serde::Serialize;
 
 use crate::to_py_err;
 
@@ -62,73 +63,19 @@ pub(crate) fn arr<const D: usize>(v: &SVector<f64, D>) -> [f64; D] {
     std::array::from_fn(|c| v[c])
 }
 
-/// The keys every critical point's dict has, 2-D (`D = 2`) or 3-D; each module adds its own.
-pub(crate) struct PointKeys<'a, const D: usize> {
-    pub params: &'a [f64],
-    pub points: &'a [SVector<f64, D>; 2],
-    pub normals: &'a [SVector<f64, D>; 2],
-    pub energy: f64,
-    pub width: f64,
-    pub index: usize,
-    pub kind: &'static str,
-    pub grasp: Option<&'static str>,
-    pub min_friction: f64,
-    pub force_closure: bool,
-    pub certified: bool,
-    pub excluded: bool,
-    pub residual: f64,
+/// Any core result as Python data, through its serde form (pythonize): structs become dicts,
+/// sequences lists, `None` None; the one path from Rust results to Python.
+pub(crate) fn to_py<'py, T: Serialize + ?Sized>(
+    py: Python<'py>,
+    v: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    pythonize::pythonize(py, v).map_err(to_py_err)
 }
 
-impl<const D: usize> PointKeys<'_, D> {
-    /// A new dict holding these keys.
-    pub(crate) fn dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("params", self.params.to_vec())?;
-        d.set_item("points", self.points.iter().map(arr).collect::<Vec<_>>())?;
-        d.set_item("normals", self.normals.iter().map(arr).collect::<Vec<_>>())?;
-        d.set_item("energy", self.energy)?;
-        d.set_item("width", self.width)?;
-        d.set_item("index", self.index)?;
-        d.set_item("kind", self.kind)?;
-        d.set_item("grasp", self.grasp)?;
-        d.set_item("min_friction", self.min_friction)?;
-        d.set_item("force_closure", self.force_closure)?;
-        d.set_item("certified", self.certified)?;
-        d.set_item("excluded", self.excluded)?;
-        d.set_item("residual", self.residual)?;
-        Ok(d)
-    }
-}
-
-/// The keys every result dict has, 2-D or 3-D; each module adds its own.
-pub(crate) struct ResultKeys {
-    pub certified: bool,
-    pub morse_sum: i64,
-    pub morse_expected: Option<i64>,
-    pub global_max: Option<usize>,
-    pub global_min: Option<usize>,
-    pub elapsed: f64,
-    pub threads: usize,
-}
-
-impl ResultKeys {
-    /// A new dict holding these keys and the lists of critical points and families.
-    pub(crate) fn dict<'py>(
-        &self,
-        py: Python<'py>,
-        points: Bound<'py, PyList>,
-        families: Bound<'py, PyList>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("certified", self.certified)?;
-        d.set_item("morse_sum", self.morse_sum)?;
-        d.set_item("morse_expected", self.morse_expected)?;
-        d.set_item("critical_points", points)?;
-        d.set_item("families", families)?;
-        d.set_item("global_max", self.global_max)?;
-        d.set_item("global_min", self.global_min)?;
-        d.set_item("elapsed_s", self.elapsed)?;
-        d.set_item("threads", self.threads)?;
-        Ok(d)
-    }
+/// A core result that serializes to a map, as a dict (to which a binding may add its timing).
+pub(crate) fn to_dict<'py, T: Serialize + ?Sized>(
+    py: Python<'py>,
+    v: &T,
+) -> PyResult<Bound<'py, PyDict>> {
+    Ok(to_py(py, v)?.cast_into::<PyDict>()?)
 }

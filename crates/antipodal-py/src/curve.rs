@@ -1,6 +1,6 @@
 //! Bindings of the 2-D core: `BSplineCurve`, `find_grasps_2d`, `trust_2d`.
 use antipodal::geometry::{Curve2, PlanarObject};
-use antipodal::planar::{self, CriticalPoint, Excluded, FindOptions, GraspResult};
+use antipodal::planar::{self, Excluded, FindOptions, GraspResult};
 use antipodal::planar::{multistart, MultistartOptions};
 use antipodal::planar::{region_map, Region};
 use antipodal::planar::{trust, TrustOptions};
@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{arr, params, points2, rows, PointKeys, ResultKeys};
+use crate::convert::{params, points2, rows, to_dict, to_py};
 use crate::to_py_err;
 
 /// A uniform cubic B-spline curve in the plane (see `_native.pyi`).
@@ -263,80 +263,14 @@ fn open_object(c: Curve2) -> antipodal::Result<PlanarObject> {
     PlanarObject::from_pieces(vec![c])
 }
 
-fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint) -> PyResult<Bound<'py, PyDict>> {
-    let d = PointKeys {
-        params: &c.params,
-        points: &c.points,
-        normals: &c.normals,
-        energy: c.energy,
-        width: c.width,
-        index: c.index,
-        kind: c.kind.as_str(),
-        grasp: c.grasp.map(|g| g.as_str()),
-        min_friction: c.min_friction,
-        force_closure: c.force_closure,
-        certified: c.certified,
-        excluded: c.excluded,
-        residual: c.residual,
-    }
-    .dict(py)?;
-    d.set_item("pieces", c.pieces.to_vec())?;
-    let h = &c.hessian;
-    d.set_item(
-        "hessian",
-        vec![[h[(0, 0)], h[(0, 1)]], [h[(1, 0)], h[(1, 1)]]],
-    )?;
-    Ok(d)
-}
-
+/// A 2-D search result as a dict (its serde form) with the elapsed time.
 pub(crate) fn result_dict<'py>(
     py: Python<'py>,
     r: &GraspResult,
     elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cps = PyList::empty(py);
-    for c in &r.critical_points {
-        cps.append(point_dict(py, c)?)?;
-    }
-    let fams = PyList::empty(py);
-    for f in &r.families {
-        let fd = PyDict::new(py);
-        fd.set_item("kind", "arc")?;
-        fd.set_item("pieces", f.pieces.to_vec())?;
-        let end = |p: [f64; 2], x: &[Vector2<f64>; 2]| -> PyResult<Bound<'py, PyDict>> {
-            let e = PyDict::new(py);
-            e.set_item("params", p.to_vec())?;
-            e.set_item("points", vec![arr(&x[0]), arr(&x[1])])?;
-            Ok(e)
-        };
-        fd.set_item("start", end(f.start, &f.start_points)?)?;
-        fd.set_item("end", end(f.end, &f.end_points)?)?;
-        fd.set_item("length", f.length)?;
-        fd.set_item("width_min", f.width_min)?;
-        fd.set_item("width_max", f.width_max)?;
-        fd.set_item("grasp", f.grasp.map(|g| g.as_str()))?;
-        fd.set_item("force_closure", f.force_closure)?;
-        fd.set_item("closed_loop", f.closed_loop)?;
-        let mut s = Array2::<f64>::zeros((f.samples.len(), 2));
-        for (k, p) in f.samples.iter().enumerate() {
-            s[[k, 0]] = p[0];
-            s[[k, 1]] = p[1];
-        }
-        fd.set_item("samples", s.into_pyarray(py))?;
-        fams.append(fd)?;
-    }
-    let d = ResultKeys {
-        certified: r.certified,
-        morse_sum: r.morse_sum,
-        morse_expected: r.morse_expected,
-        global_max: r.global_max,
-        global_min: r.global_min,
-        elapsed,
-        threads: r.threads,
-    }
-    .dict(py, cps, fams)?;
-    d.set_item("unresolved_boxes", r.unresolved_boxes)?;
-    d.set_item("boxes_examined", r.boxes_examined)?;
+    let d = to_dict(py, r)?;
+    d.set_item("elapsed_s", elapsed)?;
     Ok(d)
 }
 
@@ -385,11 +319,7 @@ pub fn multistart_2d<'py>(
     let pts = py
         .detach(|| multistart(&obj, &find, &o))
         .map_err(to_py_err)?;
-    let out = PyList::empty(py);
-    for c in &pts {
-        out.append(point_dict(py, c)?)?;
-    }
-    Ok(out)
+    Ok(to_py(py, &pts)?.cast_into::<PyList>()?)
 }
 
 /// Every critical point of E (see `_native.pyi`).
@@ -450,20 +380,7 @@ pub fn trust_2d<'py>(
     let obj = curve.obj.clone();
     let t0 = std::time::Instant::now();
     let r = py.detach(|| trust(&obj, &o)).map_err(to_py_err)?;
-    let d = PyDict::new(py);
-    d.set_item("params", r.params.to_vec())?;
-    d.set_item("points", vec![arr(&r.points[0]), arr(&r.points[1])])?;
-    d.set_item("energy", r.energy)?;
-    let visited = PyList::empty(py);
-    for (p, e) in &r.visited {
-        let v = PyDict::new(py);
-        v.set_item("params", p.to_vec())?;
-        v.set_item("energy", *e)?;
-        visited.append(v)?;
-    }
-    d.set_item("visited", visited)?;
-    d.set_item("evaluations", r.evaluations)?;
-    d.set_item("critical", r.critical)?;
+    let d = to_dict(py, &r)?;
     d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
     Ok(d)
 }

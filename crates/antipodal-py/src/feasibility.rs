@@ -1,196 +1,157 @@
 //! Bindings of the feasibility layer: `plan_grasps_2d`, `certify_2d`, `certify_soft_3d`,
 //! `margin_2d`, `margin_soft_3d`. Conversions only; the GIL is released during every solve.
 use antipodal::planar::{self, FindOptions};
-use antipodal::planning::Blocker;
-use antipodal::planning::{Approach, FingerPose, Fingertip, Gripper};
-
-use antipodal::planning::{self, Certificate, Contact2, Contact3};
-use antipodal::planning::{plan_result, PlannedGrasp, RankOptions};
+use antipodal::planning::{self, Contact2, Contact3};
+use antipodal::planning::{
+    plan_result, Approach, Fingertip, Gripper, PlanContext, PlannedGrasp, RankOptions,
+};
 use antipodal::GraspError;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{SVector, Vector2, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::arr;
+use crate::convert::{arr, to_dict, to_py};
 use crate::curve::{object_from_pieces, result_dict, PyBSplineCurve};
 use crate::to_py_err;
 
-/// A gripper from keyword values (checked by the core).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn gripper(
+/// The Python `Gripper`, as the dict of its `native_kwargs()`, extracted once (missing keys
+/// take the defaults of `Gripper`); [`GripperSpec::gripper`] builds the core's gripper.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct GripperSpec {
     min_opening: f64,
+    #[pyo3(default = f64::INFINITY)]
     max_opening: f64,
-    tip: &str,
+    #[pyo3(default = "round".to_string())]
+    tip: String,
+    #[pyo3(default = 0.01)]
     radius: f64,
+    #[pyo3(default = 0.02)]
     width: f64,
+    #[pyo3(default = 0.01)]
     thickness: f64,
+    #[pyo3(default)]
     finger_length: f64,
+    #[pyo3(default)]
     body_width: Option<f64>,
+    #[pyo3(default)]
     approach: Option<Vec<f64>>,
+    #[pyo3(default)]
     cone_half_angle: Option<f64>,
+    #[pyo3(default)]
     tolerance: Option<f64>,
-) -> PyResult<Gripper> {
-    let tip = match tip {
-        "round" => Fingertip::Round { radius },
-        "box" => Fingertip::Box { width, thickness },
-        other => {
-            return Err(to_py_err(GraspError::InvalidGripper(format!(
-                "unknown fingertip {other:?}: use 'round' or 'box'"
-            ))))
-        }
-    };
-    let approach = match (approach, cone_half_angle) {
-        (None, None) => Approach::Normal,
-        (Some(a), None) => Approach::Direction(a),
-        (Some(axis), Some(half_angle)) => Approach::Cone { axis, half_angle },
-        (None, Some(_)) => {
-            return Err(to_py_err(GraspError::InvalidGripper(
-                "an approach cone needs an axis (approach=...)".into(),
-            )))
-        }
-    };
-    let g = Gripper {
-        min_opening,
-        max_opening,
-        tip,
-        finger_length,
-        body_width,
-        approach,
-        tolerance,
-    };
-    g.validate().map_err(to_py_err)?;
-    Ok(g)
 }
 
-/// A finger's placement as a dict (2-D or 3-D).
-pub(crate) fn finger_dict<'py, const D: usize>(
-    py: Python<'py>,
-    f: &FingerPose<D>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("contact", arr(&f.contact))?;
-    d.set_item("normal", arr(&f.normal))?;
-    d.set_item("tip_center", arr(&f.tip_center))?;
-    d.set_item("axis", arr(&f.axis))?;
-    d.set_item("body_start", arr(&f.body_start))?;
-    d.set_item("body_length", f.body_length)?;
-    d.set_item("body_width", f.body_width)?;
-    Ok(d)
-}
-
-pub(crate) fn cert_dict<'py>(py: Python<'py>, c: &Certificate) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("force_closure", c.force_closure)?;
-    d.set_item("slack", c.slack)?;
-    d.set_item("rank_sigma", c.rank_sigma)?;
-    d.set_item("iterations", c.iterations)?;
-    d.set_item("witness", c.witness.clone())?;
-    Ok(d)
-}
-
-/// Defines `fn $name(py, g: &$planned, grip) -> dict` for a planned grasp type (2-D `PlannedGrasp`
-/// or 3-D `PlannedGrasp3`: the same fields over critical points of either dimension).
-macro_rules! planned_dict_fn {
-    ($name:ident, $planned:ty) => {
-        fn $name<'py>(
-            py: Python<'py>,
-            g: &$planned,
-            grip: &Gripper,
-        ) -> PyResult<Bound<'py, PyDict>> {
-            let d = PyDict::new(py);
-            let i = &g.interference;
-            d.set_item("index", g.index)?;
-            d.set_item("feasible", g.feasible)?;
-            d.set_item("opening_ok", g.opening_ok)?;
-            d.set_item("collision_free", i.collision_free)?;
-            d.set_item("clearance", i.clearance)?;
-            d.set_item(
-                "tip_clearance",
-                i.fingers.iter().map(|f| f.tip).collect::<Vec<_>>(),
-            )?;
-            d.set_item(
-                "body_clearance",
-                i.fingers.iter().map(|f| f.body).collect::<Vec<_>>(),
-            )?;
-            d.set_item("finger_gap", i.finger_gap)?;
-            d.set_item(
-                "blocked_by",
-                i.blocked_by
-                    .iter()
-                    .map(Blocker::describe)
-                    .collect::<Vec<_>>(),
-            )?;
-            d.set_item("margin", g.margin)?;
-            d.set_item(
-                "certificate",
-                $crate::feasibility::cert_dict(py, &g.certificate)?,
-            )?;
-            d.set_item("stability", g.stability)?;
-            d.set_item("stable", g.stable)?;
-            let fingers = PyList::empty(py);
-            for k in 0..2 {
-                let f = grip
-                    .place(&g.critical.points[k], &g.critical.normals[k])
-                    .map_err($crate::to_py_err)?;
-                fingers.append($crate::feasibility::finger_dict(py, &f)?)?;
+impl GripperSpec {
+    /// The core's gripper (checked by the core).
+    pub(crate) fn gripper(self) -> PyResult<Gripper> {
+        let tip = match self.tip.as_str() {
+            "round" => Fingertip::Round {
+                radius: self.radius,
+            },
+            "box" => Fingertip::Box {
+                width: self.width,
+                thickness: self.thickness,
+            },
+            other => {
+                return Err(to_py_err(GraspError::InvalidGripper(format!(
+                    "unknown fingertip {other:?}: use 'round' or 'box'"
+                ))))
             }
-            d.set_item("fingers", fingers)?;
-            Ok(d)
-        }
-    };
+        };
+        let approach = match (self.approach, self.cone_half_angle) {
+            (None, None) => Approach::Normal,
+            (Some(a), None) => Approach::Direction(a),
+            (Some(axis), Some(half_angle)) => Approach::Cone { axis, half_angle },
+            (None, Some(_)) => {
+                return Err(to_py_err(GraspError::InvalidGripper(
+                    "an approach cone needs an axis (approach=...)".into(),
+                )))
+            }
+        };
+        let g = Gripper {
+            min_opening: self.min_opening,
+            max_opening: self.max_opening,
+            tip,
+            finger_length: self.finger_length,
+            body_width: self.body_width,
+            approach,
+            tolerance: self.tolerance,
+        };
+        g.validate().map_err(to_py_err)?;
+        Ok(g)
+    }
 }
-pub(crate) use planned_dict_fn;
 
-planned_dict_fn!(planned_dict, PlannedGrasp);
+/// What a plan's dict holds besides the search result and the plans: the context's numbers.
+pub(crate) struct PlanNumbers<'a, const D: usize> {
+    pub tolerance: f64,
+    pub error_bound: f64,
+    pub torque_scale: f64,
+    pub origin: &'a SVector<f64, D>,
+    pub triangles: Option<usize>,
+    pub elapsed: f64,
+}
+
+/// The dict of `plan_grasps_2d` / `plan_grasps_3d`: the search result, each plan (its serde
+/// form with the placed fingers, from the critical point's contacts), and the context.
+pub(crate) fn plan_dict<'py, C, const D: usize>(
+    py: Python<'py>,
+    result: Bound<'py, PyDict>,
+    planned: &[PlannedGrasp<C>],
+    contacts: impl Fn(&C) -> ([SVector<f64, D>; 2], [SVector<f64, D>; 2]),
+    grip: &Gripper,
+    n: PlanNumbers<'_, D>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let list = PyList::empty(py);
+    for g in planned {
+        let d = to_dict(py, g)?;
+        let (points, normals) = contacts(&g.critical);
+        let fingers = [0, 1]
+            .map(|k| grip.place(&points[k], &normals[k]))
+            .into_iter()
+            .collect::<antipodal::Result<Vec<_>>>()
+            .map_err(to_py_err)?;
+        d.set_item("fingers", to_py(py, &fingers)?)?;
+        list.append(d)?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("result", result)?;
+    d.set_item("planned", list)?;
+    d.set_item("tolerance", n.tolerance)?;
+    d.set_item("error_bound", n.error_bound)?;
+    if let Some(t) = n.triangles {
+        d.set_item("triangles", t)?;
+    }
+    d.set_item("torque_scale", n.torque_scale)?;
+    d.set_item("origin", arr(n.origin))?;
+    d.set_item("elapsed_s", n.elapsed)?;
+    Ok(d)
+}
 
 /// Finds every critical point, checks the fingers, certifies and ranks (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (pieces, mu, *, kappa = 1.0, threads = None, rank = "margin",
-    min_opening = 0.0, max_opening = f64::INFINITY, tip = "round", radius = 0.01, width = 0.02,
-    thickness = 0.01, finger_length = 0.0, body_width = None, approach = None,
-    cone_half_angle = None, tolerance = None, torque_scale = None, origin = None,
-    feasible_first = true))]
+#[pyo3(signature = (pieces, mu, *, gripper, kappa = 1.0, threads = None, rank = "margin",
+    torque_scale = None, origin = None, feasible_first = true))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_grasps_2d<'py>(
     py: Python<'py>,
     pieces: Vec<PyRef<'py, PyBSplineCurve>>,
     mu: f64,
+    gripper: GripperSpec,
     kappa: f64,
     threads: Option<usize>,
     rank: &str,
-    min_opening: f64,
-    max_opening: f64,
-    tip: &str,
-    radius: f64,
-    width: f64,
-    thickness: f64,
-    finger_length: f64,
-    body_width: Option<f64>,
-    approach: Option<Vec<f64>>,
-    cone_half_angle: Option<f64>,
-    tolerance: Option<f64>,
     torque_scale: Option<f64>,
     origin: Option<[f64; 2]>,
     feasible_first: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obj = object_from_pieces(&pieces)?;
-    let grip = gripper(
-        min_opening,
-        max_opening,
-        tip,
-        radius,
-        width,
-        thickness,
-        finger_length,
-        body_width,
-        approach,
-        cone_half_angle,
-        tolerance,
-    )?;
+    let grip = gripper.gripper()?;
     let mut opts = RankOptions::by(rank).map_err(to_py_err)?;
     opts.feasible_first = feasible_first;
     opts.torque_scale = torque_scale;
-    opts.origin = origin.map(|o| Vector2::new(o[0], o[1]));
+    opts.origin = origin.map(Vector2::from);
     let find = FindOptions {
         kappa,
         threads,
@@ -201,24 +162,27 @@ pub fn plan_grasps_2d<'py>(
         .detach(|| -> antipodal::Result<_> {
             let res = planar::find_grasps(&obj, &find)?;
             let planned = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
-            let ctx = antipodal::planning::PlanContext::new(&obj, &grip, &opts)?;
+            let ctx = PlanContext::new(&obj, &grip, &opts)?;
             Ok((res, planned, ctx))
         })
         .map_err(to_py_err)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let d = PyDict::new(py);
-    d.set_item("result", result_dict(py, &res, elapsed)?)?;
-    let list = PyList::empty(py);
-    for g in &planned {
-        list.append(planned_dict(py, g, &grip)?)?;
-    }
-    d.set_item("planned", list)?;
-    d.set_item("tolerance", ctx.tolerance)?;
-    d.set_item("error_bound", ctx.obstacle.error_bound())?;
-    d.set_item("torque_scale", ctx.torque_scale)?;
-    d.set_item("origin", arr(&ctx.origin))?;
-    d.set_item("elapsed_s", elapsed)?;
-    Ok(d)
+    let numbers = PlanNumbers {
+        tolerance: ctx.tolerance,
+        error_bound: ctx.obstacle.error_bound(),
+        torque_scale: ctx.torque_scale,
+        origin: &ctx.origin,
+        triangles: None,
+        elapsed,
+    };
+    plan_dict(
+        py,
+        result_dict(py, &res, elapsed)?,
+        &planned,
+        |c| (c.points, c.normals),
+        &grip,
+        numbers,
+    )
 }
 
 fn contacts2(points: [[f64; 2]; 2], normals: [[f64; 2]; 2]) -> [Contact2; 2] {
@@ -249,7 +213,7 @@ pub fn certify_2d<'py>(
     let r = py
         .detach(|| planning::certify_2d(&c, mu, torque_scale))
         .map_err(to_py_err)?;
-    cert_dict(py, &r)
+    to_dict(py, &r)
 }
 
 /// Soft-finger force-closure certificate (see `_native.pyi`).
@@ -267,7 +231,7 @@ pub fn certify_soft_3d<'py>(
     let r = py
         .detach(|| planning::certify_soft_3d(&c, mu, gamma, torque_scale))
         .map_err(to_py_err)?;
-    cert_dict(py, &r)
+    to_dict(py, &r)
 }
 
 /// Exact planar margin (see `_native.pyi`).

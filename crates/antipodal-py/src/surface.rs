@@ -4,13 +4,13 @@ use antipodal::geometry::Superquadric;
 use antipodal::geometry::{Pole, Surface};
 use antipodal::grasp::TrustOptions;
 use antipodal::numeric::SubdivisionOptions;
-use antipodal::spatial::{self, CriticalPoint3, FindOptions3, GraspResult3, Method};
+use antipodal::spatial::{self, FindOptions3, GraspResult3, Method};
 use antipodal::GraspError;
 use numpy::PyArray2;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
-use crate::convert::{arr, params, points2, rows, PointKeys, ResultKeys};
+use crate::convert::{arr, params, points2, rows, to_dict};
 use crate::to_py_err;
 
 fn pairs(u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
@@ -181,80 +181,14 @@ impl PySuperquadric {
     }
 }
 
-fn point_dict<'py>(py: Python<'py>, c: &CriticalPoint3) -> PyResult<Bound<'py, PyDict>> {
-    let d = PointKeys {
-        params: &c.params,
-        points: &c.points,
-        normals: &c.normals,
-        energy: c.energy,
-        width: c.width,
-        index: c.index,
-        kind: c.kind.as_str(),
-        grasp: c.grasp.map(|g| g.as_str()),
-        min_friction: c.min_friction,
-        force_closure: c.force_closure,
-        certified: c.certified,
-        excluded: false,
-        residual: c.residual,
-    }
-    .dict(py)?;
-    d.set_item("subset", c.subset.as_str())?;
-    d.set_item("index_method", c.index_method.as_str())?;
-    d.set_item("local_degree", c.local_degree)?;
-    Ok(d)
-}
-
+/// A 3-D search result as a dict (its serde form) with the elapsed time.
 pub(crate) fn result_dict<'py>(
     py: Python<'py>,
     r: &GraspResult3,
     elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cps = PyList::empty(py);
-    for c in &r.critical_points {
-        cps.append(point_dict(py, c)?)?;
-    }
-    let fams = PyList::empty(py);
-    for f in &r.families {
-        let fd = PyDict::new(py);
-        fd.set_item("kind", "degenerate_set")?;
-        fd.set_item("dimension", f.dimension)?;
-        fd.set_item("count", f.count)?;
-        fd.set_item("width_min", f.width_min)?;
-        fd.set_item("width_max", f.width_max)?;
-        fd.set_item("grasp", f.grasp.map(|g| g.as_str()))?;
-        fd.set_item("force_closure", f.force_closure)?;
-        let samples = PyList::empty(py);
-        for (p, x) in &f.samples {
-            let s = PyDict::new(py);
-            s.set_item("params", p.to_vec())?;
-            s.set_item("points", vec![arr(&x[0]), arr(&x[1])])?;
-            samples.append(s)?;
-        }
-        fd.set_item("samples", samples)?;
-        fams.append(fd)?;
-    }
-    let d = ResultKeys {
-        certified: r.certified,
-        morse_sum: r.morse_sum,
-        morse_expected: Some(r.morse_expected),
-        global_max: r.global_max,
-        global_min: r.global_min,
-        elapsed,
-        threads: r.threads,
-    }
-    .dict(py, cps, fams)?;
-    d.set_item("method", r.method)?;
-    d.set_item("starts", r.starts)?;
-    d.set_item("rounds", r.rounds)?;
-    let subs = PyList::empty(py);
-    for s in &r.subsets {
-        let sd = PyDict::new(py);
-        sd.set_item("subset", s.subset.as_str())?;
-        sd.set_item("how", &s.how)?;
-        sd.set_item("found", s.found)?;
-        subs.append(sd)?;
-    }
-    d.set_item("subsets", subs)?;
+    let d = to_dict(py, r)?;
+    d.set_item("elapsed_s", elapsed)?;
     Ok(d)
 }
 
@@ -350,20 +284,7 @@ pub fn trust_3d<'py>(
         )));
     }
     .map_err(to_py_err)?;
-    let d = PyDict::new(py);
-    d.set_item("params", r.params.to_vec())?;
-    d.set_item("points", vec![arr(&r.points[0]), arr(&r.points[1])])?;
-    d.set_item("energy", r.energy)?;
-    let visited = PyList::empty(py);
-    for (p, e) in &r.visited {
-        let v = PyDict::new(py);
-        v.set_item("params", p.to_vec())?;
-        v.set_item("energy", *e)?;
-        visited.append(v)?;
-    }
-    d.set_item("visited", visited)?;
-    d.set_item("evaluations", r.evaluations)?;
-    d.set_item("critical", r.critical)?;
+    let d = to_dict(py, &r)?;
     d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
     Ok(d)
 }

@@ -18,6 +18,11 @@ pub const DEGENERATE_EIGENVALUE: f64 = 1e-9;
 
 /// The Morse type of a critical point of E.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum Kind {
     /// Local minimum (index 0): a locally minimal grasp.
     Min,

@@ -8,6 +8,11 @@ use nalgebra::SVector;
 
 /// The sense of a force-closure grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum GraspSense {
     /// The fingers push towards each other (chord inside both negative friction cones).
     Squeezing,

@@ -24,6 +24,11 @@ use crate::grasp::critical::DEGENERATE_EIGENVALUE;
 
 /// How a Morse index was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum IndexMethod {
     /// From the Hessian of E.
     Hessian,

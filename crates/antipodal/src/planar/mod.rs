@@ -150,6 +150,7 @@ impl FindOptions {
 
 /// One critical point of E: a candidate antipodal grasp.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CriticalPoint {
     /// The pieces the two fingers are on (both 0 for a closed curve).
     pub pieces: [usize; 2],
@@ -164,6 +165,7 @@ pub struct CriticalPoint {
     /// `|d|`, the gripper opening.
     pub width: f64,
     /// The Hessian of E.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::util::wire::rows"))]
     pub hessian: Matrix2<f64>,
     /// Morse index (negative eigenvalues of the Hessian).
     pub index: usize,
@@ -185,6 +187,7 @@ pub struct CriticalPoint {
 
 /// The complete answer of [`find_grasps`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct GraspResult {
     /// Every isolated critical point, sorted by `(pieces, params)`.
     pub critical_points: Vec<CriticalPoint>,
@@ -246,6 +249,30 @@ pub struct Family {
     pub closed_loop: bool,
     /// Points along the arc, `(u1, u2)` in the reporting convention.
     pub samples: Vec<[f64; 2]>,
+}
+
+/// Serialized as the Python package's record of an arc: `kind: "arc"`, the ends as
+/// `{params, points}`, the samples as `(u1, u2)` pairs.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Family {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use crate::util::wire::Configuration;
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Family", 11)?;
+        st.serialize_field("kind", "arc")?;
+        st.serialize_field("pieces", &self.pieces)?;
+        let end = |params, points| Configuration { params, points };
+        st.serialize_field("start", &end(&self.start, &self.start_points))?;
+        st.serialize_field("end", &end(&self.end, &self.end_points))?;
+        st.serialize_field("length", &self.length)?;
+        st.serialize_field("width_min", &self.width_min)?;
+        st.serialize_field("width_max", &self.width_max)?;
+        st.serialize_field("grasp", &self.grasp)?;
+        st.serialize_field("force_closure", &self.force_closure)?;
+        st.serialize_field("closed_loop", &self.closed_loop)?;
+        st.serialize_field("samples", &self.samples)?;
+        st.end()
+    }
 }
 
 impl CriticalPointLike for CriticalPoint {

@@ -32,6 +32,7 @@ use crate::util::rng::Rng;
 
 /// The outcome of [`trust`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TrustResult {
     /// The best configuration found, `u1 > u2`.
     pub params: [f64; 2],
@@ -40,6 +41,10 @@ pub struct TrustResult {
     /// Its energy.
     pub energy: f64,
     /// The chain of local extrema visited, in order: (params, energy).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::util::wire::visited")
+    )]
     pub visited: Vec<([f64; 2], f64)>,
     /// Number of evaluations of f or ∇f.
     pub evaluations: usize,

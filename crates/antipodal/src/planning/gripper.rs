@@ -237,6 +237,7 @@ impl Gripper {
 
 /// Where one finger sits at a contact: plain data for the interference check and the figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct FingerPose<const D: usize> {
     /// The contact point.
     pub contact: SVector<f64, D>,

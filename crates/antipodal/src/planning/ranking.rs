@@ -226,6 +226,34 @@ impl<C: CriticalPointLike> PlannedGrasp<C> {
     }
 }
 
+/// Serialized as the Python package's record of a plan: the interference flattened
+/// (`collision_free`, `clearance`, `tip_clearance`, `body_clearance`, `finger_gap`,
+/// `blocked_by` as descriptions), the certificate nested; the critical point is referred to by
+/// its `index`.
+#[cfg(feature = "serde")]
+impl<C> serde::Serialize for PlannedGrasp<C> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let i = &self.interference;
+        let mut st = s.serialize_struct("PlannedGrasp", 14)?;
+        st.serialize_field("index", &self.index)?;
+        st.serialize_field("feasible", &self.feasible)?;
+        st.serialize_field("opening_ok", &self.opening_ok)?;
+        st.serialize_field("collision_free", &i.collision_free)?;
+        st.serialize_field("clearance", &i.clearance)?;
+        st.serialize_field("tip_clearance", &i.fingers.map(|f| f.tip))?;
+        st.serialize_field("body_clearance", &i.fingers.map(|f| f.body))?;
+        st.serialize_field("finger_gap", &i.finger_gap)?;
+        let blocked: Vec<String> = i.blocked_by.iter().map(|b| b.describe()).collect();
+        st.serialize_field("blocked_by", &blocked)?;
+        st.serialize_field("margin", &self.margin)?;
+        st.serialize_field("certificate", &self.certificate)?;
+        st.serialize_field("stability", &self.stability)?;
+        st.serialize_field("stable", &self.stable)?;
+        st.end()
+    }
+}
+
 /// Sorts and filters planned grasps (module docs). NaN keys go last.
 pub fn rank<C: CriticalPointLike, const D: usize>(
     mut grasps: Vec<PlannedGrasp<C>>,

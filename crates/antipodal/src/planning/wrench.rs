@@ -102,6 +102,7 @@ pub type Contact3 = Contact<Vector3<f64>>;
 
 /// The answer of a force-closure certificate.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Certificate {
     /// Force closure: `s* > ` [`SLACK_TOL`] and `G` of full rank.
     pub force_closure: bool,

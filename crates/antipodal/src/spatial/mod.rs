@@ -72,6 +72,7 @@ impl Searchable for crate::geometry::superquadric::Superquadric {}
 
 /// The paper's six subsets of the contact space `D2*`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Subset {
     /// No finger at a pole.
     D21,
@@ -277,6 +278,7 @@ pub struct Family3 {
 
 /// What was done in one subset.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SubsetReport {
     /// The subset.
     pub subset: Subset,
@@ -288,6 +290,7 @@ pub struct SubsetReport {
 
 /// The answer of [`find_grasps_3d`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct GraspResult3 {
     /// Isolated critical pairs, sorted by parameters.
     pub critical_points: Vec<CriticalPoint3>,
@@ -319,6 +322,58 @@ impl GraspResult3 {
     /// The force-closure critical points.
     pub fn grasps(&self) -> impl Iterator<Item = &CriticalPoint3> {
         self.critical_points.iter().filter(|c| c.force_closure)
+    }
+}
+
+/// Serialized as the Python package's record of a 3-D critical point (the chart locations and
+/// the chart Hessian are left out; `excluded` is always false in 3-D).
+#[cfg(feature = "serde")]
+impl serde::Serialize for CriticalPoint3 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("CriticalPoint3", 16)?;
+        st.serialize_field("subset", &self.subset)?;
+        st.serialize_field("params", &self.params)?;
+        st.serialize_field("points", &self.points)?;
+        st.serialize_field("normals", &self.normals)?;
+        st.serialize_field("energy", &self.energy)?;
+        st.serialize_field("width", &self.width)?;
+        st.serialize_field("index", &self.index)?;
+        st.serialize_field("kind", &self.kind)?;
+        st.serialize_field("index_method", &self.index_method)?;
+        st.serialize_field("grasp", &self.grasp)?;
+        st.serialize_field("min_friction", &self.min_friction)?;
+        st.serialize_field("force_closure", &self.force_closure)?;
+        st.serialize_field("certified", &self.certified)?;
+        st.serialize_field("excluded", &false)?;
+        st.serialize_field("residual", &self.residual)?;
+        st.serialize_field("local_degree", &self.local_degree)?;
+        st.end()
+    }
+}
+
+/// Serialized as the Python package's record of a non-isolated set: `kind:
+/// "degenerate_set"`, the samples as `{params, points}`.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Family3 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use crate::util::wire::Configuration;
+        use serde::ser::SerializeStruct;
+        let samples: Vec<_> = self
+            .samples
+            .iter()
+            .map(|(params, points)| Configuration { params, points })
+            .collect();
+        let mut st = s.serialize_struct("Family3", 8)?;
+        st.serialize_field("kind", "degenerate_set")?;
+        st.serialize_field("dimension", &self.dimension)?;
+        st.serialize_field("count", &self.count)?;
+        st.serialize_field("width_min", &self.width_min)?;
+        st.serialize_field("width_max", &self.width_max)?;
+        st.serialize_field("grasp", &self.grasp)?;
+        st.serialize_field("force_closure", &self.force_closure)?;
+        st.serialize_field("samples", &samples)?;
+        st.end()
     }
 }
 

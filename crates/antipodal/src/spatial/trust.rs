@@ -45,17 +45,23 @@ use crate::util::rng::Rng;
 
 /// The outcome of [`trust_3d`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TrustResult3 {
     /// The user-facing parameters `(p1, q1, p2, q2)` (as in
     /// [`crate::spatial::solver::CriticalPoint3::params`]), finger 1 nearer the north pole.
     pub params: [f64; 4],
     /// The contacts in the surface's charts.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub locs: [Loc; 2],
     /// Contact points.
     pub points: [Vector3<f64>; 2],
     /// Its energy `½ κ |x1 − x2|²`.
     pub energy: f64,
     /// The chain of local minimisers of f visited, in order: (params, E there).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::util::wire::visited")
+    )]
     pub visited: Vec<([f64; 4], f64)>,
     /// Number of evaluations of f or ∇f.
     pub evaluations: usize,

@@ -2,3 +2,5 @@
 
 pub(crate) mod rng;
 pub(crate) mod threads;
+#[cfg(feature = "serde")]
+pub(crate) mod wire;
