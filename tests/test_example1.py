@@ -1,4 +1,4 @@
-"""The paper's Example 1 (REFERENCE-NOTES §4) through the Python API."""
+"""The paper's Example 1 (docs/example1.md) through the Python API."""
 
 from __future__ import annotations
 

@@ -63,7 +63,7 @@ def positive(x: float, name: str) -> float:
 
 
 class BSplineCurve:
-    """A uniform cubic B-spline curve in the plane (conventions: REFERENCE-NOTES §1).
+    """A uniform cubic B-spline curve in the plane (conventions: docs/conventions.md §1–§4).
 
     ``closed=True``: n >= 4 control points, parameter u in [0, n). ``closed=False``: m + 3
     control points (m >= 1 segments), u in [0, m]. The curve is validated on construction

@@ -43,7 +43,7 @@ class AntipodalError(ValueError): ...
 
 @final
 class BSplineCurve:
-    """A uniform cubic B-spline curve in the plane (REFERENCE-NOTES §1).
+    """A uniform cubic B-spline curve in the plane (docs/conventions.md §1–§4).
 
     closed=True: n >= 4 control points, parameter u in [0, n); closed=False: m + 3 control
     points, m >= 1 segments, u in [0, m]. Construction validates the curve: finite coordinates,
@@ -415,7 +415,7 @@ def trust_3d(
     """
     ...
 
-# --- feasibility (issue 5): gripper, interference, certificates, ranking -------------------------
+# --- feasibility: gripper, interference, certificates, ranking -------------------------
 
 def plan_grasps_2d(
     pieces: Sequence[BSplineCurve],

@@ -15,19 +15,20 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import NoReturn, Optional, Union, cast
-
-import numpy as np
+from typing import NoReturn, Optional, cast
 
 from . import __version__, example_path, find_grasps, load
 from ._curve import BSplineCurve
+from ._report import format_plan, format_table
+from .feasibility import Gripper, plan_grasps, save_plan_figure
 from .formats import AnyObject, to_spec
-from .results import Family3D, GraspResult
+from .results import GraspResult
 from .surfaces import SphericalProduct, Superquadric
 
 __all__ = ["main", "format_table", "build_parser"]
@@ -133,84 +134,6 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _pt(x: Union[Sequence[float], np.ndarray]) -> str:
-    return "(" + ", ".join(f"{v:.3f}" for v in x) + ")"
-
-
-def _object_line(res: GraspResult) -> str:
-    obj = res.object
-    if obj["type"] == "spherical_product":
-        shape = f"spherical product, m = {len(obj['profile']) - 3}, n = {len(obj['section'])}"
-    elif obj["type"] == "superquadric":
-        shape = f"superquadric, radii {tuple(obj['radii'])}, exponents {tuple(obj['exponents'])}"
-    elif obj["type"] == "bspline_curve":
-        n = len(obj["control_points"])
-        shape = f"closed B-spline, {n} segments" if obj["closed"] else f"open B-spline, {n - 3} segments"
-    else:
-        shape = f"{len(obj['pieces'])} open B-spline pieces"
-    return f"{shape}; mu = {res.mu:g}, kappa = {res.kappa:g}"
-
-
-def format_table(res: GraspResult, title: str = "") -> str:
-    """The result as a readable table, like the paper's Table I with saddles and the certificate."""
-    lines = []
-    if title:
-        lines.append(title)
-    lines.append(_object_line(res))
-    three_d = res.object["type"] in ("spherical_product", "superquadric")
-    params_head, pw = ("(u1, v1, u2, v2)", 30) if three_d else ("(u1, u2)", 16)
-    xw = 24 if three_d else 17
-    head = (
-        f"{'#':>2}  {'kind':<10} {'grasp':<10} {params_head:<{pw}} {'p(u1)':<{xw}} {'p(u2)':<{xw}} "
-        f"{'energy':>8} {'width':>7} {'min mu':>7}  {'FC':<3} note"
-    )
-    lines += [head, "-" * len(head)]
-    gmax, gmin = res.global_max_index, res.global_min_index
-    for k, c in enumerate(res.critical_points):
-        notes = []
-        if k == gmax:
-            notes.append("global max")
-        if k == gmin:
-            notes.append("global min")
-        if c.excluded:
-            notes.append("excluded")
-        if c.subset is not None:
-            notes.append(c.subset)
-        if c.pieces != (0, 0) or res.object["type"] == "bspline_pieces":
-            notes.append(f"pieces {c.pieces[0]},{c.pieces[1]}")
-        lines.append(
-            f"{k + 1:>2}  {c.kind:<10} {c.grasp or '-':<10} {_pt(c.params):<{pw}} {_pt(c.points[0]):<{xw}} "
-            f"{_pt(c.points[1]):<{xw}} {c.energy:>8.4f} {c.width:>7.4f} {c.min_friction:>7.4f}  "
-            f"{'yes' if c.force_closure else 'no':<3} {', '.join(notes)}".rstrip()
-        )
-    if not res.critical_points:
-        lines.append("   (no isolated critical point)")
-    counts = ", ".join(f"{res.count(k)} {k}" for k in ("min", "saddle", "max", "degenerate") if res.count(k))
-    lines.append("")
-    # what `certified` means depends on the solver: a proof, or (3-D multistart) the Morse identity
-    meaning = {"multistart": " (Morse identity; multistart)", "certified": " (proved: certified subdivision)"}
-    lines.append(
-        f"certified: {'yes' if res.certified else 'NO'}{meaning.get(res.method, '')}   "
-        f"Morse sum: {res.morse_sum} ({counts or 'none'})   "
-        f"force-closure grasps: {len(res.grasps)}   "
-        + ("" if three_d else f"boxes: {res.boxes_examined} examined, {res.unresolved_boxes} unresolved   ")
-        + f"time: {res.elapsed_s * 1e3:.2f} ms"
-    )
-    if res.families:
-        lines.append(f"families (non-isolated critical sets): {len(res.families)}")
-        for k, f in enumerate(res.families):
-            if isinstance(f, Family3D):
-                lines.append(f"  F{k + 1}: {f.dimension}-dimensional set, {f.count} points, width {f.width_min:.4f}..{f.width_max:.4f}")
-                continue
-            lines.append(
-                f"  F{k + 1}: {f.kind} from {_pt(f.start_params)} to {_pt(f.end_params)}, length {f.length:.4f}, "
-                f"width {f.width_min:.4f}..{f.width_max:.4f}, {f.grasp or '-'}, FC {'yes' if f.force_closure else 'no'}"
-            )
-    else:
-        lines.append("families (non-isolated critical sets): none")
-    return "\n".join(lines)
-
-
 def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
     return find_grasps(
         obj,
@@ -227,9 +150,7 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
 def _cmd_grasps(args: argparse.Namespace) -> int:
     obj = load(args.object)
     if args.gripper_width is not None or args.finger_radius is not None or args.rank is not None:
-        from .feasibility import run_plan
-
-        return run_plan(obj, args)
+        return _run_plan(obj, args)
     t0 = time.perf_counter()
     res = _solve(obj, args)
     elapsed = time.perf_counter() - t0
@@ -249,6 +170,35 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
             from .plotting import save_object_figure
 
             path = save_object_figure(obj, res, args.plot)
+        print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
+    return 0
+
+
+def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
+    """``antipodal grasps`` with a gripper: the table (or JSON) with per grasp "feasible",
+    "clearance" and "margin", and the figure with the fingers drawn."""
+    if args.finger_radius is None:
+        raise UserError("--gripper-width and --rank need --finger-radius R (the fingertip radius)")
+    if args.min_width is not None or args.max_width is not None:
+        raise UserError("with a gripper, give its opening as --gripper-width MIN MAX, not --min-width/--max-width")
+    lo, hi = (0.0, math.inf) if args.gripper_width is None else args.gripper_width
+    if hi < lo:
+        raise UserError(f"--gripper-width: MAX ({hi}) is below MIN ({lo})")
+    r = float(args.finger_radius)
+    length = 4.0 * r if args.finger_length is None else float(args.finger_length)
+    gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)
+    plan = plan_grasps(obj, mu=args.mu, gripper=gripper, rank=args.rank or "margin", kappa=args.kappa,
+                       threads=args.threads, gamma=getattr(args, "gamma", 0.1))
+    if args.json:
+        doc = plan.to_dict()
+        doc["object"] = to_spec(obj)
+        print(json.dumps(doc, indent=1, allow_nan=False))
+    else:
+        print(format_table(plan.result, title=str(args.object)))
+        print("")
+        print(format_plan(plan))
+    if args.plot is not None:
+        path = save_plan_figure(obj, plan, args.plot)
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     return 0
 

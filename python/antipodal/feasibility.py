@@ -25,6 +25,7 @@ import numpy as np
 
 from . import _native
 from ._curve import BSplineCurve, positive
+from ._report import format_plan
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult
 from .solve import _pieces, _threads
@@ -431,41 +432,6 @@ def margin(
     )
 
 
-def format_plan(plan: Plan) -> str:
-    """The ranked grasps as a table: rank, critical point number, feasibility and why not."""
-    head = (
-        f"{'rank':>4}  {'#':>2}  {'kind':<8} {'grasp':<10} {'width':>7} {'feasible':<8} "
-        f"{'clearance':>9} {'margin':>8} {'stab.':>8}  note"
-    )
-    lines = [
-        f"gripper: {plan.gripper.to_dict()}; rank by {plan.rank}; tolerance {plan.tolerance:.3g}, "
-        f"tessellation error <= {plan.error_bound:.3g}",
-        head,
-        "-" * len(head),
-    ]
-    for r, g in enumerate(plan.grasps):
-        c = g.critical
-        notes = []
-        if not g.force_closure:
-            notes.append("not force closure")
-        if c.excluded:
-            notes.append("excluded")
-        if not g.opening_ok:
-            notes.append("outside opening")
-        if g.blocked_by:
-            notes.append("blocked: " + ", ".join(g.blocked_by))
-        if g.stable:
-            notes.append("stable")
-        stab = "-" if math.isnan(g.stability) else f"{g.stability:8.4f}"
-        lines.append(
-            f"{r + 1:>4}  {g.index + 1:>2}  {c.kind:<8} {c.grasp or '-':<10} {c.width:>7.4f} "
-            f"{'yes' if g.feasible else 'no':<8} {g.clearance:>9.4f} {g.margin:>8.4f} {stab:>8}  "
-            f"{', '.join(notes)}".rstrip()
-        )
-    lines.append(f"feasible grasps: {len(plan.feasible)} of {len(plan.grasps)}")
-    return "\n".join(lines)
-
-
 def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
     """Draws both fingers of every force-closure grasp: tip (disc or pad) and body, green when
     feasible, red when not."""
@@ -517,37 +483,3 @@ def save_plan_figure(obj: Any, plan: Plan, path: Any) -> Any:
         fontsize=9,
     )
     return plotting._save(fig, path)
-
-
-def run_plan(obj: Any, args: Any) -> int:
-    """``antipodal grasps`` with a gripper: the table (or JSON) with per grasp "feasible",
-    "clearance" and "margin", and the figure with the fingers drawn."""
-    import json
-    import sys
-
-    from .cli import UserError, format_table
-
-    if args.finger_radius is None:
-        raise UserError("--gripper-width and --rank need --finger-radius R (the fingertip radius)")
-    if args.min_width is not None or args.max_width is not None:
-        raise UserError("with a gripper, give its opening as --gripper-width MIN MAX, not --min-width/--max-width")
-    lo, hi = (0.0, math.inf) if args.gripper_width is None else args.gripper_width
-    if hi < lo:
-        raise UserError(f"--gripper-width: MAX ({hi}) is below MIN ({lo})")
-    r = float(args.finger_radius)
-    length = 4.0 * r if args.finger_length is None else float(args.finger_length)
-    gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)
-    plan = plan_grasps(obj, mu=args.mu, gripper=gripper, rank=args.rank or "margin", kappa=args.kappa,
-                       threads=args.threads, gamma=getattr(args, "gamma", 0.1))
-    if args.json:
-        doc = plan.to_dict()
-        doc["object"] = to_spec(obj)
-        print(json.dumps(doc, indent=1, allow_nan=False))
-    else:
-        print(format_table(plan.result, title=str(args.object)))
-        print("")
-        print(format_plan(plan))
-    if args.plot is not None:
-        path = save_plan_figure(obj, plan, args.plot)
-        print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
-    return 0

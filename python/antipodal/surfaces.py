@@ -52,7 +52,7 @@ class SphericalProduct:
     @classmethod
     def capped(cls, points: npt.ArrayLike, section: npt.ArrayLike) -> SphericalProduct:
         """A pole-capped profile from [top pole (0, z), interior points..., bottom pole (0, z)]:
-        the end control points are mirrored across the axis (REFERENCE-NOTES §1)."""
+        the end control points are mirrored across the axis (docs/conventions.md §5)."""
         obj = cls.__new__(cls)
         obj._s = _native.SphericalProduct.capped(as_points(points, "points"), as_points(section, "section"))
         return obj

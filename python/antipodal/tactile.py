@@ -16,7 +16,7 @@ elements are touched (label numbers, 0-based) and where (position in [0, 1] alon
                            adc_bits=12, seed=3)       # precision, recall, rmse, decode_s
 
 Errors in the input raise ``ValueError`` (``antipodal.AntipodalError``) with a message that says
-what to change. The physics is documented in the Rust crate ``tactile`` (SENSOR-MODEL.md).
+what to change. The physics is documented in the Rust crate ``tactile`` (docs/tactile-model.md).
 """
 
 from __future__ import annotations

@@ -41,7 +41,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "tactile-demo",
         help="LC-resonance tactile skin: design, simulate, decode and draw one sampling period",
-        description="Design the illustrative 8-element plan (SENSOR-MODEL §6) or one fitted to a band, "
+        description="Design the illustrative 8-element plan (docs/tactile-model.md §6) or one fitted to a band, "
         "simulate one sampling period with the given contacts, decode it, and draw the line spectrum "
         "and the decoded contacts on the joint cover.",
     )

@@ -42,7 +42,7 @@ pub struct ArraySpec {
 }
 
 impl Default for ArraySpec {
-    /// SENSOR-MODEL §6: R0 = 5, rho = 50, R_s = R_m = 10 ohm, C_p = 100 pF, exact components.
+    /// docs/tactile-model.md §6: R0 = 5, rho = 50, R_s = R_m = 10 ohm, C_p = 100 pF, exact components.
     fn default() -> Self {
         ArraySpec {
             r0: 5.0,
@@ -102,7 +102,7 @@ pub struct ReadOptions {
 }
 
 impl ReadOptions {
-    /// The §6 timing (2 ms settle, 5 ms window), ideal noiseless time-domain acquisition.
+    /// The timing of docs/tactile-model.md §6 (2 ms settle, 5 ms window), ideal noiseless time-domain acquisition.
     pub fn new(settle: f64, window: f64) -> Self {
         ReadOptions {
             settle,

@@ -1,5 +1,5 @@
 //! Calibration: what the decoder may know about the array, measured on the true network
-//! (SENSOR-MODEL §4.1), or taken from the nominal values.
+//! (docs/tactile-model.md §4, step 1), or taken from the nominal values.
 //!
 //! Procedure (all with the multisine-free exact phasor response, i.e. a long-averaged lab
 //! measurement):

@@ -2,7 +2,7 @@
 //! contact switch), the line (source, sense resistor, parasitics), the contact resistance model
 //! and component tolerances.
 //!
-//! Single series branch with total loop resistance R (SENSOR-MODEL §2):
+//! Single series branch with total loop resistance R (docs/tactile-model.md §2):
 //! Z(w) = R + j w L + 1/(j w C); f0 = 1/(2 pi sqrt(L C)); Q = (1/R) sqrt(L/C);
 //! B = f0/Q = R/(2 pi L); ring-up time constant of the current envelope tau = 2 L / R.
 use crate::error::{non_negative, positive, Result, TactileError};

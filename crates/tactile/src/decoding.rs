@@ -1,4 +1,4 @@
-//! Decoding one reading (SENSOR-MODEL §4): per-tone lock-in, line-admittance inversion, label
+//! Decoding one reading (docs/tactile-model.md §4): per-tone lock-in, line-admittance inversion, label
 //! detection by in-phase conductance, positions, joint Levenberg-Marquardt refinement over the
 //! detected set with a model-order test, and contacts with label, position, arm-frame point,
 //! confidence and the one-strip ambiguity.

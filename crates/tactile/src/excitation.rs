@@ -360,7 +360,7 @@ mod tests {
             "zero-phase CF = sqrt(2K) = 4, got {zero}"
         );
         // Geometric tones: Schroeder/Newman phases help less than for equal spacing
-        // (SENSOR-MODEL survey: CF about 3.1-3.6), but still beat zero phases.
+        // (docs/tactile-model.md §3: CF about 3.1-3.6), but still beat zero phases.
         assert!(cf(PhaseRule::Schroeder) < zero);
         assert!(cf(PhaseRule::Newman) < zero);
         // Equally spaced tones: Schroeder phases give a crest factor near sqrt(2).

@@ -1,5 +1,5 @@
 //! tactile: an LC-resonance tactile skin for a manipulator's universal joint, read on one signal
-//! line (SENSOR-MODEL.md). Strip elements of the joint cover are series R-L-C branches closed by
+//! line (docs/tactile-model.md). Strip elements of the joint cover are series R-L-C branches closed by
 //! their contact switches, all in parallel on one line, each resonating at its own frequency; a
 //! multisine with one tone per element is demodulated per tone within one sampling period, and
 //! the line admittance tells which elements are touched (labels) and where (positions).

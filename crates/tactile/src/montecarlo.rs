@@ -243,7 +243,7 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// The SENSOR-MODEL §6 design with ±`tolerance`, a `bits`-bit ADC, 2 ms settle, 5 ms window.
+    /// The docs/tactile-model.md §6 design with ±`tolerance`, a `bits`-bit ADC, 2 ms settle, 5 ms window.
     pub fn illustrative(tolerance: f64, bits: Option<u32>, scenarios: ScenarioSpec) -> Self {
         Setup {
             n: 8,

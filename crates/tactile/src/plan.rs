@@ -1,5 +1,5 @@
 //! Frequency plans: which resonance each element gets, and the designer that fits as many
-//! elements on one line as the four constraints of SENSOR-MODEL §5 allow.
+//! elements on one line as the four constraints of docs/tactile-model.md §5 allow.
 //!
 //! With equal inductances L every branch has the same bandwidth B = R / (2 pi L), so with
 //! geometric spacing f_k = f_min r^k the tightest neighbour pair is the lowest one, spaced
@@ -295,7 +295,7 @@ pub struct DesignSpec {
 }
 
 impl DesignSpec {
-    /// The illustrative design of SENSOR-MODEL §6: 10-63 kHz band (as many as fit), L = 10 mH,
+    /// The illustrative design of docs/tactile-model.md §6: 10-63 kHz band (as many as fit), L = 10 mH,
     /// R0 = 5, rho = 50, R_s + R_m = 20 ohm, +-2 % calibrated, 2 ms settle, 5 ms window,
     /// position budget 0.01, 3 bandwidths.
     pub fn illustrative() -> Self {

@@ -1,6 +1,6 @@
 //! How the elements are wired onto the line. The trait gives, for a switch state, the netlist
 //! (for the exact phasor solution) and the state-space model (for the time-domain simulation).
-//! Topology A (SENSOR-MODEL §2) is the reference: series R-L-C branches, each closed by its
+//! Topology A (docs/tactile-model.md §2) is the reference: series R-L-C branches, each closed by its
 //! contact switch, all in parallel across the line; B (parallel tanks in series, each shorted by
 //! its contact) or C (stub shortened by the contact) can be added by implementing [`Topology`].
 use crate::circuit::{BranchState, Network, BOLTZMANN};

@@ -1,4 +1,4 @@
-//! Decoding the illustrative design of SENSOR-MODEL §6.
+//! Decoding the illustrative design of docs/tactile-model.md §6.
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::circuit::{ContactModel, Touch};
 use tactile::decoding::{Ambiguity, Decoder, Measurement, Reading};
