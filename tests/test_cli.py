@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import importlib.util
+import io
 import json
+import shlex
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -165,3 +169,123 @@ def test_tactile_demo_is_registered() -> None:
         proc = run_cli(["tactile-demo", "--help"])
         assert proc.returncode == 0, proc.stderr
         assert "tactile" in proc.stdout.lower()
+
+
+# --- exit codes: 0 success, 2 bad input, 1 internal or output failure ----------------------------
+
+SPHEROID = {"type": "superquadric", "radii": [1.5, 1.0, 0.8], "exponents": [1, 1]}
+
+
+def test_help_exits_0_and_names_both_dimensions() -> None:
+    proc = run_cli(["--help"])
+    assert proc.returncode == 0, proc.stderr
+    text = " ".join(proc.stdout.split())
+    assert "planar" in text and "3-D" in text and "Exit codes" in text
+
+
+def test_rank_help_lists_every_key() -> None:
+    proc = run_cli(["grasps", "--help"])
+    assert proc.returncode == 0
+    text = " ".join(proc.stdout.split())
+    for key in ("margin", "min_friction", "width", "energy", "stability", "clearance"):
+        assert key in text.split("--rank KEYS", 2)[-1], key
+
+
+@pytest.mark.parametrize("option", [["--gamma", "0.2"], ["--method", "certified"]])
+def test_example_has_no_3d_options(option: list[str], tmp_path: Path) -> None:
+    line = _one_line_error(run_cli(["example", "--out", str(tmp_path), *option]))
+    assert "unrecognized arguments" in line and option[0] in line
+
+
+def test_width_options_on_a_3d_object_exit_2(tmp_path: Path) -> None:
+    path = write_json(tmp_path / "sq.json", SPHEROID)
+    line = _one_line_error(run_cli(["grasps", str(path), "--max-width", "2"]))
+    assert "--max-width" in line and "2-D" in line
+
+
+def test_certified_with_a_gripper_is_refused_not_run_as_multistart(tmp_path: Path) -> None:
+    path = write_json(tmp_path / "sq.json", SPHEROID)
+    line = _one_line_error(run_cli(["grasps", str(path), "--method", "certified", "--finger-radius", "0.05"]))
+    assert "--method certified" in line and "gripper" in line
+
+
+def test_an_unreadable_input_exits_2(tmp_path: Path) -> None:
+    line = _one_line_error(run_cli(["grasps", str(tmp_path)]))  # a directory, not a file
+    assert "cannot read" in line and str(tmp_path) in line
+
+
+def test_a_figure_that_cannot_be_written_exits_1(example_path: Path, tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    line = _one_line_error(run_cli(["grasps", str(example_path), "--plot", str(blocker / "fig.png")]), code=1)
+    assert "cannot write the figure" in line and "fig.png" in line
+
+
+def test_example_figures_that_cannot_be_written_exit_1(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    line = _one_line_error(run_cli(["example", "--out", str(blocker)]), code=1)
+    assert "cannot write the figures" in line
+
+
+def test_an_internal_failure_exits_1_with_one_line(
+    example_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from antipodal import cli
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise RuntimeError("solver state corrupted")
+
+    monkeypatch.setattr(cli, "find_grasps", broken)
+    assert cli.main(["grasps", str(example_path)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["antipodal: error: internal error: RuntimeError: solver state corrupted"]
+
+
+def test_interrupt_exits_130(example_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    from antipodal import cli
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "find_grasps", interrupted)
+    assert cli.main(["grasps", str(example_path)]) == 130
+    assert "interrupted" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("extra", [["--json"], [], ["--finger-radius", "0.02"]])
+def test_a_closed_pipe_ends_quietly_with_0(example_path: Path, extra: list[str]) -> None:
+    """``antipodal grasps X --json | head -1``: the reader goes away before the tool writes."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "antipodal", "grasps", str(example_path), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # before the child has imported numpy, let alone printed
+    err = proc.stderr.read()
+    assert proc.wait(timeout=300) == 0, err
+    assert err == ""
+
+
+def test_a_closed_pipe_in_process(example_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from antipodal import cli
+
+    class ClosedPipe(io.StringIO):
+        def write(self, s: str) -> int:
+            raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    assert cli.main(["grasps", str(example_path), "--json"]) == 0
+
+
+def test_the_json_reaches_a_reader_that_stays(example_path: Path) -> None:
+    proc = subprocess.run(
+        f"{shlex.quote(sys.executable)} -m antipodal grasps {shlex.quote(str(example_path))} --json | head -1",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0 and proc.stdout == "{\n" and "Traceback" not in proc.stderr

@@ -1,13 +1,16 @@
 """The ``antipodal`` command line tool (also ``python -m antipodal``).
 
     antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
-                     [--max-width W] [--json] [--plot OUT.png]
-                     [--gripper-width MIN MAX] [--finger-radius R] [--finger-length L] [--rank KEYS]
-    antipodal example [--out DIR]
+                     [--max-width W] [--gamma G] [--method multistart|certified] [--json]
+                     [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
+                     [--finger-length L] [--rank KEYS]
+    antipodal example [--out DIR] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W] [--max-width W]
     antipodal tactile-demo ...
 
-Bad input (a missing or malformed file, an invalid curve, a bad option) exits with code 2 and
-one line on stderr, never a traceback.
+Exit codes: 0 success; 2 bad input (a missing or malformed object file, an invalid object, a bad
+or inapplicable option), with one line on stderr; 1 an internal failure or a failure to write an
+output (a figure), also one line on stderr; 130 interrupted. Never a traceback. When the reader of
+the output goes away (``antipodal grasps X --json | head -1``) the tool stops quietly with 0.
 """
 
 from __future__ import annotations
@@ -16,9 +19,10 @@ import argparse
 import importlib
 import json
 import math
+import os
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import NoReturn, Optional, cast
@@ -33,11 +37,18 @@ from .surfaces import SphericalProduct, Superquadric
 
 __all__ = ["main", "format_table", "build_parser"]
 
+EXIT_OK = 0
+EXIT_FAILURE = 1
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
 
 
 class UserError(Exception):
     """A problem with the user's input: reported on one line, exit code 2."""
+
+
+class OutputError(Exception):
+    """An output (a figure) could not be written: reported on one line, exit code 1."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -88,7 +99,12 @@ def _tactile_cli() -> Optional[ModuleType]:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
-        prog="antipodal", description="Every antipodal point grasp on a planar B-spline object, certified."
+        prog="antipodal",
+        description="Every two-finger antipodal point grasp of a smooth object, with a completeness "
+        "certificate: planar B-spline curves (closed, or open pieces of an occluded object) and 3-D "
+        "spherical products and superquadrics; grasp planning for a parallel-jaw gripper; and the "
+        "LC-resonance tactile skin demo.",
+        epilog="Exit codes: 0 success, 2 bad input, 1 internal or output failure.",
     )
     parser.add_argument("--version", action="version", version=f"antipodal {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -97,12 +113,14 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("grasps", help="find every antipodal grasp of an object file")
     g.add_argument("object", metavar="OBJECT.json", help="object file (see the README for the format)")
     _solver_options(g)
+    _surface_options(g)
     g.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     g.add_argument("--plot", metavar="OUT.png", type=Path, help="also draw the object with its grasps")
     g.add_argument("--gripper-width", nargs=2, type=_nonneg, metavar=("MIN", "MAX"), help="gripper opening range")
     g.add_argument("--finger-radius", type=_positive, metavar="R", help="round fingertip radius (plans the grasps)")
     g.add_argument("--finger-length", type=_nonneg, metavar="L", help="finger body length (default 4 R)")
-    g.add_argument("--rank", default=None, metavar="KEYS", help="rank by margin|min_friction|width|energy|stability")
+    g.add_argument("--rank", default=None, metavar="KEYS", help="plan and rank the grasps by comma-separated keys among margin, min_friction, width, energy, "
+        "stability, clearance; a leading '-' reverses one (default margin)")
 
     e = sub.add_parser("example", help="the paper's Example 1: table and figures")
     e.add_argument("--out", metavar="DIR", type=Path, default=Path("antipodal-example"), help="figure directory")
@@ -119,22 +137,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _solver_options(p: argparse.ArgumentParser) -> None:
+    """The options of every search (2-D and 3-D)."""
     p.add_argument("--mu", type=_positive, default=0.3, help="friction coefficient (default 0.3)")
     p.add_argument("--kappa", type=_positive, default=1.0, help="spring constant of E (default 1)")
     p.add_argument("--threads", type=_threads, default=None, help="worker threads (default: all cores)")
     p.add_argument("--min-width", type=_nonneg, default=None, metavar="W", help="smallest gripper opening")
     p.add_argument("--max-width", type=_nonneg, default=None, metavar="W", help="largest gripper opening")
+
+
+def _surface_options(p: argparse.ArgumentParser) -> None:
+    """The options that only 3-D objects use (``grasps`` only: the example is planar)."""
     p.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers (default 0.1)")
     p.add_argument(
         "--method",
         choices=("multistart", "certified"),
-        default="multistart",
+        default=None,
         help="3-D: parallel multistart with the Morse check (default), or certified subdivision "
-        "(spherical products: proved complete). 2-D objects are always certified by subdivision.",
+        "(spherical products: proved complete; not with the gripper options). 2-D objects are always "
+        "certified by subdivision.",
     )
 
 
+def _is_3d(obj: AnyObject) -> bool:
+    return isinstance(obj, (SphericalProduct, Superquadric))
+
+
 def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
+    if _is_3d(obj) and (args.min_width is not None or args.max_width is not None):
+        raise UserError("--min-width and --max-width apply to 2-D objects only (for a 3-D object give the "
+                        "gripper's opening as --gripper-width MIN MAX with --finger-radius R)")
     return find_grasps(
         obj,
         mu=args.mu,
@@ -143,12 +174,30 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
         min_width=args.min_width,
         max_width=args.max_width,
         gamma=getattr(args, "gamma", 0.1),
-        method=getattr(args, "method", "multistart"),
+        method=getattr(args, "method", None) or "multistart",
     )
 
 
+def _load(path: str) -> AnyObject:
+    """The object file, or a UserError (exit 2) when it cannot be read: reading is input."""
+    try:
+        return load(path)
+    except FileNotFoundError:
+        raise UserError(f"no such file: {path}") from None
+    except OSError as e:
+        raise UserError(f"cannot read {path}: {e.strerror or e}") from None
+
+
+def _write(what: str, path: Path, write: Callable[[], Path]) -> Path:
+    """Runs ``write`` (a figure writer); an OS error becomes an OutputError (exit 1)."""
+    try:
+        return write()
+    except OSError as e:
+        raise OutputError(f"cannot write {what} {path}: {e.strerror or e}") from None
+
+
 def _cmd_grasps(args: argparse.Namespace) -> int:
-    obj = load(args.object)
+    obj = _load(args.object)
     if args.gripper_width is not None or args.finger_radius is not None or args.rank is not None:
         return _run_plan(obj, args)
     t0 = time.perf_counter()
@@ -165,11 +214,11 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
         if isinstance(obj, (SphericalProduct, Superquadric)):
             from .plotting3d import save_surface_figure
 
-            path = save_surface_figure(obj, res, args.plot)
+            path = _write("the figure", args.plot, lambda: save_surface_figure(obj, res, args.plot))
         else:
             from .plotting import save_object_figure
 
-            path = save_object_figure(obj, res, args.plot)
+            path = _write("the figure", args.plot, lambda: save_object_figure(obj, res, args.plot))
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
@@ -184,6 +233,10 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     lo, hi = (0.0, math.inf) if args.gripper_width is None else args.gripper_width
     if hi < lo:
         raise UserError(f"--gripper-width: MAX ({hi}) is below MIN ({lo})")
+    if _is_3d(obj) and args.method == "certified":
+        raise UserError("--method certified cannot be combined with the gripper options (--finger-radius, "
+                        "--gripper-width, --rank): grasp planning on a 3-D object searches by multistart; "
+                        "run without them for the proved-complete list")
     r = float(args.finger_radius)
     length = 4.0 * r if args.finger_length is None else float(args.finger_length)
     gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)
@@ -198,7 +251,7 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
         print("")
         print(format_plan(plan))
     if args.plot is not None:
-        path = save_plan_figure(obj, plan, args.plot)
+        path = _write("the figure", args.plot, lambda: save_plan_figure(obj, plan, args.plot))
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
@@ -211,9 +264,16 @@ def _cmd_example(args: argparse.Namespace) -> int:
     from .plotting import write_figures
 
     print("")
-    for fig in write_figures(obj, res, args.out):
+    for fig in _write_figures(lambda: write_figures(obj, res, args.out), args.out):
         print(f"wrote {fig}")
     return 0
+
+
+def _write_figures(write: Callable[[], list[Path]], out: Path) -> list[Path]:
+    try:
+        return write()
+    except OSError as e:
+        raise OutputError(f"cannot write the figures to {out}: {e.strerror or e}") from None
 
 
 def _cmd_tactile(args: argparse.Namespace) -> int:
@@ -224,18 +284,40 @@ def _cmd_tactile(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Runs the tool; returns the exit code (0 success, 2 bad input, 1 internal or output failure)."""
     commands = {"grasps": _cmd_grasps, "example": _cmd_example, "tactile-demo": _cmd_tactile}
     try:
-        return commands.get(args.command, _cmd_tactile)(args)
-    except FileNotFoundError as e:
-        return _fail(f"no such file: {e.filename}")
-    except (OSError, UserError, ValueError) as e:
-        # ValueError covers AntipodalError, FormatError and json errors: all are user input problems
-        return _fail(str(e) or type(e).__name__)
+        args = build_parser().parse_args(argv)  # --help and usage errors exit here (0 or 2)
+        code = commands.get(args.command, _cmd_tactile)(args)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        _detach_stdout()
+        return EXIT_OK
+    except (UserError, ValueError) as e:
+        # ValueError covers AntipodalError, FormatError and json errors: all are input problems
+        return _fail(str(e) or type(e).__name__, EXIT_USAGE)
+    except OutputError as e:
+        return _fail(str(e), EXIT_FAILURE)
+    except KeyboardInterrupt:
+        return _fail("interrupted", EXIT_INTERRUPTED)
+    except Exception as e:  # noqa: BLE001 - anything else is a bug or a system failure: exit 1, one line
+        return _fail(f"internal error: {type(e).__name__}: {e}", EXIT_FAILURE)
 
 
-def _fail(message: str) -> int:
-    print(f"antipodal: error: {' '.join(message.split())}", file=sys.stderr)
-    return EXIT_USAGE
+def _detach_stdout() -> None:
+    """Points stdout at /dev/null, so that flushing it at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _fail(message: str, code: int) -> int:
+    try:
+        print(f"antipodal: error: {' '.join(message.split())}", file=sys.stderr)
+    except OSError:
+        pass
+    return code

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
+EXIT_FAILURE = 1
 EXIT_USAGE = 2
 
 
@@ -154,12 +155,16 @@ def _table(res: Dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Runs ``tactile-demo``; user errors print one line on stderr and return 2."""
+    """Runs ``tactile-demo``; bad input prints one line on stderr and returns 2, a figure that
+    cannot be written one line and 1."""
     try:
         res = demo(args)
-    except (ValueError, OSError) as e:
+    except ValueError as e:
         print(f"antipodal: error: {' '.join(str(e).split())}", file=sys.stderr)
         return EXIT_USAGE
+    except OSError as e:
+        print(f"antipodal: error: cannot write the figure to {args.out}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_FAILURE
     if args.json:
         print(json.dumps(res, indent=2))
     else:
