@@ -15,7 +15,14 @@ from importlib import resources
 from pathlib import Path
 
 from ._curve import BSplineCurve
-from ._native import AntipodalError, __version__
+from ._native import __version__
+from .errors import (
+    AntipodalError,
+    ArgumentTypeError,
+    ObjectFileError,
+    ObjectFileNotFoundError,
+    SolverError,
+)
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
@@ -24,14 +31,18 @@ from .surfaces import SphericalProduct, Superquadric
 
 __all__ = [
     "AntipodalError",
+    "ArgumentTypeError",
     "BSplineCurve",
     "CriticalPoint",
     "Family",
     "FormatError",
     "GraspResult",
+    "ObjectFileError",
+    "ObjectFileNotFoundError",
     "Gripper",
     "Plan",
     "PlannedGrasp",
+    "SolverError",
     "SphericalProduct",
     "Superquadric",
     "TrustResult",

@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from .errors import AntipodalError
 
 __all__ = ["BSplineCurve", "as_points", "as_params"]
 
@@ -24,12 +25,12 @@ def as_points(points: npt.ArrayLike, name: str = "control_points") -> FloatArray
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{name} must be an (n, 2) array of numbers: {e}") from None
+        raise AntipodalError(f"{name} must be an (n, 2) array of numbers: {e}") from None
     if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(f"{name} must have shape (n, 2), got shape {arr.shape}")
+        raise AntipodalError(f"{name} must have shape (n, 2), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = int(np.argwhere(~np.isfinite(arr))[0][0])
-        raise ValueError(f"{name}: point {bad} has a non-finite coordinate {arr[bad].tolist()}")
+        raise AntipodalError(f"{name}: point {bad} has a non-finite coordinate {arr[bad].tolist()}")
     return np.ascontiguousarray(arr)
 
 
@@ -38,9 +39,9 @@ def as_params(u: npt.ArrayLike, name: str = "u") -> FloatArray:
     try:
         arr = np.asarray(u, dtype=np.float64)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{name} must be numbers: {e}") from None
+        raise AntipodalError(f"{name} must be numbers: {e}") from None
     if arr.ndim > 1:
-        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {arr.shape}")
+        raise AntipodalError(f"{name} must be a scalar or a 1-D array, got shape {arr.shape}")
     return np.ascontiguousarray(arr.reshape(-1))
 
 
@@ -48,9 +49,9 @@ def _finite(x: float, name: str) -> float:
     try:
         v = float(x)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {x!r}") from None
+        raise AntipodalError(f"{name} must be a number, got {x!r}") from None
     if not np.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {v}")
+        raise AntipodalError(f"{name} must be finite, got {v}")
     return v
 
 
@@ -58,7 +59,7 @@ def positive(x: float, name: str) -> float:
     """`x` as a float, or a ValueError unless it is finite and > 0."""
     v = _finite(x, name)
     if v <= 0:
-        raise ValueError(f"{name} must be > 0, got {v}")
+        raise AntipodalError(f"{name} must be > 0, got {v}")
     return v
 
 
@@ -75,7 +76,7 @@ class BSplineCurve:
 
     def __init__(self, control_points: npt.ArrayLike, closed: bool = True) -> None:
         if not isinstance(closed, (bool, np.bool_)):
-            raise ValueError(f"closed must be True or False, got {closed!r}")
+            raise AntipodalError(f"closed must be True or False, got {closed!r}")
         pts = as_points(control_points)
         self._c = _native.BSplineCurve(pts, closed=bool(closed))
 
@@ -124,7 +125,7 @@ class BSplineCurve:
     def derivative(self, u: npt.ArrayLike, order: int = 1) -> FloatArray:
         """Derivatives p', p'' or p''' at u, shape (k, 2)."""
         if order not in (1, 2, 3):
-            raise ValueError(f"order must be 1, 2 or 3, got {order!r}")
+            raise AntipodalError(f"order must be 1, 2 or 3, got {order!r}")
         return np.asarray(self._c.derivative(as_params(u), order), dtype=np.float64)
 
     def normal(self, u: npt.ArrayLike) -> FloatArray:
@@ -135,7 +136,7 @@ class BSplineCurve:
         """E(u1, u2) = kappa/2 |p(u1) - p(u2)|^2, elementwise."""
         a, b = as_params(u1, "u1"), as_params(u2, "u2")
         if a.shape != b.shape:
-            raise ValueError(f"u1 and u2 must have the same length, got {a.size} and {b.size}")
+            raise AntipodalError(f"u1 and u2 must have the same length, got {a.size} and {b.size}")
         return np.asarray(self._c.energy(a, b, positive(kappa, "kappa")), dtype=np.float64)
 
     def gradient(self, u1: float, u2: float, kappa: float = 1.0) -> FloatArray:
@@ -160,7 +161,7 @@ class BSplineCurve:
     def region_boxes(self, mu: float, depth: int = 7) -> FloatArray:
         """Exact box classification of the contact space at mu (see the native docstring)."""
         if not isinstance(depth, (int, np.integer)) or isinstance(depth, bool) or not 0 <= depth <= 12:
-            raise ValueError(f"depth must be an integer in 0..12, got {depth!r}")
+            raise AntipodalError(f"depth must be an integer in 0..12, got {depth!r}")
         return np.asarray(self._c.region_boxes(positive(mu, "mu"), int(depth)), dtype=np.float64)
 
     def __repr__(self) -> str:

@@ -8,7 +8,7 @@
     antipodal tactile-demo ...
 
 Exit codes: 0 success; 2 bad input (a missing or malformed object file, an invalid object, a bad
-or inapplicable option), with one line on stderr; 1 an internal failure or a failure to write an
+or inapplicable option), with one line on stderr; 1 an internal or solver failure, or a failure to write an
 output (a figure), also one line on stderr; 130 interrupted. Never a traceback. When the reader of
 the output goes away (``antipodal grasps X --json | head -1``) the tool stops quietly with 0.
 """
@@ -30,6 +30,7 @@ from typing import NoReturn, Optional, cast
 from . import __version__, example_path, find_grasps, load
 from ._curve import BSplineCurve
 from ._report import format_plan, format_table
+from .errors import SolverError
 from .feasibility import Gripper, plan_grasps, save_plan_figure
 from .formats import AnyObject, to_spec
 from .results import GraspResult
@@ -299,6 +300,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return _fail(str(e) or type(e).__name__, EXIT_USAGE)
     except OutputError as e:
         return _fail(str(e), EXIT_FAILURE)
+    except SolverError as e:
+        return _fail(f"solver failure (the input was valid): {e}", EXIT_FAILURE)
     except KeyboardInterrupt:
         return _fail("interrupted", EXIT_INTERRUPTED)
     except Exception as e:  # noqa: BLE001 - anything else is a bug or a system failure: exit 1, one line

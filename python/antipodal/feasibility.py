@@ -26,6 +26,7 @@ import numpy as np
 from . import _native
 from ._curve import BSplineCurve, positive
 from ._report import format_plan
+from .errors import AntipodalError, ArgumentTypeError, solver_errors
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult
 from .solve import _pieces, _threads
@@ -48,9 +49,9 @@ def _num(value: Any, name: str, *, lo: float = 0.0, strict: bool = False, allow_
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+        raise AntipodalError(f"{name} must be a number, got {value!r}") from None
     if math.isnan(v) or (math.isinf(v) and not allow_inf) or v < lo or (strict and v <= lo):
-        raise ValueError(f"{name} must be {'>' if strict else '>='} {lo:g} and finite, got {v}")
+        raise AntipodalError(f"{name} must be {'>' if strict else '>='} {lo:g} and finite, got {v}")
     return v
 
 
@@ -82,16 +83,16 @@ class Gripper:
         lo = _num(self.min_opening, "min_opening")
         hi = _num(self.max_opening, "max_opening", allow_inf=True)
         if hi < lo:
-            raise ValueError(f"max_opening ({hi}) must not be below min_opening ({lo})")
+            raise AntipodalError(f"max_opening ({hi}) must not be below min_opening ({lo})")
         if self.box is None:
             if self.radius is None:
-                raise ValueError("a gripper needs a fingertip: radius=... or box=(width, thickness)")
+                raise AntipodalError("a gripper needs a fingertip: radius=... or box=(width, thickness)")
             _num(self.radius, "radius", strict=True)
         else:
             try:
                 w, t = self.box
             except (TypeError, ValueError):
-                raise ValueError(f"box must be (width, thickness), got {self.box!r}") from None
+                raise AntipodalError(f"box must be (width, thickness), got {self.box!r}") from None
             _num(w, "box width", strict=True)
             _num(t, "box thickness", strict=True)
         _num(self.finger_length, "finger_length")
@@ -102,13 +103,13 @@ class Gripper:
         if self.approach is not None:
             a = np.asarray(self.approach, dtype=float)
             if a.shape not in ((2,), (3,)) or not np.all(np.isfinite(a)) or not np.any(a):
-                raise ValueError(f"approach must be a non-zero 2-D or 3-D direction, got {self.approach!r}")
+                raise AntipodalError(f"approach must be a non-zero 2-D or 3-D direction, got {self.approach!r}")
         if self.cone_half_angle is not None:
             if self.approach is None:
-                raise ValueError("cone_half_angle needs an approach direction (the cone's axis)")
+                raise AntipodalError("cone_half_angle needs an approach direction (the cone's axis)")
             h = _num(self.cone_half_angle, "cone_half_angle")
             if h > math.pi:
-                raise ValueError(f"cone_half_angle must be in [0, pi], got {h}")
+                raise AntipodalError(f"cone_half_angle must be in [0, pi], got {h}")
 
     def native_kwargs(self) -> dict[str, Any]:
         """The keyword arguments of :func:`antipodal._native.plan_grasps_2d`."""
@@ -248,7 +249,7 @@ class Plan:
         for g in self.grasps:
             if g.index == index:
                 return g
-        raise ValueError(f"no critical point {index} (there are {len(self.grasps)})")
+        raise AntipodalError(f"no critical point {index} (there are {len(self.grasps)})")
 
     def to_dict(self) -> dict[str, Any]:
         """The result's JSON document with per critical point "feasible", "clearance", "margin"
@@ -270,6 +271,7 @@ class Plan:
         return doc
 
 
+@solver_errors()
 def plan_grasps(
     obj: Union[Object2D, Sequence[BSplineCurve], Surface3D],
     mu: float = 0.3,
@@ -298,19 +300,19 @@ def plan_grasps(
     kappa_f = positive(kappa, "kappa")
     g = Gripper() if gripper is None else gripper
     if not isinstance(g, Gripper):
-        raise ValueError(f"gripper must be an antipodal.Gripper, got {type(g).__name__}")
+        raise ArgumentTypeError(f"gripper must be an antipodal.Gripper, got {type(g).__name__}")
     if not isinstance(rank, str):
-        raise ValueError(f"rank must be a string such as 'margin' or 'stability,-width', got {rank!r}")
+        raise ArgumentTypeError(f"rank must be a string such as 'margin' or 'stability,-width', got {rank!r}")
     ts = None if torque_scale is None else positive(torque_scale, "torque_scale")
     dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
     org = None
     if origin is not None:
         o = np.asarray(origin, dtype=float)
         if o.shape != (dim,) or not np.all(np.isfinite(o)):
-            raise ValueError(f"origin must be a finite {dim}-D point, got {origin!r}")
+            raise AntipodalError(f"origin must be a finite {dim}-D point, got {origin!r}")
         org = [float(v) for v in o]
     if g.approach is not None and len(g.approach) != dim:
-        raise ValueError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+        raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
     if dim == 3:
         return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma)  # type: ignore[arg-type]
     pieces = _pieces(obj)  # type: ignore[arg-type]
@@ -383,6 +385,7 @@ def _plan_3d(
     )
 
 
+@solver_errors()
 def certify(
     points: Any, normals: Any, mu: float, gamma: Optional[float] = None, torque_scale: float = 1.0
 ) -> dict[str, Any]:
@@ -393,16 +396,17 @@ def certify(
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)
     if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise ValueError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
     if p.shape == (2, 2):
         if gamma is not None:
-            raise ValueError("gamma (torsional friction) applies to 3-D soft fingers only")
+            raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
         return dict(_native.certify_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale)))
     if gamma is None:
-        raise ValueError("3-D contacts need gamma, the torsional friction coefficient (a length)")
+        raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
     return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale)))
 
 
+@solver_errors()
 def margin(
     points: Any,
     normals: Any,
@@ -416,17 +420,17 @@ def margin(
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)
     if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise ValueError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
     dim = p.shape[1]
     o = np.zeros(dim) if origin is None else np.asarray(origin, dtype=float)
     if o.shape != (dim,):
-        raise ValueError(f"origin must have {dim} coordinates, got {o.shape}")
+        raise AntipodalError(f"origin must have {dim} coordinates, got {o.shape}")
     if dim == 2:
         if gamma is not None:
-            raise ValueError("gamma (torsional friction) applies to 3-D soft fingers only")
+            raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
         return float(_native.margin_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale), o.tolist()))
     if gamma is None:
-        raise ValueError("3-D contacts need gamma, the torsional friction coefficient (a length)")
+        raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
     return float(
         _native.margin_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale), o.tolist())
     )

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 
 from ._curve import BSplineCurve
+from .errors import AntipodalError, ArgumentTypeError, FormatError, ObjectFileError, ObjectFileNotFoundError
 
 if TYPE_CHECKING:
     from .surfaces import Surface3D
@@ -60,10 +61,6 @@ _FIELDS: dict[str, tuple[frozenset[str], frozenset[str]]] = {
 _PIECE_FIELDS = frozenset({"control_points", "closed", "description"})
 
 KNOWN_TYPES: tuple[str, ...] = tuple(_FIELDS)
-
-
-class FormatError(ValueError):
-    """An object file or object description that does not follow the format."""
 
 
 def _check_fields(spec: Mapping[str, Any], required: frozenset[str], optional: frozenset[str], where: str) -> None:
@@ -175,13 +172,24 @@ def loads(text: str, source: str = "") -> AnyObject:
 
 
 def load(path: PathLike) -> AnyObject:
-    """Loads an object file. A missing file raises ``FileNotFoundError``; a bad one ``ValueError``."""
+    """Loads an object file.
+
+    Raises :class:`~antipodal.errors.ObjectFileNotFoundError` (a ``FileNotFoundError``) for a
+    missing file, :class:`~antipodal.errors.ObjectFileError` (an ``OSError``) for one that cannot be
+    read, :class:`FormatError` for one that breaks the format, and
+    :class:`~antipodal.AntipodalError` for a valid description of an invalid object; all of them
+    are :class:`~antipodal.AntipodalError`.
+    """
     name = os.fspath(path)
-    with open(name, encoding="utf-8") as f:
-        try:
+    try:
+        with open(name, encoding="utf-8") as f:
             text = f.read()
-        except UnicodeDecodeError as e:
-            raise FormatError(f"{name}: not a UTF-8 text file ({e.reason})") from None
+    except UnicodeDecodeError as e:
+        raise FormatError(f"{name}: not a UTF-8 text file ({e.reason})") from None
+    except FileNotFoundError as e:
+        raise ObjectFileNotFoundError(e.errno, "no such object file", name) from None
+    except OSError as e:
+        raise ObjectFileError(e.errno, e.strerror or str(e), name) from None
     return loads(text, name)
 
 
@@ -192,14 +200,14 @@ def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
         spec = {"type": "bspline_curve", "closed": obj.closed, "control_points": obj.control_points.tolist()}
     elif isinstance(obj, Sequence) and obj and all(isinstance(p, BSplineCurve) for p in obj):
         if any(p.closed for p in obj):
-            raise ValueError("bspline_pieces: every piece must be an open curve (closed=False)")
+            raise AntipodalError("bspline_pieces: every piece must be an open curve (closed=False)")
         spec = {"type": "bspline_pieces", "pieces": [{"control_points": p.control_points.tolist()} for p in obj]}
     else:
         from .surfaces import SphericalProduct, Superquadric, surface_spec
 
         if isinstance(obj, (SphericalProduct, Superquadric)):
             return surface_spec(obj, description)
-        raise TypeError(f"cannot describe {type(obj).__name__}: expected a BSplineCurve or a list of open ones")
+        raise ArgumentTypeError(f"cannot describe {type(obj).__name__}: expected a BSplineCurve or a list of open ones")
     if description is not None:
         spec["description"] = description
     return spec

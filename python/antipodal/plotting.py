@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 
 from ._curve import BSplineCurve
+from .errors import AntipodalError
 from .results import Family, GraspResult
 
 if TYPE_CHECKING:
@@ -179,7 +180,7 @@ def _contact_axes(ax: Axes, n: float) -> None:
 def _closed_single(obj: Obj) -> BSplineCurve:
     pieces = _pieces(obj)
     if len(pieces) != 1 or not pieces[0].closed:
-        raise ValueError("contact-space figures need one closed curve")
+        raise AntipodalError("contact-space figures need one closed curve")
     return pieces[0]
 
 

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Optional, Union
 
 from . import _native
 from ._curve import BSplineCurve, positive
+from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult, TrustResult
 
@@ -26,14 +27,14 @@ def _pieces(obj: Union[Object2D, Sequence[BSplineCurve]]) -> list[BSplineCurve]:
     if isinstance(obj, Sequence) and not isinstance(obj, (str, bytes)):
         pieces = list(obj)
         if not pieces:
-            raise ValueError("find_grasps: the list of pieces is empty")
+            raise AntipodalError("find_grasps: the list of pieces is empty")
         for k, p in enumerate(pieces):
             if not isinstance(p, BSplineCurve):
-                raise ValueError(f"find_grasps: piece {k} is a {type(p).__name__}, not a BSplineCurve")
+                raise ArgumentTypeError(f"find_grasps: piece {k} is a {type(p).__name__}, not a BSplineCurve")
         if len(pieces) > 1 and any(p.closed for p in pieces):
-            raise ValueError("find_grasps: several pieces must all be open curves (closed=False)")
+            raise AntipodalError("find_grasps: several pieces must all be open curves (closed=False)")
         return pieces
-    raise ValueError(f"find_grasps: expected a BSplineCurve or a list of open ones, got {type(obj).__name__}")
+    raise ArgumentTypeError(f"find_grasps: expected a BSplineCurve or a list of open ones, got {type(obj).__name__}")
 
 
 def _width(value: Optional[float], name: str) -> Optional[float]:
@@ -42,9 +43,9 @@ def _width(value: Optional[float], name: str) -> Optional[float]:
     try:
         w = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+        raise AntipodalError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(w) or w < 0:
-        raise ValueError(f"{name} must be finite and >= 0, got {w}")
+        raise AntipodalError(f"{name} must be finite and >= 0, got {w}")
     return w
 
 
@@ -54,9 +55,9 @@ def _threads(value: Optional[int]) -> Optional[int]:
     try:
         t = operator.index(value)
     except TypeError:
-        raise ValueError(f"threads must be a positive integer, got {value!r}") from None
+        raise AntipodalError(f"threads must be a positive integer, got {value!r}") from None
     if t < 1:
-        raise ValueError(f"threads must be a positive integer, got {t}")
+        raise AntipodalError(f"threads must be a positive integer, got {t}")
     return t
 
 
@@ -70,12 +71,12 @@ def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -
             piece_i = operator.index(piece)
             lo_f, hi_f = float(lo), float(hi)
         except (TypeError, ValueError):
-            raise ValueError(f"excluded[{k}] must be (piece, u_lo, u_hi), got {item!r}") from None
+            raise AntipodalError(f"excluded[{k}] must be (piece, u_lo, u_hi), got {item!r}") from None
         if not 0 <= piece_i < len(pieces):
-            raise ValueError(f"excluded[{k}]: piece {piece_i} does not exist ({len(pieces)} pieces)")
+            raise AntipodalError(f"excluded[{k}]: piece {piece_i} does not exist ({len(pieces)} pieces)")
         a, b = pieces[piece_i].domain
         if not (math.isfinite(lo_f) and math.isfinite(hi_f)) or not (a <= lo_f < hi_f <= b):
-            raise ValueError(f"excluded[{k}]: need {a:g} <= u_lo < u_hi <= {b:g}, got ({lo_f}, {hi_f})")
+            raise AntipodalError(f"excluded[{k}]: need {a:g} <= u_lo < u_hi <= {b:g}, got ({lo_f}, {hi_f})")
         out.append((piece_i, lo_f, hi_f))
     return out
 
@@ -108,14 +109,14 @@ def find_grasps(
 
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if min_width is not None or max_width is not None or excluded is not None:
-            raise ValueError("find_grasps: width and excluded-interval filters are 2-D only")
+            raise AntipodalError("find_grasps: width and excluded-interval filters are 2-D only")
         return find_grasps_3d(obj, mu, kappa, gamma, threads=threads, method=method)
     pieces = _pieces(obj)
     mu_f = positive(mu, "mu")
     kappa_f = positive(kappa, "kappa")
     lo, hi = _width(min_width, "min_width"), _width(max_width, "max_width")
     if lo is not None and hi is not None and lo > hi:
-        raise ValueError(f"min_width ({lo}) must not exceed max_width ({hi})")
+        raise AntipodalError(f"min_width ({lo}) must not exceed max_width ({hi})")
     native = _native.find_grasps_2d(
         [p.native for p in pieces],
         mu_f,
@@ -153,21 +154,21 @@ def trust(
     try:
         seed_i = operator.index(seed)
     except TypeError:
-        raise ValueError(f"seed must be an integer, got {seed!r}") from None
+        raise AntipodalError(f"seed must be an integer, got {seed!r}") from None
     if seed_i < 0:
-        raise ValueError(f"seed must be >= 0, got {seed_i}")
+        raise AntipodalError(f"seed must be >= 0, got {seed_i}")
     if isinstance(curve, (SphericalProduct, Superquadric)):
         g = float(gamma)
         if not (math.isfinite(g) and g >= 0.0):
-            raise ValueError(f"gamma must be finite and >= 0, got {gamma!r}")
+            raise AntipodalError(f"gamma must be finite and >= 0, got {gamma!r}")
         d = _native.trust_3d(
             curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"), gamma=g
         )
         return TrustResult.from_native(d)
     if not isinstance(curve, BSplineCurve):
-        raise ValueError(f"trust: expected a BSplineCurve or a 3-D object, got {type(curve).__name__}")
+        raise ArgumentTypeError(f"trust: expected a BSplineCurve or a 3-D object, got {type(curve).__name__}")
     if not curve.closed:
-        raise ValueError("trust: the curve must be closed")
+        raise AntipodalError("trust: the curve must be closed")
     d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"))
     return TrustResult.from_native(d)
 
@@ -190,11 +191,11 @@ def multistart(
         starts = operator.index(starts_per_pair)
         seed_i = operator.index(seed)
     except TypeError:
-        raise ValueError("starts_per_pair and seed must be integers") from None
+        raise AntipodalError("starts_per_pair and seed must be integers") from None
     if starts < 1:
-        raise ValueError(f"starts_per_pair must be >= 1, got {starts}")
+        raise AntipodalError(f"starts_per_pair must be >= 1, got {starts}")
     if seed_i < 0:
-        raise ValueError(f"seed must be >= 0, got {seed_i}")
+        raise AntipodalError(f"seed must be >= 0, got {seed_i}")
     found = _native.multistart_2d(
         [p.native for p in pieces],
         positive(mu, "mu"),

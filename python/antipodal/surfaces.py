@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from . import _native
 from ._curve import as_params, as_points, positive
+from .errors import AntipodalError, ArgumentTypeError
 from .results import GraspResult
 
 __all__ = ["SphericalProduct", "Superquadric", "Surface3D", "find_grasps_3d", "surface_spec"]
@@ -31,7 +32,7 @@ FloatArray = npt.NDArray[np.float64]
 def _pair(a: npt.ArrayLike, b: npt.ArrayLike, names: tuple[str, str]) -> tuple[FloatArray, FloatArray]:
     x, y = as_params(a, names[0]), as_params(b, names[1])
     if x.shape != y.shape:
-        raise ValueError(f"{names[0]} and {names[1]} must have the same length, got {x.size} and {y.size}")
+        raise AntipodalError(f"{names[0]} and {names[1]} must have the same length, got {x.size} and {y.size}")
     return x, y
 
 
@@ -114,7 +115,7 @@ class Superquadric:
         r = [float(x) for x in radii]
         e = [float(x) for x in exponents]
         if len(r) != 3 or len(e) != 2:
-            raise ValueError(f"radii must be 3 numbers and exponents 2, got {list(radii)!r}, {list(exponents)!r}")
+            raise AntipodalError(f"radii must be 3 numbers and exponents 2, got {list(radii)!r}, {list(exponents)!r}")
         self._s = _native.Superquadric((r[0], r[1], r[2]), (e[0], e[1]))
 
     @property
@@ -161,7 +162,7 @@ def surface_spec(obj: Surface3D, description: Optional[str] = None) -> dict[str,
     elif isinstance(obj, Superquadric):
         spec = {"type": "superquadric", "radii": list(obj.radii), "exponents": list(obj.exponents)}
     else:
-        raise TypeError(f"cannot describe {type(obj).__name__} as a 3-D object")
+        raise ArgumentTypeError(f"cannot describe {type(obj).__name__} as a 3-D object")
     if description is not None:
         spec["description"] = description
     return spec
@@ -190,25 +191,25 @@ def find_grasps_3d(
     end segments; an object of the size of the paper's Example 2 is certified in well under a
     second."""
     if method not in ("multistart", "certified"):
-        raise ValueError(f"method must be 'multistart' or 'certified', got {method!r}")
+        raise AntipodalError(f"method must be 'multistart' or 'certified', got {method!r}")
     boxes: Optional[int] = None
     if max_boxes is not None:
         boxes = operator.index(max_boxes)
         if boxes < 1:
-            raise ValueError(f"max_boxes must be a positive integer, got {boxes}")
+            raise AntipodalError(f"max_boxes must be a positive integer, got {boxes}")
     if not isinstance(obj, (SphericalProduct, Superquadric)):
-        raise ValueError(f"find_grasps_3d: expected a SphericalProduct or a Superquadric, got {type(obj).__name__}")
+        raise ArgumentTypeError(f"find_grasps_3d: expected a SphericalProduct or a Superquadric, got {type(obj).__name__}")
     g = float(gamma)
     if not math.isfinite(g) or g < 0:
-        raise ValueError(f"gamma must be finite and >= 0, got {gamma!r}")
+        raise AntipodalError(f"gamma must be finite and >= 0, got {gamma!r}")
     t: Optional[int] = None
     if threads is not None:
         t = operator.index(threads)
         if t < 1:
-            raise ValueError(f"threads must be a positive integer, got {t}")
+            raise AntipodalError(f"threads must be a positive integer, got {t}")
     s = operator.index(seed)
     if s < 0:
-        raise ValueError(f"seed must be >= 0, got {s}")
+        raise AntipodalError(f"seed must be >= 0, got {s}")
     mu_f, kappa_f = positive(mu, "mu"), positive(kappa, "kappa")
     native = _native.find_grasps_3d(obj.native, mu_f, kappa_f, g, threads=t, seed=s, method=method, max_boxes=boxes)
     return GraspResult.from_native(native, mu_f, kappa_f, surface_spec(obj))

@@ -28,6 +28,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _native
+from .errors import AntipodalError
 
 __all__ = [
     "Calibration",
@@ -56,17 +57,17 @@ def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]
         try:
             items = tuple(c)
         except TypeError:
-            raise ValueError(f"contact {i} ({c!r}) must be a (label, position) or (label, position, force) tuple") from None
+            raise AntipodalError(f"contact {i} ({c!r}) must be a (label, position) or (label, position, force) tuple") from None
         if len(items) not in (2, 3):
-            raise ValueError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
+            raise AntipodalError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
         label, position = items[0], items[1]
         if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0:
-            raise ValueError(f"contact {i}: label {label!r} must be a non-negative integer")
+            raise AntipodalError(f"contact {i}: label {label!r} must be a non-negative integer")
         try:
             pos = float(position)
             force = float(items[2]) if len(items) == 3 and items[2] is not None else None
         except (TypeError, ValueError):
-            raise ValueError(f"contact {i} ({c!r}): position and force must be numbers") from None
+            raise AntipodalError(f"contact {i} ({c!r}): position and force must be numbers") from None
         out.append((int(label), pos, force))
     return out
 
@@ -185,7 +186,7 @@ class JointCover:
         else:
             c = tuple(float(v) for v in centre)
             if len(c) != 3:
-                raise ValueError(f"centre must have 3 coordinates, got {len(c)}")
+                raise AntipodalError(f"centre must have 3 coordinates, got {len(c)}")
             self._native = _native.TactileCover(shape, radius, length, int(rings), int(sectors), gap, c, carrier)
 
     def __len__(self) -> int:
@@ -197,7 +198,7 @@ class JointCover:
     def locate(self, point: Sequence[float], angles: Tuple[float, float] = (0.0, 0.0)) -> Optional[Tuple[int, float]]:
         p = tuple(float(v) for v in point)
         if len(p) != 3:
-            raise ValueError(f"point must have 3 coordinates, got {len(p)}")
+            raise AntipodalError(f"point must have 3 coordinates, got {len(p)}")
         return self._native.locate(p, float(angles[0]), float(angles[1]))
 
     def describe(self) -> Dict[str, Any]:
@@ -222,10 +223,10 @@ class SensorArray:
         **kwargs: Any,
     ):
         if not isinstance(plan, FrequencyPlan):
-            raise ValueError(f"plan must be a tactile.FrequencyPlan, got {type(plan).__name__}")
+            raise AntipodalError(f"plan must be a tactile.FrequencyPlan, got {type(plan).__name__}")
         cover = kwargs.pop("cover", None)
         if cover is not None and not isinstance(cover, JointCover):
-            raise ValueError("cover must be a tactile.JointCover")
+            raise AntipodalError("cover must be a tactile.JointCover")
         self.plan = plan
         self._native = _native.TactileSensorArray(
             plan._native,
@@ -292,20 +293,20 @@ class Decoder:
 
     def __init__(self, calibration: "Calibration"):
         if not isinstance(calibration, _native.TactileCalibration):
-            raise ValueError("Decoder needs the calibration returned by SensorArray.calibrate()")
+            raise AntipodalError("Decoder needs the calibration returned by SensorArray.calibrate()")
         self.calibration = calibration
         self._native = _native.TactileDecoder(calibration)
 
     def decode(self, reading: "Reading") -> List["Contact"]:
         """Contacts with .label .position .point (arm frame) .confidence .ambiguous .hidden_from."""
         if not isinstance(reading, _native.TactileReading):
-            raise ValueError("decode needs a reading returned by SensorArray.simulate()")
+            raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return list(self._native.decode(reading))
 
     def decode_details(self, reading: "Reading") -> Dict[str, Any]:
         """As decode, plus the per-element admittances, thresholds and the fit residual."""
         if not isinstance(reading, _native.TactileReading):
-            raise ValueError("decode needs a reading returned by SensorArray.simulate()")
+            raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
 
 
@@ -324,7 +325,7 @@ def monte_carlo(
     (mean compute time per decode), max_error, touched, decoded, true_positives, ...
     Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise."""
     if not isinstance(array, SensorArray):
-        raise ValueError("monte_carlo needs a tactile.SensorArray")
+        raise AntipodalError("monte_carlo needs a tactile.SensorArray")
     return dict(
         _native.tactile_monte_carlo(
             array._native,
@@ -360,7 +361,7 @@ def sweep(
     'max_contacts' or 'window'. Returns [(value, stats), ...]."""
     axes = ("adc_bits", "amp_noise", "tolerance", "n", "max_contacts", "window")
     if axis not in axes:
-        raise ValueError(f"sweep axis '{axis}' is unknown; use one of {', '.join(axes)}")
+        raise AntipodalError(f"sweep axis '{axis}' is unknown; use one of {', '.join(axes)}")
     out = []
     for v in values:
         p: Dict[str, Any] = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
+from .errors import AntipodalError
+
 EXIT_FAILURE = 1
 EXIT_USAGE = 2
 
@@ -24,7 +26,7 @@ def _parse_contacts(text: str) -> List[Tuple[int, float]]:
             label, pos = part.split(":")
             out.append((int(label), float(pos)))
         except ValueError:
-            raise ValueError(f"bad contact '{part}': write contacts as LABEL:POSITION[,LABEL:POSITION...], e.g. 2:0.3,5:0.8") from None
+            raise AntipodalError(f"bad contact '{part}': write contacts as LABEL:POSITION[,LABEL:POSITION...], e.g. 2:0.3,5:0.8") from None
     return out
 
 
