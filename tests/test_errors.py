@@ -37,7 +37,7 @@ def _curve() -> ap.BSplineCurve:
 # input problems found by the Python layer (each was a plain ValueError before) and by the native one
 INPUT_PROBLEMS: list[tuple[str, Callable[[], Any], str]] = [
     ("shape", lambda: ap.BSplineCurve(np.zeros((5, 3))), "shape"),
-    ("non-finite (Python)", lambda: ap.BSplineCurve([[0, 0], [1, np.nan], [1, 1], [0, 1]]), "non-finite"),
+    ("non-finite (Python)", lambda: ap.BSplineCurve(np.array([[0, 0], [1, np.nan], [1, 1], [0, 1]])), "non-finite"),
     ("closed flag", lambda: ap.BSplineCurve(ellipse_points(), closed="yes"), "closed"),  # type: ignore[arg-type]
     ("too few points (native)", lambda: ap.BSplineCurve([[0, 0], [1, 0], [0, 1]]), "at least 4"),
     ("mu", lambda: ap.find_grasps(_curve(), mu=0), "mu"),
