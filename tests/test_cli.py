@@ -289,3 +289,17 @@ def test_the_json_reaches_a_reader_that_stays(example_path: Path) -> None:
         timeout=300,
     )
     assert proc.returncode == 0 and proc.stdout == "{\n" and "Traceback" not in proc.stderr
+
+
+def test_tactile_demo_figure_that_cannot_be_written_exits_1(tmp_path: Path) -> None:
+    if importlib.util.find_spec("antipodal.tactile_cli") is None:
+        pytest.fail("the tactile demo is part of this build")
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    line = _one_line_error(run_cli(["tactile-demo", "--out", str(blocker)]), code=1)
+    assert "cannot write the figure" in line
+
+
+def test_tactile_demo_bad_contacts_exit_2() -> None:
+    line = _one_line_error(run_cli(["tactile-demo", "--contacts", "two:0.3", "--no-plot"]))
+    assert "LABEL:POSITION" in line
