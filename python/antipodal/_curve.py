@@ -1,8 +1,9 @@
 """``BSplineCurve``: a thin wrapper of the native curve that checks its arguments first.
 
 The wrapper adds nothing to the geometry; it turns array-likes into ``float64`` arrays of the
-right shape, so that a wrong shape or a non-number is a ``ValueError`` that says so, and it
-delegates everything else to :class:`antipodal._native.BSplineCurve`.
+right shape, so that a wrong shape or a non-number is an :class:`~antipodal.AntipodalError` (a
+``ValueError``) that says so, and it delegates everything else to
+:class:`antipodal._native.BSplineCurve`.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ FloatArray = npt.NDArray[np.float64]
 
 
 def as_points(points: npt.ArrayLike, name: str = "control_points") -> FloatArray:
-    """`points` as an (n, 2) float64 array, or a ValueError naming what is wrong."""
+    """`points` as an (n, 2) float64 array, or an AntipodalError naming what is wrong."""
     try:
         arr = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError) as e:
@@ -56,7 +57,7 @@ def _finite(x: float, name: str) -> float:
 
 
 def positive(x: float, name: str) -> float:
-    """`x` as a float, or a ValueError unless it is finite and > 0."""
+    """`x` as a float, or an AntipodalError unless it is finite and > 0."""
     v = _finite(x, name)
     if v <= 0:
         raise AntipodalError(f"{name} must be > 0, got {v}")
@@ -69,7 +70,7 @@ class BSplineCurve:
     ``closed=True``: n >= 4 control points, parameter u in [0, n). ``closed=False``: m + 3
     control points (m >= 1 segments), u in [0, m]. The curve is validated on construction
     (finite, enough points, regular; closed: simple with non-zero area); a bad one raises
-    ``ValueError`` (:class:`antipodal.AntipodalError` for what the native checks find).
+    :class:`antipodal.AntipodalError` (a ``ValueError``), from the Python checks and the native ones alike.
     """
 
     __slots__ = ("_c",)

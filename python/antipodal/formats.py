@@ -119,7 +119,7 @@ def parse(spec: Any, source: str = "") -> AnyObject:
     """Validates an object description (a decoded JSON value) and builds the object.
 
     ``source`` (a file name) prefixes error messages. Raises :class:`FormatError` for a
-    description that breaks the format, and ``ValueError`` (``AntipodalError``) for a valid
+    description that breaks the format, and :class:`~antipodal.AntipodalError` for a valid
     description of an invalid curve (self-intersecting, irregular, ...).
     """
     where = f"{source}: " if source else ""

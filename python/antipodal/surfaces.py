@@ -42,7 +42,7 @@ class SphericalProduct:
 
     Validated on construction (paper R-1..R-3): both curves regular, the profile on the axis at
     both ends with horizontal tangents there and off the axis inside, the section star-shaped
-    about the axis. A violation raises ``ValueError`` naming the condition and where it fails.
+    about the axis. A violation raises :class:`~antipodal.AntipodalError` naming the condition and where it fails.
     """
 
     __slots__ = ("_s",)

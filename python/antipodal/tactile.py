@@ -15,7 +15,7 @@ elements are touched (label numbers, 0-based) and where (position in [0, 1] alon
     stats = tt.monte_carlo(arr, scenarios=10_000, max_contacts=4, settle=2e-3, window=5e-3,
                            adc_bits=12, seed=3)       # precision, recall, rmse, decode_s
 
-Errors in the input raise ``ValueError`` (``antipodal.AntipodalError``) with a message that says
+Errors in the input raise ``antipodal.AntipodalError`` (a ``ValueError``) with a message that says
 what to change. The physics is documented in the Rust crate ``tactile`` (docs/tactile-model.md).
 """
 
@@ -51,7 +51,7 @@ ContactSpec = Union[Tuple[int, float], Tuple[int, float, Optional[float]]]  # a 
 
 
 def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]]]:
-    """Normalises [(label, position[, force]), ...] and rejects anything else with a ValueError."""
+    """Normalises [(label, position[, force]), ...] and rejects anything else with an AntipodalError."""
     out: List[Tuple[int, float, Optional[float]]] = []
     for i, c in enumerate(contacts):
         try:
@@ -121,7 +121,7 @@ class FrequencyPlan:
     ) -> "FrequencyPlan":
         """Fits ``n`` elements (or as many as fit, ``n=None``) between ``f_min`` and ``f_max``
         under the selectivity, orthogonality, settling and tolerance constraints; raises
-        ``ValueError`` naming the failing constraint and by how much."""
+        ``AntipodalError`` naming the failing constraint and by how much."""
         native, report = _native.TactileFrequencyPlan.design(
             f_min=float(f_min),
             f_max=float(f_max),

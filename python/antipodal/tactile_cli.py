@@ -71,7 +71,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def demo(args: argparse.Namespace) -> Dict[str, Any]:
-    """Runs the demo and returns its results as a plain dict (raises ValueError on bad input)."""
+    """Runs the demo and returns its results as a plain dict (raises AntipodalError, a ValueError, on bad input)."""
     from . import tactile as tt
 
     contacts = _parse_contacts(args.contacts)
