@@ -2,8 +2,8 @@
 
 A citation is ``docs/<page>.md`` (optionally followed by ``§n``, or a range ``§n–§m``), anywhere in
 the repository's sources, tests and docs; the page must exist and the section must be one of its
-``## n.`` headings. Sources outside the Rust core may not cite files a user of the repository does
-not have, nor issue numbers of the project's tracker.
+``## n.`` headings. No file may cite files a user of the repository does not have, nor issue
+numbers of the project's tracker.
 """
 
 from __future__ import annotations
@@ -27,8 +27,6 @@ FORBIDDEN = [
     re.compile("shared" + "/(reference|fixtures)"),
     re.compile(r"\b[Ii]ssues? #?\d+\b"),
 ]
-# paths (relative to the root) that this check does not cover yet; each is another branch's work
-NOT_YET = ("crates/antipodal/", "crates/antipodal-py/", "benches/")
 
 
 def _text_files() -> list[Path]:
@@ -93,8 +91,6 @@ def test_no_citation_of_what_users_do_not_have(pattern: re.Pattern[str]) -> None
     hits = []
     for path in _text_files():
         rel = path.relative_to(ROOT).as_posix()
-        if rel.startswith(NOT_YET):
-            continue
         for k, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), 1):
             if pattern.search(line):
                 hits.append(f"{rel}:{k}: {line.strip()}")
