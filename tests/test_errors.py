@@ -79,10 +79,11 @@ def test_wrong_types_raise_argument_type_error(call: Callable[[], Any]) -> None:
     assert isinstance(info.value, TypeError) and isinstance(info.value, ValueError)
 
 
-def test_unknown_keywords_stay_plain_type_errors() -> None:
-    with pytest.raises(TypeError) as info:
+def test_unknown_keywords_are_argument_type_errors_naming_them() -> None:
+    # still the TypeError Python raises for such calls, and an input error of the library
+    with pytest.raises(ap.ArgumentTypeError, match="friction") as info:
         ap.find_grasps(_curve(), friction=0.3)  # type: ignore[call-arg]
-    assert not isinstance(info.value, ap.AntipodalError)
+    assert isinstance(info.value, TypeError) and isinstance(info.value, ap.AntipodalError)
 
 
 def test_format_errors(tmp_path: Path) -> None:

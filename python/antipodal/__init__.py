@@ -23,6 +23,7 @@ from .errors import (
     ObjectFileNotFoundError,
     SolverError,
 )
+from .batch import find_grasps_many, plan_grasps_many, write_grasp_table
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
 from .results import CriticalPoint, Family, GraspResult, TrustResult
@@ -51,15 +52,18 @@ __all__ = [
     "dumps",
     "example_path",
     "find_grasps",
+    "find_grasps_many",
     "load",
     "loads",
     "margin",
     "multistart",
     "parse",
     "plan_grasps",
+    "plan_grasps_many",
     "save",
     "to_spec",
     "trust",
+    "write_grasp_table",
 ]
 
 

@@ -14,19 +14,29 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from ._checks import finite as _finite
+from ._checks import positive
 from .errors import AntipodalError
 
-__all__ = ["BSplineCurve", "as_points", "as_params"]
+__all__ = ["BSplineCurve", "as_points", "as_params", "positive"]
 
 FloatArray = npt.NDArray[np.float64]
 
 
+def _real_array(values: npt.ArrayLike, name: str, what: str) -> FloatArray:
+    """`values` as a float64 array; complex numbers are an error, not silently truncated."""
+    try:
+        raw = np.asarray(values)
+        if raw.dtype.kind == "c" or (raw.dtype == object and any(isinstance(v, complex) for v in raw.flat)):
+            raise AntipodalError(f"{name} must be real numbers, got complex values")
+        return np.asarray(raw, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError) as e:
+        raise AntipodalError(f"{name} must be {what}: {e}") from None
+
+
 def as_points(points: npt.ArrayLike, name: str = "control_points") -> FloatArray:
     """`points` as an (n, 2) float64 array, or an AntipodalError naming what is wrong."""
-    try:
-        arr = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise AntipodalError(f"{name} must be an (n, 2) array of numbers: {e}") from None
+    arr = _real_array(points, name, "an (n, 2) array of real numbers")
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise AntipodalError(f"{name} must have shape (n, 2), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -37,31 +47,10 @@ def as_points(points: npt.ArrayLike, name: str = "control_points") -> FloatArray
 
 def as_params(u: npt.ArrayLike, name: str = "u") -> FloatArray:
     """`u` as a 1-D float64 array (a scalar becomes one element)."""
-    try:
-        arr = np.asarray(u, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise AntipodalError(f"{name} must be numbers: {e}") from None
+    arr = _real_array(u, name, "real numbers")
     if arr.ndim > 1:
         raise AntipodalError(f"{name} must be a scalar or a 1-D array, got shape {arr.shape}")
     return np.ascontiguousarray(arr.reshape(-1))
-
-
-def _finite(x: float, name: str) -> float:
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        raise AntipodalError(f"{name} must be a number, got {x!r}") from None
-    if not np.isfinite(v):
-        raise AntipodalError(f"{name} must be finite, got {v}")
-    return v
-
-
-def positive(x: float, name: str) -> float:
-    """`x` as a float, or an AntipodalError unless it is finite and > 0."""
-    v = _finite(x, name)
-    if v <= 0:
-        raise AntipodalError(f"{name} must be > 0, got {v}")
-    return v
 
 
 class BSplineCurve:
@@ -164,6 +153,10 @@ class BSplineCurve:
         if not isinstance(depth, (int, np.integer)) or isinstance(depth, bool) or not 0 <= depth <= 12:
             raise AntipodalError(f"depth must be an integer in 0..12, got {depth!r}")
         return np.asarray(self._c.region_boxes(positive(mu, "mu"), int(depth)), dtype=np.float64)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        # Pickled as its control points (the curve is rebuilt and validated again).
+        return (BSplineCurve, (self.control_points, self.closed))
 
     def __repr__(self) -> str:
         kind = "closed" if self.closed else "open"

@@ -4,6 +4,7 @@
                      [--max-width W] [--gamma G] [--method multistart|certified] [--json]
                      [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
                      [--finger-length L] [--rank KEYS]
+    antipodal batch FILES_OR_DIRS... --out grasps.parquet [--scheduler ADDRESS] [--mu 0.3] ...
     antipodal example [--out DIR] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W] [--max-width W]
     antipodal tactile-demo ...
 
@@ -126,6 +127,23 @@ def build_parser() -> argparse.ArgumentParser:
     e = sub.add_parser("example", help="the paper's Example 1: table and figures")
     e.add_argument("--out", metavar="DIR", type=Path, default=Path("antipodal-example"), help="figure directory")
     _solver_options(e)
+
+    b = sub.add_parser(
+        "batch",
+        help="grasps of many object files (in parallel, or on a Dask cluster) into one grasp table",
+        description="Finds the grasps of every object file (directories: their *.json files) and writes "
+        "one table row per critical point (.parquet or .jsonl). An invalid object gets one row with its "
+        "error; the others are unaffected.",
+    )
+    b.add_argument("inputs", nargs="+", metavar="FILES_OR_DIRS", help="object files or directories of them")
+    b.add_argument("--out", required=True, type=Path, metavar="TABLE", help="the grasp table: .parquet or .jsonl")
+    b.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://scheduler:8786")
+    b.add_argument("--progress", action="store_true", help="report progress on stderr")
+    b.add_argument("--mu", type=_positive, default=0.3, help="friction coefficient (default 0.3)")
+    b.add_argument("--kappa", type=_positive, default=1.0, help="spring constant of E (default 1)")
+    b.add_argument("--threads", type=_threads, default=None, help="threads per object (default 1)")
+    b.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers")
+    b.add_argument("--method", choices=("multistart", "certified"), default="multistart", help="3-D solver")
 
     tactile = _tactile_cli()
     if tactile is not None:
@@ -277,6 +295,49 @@ def _write_figures(write: Callable[[], list[Path]], out: Path) -> list[Path]:
         raise OutputError(f"cannot write the figures to {out}: {e.strerror or e}") from None
 
 
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from .batch import find_grasps_many, object_files, write_grasp_table
+
+    files = object_files(args.inputs)
+    if not files:
+        raise UserError(f"no object files in {' '.join(args.inputs)}")
+    client = None
+    if args.scheduler is not None:
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise UserError("--scheduler needs dask.distributed: pip install 'dask[distributed]'") from None
+        client = Client(args.scheduler)
+    t0 = time.perf_counter()
+    try:
+        results = find_grasps_many(
+            files,
+            client=client,
+            progress=args.progress,
+            mu=args.mu,
+            kappa=args.kappa,
+            threads=args.threads,
+            gamma=args.gamma,
+            method=args.method,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    try:
+        rows = write_grasp_table(results, args.out, ids=[str(f) for f in files])
+    except OSError as e:
+        raise OutputError(f"cannot write the grasp table {args.out}: {e.strerror or e}") from None
+    failed = [(f, r) for f, r in zip(files, results) if isinstance(r, BaseException)]
+    for f, r in failed:
+        print(f"antipodal: {f}: {' '.join(str(r).split())}", file=sys.stderr)
+    certified = sum(1 for r in results if isinstance(r, GraspResult) and r.certified)
+    print(
+        f"{len(files)} objects ({certified} certified, {len(failed)} invalid) in "
+        f"{time.perf_counter() - t0:.2f} s; wrote {rows} rows to {args.out}"
+    )
+    return 0
+
+
 def _cmd_tactile(args: argparse.Namespace) -> int:
     tactile = _tactile_cli()
     if tactile is None:
@@ -286,7 +347,7 @@ def _cmd_tactile(args: argparse.Namespace) -> int:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Runs the tool; returns the exit code (0 success, 2 bad input, 1 internal or output failure)."""
-    commands = {"grasps": _cmd_grasps, "example": _cmd_example, "tactile-demo": _cmd_tactile}
+    commands = {"grasps": _cmd_grasps, "example": _cmd_example, "batch": _cmd_batch, "tactile-demo": _cmd_tactile}
     try:
         args = build_parser().parse_args(argv)  # --help and usage errors exit here (0 or 2)
         code = commands.get(args.command, _cmd_tactile)(args)

@@ -16,8 +16,8 @@ curve, zero area, R-1..R-3 violated, mu or kappa not > 0, bad options). Because 
 derives from the built-in class it refines, existing ``except ValueError``, ``except TypeError``
 and ``except FileNotFoundError`` handlers keep working. A missing object file is both an input
 problem and a missing file: :func:`antipodal.load` raises :class:`ObjectFileNotFoundError`.
-Python's own errors stay what they are: an unknown keyword argument is a plain ``TypeError``, as
-for any Python function.
+An unknown or missing keyword argument of a public function is an :class:`ArgumentTypeError`
+naming it: a ``TypeError`` as for any Python function, and an :class:`AntipodalError` too.
 
 :class:`SolverError` is deliberately not an :class:`AntipodalError`: the input was valid and a
 numerical solver (the conic program of a force-closure certificate) did not reach an answer.

@@ -24,7 +24,8 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from . import _native
-from ._curve import BSplineCurve, positive
+from ._checks import checked_call, positive
+from ._curve import BSplineCurve
 from ._report import format_plan
 from .errors import AntipodalError, ArgumentTypeError, solver_errors
 from .formats import Object2D, to_spec
@@ -271,6 +272,7 @@ class Plan:
         return doc
 
 
+@checked_call
 @solver_errors()
 def plan_grasps(
     obj: Union[Object2D, Sequence[BSplineCurve], Surface3D],
@@ -385,6 +387,7 @@ def _plan_3d(
     )
 
 
+@checked_call
 @solver_errors()
 def certify(
     points: Any, normals: Any, mu: float, gamma: Optional[float] = None, torque_scale: float = 1.0
@@ -406,6 +409,7 @@ def certify(
     return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale)))
 
 
+@checked_call
 @solver_errors()
 def margin(
     points: Any,

@@ -73,6 +73,15 @@ def _check_fields(spec: Mapping[str, Any], required: frozenset[str], optional: f
         raise FormatError(f"{where}missing field {missing[0]!r}")
 
 
+def _float(c: Any) -> float:
+    """A JSON number as a float; an integer too large for a float becomes inf (then rejected as
+    non-finite by the caller) instead of raising OverflowError."""
+    try:
+        return float(c)
+    except OverflowError:
+        return math.inf if c > 0 else -math.inf
+
+
 def _points(value: Any, field: str, width: int, where: str) -> np.ndarray:
     """A list of `width`-vectors of finite numbers, as a float array."""
     if not isinstance(value, Sequence) or isinstance(value, (str, bytes)):
@@ -87,9 +96,10 @@ def _points(value: Any, field: str, width: int, where: str) -> np.ndarray:
         )
         if not ok:
             raise FormatError(f"{where}field {field!r}: point {k} must be a list of {width} numbers, got {row!r}")
-        if not all(math.isfinite(float(c)) for c in row):
-            raise FormatError(f"{where}field {field!r}: point {k} has a non-finite coordinate {row!r}")
-        rows.append([float(c) for c in row])
+        coords = [_float(c) for c in row]
+        if not all(math.isfinite(c) for c in coords):
+            raise FormatError(f"{where}field {field!r}: point {k} has a non-finite coordinate (or one too large for a float): {row!r}")
+        rows.append(coords)
     return np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
 
 
@@ -102,9 +112,9 @@ def _numbers(value: Any, field: str, count: int, where: str) -> list[float]:
     )
     if not ok:
         raise FormatError(f"{where}field {field!r} must be a list of {count} numbers, got {value!r}")
-    out = [float(c) for c in value]
+    out = [_float(c) for c in value]
     if not all(math.isfinite(c) and c > 0 for c in out):
-        raise FormatError(f"{where}field {field!r} must hold finite positive numbers, got {value!r}")
+        raise FormatError(f"{where}field {field!r} must hold finite positive numbers, got {out!r}")
     return out
 
 
@@ -168,6 +178,10 @@ def loads(text: str, source: str = "") -> AnyObject:
         spec = json.loads(text)
     except json.JSONDecodeError as e:
         raise FormatError(f"{where}not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}") from None
+    except RecursionError:
+        raise FormatError(f"{where}the JSON document is nested too deeply") from None
+    except ValueError as e:  # e.g. an integer literal longer than Python's digit limit
+        raise FormatError(f"{where}not valid JSON: {e}") from None
     return parse(spec, source)
 
 

@@ -5,10 +5,11 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Optional, Union
+from typing import TYPE_CHECKING, Any, Optional, Union
 
-from . import _native
-from ._curve import BSplineCurve, positive
+from . import _checks, _native
+from ._checks import checked_call, positive
+from ._curve import BSplineCurve
 from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult, TrustResult
@@ -50,27 +51,21 @@ def _width(value: Optional[float], name: str) -> Optional[float]:
 
 
 def _threads(value: Optional[int]) -> Optional[int]:
-    if value is None:
-        return None
-    try:
-        t = operator.index(value)
-    except TypeError:
-        raise AntipodalError(f"threads must be a positive integer, got {value!r}") from None
-    if t < 1:
-        raise AntipodalError(f"threads must be a positive integer, got {t}")
-    return t
+    return _checks.threads(value)
 
 
 def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -> Optional[list[Interval]]:
     if value is None:
         return None
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise AntipodalError(f"excluded must be a list of (piece, u_lo, u_hi) intervals, got {value!r}")
     out: list[Interval] = []
     for k, item in enumerate(value):
         try:
             piece, lo, hi = item
             piece_i = operator.index(piece)
             lo_f, hi_f = float(lo), float(hi)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise AntipodalError(f"excluded[{k}] must be (piece, u_lo, u_hi), got {item!r}") from None
         if not 0 <= piece_i < len(pieces):
             raise AntipodalError(f"excluded[{k}]: piece {piece_i} does not exist ({len(pieces)} pieces)")
@@ -81,6 +76,7 @@ def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -
     return out
 
 
+@checked_call
 def find_grasps(
     obj: Union[Object2D, Sequence[BSplineCurve], SphericalProduct, Superquadric],
     mu: float = 0.3,
@@ -107,6 +103,9 @@ def find_grasps(
     """
     from .surfaces import SphericalProduct, Superquadric, find_grasps_3d
 
+    # Checked for 2-D objects too, where neither changes the result, so that a typo is not ignored.
+    _checks.method(method)
+    _checks.non_negative(gamma, "gamma")
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if min_width is not None or max_width is not None or excluded is not None:
             raise AntipodalError("find_grasps: width and excluded-interval filters are 2-D only")
@@ -131,6 +130,7 @@ def find_grasps(
     return GraspResult.from_native(native, mu_f, kappa_f, spec)
 
 
+@checked_call
 def trust(
     curve: Union[BSplineCurve, SphericalProduct, Superquadric],
     kappa: float = 1.0,
@@ -151,16 +151,9 @@ def trust(
     """
     from .surfaces import SphericalProduct, Superquadric
 
-    try:
-        seed_i = operator.index(seed)
-    except TypeError:
-        raise AntipodalError(f"seed must be an integer, got {seed!r}") from None
-    if seed_i < 0:
-        raise AntipodalError(f"seed must be >= 0, got {seed_i}")
+    seed_i = _checks.seed(seed)
     if isinstance(curve, (SphericalProduct, Superquadric)):
-        g = float(gamma)
-        if not (math.isfinite(g) and g >= 0.0):
-            raise AntipodalError(f"gamma must be finite and >= 0, got {gamma!r}")
+        g = _checks.non_negative(gamma, "gamma")
         d = _native.trust_3d(
             curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"), gamma=g
         )
@@ -173,6 +166,7 @@ def trust(
     return TrustResult.from_native(d)
 
 
+@checked_call
 def multistart(
     obj: Union[Object2D, Sequence[BSplineCurve]],
     mu: float = 0.3,
@@ -187,15 +181,8 @@ def multistart(
     for a ``seed`` whatever the number of threads; it may miss points that need more starts.
     """
     pieces = _pieces(obj)
-    try:
-        starts = operator.index(starts_per_pair)
-        seed_i = operator.index(seed)
-    except TypeError:
-        raise AntipodalError("starts_per_pair and seed must be integers") from None
-    if starts < 1:
-        raise AntipodalError(f"starts_per_pair must be >= 1, got {starts}")
-    if seed_i < 0:
-        raise AntipodalError(f"seed must be >= 0, got {seed_i}")
+    starts = _checks.integer(starts_per_pair, "starts_per_pair", lo=1, hi=_checks.MAX_STARTS_PER_PAIR)
+    seed_i = _checks.seed(seed)
     found = _native.multistart_2d(
         [p.native for p in pieces],
         positive(mu, "mu"),

@@ -11,16 +11,15 @@ Thin wrappers of the native classes: they check array shapes, then delegate.
 
 from __future__ import annotations
 
-import math
-import operator
 from collections.abc import Sequence
 from typing import Any, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
 
-from . import _native
-from ._curve import as_params, as_points, positive
+from . import _checks, _native
+from ._checks import checked_call, positive
+from ._curve import as_params, as_points
 from .errors import AntipodalError, ArgumentTypeError
 from .results import GraspResult
 
@@ -34,6 +33,16 @@ def _pair(a: npt.ArrayLike, b: npt.ArrayLike, names: tuple[str, str]) -> tuple[F
     if x.shape != y.shape:
         raise AntipodalError(f"{names[0]} and {names[1]} must have the same length, got {x.size} and {y.size}")
     return x, y
+
+
+def _numbers(values: Any, name: str, size: int) -> list[float]:
+    """`values` as `size` finite floats (the native checks then apply their own ranges)."""
+    if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)):
+        raise AntipodalError(f"{name} must be a sequence of {size} numbers, got {values!r}")
+    out = [_checks.finite(x, f"{name}[{k}]") for k, x in enumerate(values)]
+    if len(out) != size:
+        raise AntipodalError(f"{name} must be {size} numbers, got {len(out)}: {list(values)!r}")
+    return out
 
 
 class SphericalProduct:
@@ -101,6 +110,10 @@ class SphericalProduct:
         p = self.evaluate(uu.ravel(), vv.ravel()).reshape(nu, nv + 1, 3)
         return p[..., 0], p[..., 1], p[..., 2]
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickled as its two curves (the surface is rebuilt and validated again).
+        return (SphericalProduct, (self.profile, self.section))
+
     def __repr__(self) -> str:
         return f"SphericalProduct(m={self.m}, n={self.n})"
 
@@ -112,10 +125,8 @@ class Superquadric:
     __slots__ = ("_s",)
 
     def __init__(self, radii: Sequence[float] = (1.0, 1.0, 1.0), exponents: Sequence[float] = (1.0, 1.0)) -> None:
-        r = [float(x) for x in radii]
-        e = [float(x) for x in exponents]
-        if len(r) != 3 or len(e) != 2:
-            raise AntipodalError(f"radii must be 3 numbers and exponents 2, got {list(radii)!r}, {list(exponents)!r}")
+        r = _numbers(radii, "radii", 3)
+        e = _numbers(exponents, "exponents", 2)
         self._s = _native.Superquadric((r[0], r[1], r[2]), (e[0], e[1]))
 
     @property
@@ -147,6 +158,9 @@ class Superquadric:
         p = self.evaluate(ee.ravel(), ww.ravel()).reshape(nu, nv + 1, 3)
         return p[..., 0], p[..., 1], p[..., 2]
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (Superquadric, (self.radii, self.exponents))
+
     def __repr__(self) -> str:
         return f"Superquadric(radii={self.radii}, exponents={self.exponents})"
 
@@ -168,6 +182,7 @@ def surface_spec(obj: Surface3D, description: Optional[str] = None) -> dict[str,
     return spec
 
 
+@checked_call
 def find_grasps_3d(
     obj: Surface3D,
     mu: float = 0.3,
@@ -190,26 +205,13 @@ def find_grasps_3d(
     are proved free by the chord Jacobian and the pole pair is divided out by a blow-up of the
     end segments; an object of the size of the paper's Example 2 is certified in well under a
     second."""
-    if method not in ("multistart", "certified"):
-        raise AntipodalError(f"method must be 'multistart' or 'certified', got {method!r}")
-    boxes: Optional[int] = None
-    if max_boxes is not None:
-        boxes = operator.index(max_boxes)
-        if boxes < 1:
-            raise AntipodalError(f"max_boxes must be a positive integer, got {boxes}")
+    method = _checks.method(method)
+    boxes = _checks.count(max_boxes, "max_boxes")
     if not isinstance(obj, (SphericalProduct, Superquadric)):
         raise ArgumentTypeError(f"find_grasps_3d: expected a SphericalProduct or a Superquadric, got {type(obj).__name__}")
-    g = float(gamma)
-    if not math.isfinite(g) or g < 0:
-        raise AntipodalError(f"gamma must be finite and >= 0, got {gamma!r}")
-    t: Optional[int] = None
-    if threads is not None:
-        t = operator.index(threads)
-        if t < 1:
-            raise AntipodalError(f"threads must be a positive integer, got {t}")
-    s = operator.index(seed)
-    if s < 0:
-        raise AntipodalError(f"seed must be >= 0, got {s}")
+    g = _checks.non_negative(gamma, "gamma")
+    t = _checks.threads(threads)
+    s = _checks.seed(seed)
     mu_f, kappa_f = positive(mu, "mu"), positive(kappa, "kappa")
     native = _native.find_grasps_3d(obj.native, mu_f, kappa_f, g, threads=t, seed=s, method=method, max_boxes=boxes)
     return GraspResult.from_native(native, mu_f, kappa_f, surface_spec(obj))

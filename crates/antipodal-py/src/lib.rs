@@ -9,8 +9,9 @@ mod feasibility3d;
 mod surface;
 mod tactile;
 
-// Base class of every error raised by the native module; a subclass of `ValueError`.
-pyo3::create_exception!(_native, AntipodalError, pyo3::exceptions::PyValueError);
+// Base class of every error raised by the native module; a subclass of `ValueError`. Its module is
+// the importable `antipodal._native`, so that the errors pickle (batches, Dask workers).
+pyo3::create_exception!(antipodal._native, AntipodalError, pyo3::exceptions::PyValueError);
 
 /// Converts any Rust error into an `AntipodalError` carrying its message.
 pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {

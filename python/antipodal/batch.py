@@ -1,0 +1,367 @@
+"""Many objects at once: a batch of grasp searches, on this machine or on a Dask cluster, and a
+grasp table (one row per critical point) written to Parquet or JSON Lines.
+
+    results = ap.find_grasps_many(objects, mu=0.3)               # this machine, all cores
+    from dask.distributed import Client
+    results = ap.find_grasps_many(objects, client=Client("tcp://scheduler:8786"), mu=0.3)
+    ap.write_grasp_table(results, "grasps.parquet", ids=names)   # or "grasps.jsonl"
+
+``objects`` may mix library objects (curves, lists of open pieces, spherical products,
+superquadrics), object descriptions in the file format (dicts) and paths of object files. The
+result is a list in the same order; each slot holds the object's result, or the
+:class:`antipodal.AntipodalError` (a ``ValueError``) its input raised: one bad object never
+stops the batch. The results are the ones :func:`antipodal.find_grasps` gives for each object
+alone, whatever the number of workers, threads or cluster nodes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import threading
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any, Optional, Union
+
+import numpy as np
+
+from ._checks import checked_call
+from ._curve import BSplineCurve
+from .errors import AntipodalError, ArgumentTypeError
+from .formats import AnyObject, load, parse
+from .results import GraspResult
+
+__all__ = ["find_grasps_many", "plan_grasps_many", "write_grasp_table", "object_files", "TABLE_COLUMNS"]
+
+#: Progress report: True (a line on stderr), False, or a callable ``(done, total)``.
+Progress = Union[bool, Callable[[int, int], None]]
+
+#: The columns of a grasp table, in order.
+TABLE_COLUMNS = (
+    "object",
+    "certified",
+    "error",
+    "kind",
+    "grasp",
+    "index",
+    "pieces",
+    "params",
+    "points",
+    "normals",
+    "width",
+    "energy",
+    "min_friction",
+    "force_closure",
+    "point_certified",
+    "margin",
+    "feasible",
+)
+
+
+def object_files(paths: Iterable[Union[str, os.PathLike[str]]]) -> list[Path]:
+    """The object files named by `paths`: a file as it is, a directory as its ``*.json`` files
+    (sorted by name, not recursive). A path that does not exist is an error naming it."""
+    out: list[Path] = []
+    for p in paths:
+        path = Path(p)
+        if path.is_dir():
+            out.extend(sorted(q for q in path.glob("*.json") if q.is_file()))
+        elif path.exists():
+            out.append(path)
+        else:
+            raise AntipodalError(f"{path}: no such file or directory")
+    return out
+
+
+def _materialise(item: Any) -> AnyObject:
+    """A library object from a library object, a file-format dict or a path."""
+    if isinstance(item, (str, os.PathLike)):
+        try:
+            return load(item)
+        except OSError as e:
+            raise AntipodalError(f"{os.fspath(item)}: {e.strerror or e}") from None
+    if isinstance(item, dict):
+        return parse(item)
+    return item  # type: ignore[no-any-return]
+
+
+def _portable(item: Any) -> Any:
+    """What is sent to a cluster worker: paths and dicts as they are, objects as their
+    file-format dict (so a worker rebuilds and revalidates them)."""
+    if isinstance(item, (str, os.PathLike, dict)):
+        return os.fspath(item) if isinstance(item, os.PathLike) else item
+    from .formats import to_spec
+
+    try:
+        return to_spec(item)
+    except (TypeError, ValueError):
+        return item  # not a library object: the worker reports it in its slot
+
+
+def _solve(item: Any, plan: bool, options: dict[str, Any]) -> Any:
+    """One object's result, or the input error it raised (returned, not raised)."""
+    from .feasibility import plan_grasps
+    from .solve import find_grasps
+
+    try:
+        obj = _materialise(item)
+        return plan_grasps(obj, **options) if plan else find_grasps(obj, **options)
+    except AntipodalError as e:
+        return e
+    except ValueError as e:  # a Python-side check that is not (yet) an AntipodalError
+        return AntipodalError(str(e))
+
+
+class _Counter:
+    """Thread-safe progress: calls the callback, or rewrites one line on stderr."""
+
+    def __init__(self, total: int, progress: Progress) -> None:
+        self.total, self.done, self.lock = total, 0, threading.Lock()
+        self.callback: Optional[Callable[[int, int], None]] = None
+        if callable(progress):
+            self.callback = progress
+        elif progress:
+            self.callback = self._print
+
+    def _print(self, done: int, total: int) -> None:
+        sys.stderr.write(f"\rantipodal: {done}/{total} objects")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    def step(self) -> None:
+        if self.callback is None:
+            return
+        with self.lock:
+            self.done += 1
+            self.callback(self.done, self.total)
+
+
+def _workers(threads: Optional[int], total: int) -> tuple[int, int]:
+    """(objects solved at once, threads per object): by default one thread per object and as
+    many objects at once as there are cores; with ``threads=t``, t threads per object and
+    cores / t objects at once."""
+    from ._checks import threads as check_threads
+
+    cores = os.cpu_count() or 1
+    per = check_threads(threads) or 1
+    return max(1, min(total, cores // per if per <= cores else 1)), per
+
+
+def _check_options(plan: bool, options: dict[str, Any]) -> None:
+    """An unknown option is an error of the whole call, before any object is solved."""
+    import inspect
+
+    from .feasibility import plan_grasps
+    from .solve import find_grasps
+
+    target = plan_grasps if plan else find_grasps
+    try:
+        inspect.signature(target).bind(None, **options)
+    except TypeError as e:
+        raise ArgumentTypeError(f"{'plan' if plan else 'find'}_grasps_many(): {e}") from None
+
+
+def _run(
+    objects: Sequence[Any], plan: bool, client: Any, progress: Progress, options: dict[str, Any]
+) -> list[Any]:
+    if isinstance(objects, (str, bytes, dict)) or not isinstance(objects, Iterable):
+        raise AntipodalError(f"objects must be a list of objects, dicts or paths, got {type(objects).__name__}")
+    items = list(objects)
+    _check_options(plan, options)
+    counter = _Counter(len(items), progress)
+    if not items:
+        return []
+    if client is not None:
+        return _run_dask(items, plan, client, counter, options)
+    parallel, per = _workers(options.pop("threads", None), len(items))
+    options["threads"] = per
+
+    def one(item: Any) -> Any:
+        r = _solve(item, plan, options)
+        counter.step()
+        return r
+
+    if parallel == 1:
+        return [one(x) for x in items]
+    # Each native call releases the GIL, so threads run the objects in parallel; map keeps order.
+    with ThreadPoolExecutor(max_workers=parallel, thread_name_prefix="antipodal-batch") as pool:
+        return list(pool.map(one, items))
+
+
+def _run_dask(items: list[Any], plan: bool, client: Any, counter: _Counter, options: dict[str, Any]) -> list[Any]:
+    try:
+        from dask.distributed import as_completed
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise AntipodalError("client= needs dask.distributed: pip install 'dask[distributed]'") from None
+    if not hasattr(client, "map") or not hasattr(client, "gather"):
+        raise AntipodalError(f"client must be a dask.distributed.Client, got {type(client).__name__}")
+    options.setdefault("threads", 1)  # one object per worker thread; the workers' threads do the rest
+    futures = client.map(_solve, [_portable(x) for x in items], plan=plan, options=options, pure=False)
+    for _ in as_completed(futures):
+        counter.step()
+    return list(client.gather(futures))
+
+
+@checked_call
+def find_grasps_many(
+    objects: Sequence[Any],
+    *,
+    client: Any = None,
+    progress: Progress = False,
+    **options: Any,
+) -> list[Union[GraspResult, AntipodalError]]:
+    """:func:`antipodal.find_grasps` on every object of a batch, in parallel.
+
+    Parameters
+    ----------
+    objects : sequence
+        Library objects (``BSplineCurve``, lists of open pieces, ``SphericalProduct``,
+        ``Superquadric``), object descriptions in the file format (dicts) or paths of object
+        files, mixed freely.
+    client : dask.distributed.Client, optional
+        Maps the objects over the cluster's workers (objects travel as their file-format
+        descriptions). Without it, the objects are solved on this machine, as many at once as
+        there are cores.
+    progress : bool or callable, optional
+        True prints ``done/total`` on stderr; a callable is called as ``progress(done, total)``.
+    **options
+        The keyword arguments of :func:`antipodal.find_grasps` (``mu``, ``kappa``, ``threads``
+        per object, ``method``, ...), the same for every object.
+
+    Returns
+    -------
+    list
+        In the order of `objects`: each object's :class:`GraspResult`, or the
+        :class:`antipodal.AntipodalError` its input raised.
+    """
+    return _run(objects, False, client, progress, dict(options))
+
+
+@checked_call
+def plan_grasps_many(
+    objects: Sequence[Any],
+    *,
+    client: Any = None,
+    progress: Progress = False,
+    **options: Any,
+) -> list[Any]:
+    """:func:`antipodal.plan_grasps` on every object of a batch (see :func:`find_grasps_many`);
+    each slot a :class:`antipodal.Plan` or the :class:`antipodal.AntipodalError` raised."""
+    return _run(objects, True, client, progress, dict(options))
+
+
+def _vec(a: Any) -> Optional[list[Any]]:
+    if a is None:
+        return None
+    return np.asarray(a, dtype=float).tolist()  # type: ignore[no-any-return]
+
+
+def _num(x: Any) -> Optional[float]:
+    if x is None:
+        return None
+    v = float(x)
+    return v if math.isfinite(v) else None
+
+
+def _rows(results: Sequence[Any], ids: Sequence[Any]) -> list[dict[str, Any]]:
+    from .feasibility import Plan
+
+    rows: list[dict[str, Any]] = []
+    for oid, r in zip(ids, results):
+        base: dict[str, Any] = {c: None for c in TABLE_COLUMNS}
+        base["object"] = str(oid)
+        if isinstance(r, BaseException):
+            rows.append({**base, "certified": False, "error": str(r)})
+            continue
+        planned = None
+        if isinstance(r, Plan):
+            planned = {p.index: p for p in r.grasps}
+            res = r.result
+        elif isinstance(r, GraspResult):
+            res = r
+        else:
+            raise AntipodalError(f"results must hold GraspResult, Plan or errors, got {type(r).__name__}")
+        for k, c in enumerate(res.critical_points):
+            p = planned.get(k) if planned is not None else None
+            rows.append(
+                {
+                    **base,
+                    "certified": bool(res.certified),
+                    "kind": c.kind,
+                    "grasp": c.grasp,
+                    "index": int(c.index),
+                    "pieces": list(c.pieces),
+                    "params": _vec(c.params),
+                    "points": _vec(c.points),
+                    "normals": _vec(c.normals),
+                    "width": _num(c.width),
+                    "energy": _num(c.energy),
+                    "min_friction": _num(c.min_friction),
+                    "force_closure": bool(c.force_closure),
+                    "point_certified": bool(c.certified),
+                    "margin": None if p is None else _num(p.margin),
+                    "feasible": None if p is None else bool(p.feasible),
+                }
+            )
+    return rows
+
+
+def write_grasp_table(
+    results: Sequence[Any],
+    path: Union[str, os.PathLike[str]],
+    ids: Optional[Sequence[Any]] = None,
+) -> int:
+    """Writes a grasp table: one row per critical point of every result (an object that failed
+    gets one row with its ``error``), columns :data:`TABLE_COLUMNS`. ``.parquet`` (needs pyarrow)
+    or ``.jsonl`` by the extension of `path`; both read back with pandas
+    (``pd.read_parquet`` / ``pd.read_json(path, lines=True)``). ``ids``: one name per result
+    (default: its position). Returns the number of rows written."""
+    results = list(results)
+    names = list(range(len(results))) if ids is None else list(ids)
+    if len(names) != len(results):
+        raise AntipodalError(f"ids has {len(names)} names for {len(results)} results")
+    target = Path(path)
+    suffix = target.suffix.lower()
+    if suffix not in (".parquet", ".jsonl"):
+        raise AntipodalError(f"{target}: the grasp table must end in .parquet or .jsonl")
+    rows = _rows(results, names)
+    if suffix == ".jsonl":
+        with open(target, "w", encoding="utf-8") as f:
+            for row in rows:
+                f.write(json.dumps(row) + "\n")
+        return len(rows)
+    try:
+        import pyarrow as pa  # type: ignore[import-untyped]
+        import pyarrow.parquet as pq  # type: ignore[import-untyped]
+    except ImportError:
+        raise AntipodalError("writing .parquet needs pyarrow: pip install pyarrow (or write .jsonl)") from None
+    vectors = pa.list_(pa.float64())
+    matrices = pa.list_(vectors)
+    schema = pa.schema(
+        [
+            ("object", pa.string()),
+            ("certified", pa.bool_()),
+            ("error", pa.string()),
+            ("kind", pa.string()),
+            ("grasp", pa.string()),
+            ("index", pa.int64()),
+            ("pieces", pa.list_(pa.int64())),
+            ("params", vectors),
+            ("points", matrices),
+            ("normals", matrices),
+            ("width", pa.float64()),
+            ("energy", pa.float64()),
+            ("min_friction", pa.float64()),
+            ("force_closure", pa.bool_()),
+            ("point_certified", pa.bool_()),
+            ("margin", pa.float64()),
+            ("feasible", pa.bool_()),
+        ]
+    )
+    table = pa.Table.from_pylist(rows, schema=schema)
+    pq.write_table(table, target)
+    return len(rows)
