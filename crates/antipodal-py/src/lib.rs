@@ -11,7 +11,11 @@ mod tactile;
 
 // Base class of every error raised by the native module; a subclass of `ValueError`. Its module is
 // the importable `antipodal._native`, so that the errors pickle (batches, Dask workers).
-pyo3::create_exception!(antipodal._native, AntipodalError, pyo3::exceptions::PyValueError);
+pyo3::create_exception!(
+    antipodal._native,
+    AntipodalError,
+    pyo3::exceptions::PyValueError
+);
 
 /// Converts any Rust error into an `AntipodalError` carrying its message.
 pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {

@@ -90,6 +90,92 @@ pub(crate) fn same_config(
     direct || swapped
 }
 
+/// A configuration `(piece1, u1, piece2, u2)`.
+pub(crate) type Config = (usize, f64, usize, f64);
+
+/// Width of a [`ConfigSet`] cell in parameter: wider than the [`same_config`] tolerance
+/// (`1e-7`), so two configurations it calls the same lie in neighbouring cells.
+const MERGE_CELL: f64 = 1e-6;
+
+/// Configurations kept once each (in the order first seen), with [`same_config`] deciding
+/// what "once" means. A spatial hash over the parameters with cells of [`MERGE_CELL`] finds the
+/// candidates among the 3 × 3 neighbouring cells, fingers swapped too, instead of among every
+/// configuration kept so far: merging `k` roots costs O(k), not O(k²). Cells wrap around the
+/// seam of a closed piece as the parameters do.
+pub(crate) struct ConfigSet<'a> {
+    obj: &'a PlanarObject,
+    cells: std::collections::HashMap<(usize, usize, i64, i64), Vec<usize>>,
+    items: Vec<Config>,
+}
+
+impl<'a> ConfigSet<'a> {
+    /// An empty set for configurations of `obj`.
+    pub(crate) fn new(obj: &'a PlanarObject) -> Self {
+        Self {
+            obj,
+            cells: std::collections::HashMap::new(),
+            items: Vec::new(),
+        }
+    }
+
+    /// The number of cells round a closed piece (`None`: open). The last, partial cell is merged
+    /// into cell 0, so that the cells on either side of the seam are neighbours.
+    fn cycle(&self, k: usize) -> Option<i64> {
+        let piece = self.obj.piece(k);
+        piece
+            .is_closed()
+            .then(|| ((piece.domain().1 / MERGE_CELL).floor() as i64).max(1))
+    }
+
+    /// The cell of parameter `u` on piece `k`.
+    fn cell(&self, k: usize, u: f64) -> i64 {
+        let c = (u / MERGE_CELL).floor() as i64;
+        self.cycle(k).map_or(c, |m| c.rem_euclid(m))
+    }
+
+    /// The cell of `u` on piece `k` and its two neighbours.
+    fn around(&self, k: usize, u: f64) -> [i64; 3] {
+        let c = self.cell(k, u);
+        let wrap = |x: i64| self.cycle(k).map_or(x, |m| x.rem_euclid(m));
+        [wrap(c - 1), c, wrap(c + 1)]
+    }
+
+    /// Whether a configuration the same as `r` is in the set.
+    pub(crate) fn contains(&self, r: &Config) -> bool {
+        for (ka, ua, kb, ub) in [(r.0, r.1, r.2, r.3), (r.2, r.3, r.0, r.1)] {
+            for x in self.around(ka, ua) {
+                for y in self.around(kb, ub) {
+                    if let Some(list) = self.cells.get(&(ka, kb, x, y)) {
+                        if list
+                            .iter()
+                            .any(|&i| same_config(self.obj, &self.items[i], r))
+                        {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// Adds `r` unless the same configuration is already there; whether it was added.
+    pub(crate) fn insert(&mut self, r: Config) -> bool {
+        if self.contains(&r) {
+            return false;
+        }
+        let key = (r.0, r.2, self.cell(r.0, r.1), self.cell(r.2, r.3));
+        self.cells.entry(key).or_default().push(self.items.len());
+        self.items.push(r);
+        true
+    }
+
+    /// The configurations, in the order they were added.
+    pub(crate) fn into_vec(self) -> Vec<Config> {
+        self.items
+    }
+}
+
 /// Puts a configuration in the reporting convention: parameters wrapped into the domain and
 /// `(piece1, u1) > (piece2, u2)`.
 pub(crate) fn normalize(
@@ -162,5 +248,47 @@ pub(crate) fn classify(
         certified,
         excluded,
         residual: g.norm(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::examples::paper_example1;
+    use crate::util::rng::Rng;
+
+    /// The spatial hash keeps exactly what the all-pairs scan keeps, in the same order,
+    /// including configurations a hair apart across the seam and with the fingers swapped.
+    #[test]
+    fn config_set_matches_the_quadratic_merge() {
+        let obj = PlanarObject::closed(paper_example1()).unwrap();
+        let n = obj.piece(0).domain().1;
+        let mut rng = Rng::new(7);
+        let mut configs = Vec::new();
+        for _ in 0..400 {
+            let base = (0, rng.uniform() * n, 0, rng.uniform() * n);
+            configs.push(base);
+            // near twins: within and beyond the 1e-7 tolerance, across cells, swapped
+            let e = [3e-8, 9e-8, 2e-7, 1.5e-6][(rng.uniform() * 4.0) as usize];
+            configs.push((0, base.1 + e, 0, base.3 - e));
+            configs.push((0, base.3 + 0.5 * e, 0, base.1));
+        }
+        for e in [1e-8, 5e-8, 2e-7] {
+            configs.push((0, 0.0, 0, 3.0));
+            configs.push((0, n - e, 0, 3.0 + e));
+            configs.push((0, 3.0, 0, n - e));
+        }
+        let mut naive: Vec<Config> = Vec::new();
+        let mut set = ConfigSet::new(&obj);
+        for c in configs {
+            let c = (c.0, obj.piece(0).wrap(c.1), c.2, obj.piece(0).wrap(c.3));
+            let fresh = !naive.iter().any(|q| same_config(&obj, q, &c));
+            if fresh {
+                naive.push(c);
+            }
+            assert_eq!(set.contains(&c), !fresh, "{c:?}");
+            assert_eq!(set.insert(c), fresh, "{c:?}");
+        }
+        assert_eq!(set.into_vec(), naive);
     }
 }

@@ -7,10 +7,10 @@
 use nalgebra::Vector2;
 use rayon::prelude::*;
 
-use crate::error::{GraspError, Result};
+use crate::error::Result;
 use crate::geometry::planar::PlanarObject;
 use crate::planar::contact_space::{
-    classify, gradient_at, hessian_at, normalize, pairs, same_config, Pair,
+    classify, gradient_at, hessian_at, normalize, pairs, ConfigSet, Pair,
 };
 use crate::planar::{
     CriticalPoint, FindOptions, COINCIDENT, MULTISTART_DIAGONAL, MULTISTART_GRADIENT,
@@ -48,12 +48,7 @@ pub fn multistart(
 ) -> Result<Vec<CriticalPoint>> {
     crate::error::check_mu(find.mu)?;
     crate::error::check_kappa(find.kappa)?;
-    if o.starts_per_pair == 0 {
-        return Err(GraspError::InvalidOption {
-            name: "starts_per_pair",
-            reason: "must be at least 1".into(),
-        });
-    }
+    crate::util::check_starts(o.starts_per_pair, o.max_iter)?;
     let cells = pairs(obj);
     let k = (o.starts_per_pair as f64).sqrt().ceil() as usize;
     let scale = obj.scale();
@@ -116,12 +111,11 @@ pub fn multistart(
             })
             .collect::<Vec<_>>()
     })?;
-    let mut roots: Vec<(usize, f64, usize, f64)> = Vec::new();
+    let mut merged = ConfigSet::new(obj);
     for r in found.into_iter().flatten() {
-        if !roots.iter().any(|q| same_config(obj, q, &r)) {
-            roots.push(r);
-        }
+        merged.insert(r);
     }
+    let mut roots = merged.into_vec();
     roots.sort_by(|a, b| {
         (a.0, a.1, a.2, a.3)
             .partial_cmp(&(b.0, b.1, b.2, b.3))

@@ -20,7 +20,7 @@ use crate::error::Result;
 use crate::geometry::planar::{diagonal_band, PlanarObject};
 use crate::grasp::critical::Kind;
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
-use crate::planar::contact_space::{classify, normalize, pairs, same_config, Pair};
+use crate::planar::contact_space::{classify, normalize, pairs, ConfigSet, Pair};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
 use crate::planar::{assemble, CriticalPoint, FindOptions, GraspResult, COINCIDENT};
@@ -95,7 +95,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     })?;
 
     // Merge roots found from touching boxes or neighbouring pairs.
-    let mut roots: Vec<(usize, f64, usize, f64)> = Vec::new();
+    let mut merged = ConfigSet::new(obj);
     let mut singular = Vec::new();
     let mut unresolved = 0;
     let mut boxes = 0;
@@ -104,12 +104,10 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         boxes += o.boxes;
         singular.extend(o.singular);
         for (k1, u1, k2, u2) in o.roots {
-            let r = normalize(obj, k1, u1, k2, u2);
-            if !roots.iter().any(|q| same_config(obj, q, &r)) {
-                roots.push(r);
-            }
+            merged.insert(normalize(obj, k1, u1, k2, u2));
         }
     }
+    let roots = merged.into_vec();
     // Both fingers on one point (open pieces that meet end to end) is the diagonal, not a grasp.
     let coincident = COINCIDENT * obj.scale();
     let apart = |c: &CriticalPoint| c.width > coincident;
@@ -121,18 +119,17 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
 
     let traced = trace_families(obj, &singular, opts);
     unresolved += traced.unresolved;
+    let mut seen = ConfigSet::new(obj);
+    for c in &points {
+        seen.insert((c.pieces[0], c.params[0], c.pieces[1], c.params[1]));
+    }
     for &(k1, u1, k2, u2) in &traced.degenerate_points {
         let r = normalize(obj, k1, u1, k2, u2);
-        let dup = points.iter().any(|c| {
-            same_config(
-                obj,
-                &(c.pieces[0], c.params[0], c.pieces[1], c.params[1]),
-                &r,
-            )
-        });
+        let dup = seen.contains(&r);
         let mut cp = classify(obj, r.0, r.1, r.2, r.3, opts, false);
         if !dup && apart(&cp) {
             cp.kind = Kind::Degenerate;
+            seen.insert(r);
             points.push(cp);
         }
     }

@@ -196,19 +196,8 @@ impl FindOptions3 {
                 ),
             });
         }
-        for (name, v) in [
-            ("threads", self.threads.unwrap_or(1)),
-            ("starts_per_pair", self.starts_per_pair),
-            ("max_iter", self.max_iter),
-        ] {
-            if v == 0 {
-                return Err(GraspError::InvalidOption {
-                    name,
-                    reason: "must be at least 1".into(),
-                });
-            }
-        }
-        Ok(())
+        crate::util::threads::check_threads(self.threads)?;
+        crate::util::check_starts(self.starts_per_pair, self.max_iter)
     }
 }
 
