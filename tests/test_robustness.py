@@ -113,3 +113,31 @@ def test_extreme_object_files_are_format_errors(tmp_path: Path, text: str) -> No
     path.write_text(text)
     r = subprocess.run([sys.executable, "-m", "antipodal", "grasps", str(path)], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.startswith("antipodal: error:"), r.stderr
+
+
+def _os_threads() -> int:
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("Threads:"))
+    except (OSError, StopIteration):  # pragma: no cover - not Linux
+        return 0
+
+
+def test_thread_counts_do_not_leave_threads_behind(curve: ap.BSplineCurve) -> None:
+    """threads=k for every allowed k: the pools do not pile up (one pool is kept, not one per
+    count), and the process's thread count returns to a small bound."""
+    import time
+
+    ap.find_grasps(curve)  # the global pool exists from here on
+    start = _os_threads()
+    if start == 0:
+        pytest.skip("no /proc/self/status")
+    top = ap._checks.max_threads()
+    for k in range(1, top + 1):
+        assert ap.find_grasps(curve, threads=k).certified
+    bound = start + top + 2
+    for _ in range(200):
+        if _os_threads() <= bound:
+            break
+        time.sleep(0.01)
+    assert _os_threads() <= bound
