@@ -6,6 +6,7 @@ mod convert;
 mod curve;
 mod feasibility;
 mod feasibility3d;
+mod fit;
 mod surface;
 mod tactile;
 
@@ -26,5 +27,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     surface::register(m)?;
     feasibility::register(m)?;
     feasibility3d::register(m)?;
+    fit::register(m)?;
     Ok(())
 }

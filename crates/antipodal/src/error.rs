@@ -160,6 +160,13 @@ pub enum GraspError {
     /// The conic solver did not reach an answer (never reported as a verdict).
     #[error("the conic solver failed: {0}")]
     SolverFailed(String),
+    /// Data given to a fit is unusable: too few samples, a non-finite coordinate, points that
+    /// coincide or are collinear, samples that cannot be ordered into one contour.
+    #[error("fit: {0}")]
+    BadData(String),
+    /// A fit could not meet what was asked of it (a tolerance, or a valid object).
+    #[error("fit: {0}")]
+    FitFailed(String),
 }
 
 /// Result alias of the core crate.

@@ -1,0 +1,118 @@
+//! Bindings of the fits: `fit_curve_2d`, `fit_open_curves_2d`, `contour_from_mask`.
+use antipodal::fit::{self, CurveFit, CurveFitOptions};
+use antipodal::PlanarObject;
+use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{points2, rows};
+use crate::curve::PyBSplineCurve;
+use crate::to_py_err;
+
+fn options(
+    segments: Option<usize>,
+    tol: Option<f64>,
+    smooth: f64,
+    ordered: Option<bool>,
+) -> CurveFitOptions {
+    CurveFitOptions {
+        segments,
+        tol,
+        smooth,
+        ordered,
+    }
+}
+
+fn fit_dict<'py>(py: Python<'py>, f: CurveFit) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let r = f.pose.rotation;
+    d.set_item("rotation", [[r[(0, 0)], r[(0, 1)]], [r[(1, 0)], r[(1, 1)]]])?;
+    d.set_item("translation", [f.pose.translation.x, f.pose.translation.y])?;
+    d.set_item("hausdorff", f.errors.hausdorff)?;
+    d.set_item("rms", f.errors.rms)?;
+    d.set_item("chamfer", f.errors.chamfer)?;
+    d.set_item("diagonal", f.errors.diagonal)?;
+    d.set_item("segments", f.segments)?;
+    d.set_item("smooth", f.smooth)?;
+    d.set_item("reordered", f.reordered)?;
+    let curves = f
+        .object
+        .pieces()
+        .iter()
+        .map(|c| {
+            // each piece is already validated as part of the fitted object
+            let obj = if c.is_closed() {
+                f.object.clone()
+            } else {
+                PlanarObject::from_pieces(vec![c.clone()]).map_err(to_py_err)?
+            };
+            Py::new(py, PyBSplineCurve { obj })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("curves", curves)?;
+    Ok(d)
+}
+
+/// A closed B-spline fitted to planar samples (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (points, segments = None, tol = None, smooth = 0.0, ordered = None))]
+pub fn fit_curve_2d<'py>(
+    py: Python<'py>,
+    points: &Bound<'py, PyAny>,
+    segments: Option<usize>,
+    tol: Option<f64>,
+    smooth: f64,
+    ordered: Option<bool>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pts = points2(points, "points")?;
+    let opts = options(segments, tol, smooth, ordered);
+    let f = py
+        .detach(|| fit::fit_closed_curve(&pts, &opts))
+        .map_err(to_py_err)?;
+    fit_dict(py, f)
+}
+
+/// Open B-splines fitted to the arcs of one occluded contour (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (arcs, segments = None, tol = None, smooth = 0.0))]
+pub fn fit_open_curves_2d<'py>(
+    py: Python<'py>,
+    arcs: Vec<Bound<'py, PyAny>>,
+    segments: Option<usize>,
+    tol: Option<f64>,
+    smooth: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pieces = arcs
+        .iter()
+        .enumerate()
+        .map(|(k, a)| points2(a, &format!("arc {k}")))
+        .collect::<PyResult<Vec<_>>>()?;
+    let opts = options(segments, tol, smooth, None);
+    let f = py
+        .detach(|| fit::fit_open_pieces(&pieces, &opts))
+        .map_err(to_py_err)?;
+    fit_dict(py, f)
+}
+
+/// The outer contour of a mask by marching squares (see `_native.pyi`).
+#[pyfunction]
+#[pyo3(signature = (mask, pixel_size = 1.0))]
+pub fn contour_from_mask<'py>(
+    py: Python<'py>,
+    mask: PyReadonlyArray2<'py, f64>,
+    pixel_size: f64,
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, usize)> {
+    let shape = mask.shape().to_vec();
+    let values: Vec<f64> = mask.as_array().iter().copied().collect();
+    let c = py
+        .detach(|| fit::contour_from_mask(&values, shape[0], shape[1], pixel_size))
+        .map_err(to_py_err)?;
+    Ok((rows(py, &c.points), c.loops))
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(fit_curve_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_open_curves_2d, m)?)?;
+    m.add_function(wrap_pyfunction!(contour_from_mask, m)?)?;
+    Ok(())
+}
