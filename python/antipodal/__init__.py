@@ -5,6 +5,10 @@
     res = ap.find_grasps(curve, mu=0.3, kappa=1.0)
     res.critical_points, res.grasps, res.families, res.certified, res.morse_sum
 
+Real data: ``fit_curve(points)`` fits a curve to contour samples (``contour_from_mask`` gets
+them from an image) and returns a :class:`Fit` whose ``pose`` puts the grasps back on the data
+(``find_grasps(fit.object, pose=fit.pose)``).
+
 Objects can be read from and written to JSON files (:func:`load`, :func:`save`); the
 ``antipodal`` command line tool and :mod:`antipodal.plotting` draw the paper's figures.
 """
@@ -17,7 +21,9 @@ from pathlib import Path
 from ._curve import BSplineCurve
 from ._native import AntipodalError, __version__
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
+from .fit import Fit, contour_from_mask, fit_curve
 from .formats import FormatError, dumps, load, loads, parse, save, to_spec
+from .pose import Pose
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, multistart, trust
 from .surfaces import SphericalProduct, Superquadric
@@ -27,19 +33,23 @@ __all__ = [
     "BSplineCurve",
     "CriticalPoint",
     "Family",
+    "Fit",
     "FormatError",
     "GraspResult",
     "Gripper",
     "Plan",
     "PlannedGrasp",
+    "Pose",
     "SphericalProduct",
     "Superquadric",
     "TrustResult",
     "__version__",
     "certify",
+    "contour_from_mask",
     "dumps",
     "example_path",
     "find_grasps",
+    "fit_curve",
     "load",
     "loads",
     "margin",

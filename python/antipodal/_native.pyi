@@ -35,6 +35,9 @@ __all__ = [
     "certify_soft_3d",
     "margin_2d",
     "margin_soft_3d",
+    "fit_curve_2d",
+    "fit_open_curves_2d",
+    "contour_from_mask",
 ]
 
 __version__: str
@@ -505,4 +508,32 @@ def margin_soft_3d(
     origin: Sequence[float] = ...,
 ) -> float:
     """Cross-polytope margin of two soft fingers (the inscribed ball is between r/sqrt(6) and r)."""
+    ...
+
+def fit_curve_2d(
+    points: npt.NDArray[np.float64],
+    segments: Optional[int] = None,
+    tol: Optional[float] = None,
+    smooth: float = 0.0,
+    ordered: Optional[bool] = None,
+) -> dict[str, Any]:
+    """A closed uniform cubic B-spline fitted to (n, 2) samples of a contour (ordered or not).
+
+    Returns {curves: [BSplineCurve] (object frame), rotation (2x2), translation (2), hausdorff,
+    rms, chamfer, diagonal, segments: [int], smooth: [float], reordered: bool}."""
+    ...
+
+def fit_open_curves_2d(
+    arcs: Sequence[npt.NDArray[np.float64]],
+    segments: Optional[int] = None,
+    tol: Optional[float] = None,
+    smooth: float = 0.0,
+) -> dict[str, Any]:
+    """One open uniform cubic B-spline per arc of an occluded contour (arcs in order); the
+    dict of fit_curve_2d with one curve, segment count and bending weight per arc."""
+    ...
+
+def contour_from_mask(mask: npt.NDArray[np.float64], pixel_size: float = 1.0) -> tuple[npt.NDArray[np.float64], int]:
+    """The outer contour (k, 2) of the largest region above 0.5 (marching squares), as
+    (column, row) * pixel_size, and the number of closed loops the mask has."""
     ...

@@ -16,6 +16,7 @@ penetrates the object by more than the tolerance. See the Rust docs of ``wrench`
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -26,8 +27,9 @@ import numpy as np
 from . import _native
 from ._curve import BSplineCurve, positive
 from .formats import Object2D, to_spec
+from .pose import Pose
 from .results import CriticalPoint, GraspResult
-from .solve import _pieces, _threads
+from .solve import _pieces, _pose, _threads
 from .surfaces import SphericalProduct, Superquadric, Surface3D, surface_spec
 
 __all__ = [
@@ -150,6 +152,19 @@ def _finite(v: Any) -> Optional[float]:
     return f if math.isfinite(f) else None
 
 
+_FINGER_POINTS = ("contact", "tip_center", "body_start")
+_FINGER_VECTORS = ("normal", "axis")
+
+
+def _finger_in_frame(f: Mapping[str, Any], pose: Pose) -> dict[str, Any]:
+    out = dict(f)
+    for k in _FINGER_POINTS:
+        out[k] = pose.apply(np.asarray(f[k], dtype=float)).tolist()
+    for k in _FINGER_VECTORS:
+        out[k] = pose.apply_vector(np.asarray(f[k], dtype=float)).tolist()
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class PlannedGrasp:
     """A critical point with its gripper opening check, interference check, clarabel
@@ -208,6 +223,11 @@ class PlannedGrasp:
             "stable": self.stable,
         }
 
+    def in_frame(self, pose: Pose) -> PlannedGrasp:
+        """The planned grasp with its contact, fingers and approach axes mapped by ``pose``."""
+        fingers = tuple(_finger_in_frame(f, pose) for f in self.fingers)
+        return dataclasses.replace(self, critical=self.critical.in_frame(pose), fingers=(fingers[0], fingers[1]))
+
     def __repr__(self) -> str:
         return (
             f"PlannedGrasp(#{self.index + 1} {self.critical.kind}/{self.critical.grasp}, feasible={self.feasible}, "
@@ -249,6 +269,16 @@ class Plan:
                 return g
         raise ValueError(f"no critical point {index} (there are {len(self.grasps)})")
 
+    def in_frame(self, pose: Pose) -> Plan:
+        """The plan in the frame ``pose`` maps the object into: the result, every finger
+        placement and the torque origin mapped (see :meth:`GraspResult.in_frame`)."""
+        res = self.result.in_frame(pose)
+        grasps = [
+            dataclasses.replace(g.in_frame(pose), critical=res.critical_points[g.index]) for g in self.grasps
+        ]
+        origin = tuple(float(v) for v in pose.apply(np.asarray(self.origin, dtype=float)))
+        return dataclasses.replace(self, result=res, grasps=grasps, origin=origin)
+
     def to_dict(self) -> dict[str, Any]:
         """The result's JSON document with per critical point "feasible", "clearance", "margin"
         (and a few more), plus "gripper", "ranking" (critical point indices in rank order) and
@@ -281,6 +311,7 @@ def plan_grasps(
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
     gamma: float = 0.1,
+    pose: Optional[Pose] = None,
 ) -> Plan:
     """Finds every critical point of E, places the gripper's fingers at each, certifies force
     closure (clarabel), computes the wrench margin and ranks them (see the module docs).
@@ -292,7 +323,38 @@ def plan_grasps(
     surface tessellated with a proven error bound, the margin about the volume centroid
     (``origin`` a 3-D point to override) with the object's radius about it as the default
     ``torque_scale``.
+
+    ``pose``: where the object sits in the data's frame (e.g. ``Fit.pose``). The gripper's
+    ``approach`` and ``origin`` are then given in the data's frame, and the plan comes back in it
+    (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`); widths,
+    margins and gripper sizes are unchanged by a rigid motion.
     """
+    if pose is not None:
+        dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
+        p = _pose(pose, dim)
+        g0 = Gripper() if gripper is None else gripper
+        g_obj = g0
+        if isinstance(g0, Gripper) and g0.approach is not None and len(g0.approach) == dim:
+            a = p.inverse().apply_vector(np.asarray(g0.approach, dtype=float))
+            g_obj = dataclasses.replace(g0, approach=tuple(float(v) for v in a))
+        org_obj = origin
+        if origin is not None:
+            o = np.asarray(origin, dtype=float)
+            if o.shape == (dim,):
+                org_obj = [float(v) for v in p.inverse().apply(o)]
+        plan = plan_grasps(
+            obj,
+            mu,
+            g_obj,
+            rank,
+            kappa=kappa,
+            threads=threads,
+            torque_scale=torque_scale,
+            origin=org_obj,
+            feasible_first=feasible_first,
+            gamma=gamma,
+        )
+        return dataclasses.replace(plan.in_frame(p), gripper=g0)
     mu_f = positive(mu, "mu")
     kappa_f = positive(kappa, "kappa")
     g = Gripper() if gripper is None else gripper

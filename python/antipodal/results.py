@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional
 
 import numpy as np
 import numpy.typing as npt
 
 __all__ = ["CriticalPoint", "Family", "Family3D", "GraspResult", "TrustResult"]
+
+if TYPE_CHECKING:
+    from .pose import Pose
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -101,6 +105,11 @@ class CriticalPoint:
             "excluded": self.excluded,
         }
 
+    def in_frame(self, pose: Pose) -> CriticalPoint:
+        """The same critical point with ``points`` mapped by ``pose`` and ``normals`` rotated
+        (parameters, energy, width and the classification do not change under a rigid motion)."""
+        return dataclasses.replace(self, points=pose.apply(self.points), normals=pose.apply_vector(self.normals))
+
     def __repr__(self) -> str:
         at = ", ".join(f"{p:.4f}" for p in self.params)
         sub = f"{self.subset}, " if self.subset else ""
@@ -161,6 +170,13 @@ class Family:
         }
 
 
+    def in_frame(self, pose: Pose) -> Family:
+        """The family with its end points mapped by ``pose`` (``samples`` are parameters)."""
+        return dataclasses.replace(
+            self, start_points=pose.apply(self.start_points), end_points=pose.apply(self.end_points)
+        )
+
+
 @dataclass(frozen=True, eq=False)
 class Family3D:
     """A non-isolated set of critical pairs on a surface (e.g. every diameter of a sphere)."""
@@ -200,6 +216,12 @@ class Family3D:
         }
 
 
+    def in_frame(self, pose: Pose) -> Family3D:
+        """The set with its sample points mapped by ``pose``."""
+        samples = [dict(s, points=pose.apply(np.asarray(s["points"], dtype=float)).tolist()) for s in self.samples]
+        return dataclasses.replace(self, samples=samples)
+
+
 @dataclass(frozen=True, eq=False)
 class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
@@ -210,7 +232,8 @@ class GraspResult:
     largest / smallest energy that no filter excluded. ``method`` is 'subdivision' (2-D),
     'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
     D21..D26 was searched: dicts {subset, how, found}. ``families`` holds :class:`Family` arcs
-    (2-D) or :class:`Family3D` sets (3-D).
+    (2-D) or :class:`Family3D` sets (3-D). ``pose``: None while points are in the object's own
+    frame, else the pose that mapped them into the data's frame (see :meth:`in_frame`).
     """
 
     critical_points: list[CriticalPoint]
@@ -229,6 +252,7 @@ class GraspResult:
     method: str = "subdivision"
     morse_expected: Optional[int] = None
     subsets: list[dict[str, Any]] = field(default_factory=list)
+    pose: Optional[Pose] = None
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
@@ -254,6 +278,17 @@ class GraspResult:
                 {"subset": str(s["subset"]), "how": str(s["how"]), "found": int(s["found"])}
                 for s in d.get("subsets", [])
             ],
+        )
+
+    def in_frame(self, pose: Pose) -> GraspResult:
+        """The result in the frame ``pose`` maps the object into (the data's frame): every
+        contact point mapped by ``pose``, normals rotated; ``object`` stays the object's own
+        description and ``pose`` records the map (composed with any earlier one)."""
+        return dataclasses.replace(
+            self,
+            critical_points=[c.in_frame(pose) for c in self.critical_points],
+            families=[f.in_frame(pose) for f in self.families],
+            pose=pose if self.pose is None else pose @ self.pose,
         )
 
     @property
@@ -294,7 +329,7 @@ class GraspResult:
             "method": self.method,
             "morse_expected": self.morse_expected,
             "subsets": [dict(s) for s in self.subsets],
-        }
+        } | ({} if self.pose is None else {"pose": self.pose.to_dict()})
 
     def to_json(self, indent: Optional[int] = 1) -> str:
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)

@@ -12,6 +12,8 @@ from ._curve import BSplineCurve, positive
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult, TrustResult
 
+from .pose import Pose
+
 if TYPE_CHECKING:
     from .surfaces import SphericalProduct, Superquadric
 
@@ -60,6 +62,14 @@ def _threads(value: Optional[int]) -> Optional[int]:
     return t
 
 
+def _pose(value: object, dim: int) -> Pose:
+    if not isinstance(value, Pose):
+        raise ValueError(f"pose must be an antipodal.Pose, got {type(value).__name__}")
+    if value.dim != dim:
+        raise ValueError(f"pose is {value.dim}-D but the object is {dim}-D")
+    return value
+
+
 def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -> Optional[list[Interval]]:
     if value is None:
         return None
@@ -91,6 +101,7 @@ def find_grasps(
     excluded: Optional[Sequence[Interval]] = None,
     gamma: float = 0.1,
     method: str = "multistart",
+    pose: Optional[Pose] = None,
 ) -> GraspResult:
     """Every critical point of the grasping energy E = kappa/2 |p(u1) - p(u2)|^2, certified.
 
@@ -103,9 +114,25 @@ def find_grasps(
     :class:`Superquadric`) is solved by :func:`antipodal.surfaces.find_grasps_3d` (soft fingers
     with torsional friction ``gamma``; each point carries its ``subset`` 'D21'..'D26'), by
     ``method`` 'multistart' or 'certified' (see there); 2-D curves are always certified by subdivision.
+    ``pose``: where the object sits in the data's frame (e.g. ``Fit.pose``); the critical points'
+    contacts and normals then come back in that frame (:meth:`GraspResult.in_frame`).
     """
     from .surfaces import SphericalProduct, Superquadric, find_grasps_3d
 
+    if pose is not None:
+        p = _pose(pose, 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2)
+        res = find_grasps(
+            obj,
+            mu,
+            kappa,
+            threads=threads,
+            min_width=min_width,
+            max_width=max_width,
+            excluded=excluded,
+            gamma=gamma,
+            method=method,
+        )
+        return res.in_frame(p)
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if min_width is not None or max_width is not None or excluded is not None:
             raise ValueError("find_grasps: width and excluded-interval filters are 2-D only")

@@ -569,21 +569,32 @@ fn grow(
 ) -> Result<Grown> {
     let data = Grid::new(x);
     let mut nseg = start.clamp(if closed { 4 } else { 1 }, max_seg.max(1));
-    let mut u = chord_params(x, Topo { closed, nseg });
     let mut best: Option<Grown> = None;
     let mut stalls = 0;
     let mut last_err = None;
     loop {
         let topo = Topo { closed, nseg };
-        match fit_valid(x, &u, topo, opts.smooth, &data) {
+        // every count starts from chord length: parameters of a coarser (or smoothed) fit can
+        // be far from the feet on a finer one
+        let u = chord_params(x, topo);
+        let fixed = opts.segments.is_some() && opts.tol.is_none();
+        let last_chance = fixed || nseg >= max_seg;
+        let first = fit_fixed(x, &u, topo, opts.smooth, &data)?;
+        let attempt = match invalid(&first, topo) {
+            None => Ok((first, opts.smooth)),
+            // too coarse anyway: more segments, not more bending, is what it needs
+            Some(e) if first.eval.hausdorff() > target && !last_chance => Err(e),
+            Some(_) => fit_valid(x, &u, topo, (opts.smooth * 10.0).max(1e-7), &data),
+        };
+        match attempt {
             Ok((trial, lambda)) => {
                 let h = trial.eval.hausdorff();
                 let prev = best.as_ref().map(|b| b.trial.eval.hausdorff());
+                // no progress at the asked-for bending weight: the samples' noise floor
                 stalls = match prev {
-                    Some(p) if h > 0.95 * p => stalls + 1,
+                    Some(p) if h > 0.95 * p && lambda <= opts.smooth => stalls + 1,
                     _ => 0,
                 };
-                u = trial.u.clone();
                 if prev.is_none_or(|p| h < p) {
                     best = Some(Grown {
                         trial,
@@ -592,23 +603,15 @@ fn grow(
                     });
                 }
             }
-            Err(e) => {
-                stalls += 1;
-                last_err = Some(e);
-            }
+            Err(e) => last_err = Some(e),
         }
         let done = best
             .as_ref()
             .is_some_and(|b| b.trial.eval.hausdorff() <= target);
-        if (opts.segments.is_some() && opts.tol.is_none()) || done || nseg >= max_seg || stalls >= 3
-        {
+        if fixed || done || nseg >= max_seg || stalls >= 3 {
             break;
         }
-        let next = (nseg * 3).div_ceil(2).min(max_seg);
-        for v in u.iter_mut() {
-            *v *= next as f64 / nseg as f64;
-        }
-        nseg = next;
+        nseg = (nseg * 3).div_ceil(2).min(max_seg);
     }
     let best = best.ok_or_else(|| last_err.expect("a failed trial leaves its error"))?;
     if let Some(tol) = opts.tol {
