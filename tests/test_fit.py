@@ -3,8 +3,11 @@ images, poses, and bad data."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+from conftest import run_cli
 
 import antipodal as ap
 
@@ -244,3 +247,33 @@ def test_bad_data_is_named() -> None:
         ap.contour_from_mask(np.ones((3, 3)), pixel_size=0)
     with pytest.raises(ValueError, match="method"):
         ap.contour_from_mask(np.ones((3, 3)), method="opencv")
+
+
+def test_cli_fits_masks_and_point_files(tmp_path: Path) -> None:
+    import matplotlib.image
+
+    mask = _draw((120, 160))
+    png = tmp_path / "bean.png"
+    matplotlib.image.imsave(png, mask.astype(float), cmap="gray")
+    out, fig = tmp_path / "bean.json", tmp_path / "fit.png"
+    proc = run_cli(["fit", str(png), "--out", str(out), "--plot", str(fig), "--pixel-size", "0.5"])
+    assert proc.returncode == 0, proc.stderr
+    assert "Hausdorff" in proc.stdout and fig.stat().st_size > 10000
+    obj = ap.load(out)
+    assert isinstance(obj, ap.BSplineCurve)
+    # the written object is in the data's frame: it lies on the mask's contour
+    xy = ap.contour_from_mask(mask, pixel_size=0.5)
+    lo, hi = obj.domain
+    on = obj.evaluate(np.linspace(lo, hi, 300, endpoint=False))
+    assert max(np.min(np.linalg.norm(xy - p, axis=1)) for p in on) < 0.01 * np.linalg.norm(np.ptp(xy, axis=0))
+    # point files: .npy and .csv with a header
+    np.save(tmp_path / "pts.npy", xy)
+    np.savetxt(tmp_path / "pts.csv", xy, delimiter=",", header="x,y")
+    for name in ("pts.npy", "pts.csv"):
+        proc = run_cli(["fit", str(tmp_path / name), "--tol", "0.5", "--out", str(tmp_path / "o.json")])
+        assert proc.returncode == 0, proc.stderr
+    bad = run_cli(["fit", str(tmp_path / "o.json"), "--out", str(tmp_path / "x.json")])
+    assert bad.returncode != 0 and "expected a .npy or .csv" in bad.stderr
+    np.save(tmp_path / "few.npy", xy[:5])
+    few = run_cli(["fit", str(tmp_path / "few.npy"), "--out", str(tmp_path / "x.json")])
+    assert few.returncode != 0 and "at least 8 points" in few.stderr

@@ -2,9 +2,9 @@
 //! a little pseudo-noise) fitted to 1 % of its bounding-box diagonal, ordered and shuffled.
 use std::hint::black_box;
 
-use antipodal::examples;
 use antipodal::fit::{fit_closed_curve, CurveFitOptions};
-use antipodal::planar::PlanarObject;
+use antipodal::geometry::examples;
+use antipodal::PlanarObject;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector2;
 

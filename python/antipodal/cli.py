@@ -26,7 +26,8 @@ import numpy as np
 
 from . import __version__, example_path, find_grasps, load
 from ._curve import BSplineCurve
-from .formats import AnyObject, to_spec
+from .fit import contour_from_mask, fit_curve
+from .formats import AnyObject, save, to_spec
 from .results import Family3D, GraspResult
 from .surfaces import SphericalProduct, Superquadric
 
@@ -102,6 +103,16 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--finger-radius", type=_positive, metavar="R", help="round fingertip radius (plans the grasps)")
     g.add_argument("--finger-length", type=_nonneg, metavar="L", help="finger body length (default 4 R)")
     g.add_argument("--rank", default=None, metavar="KEYS", help="rank by margin|min_friction|width|energy|stability")
+
+    f = sub.add_parser("fit", help="fit an object to data: contour points (.npy/.csv) or a mask image (.png)")
+    f.add_argument("input", metavar="INPUT", type=Path, help="(n, 2) points as .npy or .csv, or a mask as .png")
+    f.add_argument("--model", choices=("curve",), default="curve", help="the model to fit (default: curve)")
+    f.add_argument("--out", metavar="OBJECT.json", type=Path, required=True, help="where to write the object")
+    f.add_argument("--tol", type=_positive, default=None, help="Hausdorff error to reach, in data units")
+    f.add_argument("--segments", type=_threads, default=None, metavar="N", help="segments (start count with --tol)")
+    f.add_argument("--smooth", type=_nonneg, default=0.0, help="bending weight (default 0)")
+    f.add_argument("--pixel-size", type=_positive, default=1.0, help="mask images: data units per pixel")
+    f.add_argument("--plot", metavar="FIT.png", type=Path, help="also draw the fit over its data")
 
     e = sub.add_parser("example", help="the paper's Example 1: table and figures")
     e.add_argument("--out", metavar="DIR", type=Path, default=Path("antipodal-example"), help="figure directory")
@@ -253,6 +264,53 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
     return 0
 
 
+def _read_fit_input(path: Path, pixel_size: float) -> tuple[np.ndarray, Optional[np.ndarray]]:
+    """(points, mask image or None) from a .npy / .csv point file or a .png mask."""
+    suffix = path.suffix.lower()
+    if suffix == ".png":
+        import matplotlib.image
+
+        img = np.asarray(matplotlib.image.imread(str(path)), dtype=float)
+        if img.ndim == 3:
+            img = img[..., :3].mean(axis=2)
+        mask = img > 0.5 * float(img.max() if img.size else 1.0)
+        return contour_from_mask(mask, pixel_size=pixel_size), mask
+    if suffix == ".npy":
+        pts = np.load(path, allow_pickle=False)
+    elif suffix == ".csv":
+        try:
+            pts = np.loadtxt(path, delimiter=",", ndmin=2)
+        except ValueError:
+            pts = np.loadtxt(path, delimiter=",", ndmin=2, skiprows=1)  # a header line
+    else:
+        raise UserError(f"{path}: expected a .npy or .csv point file or a .png mask")
+    return np.asarray(pts, dtype=float), None
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    pts, mask = _read_fit_input(args.input, args.pixel_size)
+    t0 = time.perf_counter()
+    fit = fit_curve(pts, segments=args.segments, tol=args.tol, smooth=args.smooth)
+    elapsed = time.perf_counter() - t0
+    # a rigid motion of the control points moves the B-spline exactly: the file is in the data's frame
+    obj = fit.object
+    assert isinstance(obj, BSplineCurve)
+    world = BSplineCurve(fit.pose.apply(obj.control_points), closed=True)
+    note = (
+        f"fitted to {args.input.name} ({len(pts)} points): {fit.segments} segments, Hausdorff {fit.hausdorff:.6g} "
+        f"({100 * fit.hausdorff_relative:.3g} % of the data's size {fit.size:.6g}), RMS {fit.rms:.6g}, "
+        f"Chamfer {fit.chamfer:.6g}"
+    )
+    save(world, args.out, description=note)
+    print(f"{note}; {elapsed * 1e3:.1f} ms")
+    print(f"wrote {args.out}")
+    if args.plot is not None:
+        from .plotting import save_fit_figure
+
+        print(f"wrote {save_fit_figure(fit, pts, args.plot, image=mask, pixel_size=args.pixel_size)}")
+    return 0
+
+
 def _cmd_example(args: argparse.Namespace) -> int:
     path = example_path()
     obj = cast(BSplineCurve, load(path))  # the built-in object is one closed curve
@@ -276,7 +334,7 @@ def _cmd_tactile(args: argparse.Namespace) -> int:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    commands = {"grasps": _cmd_grasps, "example": _cmd_example, "tactile-demo": _cmd_tactile}
+    commands = {"grasps": _cmd_grasps, "fit": _cmd_fit, "example": _cmd_example, "tactile-demo": _cmd_tactile}
     try:
         return commands.get(args.command, _cmd_tactile)(args)
     except FileNotFoundError as e:

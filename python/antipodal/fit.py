@@ -17,7 +17,7 @@ from __future__ import annotations
 import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Optional, Union
+from typing import Any, Optional, Union, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -181,12 +181,12 @@ def fit_curve(
     if _is_arcs(points):
         if ordered is not None:
             raise ValueError("ordered applies to a closed contour; arcs must be given in order")
-        arcs = [as_points(a, f"arc {k}") for k, a in enumerate(points)]  # type: ignore[union-attr]
+        arcs = [as_points(a, f"arc {k}") for k, a in enumerate(cast(Sequence[npt.ArrayLike], points))]
         d = _native.fit_open_curves_2d(arcs, segments=seg, tol=t, smooth=lam)
     else:
         if ordered is not None and not isinstance(ordered, (bool, np.bool_)):
             raise ValueError(f"ordered must be True, False or None, got {ordered!r}")
-        pts = as_points(points, "points")  # type: ignore[arg-type]
+        pts = as_points(cast(npt.ArrayLike, points), "points")
         d = _native.fit_curve_2d(pts, segments=seg, tol=t, smooth=lam, ordered=None if ordered is None else bool(ordered))
     curves = [BSplineCurve.from_native(c) for c in d["curves"]]
     obj: FitObject = curves[0] if curves[0].closed else curves

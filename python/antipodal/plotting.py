@@ -34,6 +34,8 @@ __all__ = [
     "save_regions_figure",
     "save_energy_figure",
     "write_figures",
+    "draw_fit",
+    "save_fit_figure",
 ]
 
 KIND_COLORS = {"max": "#d62728", "saddle": "#2ca02c", "min": "#1f77b4", "degenerate": "#7f7f7f"}
@@ -280,3 +282,44 @@ def write_figures(obj: Obj, res: GraspResult, out_dir: Union[str, os.PathLike[st
         paths.append(save_regions_figure(curve, res, out / "fig5_regions.png"))
         paths.append(save_energy_figure(curve, res, out / "fig6_energy.png"))
     return paths
+
+
+def draw_fit(ax: Axes, fit: Any, data: np.ndarray, image: Any = None, pixel_size: float = 1.0) -> None:
+    """The fit over its data in the data's frame: the samples (and the image they came from,
+    when given), the fitted curve, and its error band (the curve offset by +-hausdorff along
+    its normals, shaded)."""
+    if image is not None:
+        rows, cols = np.shape(image)[:2]
+        h = 0.5 * pixel_size
+        ax.imshow(image, cmap="gray", extent=(-h, cols * pixel_size - h, rows * pixel_size - h, -h), alpha=0.35)
+    pieces = fit.object if isinstance(fit.object, list) else [fit.object]
+    for k, c in enumerate(pieces):
+        lo, hi = c.domain
+        u = np.linspace(lo, hi, 64 * c.n_segments + 1)
+        p = fit.pose.apply(c.evaluate(u))
+        n = fit.pose.apply_vector(c.normal(u))
+        outer, inner = p + fit.hausdorff * n, p - fit.hausdorff * n
+        band = np.r_[outer, inner[::-1]]
+        ax.fill(band[:, 0], band[:, 1], color="#ff7f0e", alpha=0.25, lw=0,
+                label=f"error band $\\pm$ Hausdorff {fit.hausdorff:.3g}" if k == 0 else None)
+        ax.plot(p[:, 0], p[:, 1], "-", color="#d62728", lw=1.2, label="fitted B-spline" if k == 0 else None)
+    ax.plot(data[:, 0], data[:, 1], ".", color="k", ms=1.5, label=f"data ({len(data)} points)")
+    ax.set_aspect("equal")
+    if image is not None:
+        if not ax.yaxis_inverted():
+            ax.invert_yaxis()
+    ax.legend(loc="best", fontsize=8, framealpha=0.85)
+    ax.set_title(
+        f"{fit.segments} segments; Hausdorff {fit.hausdorff:.3g} ({100 * fit.hausdorff_relative:.2g} % of size), "
+        f"RMS {fit.rms:.3g}, Chamfer {fit.chamfer:.3g}",
+        fontsize=9,
+    )
+
+
+def save_fit_figure(
+    fit: Any, data: np.ndarray, path: Union[str, os.PathLike[str]], image: Any = None, pixel_size: float = 1.0
+) -> Path:
+    """Writes the fit drawn over its data (:func:`draw_fit`) to `path`."""
+    fig, ax = _pyplot().subplots(figsize=(7.5, 7.0))
+    draw_fit(ax, fit, data, image, pixel_size)
+    return _save(fig, path)

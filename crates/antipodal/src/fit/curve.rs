@@ -411,7 +411,6 @@ fn chord_params(x: &[Vector2<f64>], topo: Topo) -> Vec<f64> {
 struct Trial {
     cps: Vec<Vector2<f64>>,
     eval: Eval,
-    u: Vec<f64>,
 }
 
 fn fit_fixed(
@@ -438,7 +437,7 @@ fn fit_fixed(
         }
     }
     let (cps, eval) = out.expect("at least one round");
-    Ok(Trial { cps, eval, u })
+    Ok(Trial { cps, eval })
 }
 
 /// Why a trial is not a valid object, if it is not.
