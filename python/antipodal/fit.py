@@ -14,7 +14,6 @@ samples' centroid, x along their principal axis); ``Fit.pose`` puts it back on t
 
 from __future__ import annotations
 
-import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union, cast
@@ -25,6 +24,7 @@ import numpy.typing as npt
 from . import _native
 from ._curve import BSplineCurve, as_points
 from .pose import Pose
+from .solve import _positive_int
 
 __all__ = ["Fit", "contour_from_mask", "fit_curve"]
 
@@ -95,18 +95,6 @@ class Fit:
         )
 
 
-def _opt_int(value: Optional[int], name: str) -> Optional[int]:
-    if value is None:
-        return None
-    try:
-        v = operator.index(value)
-    except TypeError:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}") from None
-    if v < 1:
-        raise ValueError(f"{name} must be a positive integer, got {v}")
-    return v
-
-
 def _opt_pos(value: Optional[float], name: str) -> Optional[float]:
     if value is None:
         return None
@@ -170,7 +158,7 @@ def fit_curve(
         Too few points, non-finite, coincident or collinear points, samples that do not trace
         one contour, a tolerance that cannot be met, or no valid curve.
     """
-    seg = _opt_int(segments, "segments")
+    seg = _positive_int(segments, "segments")
     t = _opt_pos(tol, "tol")
     try:
         lam = float(smooth)

@@ -50,16 +50,20 @@ def _width(value: Optional[float], name: str) -> Optional[float]:
     return w
 
 
-def _threads(value: Optional[int]) -> Optional[int]:
+def _positive_int(value: Optional[int], name: str) -> Optional[int]:
     if value is None:
         return None
     try:
         t = operator.index(value)
     except TypeError:
-        raise ValueError(f"threads must be a positive integer, got {value!r}") from None
+        raise ValueError(f"{name} must be a positive integer, got {value!r}") from None
     if t < 1:
-        raise ValueError(f"threads must be a positive integer, got {t}")
+        raise ValueError(f"{name} must be a positive integer, got {t}")
     return t
+
+
+def _threads(value: Optional[int]) -> Optional[int]:
+    return _positive_int(value, "threads")
 
 
 def _pose(value: object, dim: int) -> Pose:

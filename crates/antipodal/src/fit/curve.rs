@@ -37,7 +37,7 @@ use super::order;
 use super::pose::Pose;
 use crate::error::{GraspError, Result};
 use crate::geometry::planar::check_simple_curve;
-use crate::geometry::Segment;
+use crate::geometry::{locate_parameter, wrap_parameter, Segment};
 use crate::{Curve2, PlanarObject};
 
 /// The smallest ratio `min |p'| / mean |p'|` a fit may have (below it: a near-cusp).
@@ -124,28 +124,11 @@ impl Topo {
     }
 
     fn locate(&self, u: f64) -> (usize, f64) {
-        let n = self.nseg as f64;
-        let u = if self.closed {
-            u.rem_euclid(n)
-        } else {
-            u.clamp(0.0, n)
-        };
-        let i = (u.floor() as usize).min(self.nseg - 1);
-        (i, u - i as f64)
+        locate_parameter(u, self.nseg, self.closed)
     }
 
     fn wrap(&self, u: f64) -> f64 {
-        let n = self.nseg as f64;
-        if self.closed {
-            let w = u.rem_euclid(n);
-            if w >= n {
-                0.0
-            } else {
-                w
-            }
-        } else {
-            u.clamp(0.0, n)
-        }
+        wrap_parameter(u, self.nseg, self.closed)
     }
 
     fn segments(&self, cps: &[Vector2<f64>]) -> Vec<Segment<2>> {

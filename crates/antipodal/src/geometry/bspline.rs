@@ -209,17 +209,7 @@ impl<const D: usize> BSplineCurve<D> {
 
     /// Wraps a parameter of a closed curve into `[0, n)`; clamps an open curve's into `[0, m]`.
     pub fn wrap(&self, u: f64) -> f64 {
-        let n = self.segments.len() as f64;
-        if self.closed {
-            let w = u.rem_euclid(n);
-            if w >= n {
-                0.0
-            } else {
-                w
-            }
-        } else {
-            u.clamp(0.0, n)
-        }
+        wrap_parameter(u, self.segments.len(), self.closed)
     }
 
     /// Distance between two parameters: along the circle for a closed curve.
@@ -236,10 +226,7 @@ impl<const D: usize> BSplineCurve<D> {
 
     /// The segment holding `u` and the local parameter `t ∈ [0, 1]`.
     pub fn locate(&self, u: f64) -> (usize, f64) {
-        let u = self.wrap(u);
-        let m = self.segments.len();
-        let i = (u.floor() as usize).min(m - 1);
-        (i, u - i as f64)
+        locate_parameter(u, self.segments.len(), self.closed)
     }
 
     /// `p(u)`.
@@ -369,6 +356,30 @@ impl<const D: usize> BSplineCurve<D> {
         }
         Ok(())
     }
+}
+
+/// `u` wrapped into `[0, n)` for a closed curve of `n` segments, clamped into `[0, n]` for an
+/// open one.
+pub fn wrap_parameter(u: f64, n: usize, closed: bool) -> f64 {
+    let n = n as f64;
+    if closed {
+        let w = u.rem_euclid(n);
+        if w >= n {
+            0.0
+        } else {
+            w
+        }
+    } else {
+        u.clamp(0.0, n)
+    }
+}
+
+/// The segment holding `u` (wrapped or clamped, [`wrap_parameter`]) on a curve of `n` segments,
+/// and the local parameter `t ∈ [0, 1]`.
+pub fn locate_parameter(u: f64, n: usize, closed: bool) -> (usize, f64) {
+    let u = wrap_parameter(u, n, closed);
+    let i = (u.floor() as usize).min(n - 1);
+    (i, u - i as f64)
 }
 
 /// The Bézier points of a Bézier curve restricted to `[a, c]`.

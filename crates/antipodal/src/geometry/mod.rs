@@ -10,7 +10,9 @@ pub(crate) mod spherical_product;
 pub(crate) mod superquadric;
 pub(crate) mod surface;
 
-pub use bspline::{Aabb, BSplineCurve, CurveBounds, Segment, Vector};
+pub use bspline::{
+    locate_parameter, wrap_parameter, Aabb, BSplineCurve, CurveBounds, Segment, Vector,
+};
 pub use mesh::tessellation::{Polygon, Tessellate, TriangleMesh};
 pub use planar::{Curve2, PlanarObject};
 pub use spherical_product::{SphericalProduct, SurfaceDerivatives};
