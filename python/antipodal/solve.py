@@ -14,6 +14,8 @@ from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .results import CriticalPoint, GraspResult, TrustResult
 
+from .pose import Pose
+
 if TYPE_CHECKING:
     from .surfaces import SphericalProduct, Superquadric
 
@@ -50,8 +52,20 @@ def _width(value: Optional[float], name: str) -> Optional[float]:
     return w
 
 
+def _positive_int(value: Optional[int], name: str) -> Optional[int]:
+    return _checks.count(value, name)
+
+
 def _threads(value: Optional[int]) -> Optional[int]:
     return _checks.threads(value)
+
+
+def _pose(value: object, dim: int) -> Pose:
+    if not isinstance(value, Pose):
+        raise ArgumentTypeError(f"pose must be an antipodal.Pose, got {type(value).__name__}")
+    if value.dim != dim:
+        raise AntipodalError(f"pose is {value.dim}-D but the object is {dim}-D")
+    return value
 
 
 def _excluded(value: Optional[Sequence[Interval]], pieces: list[BSplineCurve]) -> Optional[list[Interval]]:
@@ -88,6 +102,7 @@ def find_grasps(
     excluded: Optional[Sequence[Interval]] = None,
     gamma: float = 0.1,
     method: str = "multistart",
+    pose: Optional[Pose] = None,
 ) -> GraspResult:
     """Every critical point of the grasping energy E = kappa/2 |p(u1) - p(u2)|^2, certified.
 
@@ -100,12 +115,28 @@ def find_grasps(
     :class:`Superquadric`) is solved by :func:`antipodal.surfaces.find_grasps_3d` (soft fingers
     with torsional friction ``gamma``; each point carries its ``subset`` 'D21'..'D26'), by
     ``method`` 'multistart' or 'certified' (see there); 2-D curves are always certified by subdivision.
+    ``pose``: where the object sits in the data's frame (e.g. ``Fit.pose``); the critical points'
+    contacts and normals then come back in that frame (:meth:`GraspResult.in_frame`).
     """
     from .surfaces import SphericalProduct, Superquadric, find_grasps_3d
 
     # Checked for 2-D objects too, where neither changes the result, so that a typo is not ignored.
     _checks.method(method)
     _checks.non_negative(gamma, "gamma")
+    if pose is not None:
+        p = _pose(pose, 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2)
+        res = find_grasps(
+            obj,
+            mu,
+            kappa,
+            threads=threads,
+            min_width=min_width,
+            max_width=max_width,
+            excluded=excluded,
+            gamma=gamma,
+            method=method,
+        )
+        return res.in_frame(p)
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if min_width is not None or max_width is not None or excluded is not None:
             raise AntipodalError("find_grasps: width and excluded-interval filters are 2-D only")
