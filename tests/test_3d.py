@@ -178,9 +178,14 @@ def test_certified_method_is_offered_and_checked() -> None:
         ap.surfaces.find_grasps_3d(surf, method="guess")
     with pytest.raises(ValueError, match="max_boxes"):
         ap.surfaces.find_grasps_3d(surf, method="certified", max_boxes=0)
-    sq = ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1))
-    with pytest.raises(ValueError, match="method"):
-        ap.find_grasps(sq, method="certified")
+    # a superquadric is certified too: the fitted one with exponents near 1, maxima included
+    sq = ap.Superquadric(radii=(0.7995, 0.6084, 0.4990), exponents=(0.9797, 0.3587))
+    res = ap.find_grasps(sq, mu=0.3, method="certified")
+    assert res.certified is True and res.method == "certified" and res.morse_sum == 1
+    assert len(res.critical_points) == 13 and all(c.certified for c in res.critical_points)
+    assert sum(c.kind == "max" for c in res.critical_points) == 4
+    ms = ap.find_grasps(sq, mu=0.3)
+    assert ms.certified is True and len(ms.critical_points) == 13
 
 
 def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_schema: dict) -> None:

@@ -2,7 +2,8 @@
 //! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1) by multistart, and the
 //! spherical product by the certified subdivision, on 1 and 2 threads; the 1-thread time of each
 //! case is the baseline its 2-thread time is compared with, and the multistart the baseline of
-//! the certified mode.
+//! the certified mode. Superquadrics (the ellipsoid and a fitted one with exponents
+//! (0.98, 0.36)): the certified mode (symmetry reduction) against the multistart, on 2 threads.
 use std::hint::black_box;
 
 use antipodal::geometry::SphericalProduct;
@@ -48,5 +49,31 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+fn bench_superquadric(c: &mut Criterion) {
+    let fitted = Superquadric::new(
+        [0.7995154387005298, 0.6084327947074692, 0.49897802071484854],
+        [0.9797472585287955, 0.3587451647185188],
+    )
+    .unwrap();
+    let ell = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
+    let mut g = c.benchmark_group("superquadric3d");
+    g.sample_size(10);
+    for (name, q) in [("ellipsoid_3_2_1", &ell), ("fitted_098_036", &fitted)] {
+        for method in [Method::Multistart, Method::Certified] {
+            let o = FindOptions3 {
+                threads: Some(2),
+                method,
+                ..FindOptions3::new(0.3)
+            };
+            // both must be complete (the certified one proved) for the timing to count
+            assert!(find_grasps_3d(q, &o).unwrap().certified);
+            g.bench_with_input(BenchmarkId::new(name, method.as_str()), &o, |b, o| {
+                b.iter(|| black_box(find_grasps_3d(q, o).unwrap()))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_superquadric);
 criterion_main!(benches);

@@ -128,8 +128,9 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
         "--method",
         choices=("multistart", "certified"),
         default="multistart",
-        help="3-D: parallel multistart with the Morse check (default), or certified subdivision "
-        "(spherical products: proved complete). 2-D objects are always certified by subdivision.",
+        help="3-D: parallel multistart with the Morse check (default), or certified: proved complete "
+        "(spherical products by subdivision, superquadrics by their symmetry reduction). 2-D objects are "
+        "always certified by subdivision.",
     )
 
 

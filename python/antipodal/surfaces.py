@@ -182,13 +182,16 @@ def find_grasps_3d(
     friction of the soft fingers (0 = hard fingers, never force closure in 3-D).
 
     ``method="multistart"`` (default): parallel multistart with the Morse check; ``certified``
-    says whether the identity holds. ``method="certified"`` (spherical products only): Bernstein
-    subdivision and Krawczyk on the 4-D patch pairs, ``max_boxes`` per pair; ``certified`` then
-    means proved complete, and each critical point's ``certified`` that it is the only root in
-    its Krawczyk box (the pole pair: that its neighbourhood was resolved). The near-diagonal boxes
+    says whether the identity holds. ``method="certified"``: ``certified`` then means proved
+    complete. Spherical products: Bernstein subdivision and Krawczyk on the 4-D patch pairs,
+    ``max_boxes`` per pair, each critical point's ``certified`` that it is the only root in its
+    Krawczyk box (the pole pair: that its neighbourhood was resolved); the near-diagonal boxes
     are proved free by the chord Jacobian and the pole pair is divided out by a blow-up of the
     end segments; an object of the size of the paper's Example 2 is certified in well under a
-    second."""
+    second. Superquadrics: central symmetry and strict convexity reduce the critical pairs to
+    the ``{p, -p}`` with ``p`` parallel to its normal, solved in closed form with interval
+    enclosures (including the pairs within 1e-300 of a symmetry plane when an exponent is near
+    1); a circular section (a family of pairs) is reported and not certified."""
     if method not in ("multistart", "certified"):
         raise ValueError(f"method must be 'multistart' or 'certified', got {method!r}")
     boxes: Optional[int] = None

@@ -385,14 +385,65 @@ fn certified_waist_object_has_its_pole_pair_maxima_and_saddles() {
         .all(|p| p.params[0] < 1.0 && p.params[2] > 3.0));
 }
 
+/// A surface the certified mode has no proof for (a superquadric seen only through the
+/// generic traits).
+struct Opaque(Superquadric);
+
+impl Surface for Opaque {
+    fn n_patches(&self) -> usize {
+        self.0.n_patches()
+    }
+    fn patch_point(&self, p: usize, s: f64, t: f64) -> Loc {
+        self.0.patch_point(p, s, t)
+    }
+    fn jet(&self, l: &Loc) -> antipodal::grasp::ContactJet<3, 2> {
+        self.0.jet(l)
+    }
+    fn rechart(&self, l: Loc) -> Loc {
+        self.0.rechart(l)
+    }
+    fn normal(&self, l: &Loc) -> Vector3<f64> {
+        self.0.normal(l)
+    }
+    fn params(&self, l: &Loc) -> [f64; 2] {
+        self.0.params(l)
+    }
+    fn polar(&self, l: &Loc) -> f64 {
+        self.0.polar(l)
+    }
+    fn pole(&self, l: &Loc) -> Option<Pole> {
+        self.0.pole(l)
+    }
+    fn pole_loc(&self, p: Pole) -> Loc {
+        self.0.pole_loc(p)
+    }
+    fn local_model(&self, l: &Loc) -> antipodal::geometry::LocalModel {
+        self.0.local_model(l)
+    }
+    fn scale(&self) -> f64 {
+        self.0.scale()
+    }
+    fn special_pairs(&self) -> Vec<[Loc; 2]> {
+        self.0.special_pairs()
+    }
+    fn describe(&self) -> String {
+        "an opaque surface".into()
+    }
+}
+
+impl antipodal::spatial::Searchable for Opaque {}
+
 #[test]
-fn certified_mode_needs_a_spherical_product_and_valid_options() {
+fn certified_mode_needs_a_known_surface_and_valid_options() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
     let o = FindOptions3 {
         method: Method::Certified,
         ..FindOptions3::new(0.3)
     };
-    match find_grasps_3d(&q, &o) {
+    // a superquadric is certified (its axis pairs, proved by the symmetry reduction)
+    let r = find_grasps_3d(&q, &o).unwrap();
+    assert!(r.certified && r.critical_points.len() == 3 && r.method == "certified");
+    match find_grasps_3d(&Opaque(q), &o) {
         Err(GraspError::InvalidOption { name, reason }) => {
             assert_eq!(name, "method");
             assert!(reason.contains("spherical product"), "{reason}");

@@ -94,19 +94,24 @@ impl Superquadric {
     }
 
     /// `F`, `∇F`, `∇²F` at `x` (see the module documentation).
+    ///
+    /// For `B < 1e-100`, `B^k` and its derivatives are computed from logarithms,
+    /// `B^k = exp(k ln B)` with `ln B = ln(|x/a1|^{q2} + |y/a2|^{q2})` summed relative to the
+    /// larger term: for small `e2`, `|y/a2|^{q2}` underflows (`q2 = 40` at `e2 = 0.05`) long
+    /// before `B^k` does, near the poles where critical pairs sit when `e1` is near 1.
     pub fn implicit(&self, x: &Vector3<f64>) -> (f64, Vector3<f64>, Matrix3<f64>) {
         let [a1, a2, a3] = self.radii;
         let [e1, e2] = self.exponents;
         let (q1, q2, k) = (2.0 / e1, 2.0 / e2, e2 / e1);
-        let (px, dx, ddx) = power(x.x, a1, q2);
-        let (py, dy, ddy) = power(x.y, a2, q2);
         let (pz, dz, ddz) = power(x.z, a3, q1);
-        let b = px + py;
         let mut g = Vector3::new(0.0, 0.0, dz);
         let mut h = Matrix3::zeros();
         h[(2, 2)] = ddz;
         let bk;
-        if b > 0.0 {
+        let (px, dx, ddx) = power(x.x, a1, q2);
+        let (py, dy, ddy) = power(x.y, a2, q2);
+        let b = px + py;
+        if b > 1e-100 {
             bk = b.powf(k);
             let c1 = k * bk / b;
             let c2 = k * (k - 1.0) * bk / (b * b);
@@ -115,6 +120,54 @@ impl Superquadric {
             h[(0, 0)] = c2 * dx * dx + c1 * ddx;
             h[(1, 1)] = c2 * dy * dy + c1 * ddy;
             h[(0, 1)] = c2 * dx * dy;
+            h[(1, 0)] = h[(0, 1)];
+        } else if x.x != 0.0 || x.y != 0.0 {
+            let (lx, ly) = ((x.x / a1).abs().ln(), (x.y / a2).abs().ln());
+            let lm = (q2 * lx).max(q2 * ly);
+            let lb = lm + ((q2 * lx - lm).exp() + (q2 * ly - lm).exp()).ln();
+            bk = (k * lb).exp();
+            // exp(c + p l), with l = ln 0 = −∞: 0, exp(c) or +∞ for p > 0, p = 0, p < 0
+            let pw = |c: f64, l: f64, p: f64| {
+                if l == f64::NEG_INFINITY {
+                    if p > 0.0 {
+                        0.0
+                    } else if p == 0.0 {
+                        c.exp()
+                    } else {
+                        f64::INFINITY
+                    }
+                } else {
+                    (c + p * l).exp()
+                }
+            };
+            let (sx, sy) = (x.x.signum(), x.y.signum());
+            let (c1, c2) = ((k - 1.0) * lb, (k - 2.0) * lb);
+            g.x = if x.x == 0.0 {
+                0.0
+            } else {
+                sx * k * q2 / a1 * pw(c1, lx, q2 - 1.0)
+            };
+            g.y = if x.y == 0.0 {
+                0.0
+            } else {
+                sy * k * q2 / a2 * pw(c1, ly, q2 - 1.0)
+            };
+            let kk = k * (k - 1.0) * q2 * q2;
+            let diag = |l: f64, a: f64| {
+                let first = if l == f64::NEG_INFINITY {
+                    0.0
+                } else {
+                    kk / (a * a) * pw(c2, l, 2.0 * (q2 - 1.0))
+                };
+                first + k * q2 * (q2 - 1.0) / (a * a) * pw(c1, l, q2 - 2.0)
+            };
+            h[(0, 0)] = diag(lx, a1);
+            h[(1, 1)] = diag(ly, a2);
+            h[(0, 1)] = if x.x == 0.0 || x.y == 0.0 {
+                0.0
+            } else {
+                sx * sy * kk / (a1 * a2) * pw(c2, lx + ly, q2 - 1.0)
+            };
             h[(1, 0)] = h[(0, 1)];
         } else {
             // on the z axis: B^k is homogeneous of degree 2/e1 in (x, y)
@@ -269,7 +322,8 @@ impl Surface for Superquadric {
     }
 
     fn pole(&self, l: &Loc) -> Option<Pole> {
-        (l.chart >= 4 && l.a.abs() <= 1e-12 && l.b.abs() <= 1e-12).then_some(if l.chart == 4 {
+        // exactly: critical pairs lie within 1e-300 of the pole when e1 is near 1
+        (l.chart >= 4 && l.a == 0.0 && l.b == 0.0).then_some(if l.chart == 4 {
             Pole::North
         } else {
             Pole::South
@@ -312,7 +366,8 @@ impl Surface for Superquadric {
         for k in 0..2 {
             let c = o[k];
             let e = if c == 2 { e1 } else { e2 };
-            let on = x[c].abs() <= 1e-12 * self.radii[c];
+            // exactly: critical pairs lie within 1e-300 of a plane when an exponent is near 1
+            let on = x[c] == 0.0;
             coords[k] = on && e > 1.0;
             flat[k] = on && e < 1.0;
         }

@@ -10,7 +10,7 @@ use crate::grasp::critical::{chord_sense, parity, Kind};
 use crate::grasp::force_closure::{self, GraspSense};
 use crate::grasp::local_index::{local_index, IndexMethod};
 use crate::spatial::{
-    CriticalPoint3, FindOptions3, Searchable, Subset, DIAGONAL, POLAR_TIE, SAME_PAIR,
+    CriticalPoint3, FindOptions3, KnownIndex, Searchable, Subset, DIAGONAL, POLAR_TIE, SAME_PAIR,
 };
 
 /// The force-closure test of any configuration (regions G⁻, G⁺): soft fingers, chord inside
@@ -62,8 +62,17 @@ pub fn classify3<S: Searchable + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -
     let (m1, m2) = (s.local_model(&l[0]), s.local_model(&l[1]));
     let mut li = local_index(&m1, &m2, &h, &n1, &n2, &d, o.kappa);
     let subset = Subset::of(s.pole(&l[0]), s.pole(&l[1]));
+    let known = known_index(s, &l);
+    if let Some(k) = known {
+        li.index = k.index;
+        li.nullity = 0;
+        li.method = k.method;
+    }
     let mut local_degree = (!li.degenerate()).then(|| parity(li.index));
-    if subset == Subset::D26 && li.method != IndexMethod::Hessian {
+    if let Some(k) = known {
+        local_degree = Some(k.local_degree);
+    }
+    if subset == Subset::D26 && li.method != IndexMethod::Hessian && known.is_none() {
         if let Some(deg) = s.pole_pair_degree(&o.subdivision) {
             local_degree = Some(deg);
             if !li.degenerate() && deg != parity(li.index) {
@@ -102,6 +111,21 @@ pub fn classify3<S: Searchable + ?Sized>(s: &S, l: [Loc; 2], o: &FindOptions3) -
     }
 }
 
+/// The closed-form index of `l`, if it is one of the surface's closed-form pairs (the same
+/// chart locations or contact points, either finger first).
+pub(crate) fn known_index<S: Searchable + ?Sized>(s: &S, l: &[Loc; 2]) -> Option<KnownIndex> {
+    let pairs = s.closed_form_pairs();
+    if pairs.is_empty() {
+        return None;
+    }
+    let x = [s.jet(&l[0]).x, s.jet(&l[1]).x];
+    pairs.into_iter().find_map(|(p, k)| {
+        let y = [s.jet(&p[0]).x, s.jet(&p[1]).x];
+        let same = p == *l || p == [l[1], l[0]] || x == y || x == [y[1], y[0]];
+        same.then_some(k)
+    })
+}
+
 /// Critical pairs collected so far, de-duplicated modulo the finger swap and the seam.
 #[derive(Default)]
 pub(crate) struct Merged {
@@ -110,16 +134,30 @@ pub(crate) struct Merged {
 }
 
 impl Merged {
+    /// Adds `l` unless a pair within [`SAME_PAIR`] (modulo the finger swap) is known.
     pub(crate) fn push<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2]) {
+        self.push_within(s, l, Some(SAME_PAIR * s.scale()));
+    }
+
+    /// Adds a pair known in closed form unless the same contact points are known: such pairs
+    /// may lie within `1e-300` of one another (a superquadric's pairs next to a symmetry plane
+    /// when an exponent is near 1), where a distance would underflow.
+    pub(crate) fn push_exact<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2]) {
+        self.push_within(s, l, None);
+    }
+
+    fn push_within<S: Surface + ?Sized>(&mut self, s: &S, l: [Loc; 2], tol: Option<f64>) {
         let l = canonical(s, l);
         let x = [s.jet(&l[0]).x, s.jet(&l[1]).x];
-        let tol = SAME_PAIR * s.scale();
         if (x[0] - x[1]).norm() <= DIAGONAL * s.scale() {
             return;
         }
-        let dup = self.points.iter().any(|y| {
-            ((x[0] - y[0]).norm() + (x[1] - y[1]).norm() < tol)
-                || ((x[0] - y[1]).norm() + (x[1] - y[0]).norm() < tol)
+        let dup = self.points.iter().any(|y| match tol {
+            Some(tol) => {
+                ((x[0] - y[0]).norm() + (x[1] - y[1]).norm() < tol)
+                    || ((x[0] - y[1]).norm() + (x[1] - y[0]).norm() < tol)
+            }
+            None => (x[0] == y[0] && x[1] == y[1]) || (x[0] == y[1] && x[1] == y[0]),
         });
         if !dup {
             self.points.push(x);

@@ -5,11 +5,13 @@
 //! - [`certified`]: the certified mode of spherical products (Bernstein subdivision and
 //!   Krawczyk on 4-D patch pairs, the pole pair blown up, proven exclusion regions);
 //! - [`classify`]: the classification of a critical pair and the merging of duplicates;
+//! - [`superquadric_pairs`]: every critical pair of a superquadric in closed form (its
+//!   symmetry reduction), and [`superquadric_certified`], its certified mode;
 //! - [`trust`]: the paper's TRUST on a surface.
 //!
 //! What the solver needs of a surface beyond its charts ([`Surface`]) is the trait
-//! [`Searchable`]: the certified search and the pole pair's local degree, where a surface has
-//! them.
+//! [`Searchable`]: the certified search, the pole pair's local degree and critical pairs known
+//! in closed form, where a surface has them.
 
 use nalgebra::{DMatrix, Matrix4, Vector3};
 
@@ -23,12 +25,15 @@ use crate::numeric::subdivision::SubdivisionOptions;
 pub(crate) mod certified;
 pub(crate) mod classify;
 pub(crate) mod solver;
+pub(crate) mod superquadric_certified;
+pub(crate) mod superquadric_pairs;
 pub(crate) mod trust;
 
 pub use certified::find_grasps_certified;
 pub use certified::pole_pair::pole_pair_degree;
 pub use classify::{classify3, fc_region};
 pub use solver::{find_grasps_3d, newton3};
+pub use superquadric_pairs::{Stratum, StructuralFamily, StructuralPair, Structure};
 pub use trust::{trust_3d, TrustResult3};
 
 // Tolerances of the 3-D solver. Lengths relative to the object's scale `s`, gradients to
@@ -66,9 +71,29 @@ pub trait Searchable: Surface {
     fn pole_pair_degree(&self, _opts: &SubdivisionOptions) -> Option<i64> {
         None
     }
+    /// Critical pairs known in closed form with their indices (a superquadric's, from its
+    /// symmetry), added to every search and exempt from the merging tolerance: such pairs may
+    /// lie within `1e-300` of one another.
+    fn closed_form_pairs(&self) -> Vec<([Loc; 2], KnownIndex)> {
+        Vec::new()
+    }
+    /// Whether [`Searchable::closed_form_pairs`] is proved to be every critical pair, with no
+    /// non-isolated set: any other point a local solver converges to is an artefact of rounding.
+    fn closed_form_complete(&self) -> bool {
+        false
+    }
 }
 
-impl Searchable for crate::geometry::superquadric::Superquadric {}
+/// The index of a critical pair known in closed form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KnownIndex {
+    /// Morse index of E.
+    pub index: usize,
+    /// Local degree of `∇E`.
+    pub local_degree: i64,
+    /// How it was obtained.
+    pub method: IndexMethod,
+}
 
 /// The paper's six subsets of the contact space `D2*`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -134,7 +159,7 @@ pub struct FindOptions3 {
     pub max_rounds: usize,
     /// Newton iterations per start.
     pub max_iter: usize,
-    /// Which solver runs (the certified one needs a spherical product).
+    /// Which solver runs (the certified one needs a spherical product or a superquadric).
     pub method: Method,
     /// Tuning of the certified subdivision (per patch pair).
     pub subdivision: SubdivisionOptions,
@@ -145,8 +170,9 @@ pub struct FindOptions3 {
 pub enum Method {
     /// Parallel multistart Newton with the Morse check (any [`Surface`]).
     Multistart,
-    /// Bernstein subdivision and Krawczyk on 4-D patch pairs, proved complete when `certified`
-    /// (spherical products only, see [`crate::spatial::certified`]).
+    /// Proved complete when `certified`: Bernstein subdivision and Krawczyk on 4-D patch pairs
+    /// for spherical products ([`crate::spatial::certified`]), the symmetry reduction with
+    /// interval enclosures for superquadrics ([`crate::spatial::superquadric_certified`]).
     Certified,
 }
 

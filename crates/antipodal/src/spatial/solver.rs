@@ -30,7 +30,7 @@ use rayon::prelude::*;
 
 use crate::error::{GraspError, Result};
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
-use crate::spatial::classify::{classify3, Merged};
+use crate::spatial::classify::{classify3, known_index, Merged};
 use crate::spatial::{
     assemble, split_families, CriticalPoint3, FindOptions3, GraspResult3, Method, Searchable,
     DIAGONAL, NEWTON_GRADIENT, NEWTON_STEP,
@@ -207,8 +207,8 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
             None => Err(GraspError::InvalidOption {
                 name: "method",
                 reason: format!(
-                    "the certified mode needs a polynomial surface (a spherical product); {} \
-                     is not one: use the multistart",
+                    "the certified mode needs a spherical product or a superquadric; {} is \
+                     neither: use the multistart",
                     s.describe()
                 ),
             }),
@@ -224,6 +224,10 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
             merged.push(s, l);
         }
     }
+    // pairs known in closed form (a superquadric's, some within 1e-300 of a symmetry plane)
+    for (l, _) in s.closed_form_pairs() {
+        merged.push_exact(s, l);
+    }
     let (planes, threads) = with_threads(o.threads, || plane_round(s, o))?;
     for l in planes.into_iter().flatten() {
         merged.push(s, l);
@@ -236,6 +240,8 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
     let mut points;
     let mut families;
     let mut classified: Vec<CriticalPoint3> = Vec::new();
+    let complete = s.closed_form_complete();
+    let mut rejected;
     loop {
         let (found, _) = with_threads(o.threads, || multistart_round(s, o, per_pair, rounds))?;
         starts += per_pair * npairs;
@@ -270,7 +276,15 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
                 .collect::<Vec<CriticalPoint3>>()
         })?;
         classified.extend(new);
-        (points, families) = split_families(classified.clone(), s.scale());
+        // where the closed-form pairs are proved to be every critical pair, any other converged
+        // point is an artefact of rounding: a face or a plane flat to machine precision (a
+        // superquadric's |w|^{2/e} with small e), where |∇E| is below every tolerance
+        let (kept, artifacts): (Vec<CriticalPoint3>, Vec<CriticalPoint3>) = classified
+            .iter()
+            .cloned()
+            .partition(|c| !complete || known_index(s, &c.locs).is_some());
+        rejected = artifacts.len();
+        (points, families) = split_families(kept, s.scale());
         let sum = crate::grasp::critical::morse_sum(&points);
         let ok = sum == 1 && families.is_empty() && points.iter().all(|c| c.local_degree.is_some());
         // a genuine non-isolated set (hundreds of converged points) will not go away
@@ -287,7 +301,14 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
         } else {
             ""
         }
-    );
+    ) + &if complete {
+        format!(
+            "; the closed-form pairs are every critical pair (proved), {rejected} other \
+             converged point(s) rejected (faces or planes flat to rounding)"
+        )
+    } else {
+        String::new()
+    };
     let mut r = assemble(points, families, true, how, Method::Multistart, threads);
     (r.starts, r.rounds) = (starts, rounds);
     Ok(r)
