@@ -182,9 +182,9 @@ def _surface_options(p: argparse.ArgumentParser) -> None:
         "--method",
         choices=("multistart", "certified"),
         default=None,
-        help="3-D: parallel multistart with the Morse check (default), or certified subdivision "
-        "(spherical products: proved complete; not with the gripper options). 2-D objects are always "
-        "certified by subdivision.",
+        help="3-D: parallel multistart with the Morse check (default), or certified: proved complete "
+        "(spherical products by subdivision, superquadrics by their symmetry reduction; not with the "
+        "gripper options). 2-D objects are always certified by subdivision.",
     )
 
 
