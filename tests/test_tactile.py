@@ -230,3 +230,79 @@ def test_cli_subprocess(tmp_path):
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
     r = _cli("tactile-demo", "--window", "1e-4", "--no-plot")
     assert r.returncode == 2 and "window" in r.stderr
+
+
+# --- budgets: every size and count is validated before anything is allocated (docs/tactile-limits.md)
+
+
+def _fast_value_error(call, match):
+    import time
+
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match=match):
+        call()
+    assert time.perf_counter() - t < 1.0
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda a: a.simulate([(0, 0.5)], sample_rate=1e12), "samples per window"),
+        (lambda a: a.simulate([(0, 0.5)], sample_rate=1e10), "samples per window"),
+        (lambda a: a.simulate([(0, 0.5)], window=1e3), "window"),
+        (lambda a: a.simulate([(0, 0.5)], window=1e3, steady_state=True), "window"),
+        (lambda a: a.simulate([(0, 0.5)], bounce_duration=1e-3, bounce_toggles=10**9), "bounce toggles"),
+        (lambda a: a.simulate([(0, 0.5)], bounce_toggles=-1, bounce_duration=1e-3), "bounce_toggles"),
+        (lambda a: a.simulate([(0, 0.5)], seed=2**64), "seed"),
+        (lambda a: a.simulate([(0, 0.5)], seed=-1), "seed"),
+        (lambda a: a.simulate([(0, 0.5)], adc_bits=2**64), "adc_bits"),
+        (lambda a: a.simulate([(0, 0.5)], settle=10**400), "settle"),
+        (lambda a: a.simulate([(2**64, 0.5)]), "label"),
+        (lambda a: a.simulate([(0, 0.5)], colour="red"), "unknown keyword argument 'colour'"),
+        (lambda a: tt.monte_carlo(a, scenarios=-5), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=2**64), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=10**12), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, threads=10_000), "threads"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, max_contacts=-1), "max_contacts"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, seed=2**64), "seed"),
+        (lambda a: tt.SensorArray(a.plan, seed=2**64), "seed"),
+        (lambda a: tt.SensorArray(a.plan, seed=-3), "seed"),
+    ],
+)
+def test_reading_budgets_raise_fast_value_errors(arr, call, match):
+    _fast_value_error(lambda: call(arr), match)
+    # The process is alive and the array still reads.
+    assert tt.Decoder(arr.calibrate()).decode(arr.simulate([(1, 0.5)], steady_state=True))[0].label == 1
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: tt.FrequencyPlan.geometric(n=10**9, f_min=10e3, ratio=1.3, inductance=1e-2), "n = 1000000000"),
+        (lambda: tt.FrequencyPlan.geometric(n=2.7, f_min=10e3, ratio=1.3, inductance=1e-2), "n = 2.7 must be an integer"),
+        (lambda: tt.FrequencyPlan.geometric(n=-4, f_min=10e3, ratio=1.3, inductance=1e-2), "n = -4"),
+        (lambda: tt.FrequencyPlan.geometric(n=2**64, f_min=10e3, ratio=1.3, inductance=1e-2), "n = "),
+        (lambda: tt.FrequencyPlan.geometric(n=64, f_min=10e3, ratio=1.3, inductance=1e-2), "lumped"),
+        (lambda: tt.FrequencyPlan.geometric(n=8, f_min=10**400, ratio=1.3, inductance=1e-2), "f_min"),
+        (lambda: tt.FrequencyPlan.from_frequencies([2e8], 1e-2), "lumped"),
+        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=1e12, inductance=1e-2), "f_max"),
+        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=1e-2, n=10**9), "n = 1000000000"),
+        (lambda: tt.JointCover(rings=10**6, sectors=10**6), "rings x sectors"),
+        (lambda: tt.JointCover(rings=-1), "rings"),
+        (lambda: tt.JointCover(sectors=2**64), "sectors"),
+        (lambda: tt.sweep("n", [2.7], scenarios=1), "n = 2.7"),
+    ],
+)
+def test_plan_budgets_raise_fast_value_errors(call, match):
+    _fast_value_error(call, match)
+
+
+def test_budgets_are_published_and_the_largest_allowed_reading_runs(arr):
+    lim = tt.limits()
+    assert lim["max_elements"] == 256 and lim["max_samples"] == 2**20 and lim["max_frequency"] == 1e8
+    # Just inside the sample budget: 2**20 samples in a 5 ms window.
+    fs = lim["max_samples"] / 5e-3
+    r = arr.simulate([(2, 0.3)], sample_rate=fs, adc_bits=None)
+    assert r.samples.size == lim["max_samples"]
+    with pytest.raises(ValueError, match="samples per window"):
+        arr.simulate([(2, 0.3)], sample_rate=fs * 1.01)

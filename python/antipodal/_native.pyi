@@ -24,6 +24,7 @@ __all__ = [
     "TactileDecoder",
     "TactileSensorArray",
     "tactile_monte_carlo",
+    "tactile_limits",
     "SphericalProduct",
     "Superquadric",
     "find_grasps_3d",
@@ -335,6 +336,7 @@ def tactile_monte_carlo(
     threads: Optional[int] = None,
     amp_noise: float = 3e-9,
 ) -> Dict[str, Any]: ...
+def tactile_limits() -> Dict[str, Any]: ...
 
 # --- 3-D objects (crates/antipodal-py/src/surface.rs) ---
 

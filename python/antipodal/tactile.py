@@ -37,6 +37,7 @@ __all__ = [
     "JointCover",
     "Reading",
     "SensorArray",
+    "limits",
     "monte_carlo",
     "plot",
     "sweep",
@@ -47,6 +48,111 @@ Reading = _native.TactileReading
 Contact = _native.TactileContact
 
 ContactSpec = Union[Tuple[int, float], Tuple[int, float, Optional[float]]]  # a None force: as if not given
+
+
+_U64 = 2**64 - 1
+_U32 = 2**32 - 1
+
+
+def _integer(name: str, value: Any, lo: int = 0, hi: int = _U64) -> int:
+    """``value`` as an int in [lo, hi], or a ValueError naming ``name``. Integral floats (8.0) are
+    accepted; 2.7, bools, strings and out-of-range values (2**64 for a seed, -1 for a count) are
+    not."""
+    if isinstance(value, bool) or value is None:
+        raise ValueError(f"{name} = {value!r} must be an integer")
+    if isinstance(value, (int, np.integer)):
+        v = int(value)
+    else:
+        try:
+            f = float(value)
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"{name} = {value!r} must be an integer") from None
+        if not (math.isfinite(f) and f.is_integer()):
+            raise ValueError(f"{name} = {value!r} must be an integer")
+        v = int(f)
+    if not lo <= v <= hi:
+        raise ValueError(f"{name} = {v} is outside [{lo}, {hi}]; pass a value in that range")
+    return v
+
+
+def _real(name: str, value: Any) -> float:
+    """``value`` as a float, or a ValueError naming ``name`` (also for ints too large for a float)."""
+    if isinstance(value, bool) or value is None:
+        raise ValueError(f"{name} = {value!r} must be a number")
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} = {_short(value)} must be a number representable as a float") from None
+
+
+def _optional_real(name: str, value: Any) -> Optional[float]:
+    return None if value is None else _real(name, value)
+
+
+def _short(value: Any) -> str:
+    r = repr(value)
+    return r if len(r) <= 40 else r[:37] + "..."
+
+
+def _bits(value: Any) -> Optional[int]:
+    return None if value is None else _integer("adc_bits", value, 1, _U32)
+
+
+# Keyword arguments of SensorArray beyond its explicit ones.
+_ARRAY_KW: Dict[str, Any] = {
+    k: (lambda name: lambda v: _real(name, v))(k)
+    for k in (
+        "parasitic_capacitance",
+        "leakage_conductance",
+        "coupling",
+        "switch_capacitance",
+        "contact_resistance",
+        "contact_force_resistance",
+        "contact_exponent",
+        "contact_threshold",
+    )
+}
+
+# Keyword arguments of monte_carlo beyond its explicit ones.
+_MONTE_CARLO_KW: Dict[str, Any] = {
+    "calibration": lambda v: _calibration(v),
+    "min_contacts": lambda v: _integer("min_contacts", v, 1),
+    "steady_state": bool,
+    "shared_strips": bool,
+    "threads": lambda v: None if v is None else _integer("threads", v, 1),
+    "amp_noise": lambda v: _real("amp_noise", v),
+}
+
+# Keyword arguments of SensorArray.simulate beyond its explicit ones, with their converters.
+_SIMULATE_KW: Dict[str, Any] = {
+    "steady_state": bool,
+    "sample_rate": lambda v: _optional_real("sample_rate", v),
+    "drive": str,
+    "theta1": lambda v: _real("theta1", v),
+    "theta2": lambda v: _real("theta2", v),
+    "bounce_duration": lambda v: _optional_real("bounce_duration", v),
+    "bounce_toggles": lambda v: _integer("bounce_toggles", v),
+    "amp_noise": lambda v: _real("amp_noise", v),
+    "temperature": lambda v: _real("temperature", v),
+    "full_scale": lambda v: _optional_real("full_scale", v),
+    "min_settle_taus": lambda v: _real("min_settle_taus", v),
+}
+
+
+def _checked_kwargs(where: str, kwargs: Dict[str, Any], allowed: Dict[str, Any]) -> Dict[str, Any]:
+    """Converts the known keyword arguments; an unknown one is a ValueError naming it."""
+    out: Dict[str, Any] = {}
+    for k, v in kwargs.items():
+        if k not in allowed:
+            raise ValueError(f"{where} got an unknown keyword argument '{k}'; known: {', '.join(sorted(allowed))}")
+        out[k] = allowed[k](v)
+    return out
+
+
+def _calibration(value: Any) -> Any:
+    if value is not None and not isinstance(value, _native.TactileCalibration):
+        raise ValueError("calibration must be the calibration returned by SensorArray.calibrate()")
+    return value
 
 
 def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]]]:
@@ -60,13 +166,13 @@ def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]
         if len(items) not in (2, 3):
             raise ValueError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
         label, position = items[0], items[1]
-        if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0:
-            raise ValueError(f"contact {i}: label {label!r} must be a non-negative integer")
+        if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0 or label > _U64:
+            raise ValueError(f"contact {i}: label {_short(label)} must be a non-negative integer")
         try:
             pos = float(position)
             force = float(items[2]) if len(items) == 3 and items[2] is not None else None
-        except (TypeError, ValueError):
-            raise ValueError(f"contact {i} ({c!r}): position and force must be numbers") from None
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"contact {i} ({_short(c)}): position and force must be numbers") from None
         out.append((int(label), pos, force))
     return out
 
@@ -82,19 +188,27 @@ class FrequencyPlan:
     @classmethod
     def geometric(cls, n: int, f_min: float, ratio: float, inductance: float) -> "FrequencyPlan":
         """``n`` elements at ``f_min * ratio**k``, all with inductance ``inductance`` (H)."""
-        return cls(_native.TactileFrequencyPlan.geometric(int(n), float(f_min), float(ratio), float(inductance)))
+        return cls(
+            _native.TactileFrequencyPlan.geometric(
+                _integer("n", n, 1), _real("f_min", f_min), _real("ratio", ratio), _real("inductance", inductance)
+            )
+        )
 
     @classmethod
     def from_frequencies(cls, frequencies: Sequence[float], inductance: float) -> "FrequencyPlan":
         """Elements at the given strictly increasing frequencies (Hz)."""
-        return cls(_native.TactileFrequencyPlan.from_frequencies([float(f) for f in frequencies], float(inductance)))
+        return cls(
+            _native.TactileFrequencyPlan.from_frequencies(
+                [_real("frequencies", f) for f in frequencies], _real("inductance", inductance)
+            )
+        )
 
     @classmethod
     def from_components(cls, inductances: Sequence[float], capacitances: Sequence[float]) -> "FrequencyPlan":
         """Elements from (L, C) pairs."""
         return cls(
             _native.TactileFrequencyPlan.from_components(
-                [float(v) for v in inductances], [float(v) for v in capacitances]
+                [_real("inductances", v) for v in inductances], [_real("capacitances", v) for v in capacitances]
             )
         )
 
@@ -122,21 +236,21 @@ class FrequencyPlan:
         under the selectivity, orthogonality, settling and tolerance constraints; raises
         ``ValueError`` naming the failing constraint and by how much."""
         native, report = _native.TactileFrequencyPlan.design(
-            f_min=float(f_min),
-            f_max=float(f_max),
-            n=None if n is None else int(n),
-            inductance=inductance,
-            quality=quality,
-            r0=r0,
-            rho=rho,
-            series_resistance=series_resistance,
-            contact_max=contact_max,
-            tolerance=tolerance,
-            calibrated=calibrated,
-            settle=settle,
-            window=window,
-            position_budget=position_budget,
-            selectivity=selectivity,
+            f_min=_real("f_min", f_min),
+            f_max=_real("f_max", f_max),
+            n=None if n is None else _integer("n", n, 1),
+            inductance=_optional_real("inductance", inductance),
+            quality=_optional_real("quality", quality),
+            r0=_real("r0", r0),
+            rho=_real("rho", rho),
+            series_resistance=_real("series_resistance", series_resistance),
+            contact_max=_real("contact_max", contact_max),
+            tolerance=_real("tolerance", tolerance),
+            calibrated=bool(calibrated),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            position_budget=_real("position_budget", position_budget),
+            selectivity=_real("selectivity", selectivity),
         )
         return cls(native, dict(report))
 
@@ -183,22 +297,33 @@ class JointCover:
         if _native_cover is not None:
             self._native = _native_cover
         else:
-            c = tuple(float(v) for v in centre)
+            c = tuple(_real("centre", v) for v in centre)
             if len(c) != 3:
                 raise ValueError(f"centre must have 3 coordinates, got {len(c)}")
-            self._native = _native.TactileCover(shape, radius, length, int(rings), int(sectors), gap, c, carrier)
+            self._native = _native.TactileCover(
+                str(shape),
+                _real("radius", radius),
+                _real("length", length),
+                _integer("rings", rings, 1),
+                _integer("sectors", sectors, 1),
+                _real("gap", gap),
+                c,
+                str(carrier),
+            )
 
     def __len__(self) -> int:
         return len(self._native)
 
     def point(self, label: int, position: float, angles: Tuple[float, float] = (0.0, 0.0)) -> Tuple[float, float, float]:
-        return self._native.point(int(label), float(position), float(angles[0]), float(angles[1]))
+        return self._native.point(
+            _integer("label", label), _real("position", position), _real("theta1", angles[0]), _real("theta2", angles[1])
+        )
 
     def locate(self, point: Sequence[float], angles: Tuple[float, float] = (0.0, 0.0)) -> Optional[Tuple[int, float]]:
-        p = tuple(float(v) for v in point)
+        p = tuple(_real("point", v) for v in point)
         if len(p) != 3:
             raise ValueError(f"point must have 3 coordinates, got {len(p)}")
-        return self._native.locate(p, float(angles[0]), float(angles[1]))
+        return self._native.locate(p, _real("theta1", angles[0]), _real("theta2", angles[1]))
 
     def describe(self) -> Dict[str, Any]:
         return dict(self._native.describe())
@@ -227,16 +352,17 @@ class SensorArray:
         if cover is not None and not isinstance(cover, JointCover):
             raise ValueError("cover must be a tactile.JointCover")
         self.plan = plan
+        extra = _checked_kwargs("SensorArray", kwargs, _ARRAY_KW)
         self._native = _native.TactileSensorArray(
             plan._native,
-            r0=float(r0),
-            rho=float(rho),
-            source_resistance=float(source_resistance),
-            sense_resistance=float(sense_resistance),
-            tolerance=float(tolerance),
-            seed=int(seed),
+            r0=_real("r0", r0),
+            rho=_real("rho", rho),
+            source_resistance=_real("source_resistance", source_resistance),
+            sense_resistance=_real("sense_resistance", sense_resistance),
+            tolerance=_real("tolerance", tolerance),
+            seed=_integer("seed", seed),
             cover=None if cover is None else cover._native,
-            **kwargs,
+            **extra,
         )
 
     def __len__(self) -> int:
@@ -272,18 +398,26 @@ class SensorArray:
         Keywords: steady_state (exact phasors), sample_rate, drive ('schroeder', 'newman', 'zero',
         'impulse', 'chirp'), theta1, theta2, bounce_duration, bounce_toggles, before (contacts
         present before t = 0), emi [(f, amplitude, phase)], amp_noise, temperature, full_scale."""
-        if "before" in kwargs:
-            kwargs["before"] = _contacts(kwargs["before"])
-        if "emi" in kwargs:
-            kwargs["emi"] = [tuple(float(v) for v in e) for e in kwargs["emi"]]
-        bits = None if adc_bits is None else int(adc_bits)
+        kw = dict(kwargs)
+        before = _contacts(kw.pop("before")) if "before" in kw else None
+        emi = kw.pop("emi", None)
+        extra = _checked_kwargs("simulate", kw, _SIMULATE_KW)
+        if before is not None:
+            extra["before"] = before
+        if emi is not None:
+            extra["emi"] = [tuple(_real("emi", v) for v in e) for e in emi]
         return self._native.simulate(
-            _contacts(contacts), settle=float(settle), window=float(window), adc_bits=bits, seed=int(seed), **kwargs
+            _contacts(contacts),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            seed=_integer("seed", seed),
+            **extra,
         )
 
     def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Iterable[float]) -> np.ndarray:
         """Exact line spectrum: sense current per drive volt H(f) (complex) with ``contacts``."""
-        return self._native.spectrum(_contacts(contacts), [float(f) for f in frequencies])
+        return self._native.spectrum(_contacts(contacts), [_real("frequencies", f) for f in frequencies])
 
 
 class Decoder:
@@ -309,6 +443,14 @@ class Decoder:
         return dict(self._native.decode_details(reading))
 
 
+def limits() -> Dict[str, Any]:
+    """The work and size budgets every call is checked against before it allocates
+    (docs/tactile-limits.md): max_elements, max_frequency (Hz), max_samples (per simulated window),
+    max_drive_work, max_simulation_work, max_switch_events, max_bounce_toggles, max_settle (s),
+    max_scenarios, max_threads."""
+    return dict(_native.tactile_limits())
+
+
 def monte_carlo(
     array: SensorArray,
     scenarios: int = 1000,
@@ -325,16 +467,17 @@ def monte_carlo(
     Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise."""
     if not isinstance(array, SensorArray):
         raise ValueError("monte_carlo needs a tactile.SensorArray")
+    extra = _checked_kwargs("monte_carlo", kwargs, _MONTE_CARLO_KW)
     return dict(
         _native.tactile_monte_carlo(
             array._native,
-            scenarios=int(scenarios),
-            max_contacts=int(max_contacts),
-            settle=float(settle),
-            window=float(window),
-            adc_bits=None if adc_bits is None else int(adc_bits),
-            seed=int(seed),
-            **kwargs,
+            scenarios=_integer("scenarios", scenarios, 1),
+            max_contacts=_integer("max_contacts", max_contacts, 1),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            seed=_integer("seed", seed),
+            **extra,
         )
     )
 
@@ -366,17 +509,18 @@ def sweep(
         p: Dict[str, Any] = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)
         extra: Dict[str, Any] = {}
         if axis == "amp_noise":
-            extra["amp_noise"] = float(v)
+            extra["amp_noise"] = _real("amp_noise", v)
         else:
             p[axis] = v
-        plan = FrequencyPlan.geometric(int(p["n"]), f_min, ratio, inductance)
-        arr = SensorArray(plan, tolerance=float(p["tolerance"]), seed=array_seed)
+        n_v = _integer("n", p["n"], 1)
+        plan = FrequencyPlan.geometric(n_v, f_min, ratio, inductance)
+        arr = SensorArray(plan, tolerance=_real("tolerance", p["tolerance"]), seed=array_seed)
         stats = monte_carlo(
             arr,
             scenarios=scenarios,
-            max_contacts=min(int(p["max_contacts"]), int(p["n"])),
+            max_contacts=min(_integer("max_contacts", p["max_contacts"], 1), n_v),
             settle=settle,
-            window=float(p["window"]),
+            window=_real("window", p["window"]),
             adc_bits=p["adc_bits"],
             seed=seed,
             **extra,

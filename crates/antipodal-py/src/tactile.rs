@@ -797,7 +797,27 @@ fn monte_carlo<'py>(
     Ok(d)
 }
 
+/// The work and size budgets of the tactile crate (docs/tactile-limits.md).
+#[pyfunction]
+#[pyo3(name = "tactile_limits")]
+fn limits(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    use tactile::limits as l;
+    let d = PyDict::new(py);
+    d.set_item("max_elements", l::MAX_ELEMENTS)?;
+    d.set_item("max_frequency", l::MAX_FREQUENCY)?;
+    d.set_item("max_samples", l::MAX_SAMPLES)?;
+    d.set_item("max_drive_work", l::MAX_DRIVE_WORK)?;
+    d.set_item("max_simulation_work", l::MAX_SIMULATION_WORK)?;
+    d.set_item("max_switch_events", l::MAX_SWITCH_EVENTS)?;
+    d.set_item("max_bounce_toggles", l::MAX_BOUNCE_TOGGLES)?;
+    d.set_item("max_settle", l::MAX_SETTLE)?;
+    d.set_item("max_scenarios", l::MAX_SCENARIOS)?;
+    d.set_item("max_threads", l::max_threads())?;
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_class::<PyPlan>()?;
     m.add_class::<PyCover>()?;
     m.add_class::<PyCalibration>()?;

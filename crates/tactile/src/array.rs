@@ -271,6 +271,34 @@ impl SensorArray {
         branch_states(&self.truth, touches, &self.contact)
     }
 
+    /// The acquisition of a time-domain reading with `opts` whose tones are `tones` (Hz): the
+    /// given sample rate, or the smallest with >= 4 samples per cycle of the highest tone; noise
+    /// only with an ADC (an ideal converter reads noiselessly). Validated against the budgets.
+    pub fn acquisition(&self, opts: &ReadOptions, tones: &[f64]) -> Result<Acquisition> {
+        let f_top = tones.iter().cloned().fold(0.0, f64::max);
+        let fs = match opts.sample_rate {
+            Some(fs) => positive("sample_rate", fs)?,
+            None => sample_rate_for(f_top, opts.window, 4.0),
+        };
+        let acq = Acquisition {
+            settle: opts.settle,
+            window: opts.window,
+            sample_rate: fs,
+            adc: opts.adc_bits.map(|bits| Adc {
+                bits,
+                full_scale: opts.full_scale,
+            }),
+            noise: if opts.adc_bits.is_some() {
+                opts.noise
+            } else {
+                NoiseModel::none()
+            },
+            emi: opts.emi.clone(),
+        };
+        acq.validate()?;
+        Ok(acq)
+    }
+
     /// Reads one sampling period with `touches` closing at t = 0.
     pub fn read(&self, touches: &[Touch], opts: &ReadOptions, seed: u64) -> Result<Reading> {
         non_negative("settle", opts.settle)?;
@@ -312,29 +340,12 @@ impl SensorArray {
             });
         }
         let f_top = tones.iter().cloned().fold(0.0, f64::max);
-        let fs = match opts.sample_rate {
-            Some(fs) => positive("sample_rate", fs)?,
-            None => sample_rate_for(f_top, opts.window, 4.0),
-        };
+        let acq = self.acquisition(opts, &tones)?;
+        let fs = acq.sample_rate;
         let mut rng = Rng::new(seed);
         let schedule = match opts.bounce {
             Some(b) => Schedule::step_with_bounce(before, &after, b, &mut rng)?,
             None => Schedule::step(before, &after),
-        };
-        let acq = Acquisition {
-            settle: opts.settle,
-            window: opts.window,
-            sample_rate: fs,
-            adc: opts.adc_bits.map(|bits| Adc {
-                bits,
-                full_scale: opts.full_scale,
-            }),
-            noise: if opts.adc_bits.is_some() {
-                opts.noise
-            } else {
-                NoiseModel::none()
-            },
-            emi: opts.emi.clone(),
         };
         let excitation = match opts.drive {
             Drive::Multisine(_) => Excitation::Multisine(ms.clone()),

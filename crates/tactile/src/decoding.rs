@@ -20,6 +20,7 @@ use crate::calibration::Calibration;
 use crate::circuit::C64;
 use crate::error::{Result, TactileError};
 use crate::geometry::JointAngles;
+use crate::refinement::{gauss_newton, ring_up, TonePhasors, Window};
 use crate::simulation::{lock_in_many, Record};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -92,6 +93,17 @@ pub struct Decoded {
     pub iterations: usize,
 }
 
+/// The in-phase conductance levels of label detection at each element's tone (S).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectionLevels {
+    /// Threshold gamma_k = sqrt(G_xt,k G_min,k).
+    pub thresholds: Vec<f64>,
+    /// G_min,k: element k touched at x = 1 with the largest contact resistance.
+    pub weakest: Vec<f64>,
+    /// G_xt,k: the largest in-phase crosstalk all other elements can put on tone k.
+    pub crosstalk: Vec<f64>,
+}
+
 /// Decoder settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DecoderOptions {
@@ -101,6 +113,13 @@ pub struct DecoderOptions {
     pub model_order_passes: usize,
     /// Position below -margin flags several contacts on a strip.
     pub ambiguity_margin: f64,
+    /// Finish with the maximum-likelihood refinement on the tone phasors
+    /// ([`crate::refinement`]).
+    pub refine: bool,
+    /// In the refinement, model the ring-up of contacts that closed at t = 0 of the record's
+    /// time base from an open line (the reader's convention); turn off for windows whose
+    /// contacts were already closed long before.
+    pub ring_up: bool,
 }
 
 impl Default for DecoderOptions {
@@ -109,6 +128,8 @@ impl Default for DecoderOptions {
             max_iterations: 50,
             model_order_passes: 2,
             ambiguity_margin: 0.02,
+            refine: true,
+            ring_up: true,
         }
     }
 }
@@ -157,6 +178,22 @@ impl Decoder {
 
     /// Branch admittances Y_k of a reading (lock-in and line inversion).
     pub fn admittances(&self, reading: &Reading) -> Result<Vec<C64>> {
+        let v = self.phasors(reading)?;
+        let zt = self.cal.transimpedance;
+        let rt = self.cal.series_resistance;
+        Ok(v.iter()
+            .zip(&reading.drive)
+            .zip(&reading.tones)
+            .map(|((&vk, &uk), &f)| {
+                let i = vk / zt;
+                i / (uk - i * rt) - self.cal.open_admittance(2.0 * PI * f)
+            })
+            .collect())
+    }
+
+    /// The ADC phasor V_k of every tone of a reading (the lock-in of its samples, or its exact
+    /// phasors), checked against the calibration.
+    pub fn phasors(&self, reading: &Reading) -> Result<Vec<C64>> {
         let n = self.cal.elements.len();
         if reading.tones.len() != n || reading.drive.len() != n {
             return Err(TactileError::ReadingMismatch {
@@ -185,16 +222,56 @@ impl Decoder {
                 lock_in_many(&r.samples, r.t0, r.sample_rate, &reading.tones)
             }
         };
-        let zt = self.cal.transimpedance;
-        let rt = self.cal.series_resistance;
-        Ok(v.iter()
-            .zip(&reading.drive)
-            .zip(&reading.tones)
-            .map(|((&vk, &uk), &f)| {
-                let i = vk / zt;
-                i / (uk - i * rt) - self.cal.open_admittance(2.0 * PI * f)
+        Ok(v)
+    }
+
+    /// The in-phase conductance levels of the label detection at each element's tone, from the
+    /// reactance table `x_tab[i][k]` of element i at tone k (see [`Decoder::reactances`]).
+    pub fn detection_levels(&self, x_tab: &[Vec<f64>]) -> DetectionLevels {
+        let els = &self.cal.elements;
+        let n = els.len();
+        let r_max: Vec<f64> = els
+            .iter()
+            .map(|e| e.r0 + e.rho + self.cal.contact_excess)
+            .collect();
+        let g = |r: f64, x: f64| r / (r * r + x * x);
+        let mut out = DetectionLevels {
+            thresholds: Vec::with_capacity(n),
+            weakest: Vec::with_capacity(n),
+            crosstalk: Vec::with_capacity(n),
+        };
+        for k in 0..n {
+            let g_min = g(r_max[k], x_tab[k][k]);
+            let g_xt: f64 = (0..n)
+                .filter(|&j| j != k)
+                .map(|j| {
+                    let x = x_tab[j][k].abs();
+                    let r = x.clamp(els[j].r0.max(1e-12), r_max[j]);
+                    g(r, x)
+                })
+                .sum();
+            out.thresholds.push((g_xt.max(1e-6 * g_min) * g_min).sqrt());
+            out.weakest.push(g_min);
+            out.crosstalk.push(g_xt);
+        }
+        out
+    }
+
+    /// Reactance table X[i][k] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz).
+    pub fn reactances(&self, tones: &[f64]) -> Vec<Vec<f64>> {
+        self.cal
+            .elements
+            .iter()
+            .map(|e| {
+                tones
+                    .iter()
+                    .map(|&f| {
+                        let w = 2.0 * PI * f;
+                        w * e.inductance - 1.0 / (w * e.capacitance)
+                    })
+                    .collect()
             })
-            .collect())
+            .collect()
     }
 
     /// Decodes a reading.
@@ -202,36 +279,9 @@ impl Decoder {
         let y = self.admittances(reading)?;
         let els = &self.cal.elements;
         let n = els.len();
-        let omegas: Vec<f64> = reading.tones.iter().map(|f| 2.0 * PI * f).collect();
         // Reactance table X[i][k] of element i at tone k.
-        let x_tab: Vec<Vec<f64>> = els
-            .iter()
-            .map(|e| {
-                omegas
-                    .iter()
-                    .map(|&w| w * e.inductance - 1.0 / (w * e.capacitance))
-                    .collect()
-            })
-            .collect();
-        let r_max: Vec<f64> = els
-            .iter()
-            .map(|e| e.r0 + e.rho + self.cal.contact_excess)
-            .collect();
-        let thresholds: Vec<f64> = (0..n)
-            .map(|k| {
-                let g = |r: f64, x: f64| r / (r * r + x * x);
-                let g_min = g(r_max[k], x_tab[k][k]);
-                let g_xt: f64 = (0..n)
-                    .filter(|&j| j != k)
-                    .map(|j| {
-                        let x = x_tab[j][k].abs();
-                        let r = x.clamp(els[j].r0.max(1e-12), r_max[j]);
-                        g(r, x)
-                    })
-                    .sum();
-                (g_xt.max(1e-6 * g_min) * g_min).sqrt()
-            })
-            .collect();
+        let x_tab = self.reactances(&reading.tones);
+        let thresholds = self.detection_levels(&x_tab).thresholds;
         let mut set: Vec<usize> = (0..n).filter(|&k| y[k].re > thresholds[k]).collect();
         let model = |i: usize, k: usize, xi: f64| -> C64 {
             C64::new(1.0, 0.0) / C64::new(els[i].r0 + els[i].rho * xi, x_tab[i][k])
@@ -281,6 +331,9 @@ impl Decoder {
                 break;
             }
         }
+        if self.opts.refine {
+            iterations += self.refine(reading, &set, &mut xs)?;
+        }
         let sigma = (residual_rms / 2f64.sqrt()).max(1e-12);
         let mut contacts = Vec::with_capacity(set.len());
         for &k in &set {
@@ -312,6 +365,45 @@ impl Decoder {
             residual_rms,
             iterations,
         })
+    }
+
+    /// The maximum-likelihood refinement of [`crate::refinement`] for a multisine reading: Gauss-
+    /// Newton on the tone phasors, with the ring-up modelled for a sampled window (two passes,
+    /// the ring-up re-evaluated at the first pass's positions). Returns the steps taken.
+    fn refine(&self, reading: &Reading, set: &[usize], xs: &mut [f64]) -> Result<usize> {
+        let window = match &reading.measurement {
+            Measurement::Phasors(_) => None,
+            // Broadband drives are not refined: their phasors are not a steady state.
+            Measurement::Samples(r) if !r.drive.is_empty() => return Ok(0),
+            Measurement::Samples(r) if self.opts.ring_up => Some(Window {
+                t0: r.t0,
+                sample_rate: r.sample_rate,
+                samples: r.samples.len(),
+            }),
+            Measurement::Samples(_) => None,
+        };
+        let measured = self.phasors(reading)?;
+        let k_n = reading.tones.len();
+        let mut extra = vec![C64::new(0.0, 0.0); k_n];
+        let mut steps = 0;
+        for _ in 0..if window.is_some() { 2 } else { 1 } {
+            if let Some(w) = window {
+                extra = ring_up(&self.cal, set, xs, &reading.tones, &reading.drive, w)?;
+            }
+            steps += gauss_newton(
+                &self.cal,
+                set,
+                xs,
+                TonePhasors {
+                    tones: &reading.tones,
+                    drive: &reading.drive,
+                    measured: &measured,
+                },
+                &extra,
+                self.opts.max_iterations,
+            );
+        }
+        Ok(steps)
     }
 
     /// Levenberg-Marquardt over the positions of `set`, all tones as complex residuals.

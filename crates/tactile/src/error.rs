@@ -127,6 +127,15 @@ pub enum TactileError {
     #[error("reading does not match the calibration: {reason}")]
     ReadingMismatch { reason: String },
 
+    /// A size, count or rate exceeds the work budget of the crate (`limits`).
+    #[error("{name} = {value} exceeds the budget of {max}; {advice}")]
+    OverBudget {
+        name: String,
+        value: f64,
+        max: f64,
+        advice: String,
+    },
+
     /// An option combination that is not supported.
     #[error("unsupported: {reason}")]
     Unsupported { reason: String },

@@ -3,6 +3,7 @@
 //! broadband alternatives (held by the DAC for one sample period, i.e. zero-order hold).
 use crate::circuit::C64;
 use crate::error::{finite, positive, Result, TactileError};
+use crate::limits;
 use crate::rng::Rng;
 use std::f64::consts::PI;
 
@@ -94,6 +95,13 @@ impl Multisine {
         let mut bins = Vec::with_capacity(resonances.len());
         for (i, &f) in resonances.iter().enumerate() {
             positive(&format!("resonance of element {i}"), f)?;
+            limits::frequency(&format!("resonance of element {i}"), f)?;
+            limits::at_most(
+                "cycles of a tone per window",
+                f * window,
+                limits::MAX_SAMPLES as f64,
+                &format!("the {window} s window is too long for tones near {f} Hz; shorten it"),
+            )?;
             bins.push(((f * window).round() as usize).max(1));
         }
         Self::from_bins(bins, window, peak, rule).map_err(|e| match e {
@@ -125,25 +133,37 @@ impl Multisine {
                 what: "tone list".into(),
             });
         }
-        for i in 0..bins.len() {
-            if bins[i] == 0 {
+        limits::element_count("number of tones", bins.len())?;
+        let top = bins.iter().copied().max().unwrap_or(1) as f64;
+        limits::frequency("highest tone (Hz)", top / window)?;
+        limits::at_most(
+            "cycles of the highest tone per window",
+            top,
+            (limits::MAX_DRIVE_WORK / 64 / bins.len()) as f64,
+            &format!(
+                "the {window} s window holds {top} cycles of the highest tone and the drive's peak is searched at 64 points per cycle for each of the {} tones; shorten the window",
+                bins.len()
+            ),
+        )?;
+        let mut seen = std::collections::HashMap::with_capacity(bins.len());
+        for (i, &bin) in bins.iter().enumerate() {
+            if bin == 0 {
                 return Err(TactileError::NotPositive {
                     name: format!("bin of tone {i}"),
                     value: 0.0,
                 });
             }
-            for j in 0..i {
-                if bins[i] == bins[j] {
-                    return Err(TactileError::OverlappingTones {
-                        first: j,
-                        second: i,
-                        bin: bins[i],
-                        frequency: bins[i] as f64 / window,
-                        window,
-                        needed_window: 2.0 * window,
-                    });
-                }
+            if let Some(&j) = seen.get(&bin) {
+                return Err(TactileError::OverlappingTones {
+                    first: j,
+                    second: i,
+                    bin,
+                    frequency: bin as f64 / window,
+                    window,
+                    needed_window: 2.0 * window,
+                });
             }
+            seen.insert(bin, i);
         }
         let phases = rule.phases(bins.len());
         let mut m = Multisine {

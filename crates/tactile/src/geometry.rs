@@ -89,6 +89,7 @@ impl JointCover {
                 value: 0.0,
             });
         }
+        crate::limits::element_count("rings x sectors", rings.saturating_mul(sectors))?;
         in_range("gap", gap, 0.0, 0.499)?;
         Ok(JointCover {
             shape,

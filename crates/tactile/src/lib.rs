@@ -29,13 +29,16 @@
 pub mod array;
 pub mod calibration;
 pub mod circuit;
+pub mod crb;
 pub mod decoding;
 pub mod error;
 pub mod excitation;
 pub mod geometry;
+pub mod limits;
 pub mod montecarlo;
 pub mod nodal;
 pub mod plan;
+pub mod refinement;
 pub mod rng;
 pub mod simulation;
 pub mod topology;

@@ -11,8 +11,10 @@
 use crate::array::{ArraySpec, ReadOptions, SensorArray};
 use crate::calibration::Calibration;
 use crate::circuit::{strip_resistance, Touch};
-use crate::decoding::Decoder;
+use crate::crb::cramer_rao;
+use crate::decoding::{Decoder, DecoderOptions};
 use crate::error::{positive, Result, TactileError};
+use crate::limits;
 use crate::plan::FrequencyPlan;
 use crate::rng::{derive_seed, Rng};
 use rayon::prelude::*;
@@ -55,6 +57,18 @@ impl ScenarioSpec {
                 value: 0.0,
             });
         }
+        limits::at_most(
+            "scenarios",
+            self.scenarios as f64,
+            limits::MAX_SCENARIOS as f64,
+            "split the run into several runs with different seeds",
+        )?;
+        limits::at_most(
+            "max_contacts",
+            self.max_contacts as f64,
+            limits::MAX_ELEMENTS as f64,
+            "draw fewer simultaneous contacts",
+        )?;
         if self.min_contacts == 0 || self.min_contacts > self.max_contacts {
             return Err(TactileError::OutOfRange {
                 name: "min_contacts".into(),
@@ -100,9 +114,21 @@ pub struct Stats {
     pub decode_s: f64,
     /// Scenarios decoded perfectly (all labels right, no extra).
     pub exact_scenarios: usize,
+    /// RMS over the true positives of each contact's Cramér–Rao position bound
+    /// ([`crate::crb`]), when the run computed it ([`run_with_bound`]).
+    pub bound_rms: Option<f64>,
+}
+
+impl Stats {
+    /// Efficiency of the decoder: position RMS error / RMS of the Cramér–Rao bound (1 = efficient),
+    /// when the bound was computed.
+    pub fn efficiency(&self) -> Option<f64> {
+        self.bound_rms.map(|b| self.rmse / b)
+    }
 }
 
 struct One {
+    bound_sq: f64,
     touched: usize,
     decoded: usize,
     tp: usize,
@@ -138,9 +164,42 @@ pub fn run(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
+    run_scenarios(array, cal, read, spec, false, DecoderOptions::default())
+}
+
+/// As [`run`], also computing each scenario's Cramér–Rao bound ([`Stats::bound_rms`],
+/// [`Stats::efficiency`]); needs an ADC (the bound of an ideal acquisition is 0).
+pub fn run_with_bound(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+) -> Result<Stats> {
+    run_scenarios(array, cal, read, spec, true, DecoderOptions::default())
+}
+
+/// As [`run_with_bound`] with the decoder's options.
+pub fn run_with_bound_opts(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+    decoder: DecoderOptions,
+) -> Result<Stats> {
+    run_scenarios(array, cal, read, spec, true, decoder)
+}
+
+fn run_scenarios(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+    with_bound: bool,
+    options: DecoderOptions,
+) -> Result<Stats> {
     let n = array.len();
     spec.validate(n)?;
-    let decoder = Decoder::new(cal.clone());
+    let decoder = Decoder::with_options(cal.clone(), options);
     let contact = *array.contact();
     let rc_cal = contact.resistance(contact.force_ref).unwrap_or(0.0);
     let results: Vec<Result<One>> = (0..spec.scenarios as u64)
@@ -164,8 +223,14 @@ pub fn run(
                 })
                 .collect();
             let touched = truth.iter().filter(|t| t.is_some()).count();
+            let bound = if with_bound {
+                Some(cramer_rao(array, &touches, read)?)
+            } else {
+                None
+            };
             let mut tp = 0;
             let mut sq = 0.0;
+            let mut bound_sq = 0.0;
             let mut max_err: f64 = 0.0;
             for c in &decoded.contacts {
                 if let Some(x) = truth[c.label] {
@@ -173,9 +238,13 @@ pub fn run(
                     let e = c.position - x.clamp(0.0, 1.0);
                     sq += e * e;
                     max_err = max_err.max(e.abs());
+                    if let Some(sd) = bound.as_ref().and_then(|b| b.position_sd_of(c.label)) {
+                        bound_sq += sd * sd;
+                    }
                 }
             }
             Ok(One {
+                bound_sq,
                 touched,
                 decoded: decoded.contacts.len(),
                 tp,
@@ -197,7 +266,9 @@ pub fn run(
         max_error: 0.0,
         decode_s: 0.0,
         exact_scenarios: 0,
+        bound_rms: None,
     };
+    let mut bound_sq = 0.0;
     let mut sq = 0.0;
     let mut secs = 0.0;
     for r in results {
@@ -206,6 +277,7 @@ pub fn run(
         s.decoded += o.decoded;
         s.true_positives += o.tp;
         sq += o.sq;
+        bound_sq += o.bound_sq;
         secs += o.secs;
         s.max_error = s.max_error.max(o.max_err);
         s.exact_scenarios += o.exact as usize;
@@ -218,6 +290,9 @@ pub fn run(
     }
     if s.true_positives > 0 {
         s.rmse = (sq / s.true_positives as f64).sqrt();
+        if with_bound {
+            s.bound_rms = Some((bound_sq / s.true_positives as f64).sqrt());
+        }
     }
     s.decode_s = secs / spec.scenarios as f64;
     Ok(s)
@@ -345,6 +420,18 @@ pub fn sweep(setup: &Setup, axis: &SweepAxis) -> Result<Vec<(f64, Stats)>> {
 
 /// A local rayon pool of `threads` workers (run a harness in it with `pool.install(|| ...)`).
 pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    if threads == 0 {
+        return Err(TactileError::NotPositive {
+            name: "threads".into(),
+            value: 0.0,
+        });
+    }
+    limits::at_most(
+        "threads",
+        threads as f64,
+        limits::max_threads() as f64,
+        "more threads than 4 x the machine's cores only add overhead; pass fewer",
+    )?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -53,6 +53,79 @@ pub struct AcSolution {
 impl Netlist {
     /// Solves the network at angular frequency `omega` (rad/s) for a unit drive.
     pub fn solve(&self, omega: f64) -> Result<AcSolution> {
+        let (m, rhs, nl) = self.assemble(omega)?;
+        let x = m.lu().solve(&rhs).ok_or_else(|| self.singular(omega))?;
+        self.solution(&x, nl)
+    }
+
+    fn singular(&self, omega: f64) -> TactileError {
+        TactileError::Singular {
+            context: format!(
+                "nodal matrix at {} Hz",
+                omega / (2.0 * std::f64::consts::PI)
+            ),
+        }
+    }
+
+    fn solution(&self, x: &DVector<C64>, nl: usize) -> Result<AcSolution> {
+        let n = self.nodes;
+        if x.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+            return Err(TactileError::Singular {
+                context: "nodal solution is not finite".into(),
+            });
+        }
+        let mut voltages = vec![C64::new(0.0, 0.0)];
+        voltages.extend(x.iter().take(n).copied());
+        Ok(AcSolution {
+            voltages,
+            inductor_currents: x.iter().skip(n).take(nl).copied().collect(),
+            source_current: x[n + nl],
+        })
+    }
+
+    /// The sense transfer H(w) and its derivatives dH/dr with respect to the resistances of the
+    /// components `resistors` (indices into `components`, each a [`Component::Resistor`]), by the
+    /// analytic sensitivity of the MNA solution: with M x = b, a resistor r between a and b stamps
+    /// y = 1/r, so dM/dr = -(1/r^2) S_ab and dx/dr = -M^-1 (dM/dr) x (one more solve with the same
+    /// LU per resistor).
+    pub fn sense_sensitivities(&self, omega: f64, resistors: &[usize]) -> Result<(C64, Vec<C64>)> {
+        let (m, rhs, nl) = self.assemble(omega)?;
+        let lu = m.lu();
+        let x = lu.solve(&rhs).ok_or_else(|| self.singular(omega))?;
+        self.solution(&x, nl)?;
+        let (sa, sb, rs) = self.sense;
+        let node = |v: &DVector<C64>, k: usize| {
+            if k == 0 {
+                C64::new(0.0, 0.0)
+            } else {
+                v[k - 1]
+            }
+        };
+        let h = (node(&x, sa) - node(&x, sb)) / rs;
+        let mut out = Vec::with_capacity(resistors.len());
+        for &ci in resistors {
+            let Some(Component::Resistor { a, b, r }) = self.components.get(ci).copied() else {
+                return Err(TactileError::Unsupported {
+                    reason: format!("component {ci} is not a resistor of the netlist"),
+                });
+            };
+            let dy = -1.0 / (r * r);
+            let dv = (node(&x, a) - node(&x, b)) * dy;
+            let mut g = DVector::<C64>::zeros(rhs.len());
+            if a > 0 {
+                g[a - 1] += dv;
+            }
+            if b > 0 {
+                g[b - 1] -= dv;
+            }
+            let z = lu.solve(&g).ok_or_else(|| self.singular(omega))?;
+            out.push(-(node(&z, sa) - node(&z, sb)) / rs);
+        }
+        Ok((h, out))
+    }
+
+    /// The MNA matrix, right-hand side and number of inductors at `omega`.
+    fn assemble(&self, omega: f64) -> Result<(DMatrix<C64>, DVector<C64>, usize)> {
         let n = self.nodes;
         let inductors: Vec<(usize, usize, f64)> = self
             .components
@@ -121,24 +194,7 @@ impl Netlist {
             m[(row, b - 1)] -= C64::new(1.0, 0.0);
         }
         rhs[row] = C64::new(1.0, 0.0);
-        let x = m.lu().solve(&rhs).ok_or_else(|| TactileError::Singular {
-            context: format!(
-                "nodal matrix at {} Hz",
-                omega / (2.0 * std::f64::consts::PI)
-            ),
-        })?;
-        if x.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
-            return Err(TactileError::Singular {
-                context: "nodal solution is not finite".into(),
-            });
-        }
-        let mut voltages = vec![C64::new(0.0, 0.0)];
-        voltages.extend(x.iter().take(n).copied());
-        Ok(AcSolution {
-            voltages,
-            inductor_currents: x.iter().skip(n).take(nl).copied().collect(),
-            source_current: x[row],
-        })
+        Ok((m, rhs, nl))
     }
 
     /// Sense current per volt of drive at `omega`: H(w) = (V_a - V_b) / R_sense.
@@ -229,6 +285,44 @@ mod tests {
             sense: (1, 0, 1.0),
         };
         assert!(matches!(bad.solve(1.0), Err(TactileError::Singular { .. })));
+    }
+
+    /// The analytic sensitivity equals a central difference of the solution.
+    #[test]
+    fn resistor_sensitivities_match_finite_differences() {
+        let build = |r2: f64, r3: f64| Netlist {
+            nodes: 3,
+            components: vec![
+                Component::Resistor { a: 1, b: 2, r: 7.0 },
+                Component::Resistor { a: 2, b: 3, r: r2 },
+                Component::Inductor {
+                    a: 3,
+                    b: 0,
+                    l: 1e-3,
+                },
+                Component::Resistor { a: 2, b: 0, r: r3 },
+                Component::Capacitor {
+                    a: 2,
+                    b: 0,
+                    c: 1e-6,
+                },
+            ],
+            source: (1, 0),
+            sense: (1, 2, 7.0),
+        };
+        let w = 5e3;
+        let (h, d) = build(3.0, 40.0).sense_sensitivities(w, &[1, 3]).unwrap();
+        assert!((h - build(3.0, 40.0).sense_transfer(w).unwrap()).norm() < 1e-15);
+        let e = 1e-5;
+        let fd2 = (build(3.0 + e, 40.0).sense_transfer(w).unwrap()
+            - build(3.0 - e, 40.0).sense_transfer(w).unwrap())
+            / (2.0 * e);
+        let fd3 = (build(3.0, 40.0 + e).sense_transfer(w).unwrap()
+            - build(3.0, 40.0 - e).sense_transfer(w).unwrap())
+            / (2.0 * e);
+        assert!((d[0] - fd2).norm() < 1e-8 * fd2.norm(), "{} vs {fd2}", d[0]);
+        assert!((d[1] - fd3).norm() < 1e-8 * fd3.norm(), "{} vs {fd3}", d[1]);
+        assert!(build(3.0, 40.0).sense_sensitivities(w, &[2]).is_err());
     }
 
     #[test]

@@ -18,6 +18,7 @@
 //! The number that fit between f_min and f_max: N = 1 + floor(ln(f_max / f_min) / ln r).
 use crate::circuit::Element;
 use crate::error::{in_range, positive, Result, TactileError};
+use crate::limits;
 use std::f64::consts::PI;
 
 /// The nominal resonance and inductance of every element, in label order.
@@ -30,12 +31,7 @@ pub struct FrequencyPlan {
 impl FrequencyPlan {
     /// `n` elements at f_min r^k, k = 0..n, all with inductance `inductance`.
     pub fn geometric(n: usize, f_min: f64, ratio: f64, inductance: f64) -> Result<Self> {
-        if n == 0 {
-            return Err(TactileError::NotPositive {
-                name: "n (number of elements)".into(),
-                value: 0.0,
-            });
-        }
+        limits::element_count("n (number of elements)", n)?;
         positive("f_min", f_min)?;
         positive("ratio", ratio)?;
         if ratio <= 1.0 && n > 1 {
@@ -46,6 +42,11 @@ impl FrequencyPlan {
                 max: f64::INFINITY,
             });
         }
+        // The highest element, before anything is allocated.
+        limits::frequency(
+            &format!("f_min * ratio^(n - 1) (element {})", n - 1),
+            f_min * ratio.powf(n as f64 - 1.0),
+        )?;
         let f: Vec<f64> = (0..n).map(|k| f_min * ratio.powi(k as i32)).collect();
         Self::from_frequencies(&f, inductance)
     }
@@ -63,6 +64,7 @@ impl FrequencyPlan {
                 what: "frequency list".into(),
             });
         }
+        limits::element_count("number of elements", frequencies.len())?;
         if inductances.len() != frequencies.len() {
             return Err(TactileError::LengthMismatch {
                 what: "inductances".into(),
@@ -72,6 +74,7 @@ impl FrequencyPlan {
         }
         for (i, (&f, &l)) in frequencies.iter().zip(inductances).enumerate() {
             positive(&format!("frequency of element {i}"), f)?;
+            limits::frequency(&format!("frequency of element {i}"), f)?;
             positive(&format!("inductance of element {i}"), l)?;
             if i > 0 && f <= frequencies[i - 1] {
                 return Err(TactileError::NotIncreasing {
@@ -96,6 +99,7 @@ impl FrequencyPlan {
                 got: capacitances.len(),
             });
         }
+        limits::element_count("number of elements", inductances.len())?;
         let mut f = Vec::with_capacity(inductances.len());
         for (i, (&l, &c)) in inductances.iter().zip(capacitances).enumerate() {
             positive(&format!("inductance of element {i}"), l)?;
@@ -238,7 +242,13 @@ impl FrequencyPlan {
                 })
             }
             Some(n) => n,
-            None => fits,
+            None => fits.min(limits::MAX_ELEMENTS),
+        };
+        // As many as fit, but more than one line may carry: the element budget binds.
+        let binding_name = if spec.n.is_none() && fits > limits::MAX_ELEMENTS {
+            "element budget".to_string()
+        } else {
+            binding.name.clone()
         };
         let ratio = if n > 1 {
             span.powf(1.0 / (n as f64 - 1.0))
@@ -252,7 +262,7 @@ impl FrequencyPlan {
             inductance: l,
             max_elements: fits,
             checks,
-            binding: binding.name,
+            binding: binding_name,
             settle_needed,
             ring_up_tau: tau,
         })
@@ -328,6 +338,10 @@ impl DesignSpec {
                 min: self.f_min,
                 max: f64::INFINITY,
             });
+        }
+        limits::frequency("f_max", self.f_max)?;
+        if let Some(n) = self.n {
+            limits::element_count("n (number of elements)", n)?;
         }
         if let Some(l) = self.inductance {
             positive("inductance", l)?;

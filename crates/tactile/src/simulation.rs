@@ -16,6 +16,7 @@
 use crate::circuit::{BranchState, Network, C64};
 use crate::error::{non_negative, positive, Result, TactileError};
 use crate::excitation::{Excitation, Multisine};
+use crate::limits;
 use crate::rng::Rng;
 use crate::topology::{StateSpace, StateTag, Topology};
 use nalgebra::{DMatrix, DVector};
@@ -116,11 +117,51 @@ impl Acquisition {
         (self.window * self.sample_rate).round() as usize
     }
 
+    /// The ADC range (V): the given one, or the automatic bound
+    /// 1.05 R_m peak(u) / (R_s + R_m) + sum |EMI amplitudes|; `None` without an ADC.
+    pub fn full_scale(&self, network: &Network, excitation: &Excitation) -> Option<f64> {
+        let rm = network.line.sense_resistance;
+        let rt = network.line.series_resistance();
+        let emi_sum: f64 = self.emi.iter().map(|e| e.amplitude.abs()).sum();
+        self.adc.map(|adc| {
+            adc.full_scale
+                .unwrap_or(1.05 * rm * excitation.peak_bound() / rt + emi_sum)
+        })
+    }
+
+    /// Per-sample variance of the amplifier noise at the ADC input (V^2):
+    /// (e_n^2 + (i_n R_m)^2) f_s / 2 for the one-sided densities e_n, i_n and sense resistor R_m.
+    pub fn amplifier_variance(&self, sense_resistance: f64) -> f64 {
+        (self.noise.amp_voltage_density.powi(2)
+            + (self.noise.amp_current_density * sense_resistance).powi(2))
+            * self.sample_rate
+            / 2.0
+    }
+
+    /// Per-sample variance of the ADC's quantisation error, q^2 / 12 with q = 2 FS / 2^b
+    /// (0 without an ADC).
+    pub fn quantisation_variance(&self, network: &Network, excitation: &Excitation) -> f64 {
+        match (self.adc, self.full_scale(network, excitation)) {
+            (Some(adc), Some(fs)) => {
+                let q = 2.0 * fs / 2f64.powi(adc.bits as i32);
+                q * q / 12.0
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Checks the timing and the chain.
     pub fn validate(&self) -> Result<()> {
         non_negative("settle", self.settle)?;
+        limits::at_most(
+            "settle (s)",
+            self.settle,
+            limits::MAX_SETTLE,
+            "a sampling period settles in milliseconds; pass the settle in seconds",
+        )?;
         positive("window", self.window)?;
         positive("sample_rate", self.sample_rate)?;
+        limits::samples(self.window, self.sample_rate)?;
         let m = self.window * self.sample_rate;
         if (m - m.round()).abs() > 1e-6 * m.max(1.0) || m.round() < 4.0 {
             return Err(TactileError::WindowTooShort {
@@ -216,8 +257,32 @@ impl Schedule {
         rng: &mut Rng,
     ) -> Result<Self> {
         positive("bounce duration", bounce.duration)?;
+        limits::at_most(
+            "bounce toggles",
+            bounce.toggles as f64,
+            limits::MAX_BOUNCE_TOGGLES as f64,
+            "a contact chatters a few to a few hundred times; pass fewer toggles",
+        )?;
+        if before.len() != after.len() {
+            return Err(TactileError::LengthMismatch {
+                what: "switch states before t = 0".into(),
+                expected: after.len(),
+                got: before.len(),
+            });
+        }
         let mut s = Schedule::step(before.clone(), after);
         let toggles = bounce.toggles + bounce.toggles % 2;
+        let closing = after
+            .iter()
+            .zip(&before)
+            .filter(|(a, b)| a.is_closed() && !b.is_closed())
+            .count();
+        limits::at_most(
+            "switch events (bounce toggles x closing switches)",
+            (toggles * closing) as f64,
+            limits::MAX_SWITCH_EVENTS as f64,
+            "pass fewer bounce toggles",
+        )?;
         for (label, st) in after.iter().enumerate() {
             if st.is_closed() && !before[label].is_closed() {
                 let mut times: Vec<f64> = (0..toggles)
@@ -389,6 +454,21 @@ pub fn simulate(
             got: schedule.before.len(),
         });
     }
+    limits::at_most(
+        "switch events",
+        schedule.events.len() as f64,
+        limits::MAX_SWITCH_EVENTS as f64,
+        "simulate fewer switch changes in one period",
+    )?;
+    // Work: every sample multiplies the state by the step matrix (at most 1 + 3 states per
+    // element: coil current, capacitor and open-switch voltages, and the line voltage).
+    let states_bound = (1 + 3 * n_el) as f64;
+    limits::at_most(
+        "simulation work (states^2 x samples)",
+        states_bound * states_bound * acq.samples() as f64,
+        limits::MAX_SIMULATION_WORK as f64,
+        "shorten the window, lower the sample rate or use fewer elements",
+    )?;
     let mut events = schedule.events.clone();
     for e in &events {
         non_negative("switch event time", e.time)?;
@@ -425,18 +505,9 @@ pub fn simulate(
         }
     }
     let rm = network.line.sense_resistance;
-    let rt = network.line.series_resistance();
-    let emi_sum: f64 = acq.emi.iter().map(|e| e.amplitude.abs()).sum();
-    let full_scale = acq.adc.map(|adc| {
-        adc.full_scale
-            .unwrap_or(1.05 * rm * excitation.peak_bound() / rt + emi_sum)
-    });
+    let full_scale = acq.full_scale(network, excitation);
     let temp = acq.noise.temperature;
-    let amp_sigma = ((acq.noise.amp_voltage_density.powi(2)
-        + (acq.noise.amp_current_density * rm).powi(2))
-        * fs
-        / 2.0)
-        .sqrt();
+    let amp_sigma = acq.amplifier_variance(rm).sqrt();
     let t_sample = |m: usize| acq.settle + m as f64 * h;
 
     let mut ideal = vec![0.0; m_total];
