@@ -278,7 +278,7 @@ def test_reading_budgets_raise_fast_value_errors(arr, call, match):
 @pytest.mark.parametrize(
     "call, match",
     [
-        (lambda: tt.FrequencyPlan.geometric(n=10**9, f_min=10e3, ratio=1.3, inductance=1e-2), "n = 1000000000"),
+        (lambda: tt.FrequencyPlan.geometric(n=10**9, f_min=10e3, ratio=1.3, inductance=1e-2), r"n \(number of elements\) = 1000000000 exceeds the budget of 256"),
         (lambda: tt.FrequencyPlan.geometric(n=2.7, f_min=10e3, ratio=1.3, inductance=1e-2), "n = 2.7 must be an integer"),
         (lambda: tt.FrequencyPlan.geometric(n=-4, f_min=10e3, ratio=1.3, inductance=1e-2), "n = -4"),
         (lambda: tt.FrequencyPlan.geometric(n=2**64, f_min=10e3, ratio=1.3, inductance=1e-2), "n = "),
@@ -286,7 +286,7 @@ def test_reading_budgets_raise_fast_value_errors(arr, call, match):
         (lambda: tt.FrequencyPlan.geometric(n=8, f_min=10**400, ratio=1.3, inductance=1e-2), "f_min"),
         (lambda: tt.FrequencyPlan.from_frequencies([2e8], 1e-2), "lumped"),
         (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=1e12, inductance=1e-2), "f_max"),
-        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=1e-2, n=10**9), "n = 1000000000"),
+        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=1e-2, n=10**9), r"n \(number of elements\) = 1000000000 exceeds the budget of 256"),
         (lambda: tt.JointCover(rings=10**6, sectors=10**6), "rings x sectors"),
         (lambda: tt.JointCover(rings=-1), "rings"),
         (lambda: tt.JointCover(sectors=2**64), "sectors"),
@@ -306,3 +306,36 @@ def test_budgets_are_published_and_the_largest_allowed_reading_runs(arr):
     assert r.samples.size == lim["max_samples"]
     with pytest.raises(ValueError, match="samples per window"):
         arr.simulate([(2, 0.3)], sample_rate=fs * 1.01)
+
+
+# --- the Cramér–Rao bound and the efficient decoder (docs/tactile-crb.md)
+
+
+def test_position_crb_per_contact_and_details(arr):
+    sd = tt.position_crb(arr, [(5, 0.8), (2, 0.3), (6, 0.5, 0.01)], settle=2e-3, window=5e-3, adc_bits=12)
+    assert sd.shape == (3,) and math.isnan(sd[2])  # 0.01 N does not close the switch
+    assert 1e-5 < sd[1] < sd[0] < 5e-3
+    b = tt.cramer_rao(arr, [(2, 0.3), (5, 0.8)], adc_bits=12)
+    assert b["labels"] == [2, 5] and np.allclose(b["position_sd"], [sd[1], sd[0]])
+    assert len(b["detection"]) == 8 and all(d["error_bound"] < 1e-9 for d in b["detection"])
+    assert np.asarray(b["fisher"]).shape == (2, 2)
+    # More bits, longer window: a tighter bound.
+    assert tt.position_crb(arr, [(2, 0.3)], adc_bits=14)[0] < 0.5 * sd[1]
+    assert tt.position_crb(arr, [(2, 0.3)], window=10e-3)[0] < sd[1]
+    with pytest.raises(ValueError, match="noiseless"):
+        tt.position_crb(arr, [(2, 0.3)], adc_bits=None)
+    with pytest.raises(ValueError, match="unknown keyword"):
+        tt.position_crb(arr, [(2, 0.3)], bits=3)
+
+
+def test_decoder_reaches_the_bound_and_the_plain_fit_does_not(arr):
+    eff = tt.monte_carlo(arr, scenarios=200, max_contacts=4, seed=5, bound=True)
+    assert eff["recall"] == 1.0 and eff["efficiency"] <= 1.25, eff
+    plain = tt.monte_carlo(arr, scenarios=50, max_contacts=4, seed=5, bound=True)
+    assert abs(plain["bound_rms"] - eff["bound_rms"]) < 0.5 * eff["bound_rms"]
+    r = arr.simulate([(2, 0.3), (5, 0.8)], seed=7)
+    fine = tt.Decoder(arr.calibrate()).decode(r)
+    rough = tt.Decoder(arr.calibrate(), refine=False).decode(r)
+    assert [c.label for c in fine] == [c.label for c in rough] == [2, 5]
+    err = lambda cs: max(abs(cs[0].position - 0.3), abs(cs[1].position - 0.8))  # noqa: E731
+    assert err(fine) < err(rough)

@@ -25,6 +25,7 @@ __all__ = [
     "TactileSensorArray",
     "tactile_monte_carlo",
     "tactile_limits",
+    "tactile_cramer_rao",
     "SphericalProduct",
     "Superquadric",
     "find_grasps_3d",
@@ -262,7 +263,7 @@ class TactileContact:
 
 @final
 class TactileDecoder:
-    def __new__(cls, calibration: TactileCalibration) -> TactileDecoder: ...
+    def __new__(cls, calibration: TactileCalibration, *, refine: bool = True, ring_up: bool = True) -> TactileDecoder: ...
     def decode(self, reading: TactileReading) -> List[TactileContact]: ...
     def decode_details(self, reading: TactileReading) -> Dict[str, Any]: ...
 
@@ -335,8 +336,23 @@ def tactile_monte_carlo(
     shared_strips: bool = False,
     threads: Optional[int] = None,
     amp_noise: float = 3e-9,
+    bound: bool = False,
 ) -> Dict[str, Any]: ...
 def tactile_limits() -> Dict[str, Any]: ...
+def tactile_cramer_rao(
+    array: TactileSensorArray,
+    contacts: Sequence[_ContactT],
+    *,
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = ...,
+    sample_rate: Optional[float] = None,
+    drive: str = "schroeder",
+    amp_noise: float = 3e-9,
+    temperature: float = 300.0,
+    full_scale: Optional[float] = None,
+    min_settle_taus: float = 2.0,
+) -> Dict[str, Any]: ...
 
 # --- 3-D objects (crates/antipodal-py/src/surface.rs) ---
 

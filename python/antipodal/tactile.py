@@ -37,9 +37,11 @@ __all__ = [
     "JointCover",
     "Reading",
     "SensorArray",
+    "cramer_rao",
     "limits",
     "monte_carlo",
     "plot",
+    "position_crb",
     "sweep",
 ]
 
@@ -59,30 +61,30 @@ def _integer(name: str, value: Any, lo: int = 0, hi: int = _U64) -> int:
     accepted; 2.7, bools, strings and out-of-range values (2**64 for a seed, -1 for a count) are
     not."""
     if isinstance(value, bool) or value is None:
-        raise ValueError(f"{name} = {value!r} must be an integer")
+        raise _native.AntipodalError(f"{name} = {value!r} must be an integer")
     if isinstance(value, (int, np.integer)):
         v = int(value)
     else:
         try:
             f = float(value)
         except (TypeError, ValueError, OverflowError):
-            raise ValueError(f"{name} = {value!r} must be an integer") from None
+            raise _native.AntipodalError(f"{name} = {value!r} must be an integer") from None
         if not (math.isfinite(f) and f.is_integer()):
-            raise ValueError(f"{name} = {value!r} must be an integer")
+            raise _native.AntipodalError(f"{name} = {value!r} must be an integer")
         v = int(f)
     if not lo <= v <= hi:
-        raise ValueError(f"{name} = {v} is outside [{lo}, {hi}]; pass a value in that range")
+        raise _native.AntipodalError(f"{name} = {v} is outside [{lo}, {hi}]; pass a value in that range")
     return v
 
 
 def _real(name: str, value: Any) -> float:
     """``value`` as a float, or a ValueError naming ``name`` (also for ints too large for a float)."""
     if isinstance(value, bool) or value is None:
-        raise ValueError(f"{name} = {value!r} must be a number")
+        raise _native.AntipodalError(f"{name} = {value!r} must be a number")
     try:
         return float(value)
     except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} = {_short(value)} must be a number representable as a float") from None
+        raise _native.AntipodalError(f"{name} = {_short(value)} must be a number representable as a float") from None
 
 
 def _optional_real(name: str, value: Any) -> Optional[float]:
@@ -121,6 +123,7 @@ _MONTE_CARLO_KW: Dict[str, Any] = {
     "shared_strips": bool,
     "threads": lambda v: None if v is None else _integer("threads", v, 1),
     "amp_noise": lambda v: _real("amp_noise", v),
+    "bound": bool,
 }
 
 # Keyword arguments of SensorArray.simulate beyond its explicit ones, with their converters.
@@ -144,14 +147,14 @@ def _checked_kwargs(where: str, kwargs: Dict[str, Any], allowed: Dict[str, Any])
     out: Dict[str, Any] = {}
     for k, v in kwargs.items():
         if k not in allowed:
-            raise ValueError(f"{where} got an unknown keyword argument '{k}'; known: {', '.join(sorted(allowed))}")
+            raise _native.AntipodalError(f"{where} got an unknown keyword argument '{k}'; known: {', '.join(sorted(allowed))}")
         out[k] = allowed[k](v)
     return out
 
 
 def _calibration(value: Any) -> Any:
     if value is not None and not isinstance(value, _native.TactileCalibration):
-        raise ValueError("calibration must be the calibration returned by SensorArray.calibrate()")
+        raise _native.AntipodalError("calibration must be the calibration returned by SensorArray.calibrate()")
     return value
 
 
@@ -167,12 +170,12 @@ def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]
             raise ValueError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
         label, position = items[0], items[1]
         if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0 or label > _U64:
-            raise ValueError(f"contact {i}: label {_short(label)} must be a non-negative integer")
+            raise _native.AntipodalError(f"contact {i}: label {_short(label)} must be a non-negative integer")
         try:
             pos = float(position)
             force = float(items[2]) if len(items) == 3 and items[2] is not None else None
         except (TypeError, ValueError, OverflowError):
-            raise ValueError(f"contact {i} ({_short(c)}): position and force must be numbers") from None
+            raise _native.AntipodalError(f"contact {i} ({_short(c)}): position and force must be numbers") from None
         out.append((int(label), pos, force))
     return out
 
@@ -424,11 +427,15 @@ class Decoder:
     """Decodes readings with a calibration: lock-in per tone, line-admittance inversion, detection
     by in-phase conductance, joint Levenberg-Marquardt positions."""
 
-    def __init__(self, calibration: "Calibration"):
+    def __init__(self, calibration: "Calibration", *, refine: bool = True, ring_up: bool = True):
+        """``refine``: finish with the maximum-likelihood refinement on the tone phasors, which
+        reaches the Cramér–Rao bound (docs/tactile-crb.md); ``ring_up``: in it, model the ring-up
+        of contacts that closed at the start of the period (the simulator's convention; turn it
+        off for captures whose contacts were closed long before the window)."""
         if not isinstance(calibration, _native.TactileCalibration):
             raise ValueError("Decoder needs the calibration returned by SensorArray.calibrate()")
         self.calibration = calibration
-        self._native = _native.TactileDecoder(calibration)
+        self._native = _native.TactileDecoder(calibration, refine=bool(refine), ring_up=bool(ring_up))
 
     def decode(self, reading: "Reading") -> List["Contact"]:
         """Contacts with .label .position .point (arm frame) .confidence .ambiguous .hidden_from."""
@@ -441,6 +448,66 @@ class Decoder:
         if not isinstance(reading, _native.TactileReading):
             raise ValueError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
+
+
+_CRB_KW: Dict[str, Any] = {
+    "sample_rate": lambda v: _optional_real("sample_rate", v),
+    "drive": str,
+    "amp_noise": lambda v: _real("amp_noise", v),
+    "temperature": lambda v: _real("temperature", v),
+    "full_scale": lambda v: _optional_real("full_scale", v),
+    "min_settle_taus": lambda v: _real("min_settle_taus", v),
+}
+
+
+def cramer_rao(
+    array: SensorArray,
+    contacts: Iterable[ContactSpec],
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    **kwargs: Any,
+) -> Dict[str, Any]:
+    """The Cramér–Rao lower bound of one sampling period with ``contacts`` for the simulator's
+    noise model (amplifier, quantisation of the ``adc_bits`` ADC, Johnson noise; the window and
+    sample rate of ``SensorArray.simulate``), from the Fisher information of the tone phasors
+    (docs/tactile-crb.md). Returns a dict: labels (the closed strips), resistance_sd (ohm),
+    position_sd (fraction of the strip), ring_up_bias (the design-rule size of the residual
+    ring-up after ``settle``, a bias the bound does not cover), fisher, tone_noise, samples, and
+    detection (per element: separation in noise standard deviations between touched at its
+    weakest and untouched, error_bound = Q(separation/2), threshold_margin and threshold_error
+    of the in-phase threshold detector given the crosstalk the tone spacing leaves).
+    Keywords: sample_rate, drive, amp_noise, temperature, full_scale, min_settle_taus."""
+    if not isinstance(array, SensorArray):
+        raise _native.AntipodalError("cramer_rao needs a tactile.SensorArray")
+    extra = _checked_kwargs("cramer_rao", kwargs, _CRB_KW)
+    return dict(
+        _native.tactile_cramer_rao(
+            array._native,
+            _contacts(contacts),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            **extra,
+        )
+    )
+
+
+def position_crb(
+    array: SensorArray,
+    contacts: Iterable[ContactSpec],
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    **kwargs: Any,
+) -> np.ndarray:
+    """The per-contact standard-deviation bound of the position (fraction of the strip) that any
+    unbiased decoder can reach from one sampling period, in the order of ``contacts`` (NaN for a
+    contact too light to close its switch); see ``cramer_rao`` for the keywords and details."""
+    cs = _contacts(contacts)
+    b = cramer_rao(array, cs, settle=settle, window=window, adc_bits=adc_bits, **kwargs)
+    sd = dict(zip(b["labels"], b["position_sd"]))
+    return np.array([sd.get(label, math.nan) for label, _, _ in cs], dtype=float)
 
 
 def limits() -> Dict[str, Any]:
@@ -464,7 +531,9 @@ def monte_carlo(
     """Random scenarios of 1..max_contacts contacts, simulated and decoded in parallel (seeded,
     deterministic for any thread count). Returns a dict with precision, recall, rmse, decode_s
     (mean compute time per decode), max_error, touched, decoded, true_positives, ...
-    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise."""
+    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise, and
+    bound=True to also compute each scenario's Cramér–Rao bound (adds bound_rms and
+    efficiency = rmse / bound_rms)."""
     if not isinstance(array, SensorArray):
         raise ValueError("monte_carlo needs a tactile.SensorArray")
     extra = _checked_kwargs("monte_carlo", kwargs, _MONTE_CARLO_KW)

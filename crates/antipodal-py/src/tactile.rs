@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
 use tactile::circuit::{branch_states, ContactModel, Line, Touch};
-use tactile::decoding::{Ambiguity, Contact, Decoder, Measurement, Reading};
+use tactile::decoding::{Ambiguity, Contact, Decoder, DecoderOptions, Measurement, Reading};
 use tactile::excitation::PhaseRule;
 use tactile::geometry::{Carrier, CoverShape, JointAngles, JointCover};
 use tactile::montecarlo::{self, ScenarioSpec};
@@ -465,10 +465,18 @@ pub struct PyDecoder {
 
 #[pymethods]
 impl PyDecoder {
+    /// `refine`: finish with the maximum-likelihood refinement on the tone phasors;
+    /// `ring_up`: model the ring-up of contacts that closed at the start of the period.
     #[new]
-    fn new(calibration: &PyCalibration) -> Self {
+    #[pyo3(signature = (calibration, *, refine=true, ring_up=true))]
+    fn new(calibration: &PyCalibration, refine: bool, ring_up: bool) -> Self {
+        let opts = DecoderOptions {
+            refine,
+            ring_up,
+            ..DecoderOptions::default()
+        };
         PyDecoder {
-            dec: Decoder::new(calibration.cal.clone()),
+            dec: Decoder::with_options(calibration.cal.clone(), opts),
         }
     }
 
@@ -748,7 +756,7 @@ impl PyArray {
 #[pyfunction]
 #[pyo3(name = "tactile_monte_carlo", signature = (array, *, calibration=None, scenarios=1000,
     max_contacts=4, min_contacts=1, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
-    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9))]
+    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9, bound=false))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -765,6 +773,7 @@ fn monte_carlo<'py>(
     shared_strips: bool,
     threads: Option<usize>,
     amp_noise: f64,
+    bound: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cal = match calibration {
         Some(c) => c.cal.clone(),
@@ -778,9 +787,18 @@ fn monte_carlo<'py>(
     spec.shared_strips = shared_strips;
     let arr = &array.arr;
     let s = py
-        .detach(|| match threads {
-            Some(t) => montecarlo::run_with_threads(arr, &cal, &read, &spec, t),
-            None => montecarlo::run(arr, &cal, &read, &spec),
+        .detach(|| {
+            let go = || {
+                if bound {
+                    montecarlo::run_with_bound(arr, &cal, &read, &spec)
+                } else {
+                    montecarlo::run(arr, &cal, &read, &spec)
+                }
+            };
+            match threads {
+                Some(t) => montecarlo::thread_pool(t)?.install(go),
+                None => go(),
+            }
         })
         .map_err(to_py_err)?;
     let d = PyDict::new(py);
@@ -794,6 +812,68 @@ fn monte_carlo<'py>(
     d.set_item("max_error", s.max_error)?;
     d.set_item("decode_s", s.decode_s)?;
     d.set_item("exact_scenarios", s.exact_scenarios)?;
+    if bound {
+        d.set_item("bound_rms", s.bound_rms)?;
+        d.set_item("efficiency", s.efficiency())?;
+    }
+    Ok(d)
+}
+
+/// The Cramér–Rao bound of one sampling period for `contacts` (GIL released); a dict with
+/// labels, resistance_sd, position_sd, ring_up_bias, fisher, tone_noise, samples, detection.
+#[pyfunction]
+#[pyo3(name = "tactile_cramer_rao", signature = (array, contacts, *, settle=2e-3, window=5e-3,
+    adc_bits=Some(12), sample_rate=None, drive="schroeder", amp_noise=3e-9, temperature=300.0,
+    full_scale=None, min_settle_taus=2.0))]
+#[allow(clippy::too_many_arguments)]
+fn cramer_rao<'py>(
+    py: Python<'py>,
+    array: &PyArray,
+    contacts: Vec<(usize, f64, Option<f64>)>,
+    settle: f64,
+    window: f64,
+    adc_bits: Option<u32>,
+    sample_rate: Option<f64>,
+    drive: &str,
+    amp_noise: f64,
+    temperature: f64,
+    full_scale: Option<f64>,
+    min_settle_taus: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut opts = ReadOptions::new(settle, window).with_adc(adc_bits);
+    opts.sample_rate = sample_rate;
+    opts.drive = phase_rule(drive)?;
+    opts.noise.amp_voltage_density = amp_noise;
+    opts.noise.temperature = temperature;
+    opts.full_scale = full_scale;
+    opts.min_settle_taus = min_settle_taus;
+    let touches = touches_from(contacts);
+    let arr = &array.arr;
+    let b = py
+        .detach(|| tactile::crb::cramer_rao(arr, &touches, &opts))
+        .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("labels", b.labels.clone())?;
+    d.set_item("resistance_sd", PyArray1::from_slice(py, &b.resistance_sd))?;
+    d.set_item("position_sd", PyArray1::from_slice(py, &b.position_sd))?;
+    d.set_item("ring_up_bias", PyArray1::from_slice(py, &b.ring_up_bias))?;
+    let rows: Vec<Vec<f64>> = (0..b.fisher.nrows())
+        .map(|i| b.fisher.row(i).iter().copied().collect())
+        .collect();
+    d.set_item("fisher", rows)?;
+    d.set_item("tone_noise", PyArray1::from_slice(py, &b.tone_noise))?;
+    d.set_item("samples", b.samples)?;
+    let det = pyo3::types::PyList::empty(py);
+    for x in &b.detection {
+        let e = PyDict::new(py);
+        e.set_item("label", x.label)?;
+        e.set_item("separation", x.separation)?;
+        e.set_item("error_bound", x.error_bound)?;
+        e.set_item("threshold_margin", x.threshold_margin)?;
+        e.set_item("threshold_error", x.threshold_error)?;
+        det.append(e)?;
+    }
+    d.set_item("detection", det)?;
     Ok(d)
 }
 
@@ -826,5 +906,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDecoder>()?;
     m.add_class::<PyArray>()?;
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(cramer_rao, m)?)?;
     Ok(())
 }
