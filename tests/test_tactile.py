@@ -339,3 +339,28 @@ def test_decoder_reaches_the_bound_and_the_plain_fit_does_not(arr):
     assert [c.label for c in fine] == [c.label for c in rough] == [2, 5]
     err = lambda cs: max(abs(cs[0].position - 0.3), abs(cs[1].position - 0.8))  # noqa: E731
     assert err(fine) < err(rough)
+
+
+# --- the capacity of a line (docs/tactile-capacity.md)
+
+
+def test_best_design_beats_the_closed_form_and_names_binding_constraints():
+    arr = tt.best_design(
+        7e-3, 0.01, 0.99, adc_bits=12, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=100, verify_scenarios=300
+    )
+    d = arr.design
+    assert isinstance(arr, tt.SensorArray) and len(arr) == d["n"] > d["closed_form_n"] == 8
+    v = d["verified"]
+    assert v["scenarios"] == 300 and v["rmse"] <= 0.01 and v["recall"] >= 0.99
+    assert any(not c["passes"] and c["n"] > d["n"] for c in d["tried"])
+    # The returned array reads and decodes.
+    r = arr.simulate([(3, 0.4)], settle=d["settle"], window=d["window"])
+    assert [c.label for c in tt.Decoder(arr.calibrate()).decode(r)] == [3]
+    with pytest.raises(ValueError, match="position RMS"):
+        tt.best_design(7e-3, 1e-7, 0.99, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=50)
+    with pytest.raises(ValueError, match="settling"):
+        tt.best_design(1e-3, 0.01, 0.99, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=50)
+    with pytest.raises(ValueError, match="f_max"):
+        tt.best_design(7e-3, 0.01, 0.99, f_max=1e12)
+    with pytest.raises(ValueError, match="scenarios"):
+        tt.best_design(7e-3, 0.01, 0.99, scenarios=-1)

@@ -26,6 +26,7 @@ __all__ = [
     "tactile_monte_carlo",
     "tactile_limits",
     "tactile_cramer_rao",
+    "tactile_best_design",
     "SphericalProduct",
     "Superquadric",
     "find_grasps_3d",
@@ -339,6 +340,28 @@ def tactile_monte_carlo(
     bound: bool = False,
 ) -> Dict[str, Any]: ...
 def tactile_limits() -> Dict[str, Any]: ...
+def tactile_best_design(
+    sampling_period: float,
+    rmse: float,
+    recall: float,
+    *,
+    adc_bits: int = 12,
+    f_min: float = 10e3,
+    f_max: float = 63e3,
+    inductances: Sequence[float] = ...,
+    settle_fractions: Sequence[float] = ...,
+    phase_rules: Sequence[str] = ...,
+    r0: float = 5.0,
+    rho: float = 50.0,
+    source_resistance: float = 10.0,
+    sense_resistance: float = 10.0,
+    tolerance: float = 0.02,
+    array_seed: int = 1,
+    max_contacts: int = 4,
+    scenarios: int = 300,
+    verify_scenarios: int = 2000,
+    seed: int = 0,
+) -> Tuple[TactileSensorArray, Dict[str, Any]]: ...
 def tactile_cramer_rao(
     array: TactileSensorArray,
     contacts: Sequence[_ContactT],

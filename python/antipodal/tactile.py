@@ -37,6 +37,7 @@ __all__ = [
     "JointCover",
     "Reading",
     "SensorArray",
+    "best_design",
     "cramer_rao",
     "limits",
     "monte_carlo",
@@ -368,6 +369,17 @@ class SensorArray:
             **extra,
         )
 
+    #: the capacity search's report, for an array returned by ``best_design``
+    design: Optional[Dict[str, Any]] = None
+
+    @classmethod
+    def _wrap(cls, native: "_native.TactileSensorArray") -> "SensorArray":
+        """A SensorArray around a native array (built by the crate, e.g. by ``best_design``)."""
+        arr = cls.__new__(cls)
+        arr.plan = FrequencyPlan(native.plan)
+        arr._native = native
+        return arr
+
     def __len__(self) -> int:
         return len(self._native)
 
@@ -448,6 +460,56 @@ class Decoder:
         if not isinstance(reading, _native.TactileReading):
             raise ValueError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
+
+
+def best_design(
+    sampling_period: float,
+    rmse: float,
+    recall: float,
+    adc_bits: int = 12,
+    *,
+    f_min: float = 10e3,
+    f_max: float = 63e3,
+    inductances: Sequence[float] = (5e-3, 10e-3, 20e-3),
+    settle_fractions: Sequence[float] = (0.2, 0.3, 0.4),
+    phase_rules: Sequence[str] = ("schroeder",),
+    tolerance: float = 0.02,
+    array_seed: int = 1,
+    max_contacts: int = 4,
+    scenarios: int = 300,
+    verify_scenarios: int = 2000,
+    seed: int = 0,
+) -> "SensorArray":
+    """The largest number of elements one line carries in ``sampling_period`` seconds with
+    position RMS <= ``rmse`` and recall (and precision) >= ``recall`` (docs/tactile-capacity.md):
+    searches the inductance, the settle/window split and the drive phases, spreads N elements
+    geometrically over [f_min, f_max], proves each candidate in a Monte Carlo of ``scenarios``
+    random 1..max_contacts-contact readings with an ``adc_bits`` ADC, and verifies the best one
+    with ``verify_scenarios`` more (another seed). Returns the best SensorArray; its ``design``
+    attribute is the report: n, closed_form_n (N = 1 + floor(ln(f_max/f_min)/ln r) of the design
+    rules for the same inductance and split), ratio, inductance, settle, window, phase_rule,
+    search and verified (Monte-Carlo figures), tried (every candidate). Raises ValueError naming
+    the binding constraint when no design meets the budget."""
+    native, report = _native.tactile_best_design(
+        _real("sampling_period", sampling_period),
+        _real("rmse", rmse),
+        _real("recall", recall),
+        adc_bits=_integer("adc_bits", adc_bits, 1, _U32),
+        f_min=_real("f_min", f_min),
+        f_max=_real("f_max", f_max),
+        inductances=[_real("inductances", v) for v in inductances],
+        settle_fractions=[_real("settle_fractions", v) for v in settle_fractions],
+        phase_rules=[str(r) for r in phase_rules],
+        tolerance=_real("tolerance", tolerance),
+        array_seed=_integer("array_seed", array_seed),
+        max_contacts=_integer("max_contacts", max_contacts, 1),
+        scenarios=_integer("scenarios", scenarios, 1),
+        verify_scenarios=_integer("verify_scenarios", verify_scenarios),
+        seed=_integer("seed", seed),
+    )
+    arr = SensorArray._wrap(native)
+    arr.design = dict(report)
+    return arr
 
 
 _CRB_KW: Dict[str, Any] = {

@@ -6,6 +6,7 @@ use pyo3::types::PyDict;
 use std::f64::consts::PI;
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
+use tactile::capacity::{best_design as best_capacity, CapacitySpec};
 use tactile::circuit::{branch_states, ContactModel, Line, Touch};
 use tactile::decoding::{Ambiguity, Contact, Decoder, DecoderOptions, Measurement, Reading};
 use tactile::excitation::PhaseRule;
@@ -819,6 +820,117 @@ fn monte_carlo<'py>(
     Ok(d)
 }
 
+fn stats_dict<'py>(py: Python<'py>, s: &montecarlo::Stats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("scenarios", s.scenarios)?;
+    d.set_item("touched", s.touched)?;
+    d.set_item("decoded", s.decoded)?;
+    d.set_item("true_positives", s.true_positives)?;
+    d.set_item("precision", s.precision)?;
+    d.set_item("recall", s.recall)?;
+    d.set_item("rmse", s.rmse)?;
+    d.set_item("max_error", s.max_error)?;
+    d.set_item("decode_s", s.decode_s)?;
+    d.set_item("exact_scenarios", s.exact_scenarios)?;
+    Ok(d)
+}
+
+fn rule_of(name: &str) -> PyResult<PhaseRule> {
+    match phase_rule(name)? {
+        Drive::Multisine(r) => Ok(r),
+        _ => Err(to_py_err(format!(
+            "phase rule '{name}' is not a multisine rule; use 'schroeder', 'newman' or 'zero'"
+        ))),
+    }
+}
+
+/// The capacity search (GIL released): the largest number of elements one line carries for the
+/// period and budget, proved in Monte Carlo; returns (array, report dict).
+#[pyfunction]
+#[pyo3(name = "tactile_best_design", signature = (sampling_period, rmse, recall, *, adc_bits=12,
+    f_min=10e3, f_max=63e3, inductances=vec![5e-3, 10e-3, 20e-3],
+    settle_fractions=vec![0.2, 0.3, 0.4], phase_rules=vec!["schroeder".to_string()], r0=5.0,
+    rho=50.0, source_resistance=10.0, sense_resistance=10.0, tolerance=0.02, array_seed=1,
+    max_contacts=4, scenarios=300, verify_scenarios=2000, seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn best_design<'py>(
+    py: Python<'py>,
+    sampling_period: f64,
+    rmse: f64,
+    recall: f64,
+    adc_bits: u32,
+    f_min: f64,
+    f_max: f64,
+    inductances: Vec<f64>,
+    settle_fractions: Vec<f64>,
+    phase_rules: Vec<String>,
+    r0: f64,
+    rho: f64,
+    source_resistance: f64,
+    sense_resistance: f64,
+    tolerance: f64,
+    array_seed: u64,
+    max_contacts: usize,
+    scenarios: usize,
+    verify_scenarios: usize,
+    seed: u64,
+) -> PyResult<(PyArray, Bound<'py, PyDict>)> {
+    let rules = phase_rules
+        .iter()
+        .map(|r| rule_of(r))
+        .collect::<PyResult<Vec<_>>>()?;
+    let mut spec = CapacitySpec::reference(sampling_period, rmse, recall, adc_bits);
+    spec.f_min = f_min;
+    spec.f_max = f_max;
+    spec.inductances = inductances;
+    spec.settle_fractions = settle_fractions;
+    spec.phase_rules = rules;
+    spec.array.r0 = r0;
+    spec.array.rho = rho;
+    spec.array.line.source_resistance = source_resistance;
+    spec.array.line.sense_resistance = sense_resistance;
+    spec.array.tolerance = tolerance;
+    spec.array.seed = array_seed;
+    spec.max_contacts = max_contacts;
+    spec.scenarios = scenarios;
+    spec.verify_scenarios = verify_scenarios;
+    spec.seed = seed;
+    let d = py.detach(|| best_capacity(&spec)).map_err(to_py_err)?;
+    let report = PyDict::new(py);
+    let b = &d.best;
+    report.set_item("n", b.n)?;
+    report.set_item("closed_form_n", b.closed_form)?;
+    report.set_item("ratio", b.ratio)?;
+    report.set_item("inductance", b.inductance)?;
+    report.set_item("settle", b.settle)?;
+    report.set_item("window", b.window)?;
+    report.set_item("phase_rule", format!("{:?}", b.phase_rule).to_lowercase())?;
+    if let Ok(s) = &b.outcome {
+        report.set_item("search", stats_dict(py, s)?)?;
+    }
+    if let Some(v) = &d.verified {
+        report.set_item("verified", stats_dict(py, v)?)?;
+    }
+    let tried = pyo3::types::PyList::empty(py);
+    for c in &d.tried {
+        let e = PyDict::new(py);
+        e.set_item("n", c.n)?;
+        e.set_item("ratio", c.ratio)?;
+        e.set_item("inductance", c.inductance)?;
+        e.set_item("settle", c.settle)?;
+        e.set_item("window", c.window)?;
+        e.set_item("closed_form_n", c.closed_form)?;
+        e.set_item("passes", c.passes)?;
+        match &c.outcome {
+            Ok(s) => e.set_item("stats", stats_dict(py, s)?)?,
+            Err(msg) => e.set_item("error", msg.clone())?,
+        }
+        tried.append(e)?;
+    }
+    report.set_item("tried", tried)?;
+    Ok((PyArray { arr: d.array }, report))
+}
+
 /// The Cramér–Rao bound of one sampling period for `contacts` (GIL released); a dict with
 /// labels, resistance_sd, position_sd, ring_up_bias, fisher, tone_noise, samples, detection.
 #[pyfunction]
@@ -907,5 +1019,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyArray>()?;
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(cramer_rao, m)?)?;
+    m.add_function(wrap_pyfunction!(best_design, m)?)?;
     Ok(())
 }

@@ -16,14 +16,17 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(400);
-    let refine = std::env::var("REFINE").map(|v| v != "0").unwrap_or(true);
     let mut csv = std::env::args().nth(1).map(|p| {
         let mut f = std::fs::File::create(p).expect("csv path");
-        writeln!(f, "elements,adc_bits,window_ms,scenarios,recall,precision,rmse,bound_rms,efficiency,decode_us").unwrap();
+        writeln!(
+            f,
+            "elements,adc_bits,window_ms,scenarios,recall,precision,rmse,bound_rms,efficiency,plain_rmse,plain_efficiency"
+        )
+        .unwrap();
         f
     });
-    println!("| elements | ADC bits | window (ms) | recall | position RMS | CRB (RMS) | RMS / CRB | decode (µs) |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| elements | ADC bits | window (ms) | recall | position RMS | CRB (RMS) | RMS / CRB | plain fit RMS | plain / CRB |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for n in [4usize, 8] {
         let plan = FrequencyPlan::geometric(n, 10e3, 1.3, 10e-3).unwrap();
         let arr = SensorArray::new(
@@ -40,31 +43,34 @@ fn main() {
             for window in [2.5e-3, 5e-3, 10e-3] {
                 let read = ReadOptions::new(2e-3, window).with_adc(Some(bits));
                 let spec = ScenarioSpec::new(scenarios, n.min(4), 7);
-                let opts = DecoderOptions {
-                    refine,
+                let s = run_with_bound_opts(&arr, &cal, &read, &spec, DecoderOptions::default())
+                    .unwrap();
+                let plain = DecoderOptions {
+                    refine: false,
                     ..DecoderOptions::default()
                 };
-                let s = run_with_bound_opts(&arr, &cal, &read, &spec, opts).unwrap();
+                let p = run_with_bound_opts(&arr, &cal, &read, &spec, plain).unwrap();
+                let (b, e, pe) = (
+                    s.bound_rms.unwrap(),
+                    s.efficiency().unwrap(),
+                    p.efficiency().unwrap(),
+                );
                 println!(
-                    "| {n} | {bits} | {:.1} | {:.4} | {:.3e} | {:.3e} | {:.3} | {:.1} |",
+                    "| {n} | {bits} | {:.1} | {:.4} | {:.3e} | {b:.3e} | {e:.3} | {:.3e} | {pe:.2} |",
                     window * 1e3,
                     s.recall,
                     s.rmse,
-                    s.bound_rms.unwrap(),
-                    s.efficiency().unwrap(),
-                    s.decode_s * 1e6
+                    p.rmse,
                 );
                 if let Some(f) = csv.as_mut() {
                     writeln!(
                         f,
-                        "{n},{bits},{},{scenarios},{},{},{},{},{},{}",
+                        "{n},{bits},{},{scenarios},{},{},{},{b},{e},{},{pe}",
                         window * 1e3,
                         s.recall,
                         s.precision,
                         s.rmse,
-                        s.bound_rms.unwrap(),
-                        s.efficiency().unwrap(),
-                        s.decode_s * 1e6
+                        p.rmse
                     )
                     .unwrap();
                 }

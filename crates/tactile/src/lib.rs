@@ -28,6 +28,7 @@
 //! ```
 pub mod array;
 pub mod calibration;
+pub mod capacity;
 pub mod circuit;
 pub mod crb;
 pub mod decoding;
