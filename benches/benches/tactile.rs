@@ -4,7 +4,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use tactile::array::{ArraySpec, ReadOptions, SensorArray};
 use tactile::circuit::Touch;
-use tactile::decoding::Decoder;
+use tactile::crb::cramer_rao;
+use tactile::decoding::{Decoder, DecoderOptions};
 use tactile::montecarlo::{self, ScenarioSpec};
 use tactile::plan::FrequencyPlan;
 
@@ -42,6 +43,23 @@ fn bench_decode(c: &mut Criterion) {
         .unwrap();
     c.bench_function("tactile/decode_8_elements_4_contacts_12bit", |b| {
         b.iter(|| black_box(dec.decode(black_box(&reading)).unwrap()))
+    });
+    // Same-run baseline: the admittance fit alone, without the maximum-likelihood refinement.
+    let plain = Decoder::with_options(
+        arr.calibrate(),
+        DecoderOptions {
+            refine: false,
+            ..DecoderOptions::default()
+        },
+    );
+    c.bench_function(
+        "tactile/decode_8_elements_4_contacts_12bit_plain_fit",
+        |b| b.iter(|| black_box(plain.decode(black_box(&reading)).unwrap())),
+    );
+    let touches = touches();
+    let opts = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
+    c.bench_function("tactile/cramer_rao_8_elements_4_contacts", |b| {
+        b.iter(|| black_box(cramer_rao(&arr, black_box(&touches), &opts).unwrap()))
     });
 }
 
