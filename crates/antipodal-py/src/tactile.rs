@@ -802,17 +802,7 @@ fn monte_carlo<'py>(
             }
         })
         .map_err(to_py_err)?;
-    let d = PyDict::new(py);
-    d.set_item("scenarios", s.scenarios)?;
-    d.set_item("touched", s.touched)?;
-    d.set_item("decoded", s.decoded)?;
-    d.set_item("true_positives", s.true_positives)?;
-    d.set_item("precision", s.precision)?;
-    d.set_item("recall", s.recall)?;
-    d.set_item("rmse", s.rmse)?;
-    d.set_item("max_error", s.max_error)?;
-    d.set_item("decode_s", s.decode_s)?;
-    d.set_item("exact_scenarios", s.exact_scenarios)?;
+    let d = stats_dict(py, &s)?;
     if bound {
         d.set_item("bound_rms", s.bound_rms)?;
         d.set_item("efficiency", s.efficiency())?;
