@@ -230,3 +230,137 @@ def test_cli_subprocess(tmp_path):
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
     r = _cli("tactile-demo", "--window", "1e-4", "--no-plot")
     assert r.returncode == 2 and "window" in r.stderr
+
+
+# --- budgets: every size and count is validated before anything is allocated (docs/tactile-limits.md)
+
+
+def _fast_value_error(call, match):
+    import time
+
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match=match):
+        call()
+    assert time.perf_counter() - t < 1.0
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda a: a.simulate([(0, 0.5)], sample_rate=1e12), "samples per window"),
+        (lambda a: a.simulate([(0, 0.5)], sample_rate=1e10), "samples per window"),
+        (lambda a: a.simulate([(0, 0.5)], window=1e3), "window"),
+        (lambda a: a.simulate([(0, 0.5)], window=1e3, steady_state=True), "window"),
+        (lambda a: a.simulate([(0, 0.5)], bounce_duration=1e-3, bounce_toggles=10**9), "bounce toggles"),
+        (lambda a: a.simulate([(0, 0.5)], bounce_toggles=-1, bounce_duration=1e-3), "bounce_toggles"),
+        (lambda a: a.simulate([(0, 0.5)], seed=2**64), "seed"),
+        (lambda a: a.simulate([(0, 0.5)], seed=-1), "seed"),
+        (lambda a: a.simulate([(0, 0.5)], adc_bits=2**64), "adc_bits"),
+        (lambda a: a.simulate([(0, 0.5)], settle=10**400), "settle"),
+        (lambda a: a.simulate([(2**64, 0.5)]), "label"),
+        (lambda a: a.simulate([(0, 0.5)], colour="red"), "unknown keyword argument 'colour'"),
+        (lambda a: tt.monte_carlo(a, scenarios=-5), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=2**64), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=10**12), "scenarios"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, threads=10_000), "threads"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, max_contacts=-1), "max_contacts"),
+        (lambda a: tt.monte_carlo(a, scenarios=10, seed=2**64), "seed"),
+        (lambda a: tt.SensorArray(a.plan, seed=2**64), "seed"),
+        (lambda a: tt.SensorArray(a.plan, seed=-3), "seed"),
+    ],
+)
+def test_reading_budgets_raise_fast_value_errors(arr, call, match):
+    _fast_value_error(lambda: call(arr), match)
+    # The process is alive and the array still reads.
+    assert tt.Decoder(arr.calibrate()).decode(arr.simulate([(1, 0.5)], steady_state=True))[0].label == 1
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: tt.FrequencyPlan.geometric(n=10**9, f_min=10e3, ratio=1.3, inductance=1e-2), r"n \(number of elements\) = 1000000000 exceeds the budget of 256"),
+        (lambda: tt.FrequencyPlan.geometric(n=2.7, f_min=10e3, ratio=1.3, inductance=1e-2), "n = 2.7 must be an integer"),
+        (lambda: tt.FrequencyPlan.geometric(n=-4, f_min=10e3, ratio=1.3, inductance=1e-2), "n = -4"),
+        (lambda: tt.FrequencyPlan.geometric(n=2**64, f_min=10e3, ratio=1.3, inductance=1e-2), "n = "),
+        (lambda: tt.FrequencyPlan.geometric(n=64, f_min=10e3, ratio=1.3, inductance=1e-2), "lumped"),
+        (lambda: tt.FrequencyPlan.geometric(n=8, f_min=10**400, ratio=1.3, inductance=1e-2), "f_min"),
+        (lambda: tt.FrequencyPlan.from_frequencies([2e8], 1e-2), "lumped"),
+        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=1e12, inductance=1e-2), "f_max"),
+        (lambda: tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=1e-2, n=10**9), r"n \(number of elements\) = 1000000000 exceeds the budget of 256"),
+        (lambda: tt.JointCover(rings=10**6, sectors=10**6), "rings x sectors"),
+        (lambda: tt.JointCover(rings=-1), "rings"),
+        (lambda: tt.JointCover(sectors=2**64), "sectors"),
+        (lambda: tt.sweep("n", [2.7], scenarios=1), "n = 2.7"),
+    ],
+)
+def test_plan_budgets_raise_fast_value_errors(call, match):
+    _fast_value_error(call, match)
+
+
+def test_budgets_are_published_and_the_largest_allowed_reading_runs(arr):
+    lim = tt.limits()
+    assert lim["max_elements"] == 256 and lim["max_samples"] == 2**20 and lim["max_frequency"] == 1e8
+    # Just inside the sample budget: 2**20 samples in a 5 ms window.
+    fs = lim["max_samples"] / 5e-3
+    r = arr.simulate([(2, 0.3)], sample_rate=fs, adc_bits=None)
+    assert r.samples.size == lim["max_samples"]
+    with pytest.raises(ValueError, match="samples per window"):
+        arr.simulate([(2, 0.3)], sample_rate=fs * 1.01)
+
+
+# --- the Cramér–Rao bound and the efficient decoder (docs/tactile-crb.md)
+
+
+def test_position_crb_per_contact_and_details(arr):
+    sd = tt.position_crb(arr, [(5, 0.8), (2, 0.3), (6, 0.5, 0.01)], settle=2e-3, window=5e-3, adc_bits=12)
+    assert sd.shape == (3,) and math.isnan(sd[2])  # 0.01 N does not close the switch
+    assert 1e-5 < sd[1] < sd[0] < 5e-3
+    b = tt.cramer_rao(arr, [(2, 0.3), (5, 0.8)], adc_bits=12)
+    assert b["labels"] == [2, 5] and np.allclose(b["position_sd"], [sd[1], sd[0]])
+    assert len(b["detection"]) == 8 and all(d["error_bound"] < 1e-9 for d in b["detection"])
+    assert np.asarray(b["fisher"]).shape == (2, 2)
+    # More bits, longer window: a tighter bound.
+    assert tt.position_crb(arr, [(2, 0.3)], adc_bits=14)[0] < 0.5 * sd[1]
+    assert tt.position_crb(arr, [(2, 0.3)], window=10e-3)[0] < sd[1]
+    with pytest.raises(ValueError, match="noiseless"):
+        tt.position_crb(arr, [(2, 0.3)], adc_bits=None)
+    with pytest.raises(ValueError, match="unknown keyword"):
+        tt.position_crb(arr, [(2, 0.3)], bits=3)
+
+
+def test_decoder_reaches_the_bound_and_the_plain_fit_does_not(arr):
+    eff = tt.monte_carlo(arr, scenarios=200, max_contacts=4, seed=5, bound=True)
+    assert eff["recall"] == 1.0 and eff["efficiency"] <= 1.25, eff
+    plain = tt.monte_carlo(arr, scenarios=50, max_contacts=4, seed=5, bound=True)
+    assert abs(plain["bound_rms"] - eff["bound_rms"]) < 0.5 * eff["bound_rms"]
+    r = arr.simulate([(2, 0.3), (5, 0.8)], seed=7)
+    fine = tt.Decoder(arr.calibrate()).decode(r)
+    rough = tt.Decoder(arr.calibrate(), refine=False).decode(r)
+    assert [c.label for c in fine] == [c.label for c in rough] == [2, 5]
+    err = lambda cs: max(abs(cs[0].position - 0.3), abs(cs[1].position - 0.8))  # noqa: E731
+    assert err(fine) < err(rough)
+
+
+# --- the capacity of a line (docs/tactile-capacity.md)
+
+
+def test_best_design_beats_the_closed_form_and_names_binding_constraints():
+    arr = tt.best_design(
+        7e-3, 0.01, 0.99, adc_bits=12, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=100, verify_scenarios=300
+    )
+    d = arr.design
+    assert isinstance(arr, tt.SensorArray) and len(arr) == d["n"] > d["closed_form_n"] == 8
+    v = d["verified"]
+    assert v["scenarios"] == 300 and v["rmse"] <= 0.01 and v["recall"] >= 0.99
+    assert any(not c["passes"] and c["n"] > d["n"] for c in d["tried"])
+    # The returned array reads and decodes.
+    r = arr.simulate([(3, 0.4)], settle=d["settle"], window=d["window"])
+    assert [c.label for c in tt.Decoder(arr.calibrate()).decode(r)] == [3]
+    with pytest.raises(ValueError, match="position RMS"):
+        tt.best_design(7e-3, 1e-7, 0.99, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=50)
+    with pytest.raises(ValueError, match="settling"):
+        tt.best_design(1e-3, 0.01, 0.99, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=50)
+    with pytest.raises(ValueError, match="f_max"):
+        tt.best_design(7e-3, 0.01, 0.99, f_max=1e12)
+    with pytest.raises(ValueError, match="scenarios"):
+        tt.best_design(7e-3, 0.01, 0.99, scenarios=-1)

@@ -24,6 +24,9 @@ __all__ = [
     "TactileDecoder",
     "TactileSensorArray",
     "tactile_monte_carlo",
+    "tactile_limits",
+    "tactile_cramer_rao",
+    "tactile_best_design",
     "SphericalProduct",
     "Superquadric",
     "find_grasps_3d",
@@ -264,7 +267,7 @@ class TactileContact:
 
 @final
 class TactileDecoder:
-    def __new__(cls, calibration: TactileCalibration) -> TactileDecoder: ...
+    def __new__(cls, calibration: TactileCalibration, *, refine: bool = True, ring_up: bool = True) -> TactileDecoder: ...
     def decode(self, reading: TactileReading) -> List[TactileContact]: ...
     def decode_details(self, reading: TactileReading) -> Dict[str, Any]: ...
 
@@ -337,6 +340,44 @@ def tactile_monte_carlo(
     shared_strips: bool = False,
     threads: Optional[int] = None,
     amp_noise: float = 3e-9,
+    bound: bool = False,
+) -> Dict[str, Any]: ...
+def tactile_limits() -> Dict[str, Any]: ...
+def tactile_best_design(
+    sampling_period: float,
+    rmse: float,
+    recall: float,
+    *,
+    adc_bits: int = 12,
+    f_min: float = 10e3,
+    f_max: float = 63e3,
+    inductances: Sequence[float] = ...,
+    settle_fractions: Sequence[float] = ...,
+    phase_rules: Sequence[str] = ...,
+    r0: float = 5.0,
+    rho: float = 50.0,
+    source_resistance: float = 10.0,
+    sense_resistance: float = 10.0,
+    tolerance: float = 0.02,
+    array_seed: int = 1,
+    max_contacts: int = 4,
+    scenarios: int = 300,
+    verify_scenarios: int = 2000,
+    seed: int = 0,
+) -> Tuple[TactileSensorArray, Dict[str, Any]]: ...
+def tactile_cramer_rao(
+    array: TactileSensorArray,
+    contacts: Sequence[_ContactT],
+    *,
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = ...,
+    sample_rate: Optional[float] = None,
+    drive: str = "schroeder",
+    amp_noise: float = 3e-9,
+    temperature: float = 300.0,
+    full_scale: Optional[float] = None,
+    min_settle_taus: float = 2.0,
 ) -> Dict[str, Any]: ...
 
 # --- 3-D objects (crates/antipodal-py/src/surface.rs) ---

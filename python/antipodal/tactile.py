@@ -38,8 +38,12 @@ __all__ = [
     "JointCover",
     "Reading",
     "SensorArray",
+    "best_design",
+    "cramer_rao",
+    "limits",
     "monte_carlo",
     "plot",
+    "position_crb",
     "sweep",
 ]
 
@@ -48,6 +52,112 @@ Reading = _native.TactileReading
 Contact = _native.TactileContact
 
 ContactSpec = Union[Tuple[int, float], Tuple[int, float, Optional[float]]]  # a None force: as if not given
+
+
+_U64 = 2**64 - 1
+_U32 = 2**32 - 1
+
+
+def _integer(name: str, value: Any, lo: int = 0, hi: int = _U64) -> int:
+    """``value`` as an int in [lo, hi], or a ValueError naming ``name``. Integral floats (8.0) are
+    accepted; 2.7, bools, strings and out-of-range values (2**64 for a seed, -1 for a count) are
+    not."""
+    if isinstance(value, bool) or value is None:
+        raise AntipodalError(f"{name} = {value!r} must be an integer")
+    if isinstance(value, (int, np.integer)):
+        v = int(value)
+    else:
+        try:
+            f = float(value)
+        except (TypeError, ValueError, OverflowError):
+            raise AntipodalError(f"{name} = {value!r} must be an integer") from None
+        if not (math.isfinite(f) and f.is_integer()):
+            raise AntipodalError(f"{name} = {value!r} must be an integer")
+        v = int(f)
+    if not lo <= v <= hi:
+        raise AntipodalError(f"{name} = {v} is outside [{lo}, {hi}]; pass a value in that range")
+    return v
+
+
+def _real(name: str, value: Any) -> float:
+    """``value`` as a float, or a ValueError naming ``name`` (also for ints too large for a float)."""
+    if isinstance(value, bool) or value is None:
+        raise AntipodalError(f"{name} = {value!r} must be a number")
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{name} = {_short(value)} must be a number representable as a float") from None
+
+
+def _optional_real(name: str, value: Any) -> Optional[float]:
+    return None if value is None else _real(name, value)
+
+
+def _short(value: Any) -> str:
+    r = repr(value)
+    return r if len(r) <= 40 else r[:37] + "..."
+
+
+def _bits(value: Any) -> Optional[int]:
+    return None if value is None else _integer("adc_bits", value, 1, _U32)
+
+
+# Keyword arguments of SensorArray beyond its explicit ones.
+_ARRAY_KW: Dict[str, Any] = {
+    k: (lambda name: lambda v: _real(name, v))(k)
+    for k in (
+        "parasitic_capacitance",
+        "leakage_conductance",
+        "coupling",
+        "switch_capacitance",
+        "contact_resistance",
+        "contact_force_resistance",
+        "contact_exponent",
+        "contact_threshold",
+    )
+}
+
+# Keyword arguments of monte_carlo beyond its explicit ones.
+_MONTE_CARLO_KW: Dict[str, Any] = {
+    "calibration": lambda v: _calibration(v),
+    "min_contacts": lambda v: _integer("min_contacts", v, 1),
+    "steady_state": bool,
+    "shared_strips": bool,
+    "threads": lambda v: None if v is None else _integer("threads", v, 1),
+    "amp_noise": lambda v: _real("amp_noise", v),
+    "bound": bool,
+}
+
+# Keyword arguments of SensorArray.simulate beyond its explicit ones, with their converters.
+_SIMULATE_KW: Dict[str, Any] = {
+    "steady_state": bool,
+    "sample_rate": lambda v: _optional_real("sample_rate", v),
+    "drive": str,
+    "theta1": lambda v: _real("theta1", v),
+    "theta2": lambda v: _real("theta2", v),
+    "bounce_duration": lambda v: _optional_real("bounce_duration", v),
+    "bounce_toggles": lambda v: _integer("bounce_toggles", v),
+    "amp_noise": lambda v: _real("amp_noise", v),
+    "temperature": lambda v: _real("temperature", v),
+    "full_scale": lambda v: _optional_real("full_scale", v),
+    "min_settle_taus": lambda v: _real("min_settle_taus", v),
+}
+
+
+def _checked_kwargs(where: str, kwargs: Dict[str, Any], allowed: Dict[str, Any]) -> Dict[str, Any]:
+    """Converts the known keyword arguments; an unknown one is a ValueError naming it."""
+    out: Dict[str, Any] = {}
+    for k, v in kwargs.items():
+        if k not in allowed:
+            raise AntipodalError(f"{where} got an unknown keyword argument '{k}'; known: {', '.join(sorted(allowed))}")
+        out[k] = allowed[k](v)
+    return out
+
+
+def _calibration(value: Any) -> Any:
+    if value is not None and not isinstance(value, _native.TactileCalibration):
+        raise AntipodalError("calibration must be the calibration returned by SensorArray.calibrate()")
+    return value
 
 
 def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]]]:
@@ -61,13 +171,13 @@ def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]
         if len(items) not in (2, 3):
             raise AntipodalError(f"contact {i} ({c!r}) must have 2 or 3 entries: (label, position[, force])")
         label, position = items[0], items[1]
-        if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0:
-            raise AntipodalError(f"contact {i}: label {label!r} must be a non-negative integer")
+        if isinstance(label, bool) or not isinstance(label, (int, np.integer)) or label < 0 or label > _U64:
+            raise AntipodalError(f"contact {i}: label {_short(label)} must be a non-negative integer")
         try:
             pos = float(position)
             force = float(items[2]) if len(items) == 3 and items[2] is not None else None
-        except (TypeError, ValueError):
-            raise AntipodalError(f"contact {i} ({c!r}): position and force must be numbers") from None
+        except (TypeError, ValueError, OverflowError):
+            raise AntipodalError(f"contact {i} ({_short(c)}): position and force must be numbers") from None
         out.append((int(label), pos, force))
     return out
 
@@ -83,19 +193,27 @@ class FrequencyPlan:
     @classmethod
     def geometric(cls, n: int, f_min: float, ratio: float, inductance: float) -> "FrequencyPlan":
         """``n`` elements at ``f_min * ratio**k``, all with inductance ``inductance`` (H)."""
-        return cls(_native.TactileFrequencyPlan.geometric(int(n), float(f_min), float(ratio), float(inductance)))
+        return cls(
+            _native.TactileFrequencyPlan.geometric(
+                _integer("n", n, 1), _real("f_min", f_min), _real("ratio", ratio), _real("inductance", inductance)
+            )
+        )
 
     @classmethod
     def from_frequencies(cls, frequencies: Sequence[float], inductance: float) -> "FrequencyPlan":
         """Elements at the given strictly increasing frequencies (Hz)."""
-        return cls(_native.TactileFrequencyPlan.from_frequencies([float(f) for f in frequencies], float(inductance)))
+        return cls(
+            _native.TactileFrequencyPlan.from_frequencies(
+                [_real("frequencies", f) for f in frequencies], _real("inductance", inductance)
+            )
+        )
 
     @classmethod
     def from_components(cls, inductances: Sequence[float], capacitances: Sequence[float]) -> "FrequencyPlan":
         """Elements from (L, C) pairs."""
         return cls(
             _native.TactileFrequencyPlan.from_components(
-                [float(v) for v in inductances], [float(v) for v in capacitances]
+                [_real("inductances", v) for v in inductances], [_real("capacitances", v) for v in capacitances]
             )
         )
 
@@ -123,21 +241,21 @@ class FrequencyPlan:
         under the selectivity, orthogonality, settling and tolerance constraints; raises
         ``AntipodalError`` naming the failing constraint and by how much."""
         native, report = _native.TactileFrequencyPlan.design(
-            f_min=float(f_min),
-            f_max=float(f_max),
-            n=None if n is None else int(n),
-            inductance=inductance,
-            quality=quality,
-            r0=r0,
-            rho=rho,
-            series_resistance=series_resistance,
-            contact_max=contact_max,
-            tolerance=tolerance,
-            calibrated=calibrated,
-            settle=settle,
-            window=window,
-            position_budget=position_budget,
-            selectivity=selectivity,
+            f_min=_real("f_min", f_min),
+            f_max=_real("f_max", f_max),
+            n=None if n is None else _integer("n", n, 1),
+            inductance=_optional_real("inductance", inductance),
+            quality=_optional_real("quality", quality),
+            r0=_real("r0", r0),
+            rho=_real("rho", rho),
+            series_resistance=_real("series_resistance", series_resistance),
+            contact_max=_real("contact_max", contact_max),
+            tolerance=_real("tolerance", tolerance),
+            calibrated=bool(calibrated),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            position_budget=_real("position_budget", position_budget),
+            selectivity=_real("selectivity", selectivity),
         )
         return cls(native, dict(report))
 
@@ -184,22 +302,33 @@ class JointCover:
         if _native_cover is not None:
             self._native = _native_cover
         else:
-            c = tuple(float(v) for v in centre)
+            c = tuple(_real("centre", v) for v in centre)
             if len(c) != 3:
                 raise AntipodalError(f"centre must have 3 coordinates, got {len(c)}")
-            self._native = _native.TactileCover(shape, radius, length, int(rings), int(sectors), gap, c, carrier)
+            self._native = _native.TactileCover(
+                str(shape),
+                _real("radius", radius),
+                _real("length", length),
+                _integer("rings", rings, 1),
+                _integer("sectors", sectors, 1),
+                _real("gap", gap),
+                c,
+                str(carrier),
+            )
 
     def __len__(self) -> int:
         return len(self._native)
 
     def point(self, label: int, position: float, angles: Tuple[float, float] = (0.0, 0.0)) -> Tuple[float, float, float]:
-        return self._native.point(int(label), float(position), float(angles[0]), float(angles[1]))
+        return self._native.point(
+            _integer("label", label), _real("position", position), _real("theta1", angles[0]), _real("theta2", angles[1])
+        )
 
     def locate(self, point: Sequence[float], angles: Tuple[float, float] = (0.0, 0.0)) -> Optional[Tuple[int, float]]:
-        p = tuple(float(v) for v in point)
+        p = tuple(_real("point", v) for v in point)
         if len(p) != 3:
             raise AntipodalError(f"point must have 3 coordinates, got {len(p)}")
-        return self._native.locate(p, float(angles[0]), float(angles[1]))
+        return self._native.locate(p, _real("theta1", angles[0]), _real("theta2", angles[1]))
 
     def describe(self) -> Dict[str, Any]:
         return dict(self._native.describe())
@@ -228,17 +357,29 @@ class SensorArray:
         if cover is not None and not isinstance(cover, JointCover):
             raise AntipodalError("cover must be a tactile.JointCover")
         self.plan = plan
+        extra = _checked_kwargs("SensorArray", kwargs, _ARRAY_KW)
         self._native = _native.TactileSensorArray(
             plan._native,
-            r0=float(r0),
-            rho=float(rho),
-            source_resistance=float(source_resistance),
-            sense_resistance=float(sense_resistance),
-            tolerance=float(tolerance),
-            seed=int(seed),
+            r0=_real("r0", r0),
+            rho=_real("rho", rho),
+            source_resistance=_real("source_resistance", source_resistance),
+            sense_resistance=_real("sense_resistance", sense_resistance),
+            tolerance=_real("tolerance", tolerance),
+            seed=_integer("seed", seed),
             cover=None if cover is None else cover._native,
-            **kwargs,
+            **extra,
         )
+
+    #: the capacity search's report, for an array returned by ``best_design``
+    design: Optional[Dict[str, Any]] = None
+
+    @classmethod
+    def _wrap(cls, native: "_native.TactileSensorArray") -> "SensorArray":
+        """A SensorArray around a native array (built by the crate, e.g. by ``best_design``)."""
+        arr = cls.__new__(cls)
+        arr.plan = FrequencyPlan(native.plan)
+        arr._native = native
+        return arr
 
     def __len__(self) -> int:
         return len(self._native)
@@ -273,29 +414,41 @@ class SensorArray:
         Keywords: steady_state (exact phasors), sample_rate, drive ('schroeder', 'newman', 'zero',
         'impulse', 'chirp'), theta1, theta2, bounce_duration, bounce_toggles, before (contacts
         present before t = 0), emi [(f, amplitude, phase)], amp_noise, temperature, full_scale."""
-        if "before" in kwargs:
-            kwargs["before"] = _contacts(kwargs["before"])
-        if "emi" in kwargs:
-            kwargs["emi"] = [tuple(float(v) for v in e) for e in kwargs["emi"]]
-        bits = None if adc_bits is None else int(adc_bits)
+        kw = dict(kwargs)
+        before = _contacts(kw.pop("before")) if "before" in kw else None
+        emi = kw.pop("emi", None)
+        extra = _checked_kwargs("simulate", kw, _SIMULATE_KW)
+        if before is not None:
+            extra["before"] = before
+        if emi is not None:
+            extra["emi"] = [tuple(_real("emi", v) for v in e) for e in emi]
         return self._native.simulate(
-            _contacts(contacts), settle=float(settle), window=float(window), adc_bits=bits, seed=int(seed), **kwargs
+            _contacts(contacts),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            seed=_integer("seed", seed),
+            **extra,
         )
 
     def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Iterable[float]) -> np.ndarray:
         """Exact line spectrum: sense current per drive volt H(f) (complex) with ``contacts``."""
-        return self._native.spectrum(_contacts(contacts), [float(f) for f in frequencies])
+        return self._native.spectrum(_contacts(contacts), [_real("frequencies", f) for f in frequencies])
 
 
 class Decoder:
     """Decodes readings with a calibration: lock-in per tone, line-admittance inversion, detection
     by in-phase conductance, joint Levenberg-Marquardt positions."""
 
-    def __init__(self, calibration: "Calibration"):
+    def __init__(self, calibration: "Calibration", *, refine: bool = True, ring_up: bool = True):
+        """``refine``: finish with the maximum-likelihood refinement on the tone phasors, which
+        reaches the Cramér–Rao bound (docs/tactile-crb.md); ``ring_up``: in it, model the ring-up
+        of contacts that closed at the start of the period (the simulator's convention; turn it
+        off for captures whose contacts were closed long before the window)."""
         if not isinstance(calibration, _native.TactileCalibration):
             raise AntipodalError("Decoder needs the calibration returned by SensorArray.calibrate()")
         self.calibration = calibration
-        self._native = _native.TactileDecoder(calibration)
+        self._native = _native.TactileDecoder(calibration, refine=bool(refine), ring_up=bool(ring_up))
 
     def decode(self, reading: "Reading") -> List["Contact"]:
         """Contacts with .label .position .point (arm frame) .confidence .ambiguous .hidden_from."""
@@ -308,6 +461,124 @@ class Decoder:
         if not isinstance(reading, _native.TactileReading):
             raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
+
+
+def best_design(
+    sampling_period: float,
+    rmse: float,
+    recall: float,
+    adc_bits: int = 12,
+    *,
+    f_min: float = 10e3,
+    f_max: float = 63e3,
+    inductances: Sequence[float] = (5e-3, 10e-3, 20e-3),
+    settle_fractions: Sequence[float] = (0.2, 0.3, 0.4),
+    phase_rules: Sequence[str] = ("schroeder",),
+    tolerance: float = 0.02,
+    array_seed: int = 1,
+    max_contacts: int = 4,
+    scenarios: int = 300,
+    verify_scenarios: int = 2000,
+    seed: int = 0,
+) -> "SensorArray":
+    """The largest number of elements one line carries in ``sampling_period`` seconds with
+    position RMS <= ``rmse`` and recall (and precision) >= ``recall`` (docs/tactile-capacity.md):
+    searches the inductance, the settle/window split and the drive phases, spreads N elements
+    geometrically over [f_min, f_max], proves each candidate in a Monte Carlo of ``scenarios``
+    random 1..max_contacts-contact readings with an ``adc_bits`` ADC, and verifies the best one
+    with ``verify_scenarios`` more (another seed). Returns the best SensorArray; its ``design``
+    attribute is the report: n, closed_form_n (N = 1 + floor(ln(f_max/f_min)/ln r) of the design
+    rules for the same inductance and split), ratio, inductance, settle, window, phase_rule,
+    search and verified (Monte-Carlo figures), tried (every candidate). Raises ValueError naming
+    the binding constraint when no design meets the budget."""
+    native, report = _native.tactile_best_design(
+        _real("sampling_period", sampling_period),
+        _real("rmse", rmse),
+        _real("recall", recall),
+        adc_bits=_integer("adc_bits", adc_bits, 1, _U32),
+        f_min=_real("f_min", f_min),
+        f_max=_real("f_max", f_max),
+        inductances=[_real("inductances", v) for v in inductances],
+        settle_fractions=[_real("settle_fractions", v) for v in settle_fractions],
+        phase_rules=[str(r) for r in phase_rules],
+        tolerance=_real("tolerance", tolerance),
+        array_seed=_integer("array_seed", array_seed),
+        max_contacts=_integer("max_contacts", max_contacts, 1),
+        scenarios=_integer("scenarios", scenarios, 1),
+        verify_scenarios=_integer("verify_scenarios", verify_scenarios),
+        seed=_integer("seed", seed),
+    )
+    arr = SensorArray._wrap(native)
+    arr.design = dict(report)
+    return arr
+
+
+_CRB_KW: Dict[str, Any] = {
+    "sample_rate": lambda v: _optional_real("sample_rate", v),
+    "drive": str,
+    "amp_noise": lambda v: _real("amp_noise", v),
+    "temperature": lambda v: _real("temperature", v),
+    "full_scale": lambda v: _optional_real("full_scale", v),
+    "min_settle_taus": lambda v: _real("min_settle_taus", v),
+}
+
+
+def cramer_rao(
+    array: SensorArray,
+    contacts: Iterable[ContactSpec],
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    **kwargs: Any,
+) -> Dict[str, Any]:
+    """The Cramér–Rao lower bound of one sampling period with ``contacts`` for the simulator's
+    noise model (amplifier, quantisation of the ``adc_bits`` ADC, Johnson noise; the window and
+    sample rate of ``SensorArray.simulate``), from the Fisher information of the tone phasors
+    (docs/tactile-crb.md). Returns a dict: labels (the closed strips), resistance_sd (ohm),
+    position_sd (fraction of the strip), ring_up_bias (the design-rule size of the residual
+    ring-up after ``settle``, a bias the bound does not cover), fisher, tone_noise, samples, and
+    detection (per element: separation in noise standard deviations between touched at its
+    weakest and untouched, error_bound = Q(separation/2), threshold_margin and threshold_error
+    of the in-phase threshold detector given the crosstalk the tone spacing leaves).
+    Keywords: sample_rate, drive, amp_noise, temperature, full_scale, min_settle_taus."""
+    if not isinstance(array, SensorArray):
+        raise AntipodalError("cramer_rao needs a tactile.SensorArray")
+    extra = _checked_kwargs("cramer_rao", kwargs, _CRB_KW)
+    return dict(
+        _native.tactile_cramer_rao(
+            array._native,
+            _contacts(contacts),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            **extra,
+        )
+    )
+
+
+def position_crb(
+    array: SensorArray,
+    contacts: Iterable[ContactSpec],
+    settle: float = 2e-3,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    **kwargs: Any,
+) -> np.ndarray:
+    """The per-contact standard-deviation bound of the position (fraction of the strip) that any
+    unbiased decoder can reach from one sampling period, in the order of ``contacts`` (NaN for a
+    contact too light to close its switch); see ``cramer_rao`` for the keywords and details."""
+    cs = _contacts(contacts)
+    b = cramer_rao(array, cs, settle=settle, window=window, adc_bits=adc_bits, **kwargs)
+    sd = dict(zip(b["labels"], b["position_sd"]))
+    return np.array([sd.get(label, math.nan) for label, _, _ in cs], dtype=float)
+
+
+def limits() -> Dict[str, Any]:
+    """The work and size budgets every call is checked against before it allocates
+    (docs/tactile-limits.md): max_elements, max_frequency (Hz), max_samples (per simulated window),
+    max_drive_work, max_simulation_work, max_switch_events, max_bounce_toggles, max_settle (s),
+    max_scenarios, max_threads."""
+    return dict(_native.tactile_limits())
 
 
 def monte_carlo(
@@ -323,19 +594,22 @@ def monte_carlo(
     """Random scenarios of 1..max_contacts contacts, simulated and decoded in parallel (seeded,
     deterministic for any thread count). Returns a dict with precision, recall, rmse, decode_s
     (mean compute time per decode), max_error, touched, decoded, true_positives, ...
-    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise."""
+    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise, and
+    bound=True to also compute each scenario's Cramér–Rao bound (adds bound_rms and
+    efficiency = rmse / bound_rms)."""
     if not isinstance(array, SensorArray):
         raise AntipodalError("monte_carlo needs a tactile.SensorArray")
+    extra = _checked_kwargs("monte_carlo", kwargs, _MONTE_CARLO_KW)
     return dict(
         _native.tactile_monte_carlo(
             array._native,
-            scenarios=int(scenarios),
-            max_contacts=int(max_contacts),
-            settle=float(settle),
-            window=float(window),
-            adc_bits=None if adc_bits is None else int(adc_bits),
-            seed=int(seed),
-            **kwargs,
+            scenarios=_integer("scenarios", scenarios, 1),
+            max_contacts=_integer("max_contacts", max_contacts, 1),
+            settle=_real("settle", settle),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            seed=_integer("seed", seed),
+            **extra,
         )
     )
 
@@ -367,17 +641,18 @@ def sweep(
         p: Dict[str, Any] = dict(n=n, tolerance=tolerance, max_contacts=max_contacts, window=window, adc_bits=adc_bits)
         extra: Dict[str, Any] = {}
         if axis == "amp_noise":
-            extra["amp_noise"] = float(v)
+            extra["amp_noise"] = _real("amp_noise", v)
         else:
             p[axis] = v
-        plan = FrequencyPlan.geometric(int(p["n"]), f_min, ratio, inductance)
-        arr = SensorArray(plan, tolerance=float(p["tolerance"]), seed=array_seed)
+        n_v = _integer("n", p["n"], 1)
+        plan = FrequencyPlan.geometric(n_v, f_min, ratio, inductance)
+        arr = SensorArray(plan, tolerance=_real("tolerance", p["tolerance"]), seed=array_seed)
         stats = monte_carlo(
             arr,
             scenarios=scenarios,
-            max_contacts=min(int(p["max_contacts"]), int(p["n"])),
+            max_contacts=min(_integer("max_contacts", p["max_contacts"], 1), n_v),
             settle=settle,
-            window=float(p["window"]),
+            window=_real("window", p["window"]),
             adc_bits=p["adc_bits"],
             seed=seed,
             **extra,

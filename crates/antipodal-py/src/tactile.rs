@@ -6,8 +6,9 @@ use pyo3::types::PyDict;
 use std::f64::consts::PI;
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
+use tactile::capacity::{best_design as best_capacity, CapacitySpec};
 use tactile::circuit::{branch_states, ContactModel, Line, Touch};
-use tactile::decoding::{Ambiguity, Contact, Decoder, Measurement, Reading};
+use tactile::decoding::{Ambiguity, Contact, Decoder, DecoderOptions, Measurement, Reading};
 use tactile::excitation::PhaseRule;
 use tactile::geometry::{Carrier, CoverShape, JointAngles, JointCover};
 use tactile::montecarlo::{self, ScenarioSpec};
@@ -465,10 +466,18 @@ pub struct PyDecoder {
 
 #[pymethods]
 impl PyDecoder {
+    /// `refine`: finish with the maximum-likelihood refinement on the tone phasors;
+    /// `ring_up`: model the ring-up of contacts that closed at the start of the period.
     #[new]
-    fn new(calibration: &PyCalibration) -> Self {
+    #[pyo3(signature = (calibration, *, refine=true, ring_up=true))]
+    fn new(calibration: &PyCalibration, refine: bool, ring_up: bool) -> Self {
+        let opts = DecoderOptions {
+            refine,
+            ring_up,
+            ..DecoderOptions::default()
+        };
         PyDecoder {
-            dec: Decoder::new(calibration.cal.clone()),
+            dec: Decoder::with_options(calibration.cal.clone(), opts),
         }
     }
 
@@ -748,7 +757,7 @@ impl PyArray {
 #[pyfunction]
 #[pyo3(name = "tactile_monte_carlo", signature = (array, *, calibration=None, scenarios=1000,
     max_contacts=4, min_contacts=1, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
-    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9))]
+    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9, bound=false))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -765,6 +774,7 @@ fn monte_carlo<'py>(
     shared_strips: bool,
     threads: Option<usize>,
     amp_noise: f64,
+    bound: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cal = match calibration {
         Some(c) => c.cal.clone(),
@@ -778,11 +788,29 @@ fn monte_carlo<'py>(
     spec.shared_strips = shared_strips;
     let arr = &array.arr;
     let s = py
-        .detach(|| match threads {
-            Some(t) => montecarlo::run_with_threads(arr, &cal, &read, &spec, t),
-            None => montecarlo::run(arr, &cal, &read, &spec),
+        .detach(|| {
+            let go = || {
+                if bound {
+                    montecarlo::run_with_bound(arr, &cal, &read, &spec)
+                } else {
+                    montecarlo::run(arr, &cal, &read, &spec)
+                }
+            };
+            match threads {
+                Some(t) => montecarlo::thread_pool(t)?.install(go),
+                None => go(),
+            }
         })
         .map_err(to_py_err)?;
+    let d = stats_dict(py, &s)?;
+    if bound {
+        d.set_item("bound_rms", s.bound_rms)?;
+        d.set_item("efficiency", s.efficiency())?;
+    }
+    Ok(d)
+}
+
+fn stats_dict<'py>(py: Python<'py>, s: &montecarlo::Stats) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("scenarios", s.scenarios)?;
     d.set_item("touched", s.touched)?;
@@ -797,7 +825,181 @@ fn monte_carlo<'py>(
     Ok(d)
 }
 
+fn rule_of(name: &str) -> PyResult<PhaseRule> {
+    match phase_rule(name)? {
+        Drive::Multisine(r) => Ok(r),
+        _ => Err(to_py_err(format!(
+            "phase rule '{name}' is not a multisine rule; use 'schroeder', 'newman' or 'zero'"
+        ))),
+    }
+}
+
+/// The capacity search (GIL released): the largest number of elements one line carries for the
+/// period and budget, proved in Monte Carlo; returns (array, report dict).
+#[pyfunction]
+#[pyo3(name = "tactile_best_design", signature = (sampling_period, rmse, recall, *, adc_bits=12,
+    f_min=10e3, f_max=63e3, inductances=vec![5e-3, 10e-3, 20e-3],
+    settle_fractions=vec![0.2, 0.3, 0.4], phase_rules=vec!["schroeder".to_string()], r0=5.0,
+    rho=50.0, source_resistance=10.0, sense_resistance=10.0, tolerance=0.02, array_seed=1,
+    max_contacts=4, scenarios=300, verify_scenarios=2000, seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn best_design<'py>(
+    py: Python<'py>,
+    sampling_period: f64,
+    rmse: f64,
+    recall: f64,
+    adc_bits: u32,
+    f_min: f64,
+    f_max: f64,
+    inductances: Vec<f64>,
+    settle_fractions: Vec<f64>,
+    phase_rules: Vec<String>,
+    r0: f64,
+    rho: f64,
+    source_resistance: f64,
+    sense_resistance: f64,
+    tolerance: f64,
+    array_seed: u64,
+    max_contacts: usize,
+    scenarios: usize,
+    verify_scenarios: usize,
+    seed: u64,
+) -> PyResult<(PyArray, Bound<'py, PyDict>)> {
+    let rules = phase_rules
+        .iter()
+        .map(|r| rule_of(r))
+        .collect::<PyResult<Vec<_>>>()?;
+    let mut spec = CapacitySpec::reference(sampling_period, rmse, recall, adc_bits);
+    spec.f_min = f_min;
+    spec.f_max = f_max;
+    spec.inductances = inductances;
+    spec.settle_fractions = settle_fractions;
+    spec.phase_rules = rules;
+    spec.array.r0 = r0;
+    spec.array.rho = rho;
+    spec.array.line.source_resistance = source_resistance;
+    spec.array.line.sense_resistance = sense_resistance;
+    spec.array.tolerance = tolerance;
+    spec.array.seed = array_seed;
+    spec.max_contacts = max_contacts;
+    spec.scenarios = scenarios;
+    spec.verify_scenarios = verify_scenarios;
+    spec.seed = seed;
+    let d = py.detach(|| best_capacity(&spec)).map_err(to_py_err)?;
+    let report = PyDict::new(py);
+    let b = &d.best;
+    report.set_item("n", b.n)?;
+    report.set_item("closed_form_n", b.closed_form)?;
+    report.set_item("ratio", b.ratio)?;
+    report.set_item("inductance", b.inductance)?;
+    report.set_item("settle", b.settle)?;
+    report.set_item("window", b.window)?;
+    report.set_item("phase_rule", format!("{:?}", b.phase_rule).to_lowercase())?;
+    if let Ok(s) = &b.outcome {
+        report.set_item("search", stats_dict(py, s)?)?;
+    }
+    if let Some(v) = &d.verified {
+        report.set_item("verified", stats_dict(py, v)?)?;
+    }
+    let tried = pyo3::types::PyList::empty(py);
+    for c in &d.tried {
+        let e = PyDict::new(py);
+        e.set_item("n", c.n)?;
+        e.set_item("ratio", c.ratio)?;
+        e.set_item("inductance", c.inductance)?;
+        e.set_item("settle", c.settle)?;
+        e.set_item("window", c.window)?;
+        e.set_item("closed_form_n", c.closed_form)?;
+        e.set_item("passes", c.passes)?;
+        match &c.outcome {
+            Ok(s) => e.set_item("stats", stats_dict(py, s)?)?,
+            Err(msg) => e.set_item("error", msg.clone())?,
+        }
+        tried.append(e)?;
+    }
+    report.set_item("tried", tried)?;
+    Ok((PyArray { arr: d.array }, report))
+}
+
+/// The Cramér–Rao bound of one sampling period for `contacts` (GIL released); a dict with
+/// labels, resistance_sd, position_sd, ring_up_bias, fisher, tone_noise, samples, detection.
+#[pyfunction]
+#[pyo3(name = "tactile_cramer_rao", signature = (array, contacts, *, settle=2e-3, window=5e-3,
+    adc_bits=Some(12), sample_rate=None, drive="schroeder", amp_noise=3e-9, temperature=300.0,
+    full_scale=None, min_settle_taus=2.0))]
+#[allow(clippy::too_many_arguments)]
+fn cramer_rao<'py>(
+    py: Python<'py>,
+    array: &PyArray,
+    contacts: Vec<(usize, f64, Option<f64>)>,
+    settle: f64,
+    window: f64,
+    adc_bits: Option<u32>,
+    sample_rate: Option<f64>,
+    drive: &str,
+    amp_noise: f64,
+    temperature: f64,
+    full_scale: Option<f64>,
+    min_settle_taus: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut opts = ReadOptions::new(settle, window).with_adc(adc_bits);
+    opts.sample_rate = sample_rate;
+    opts.drive = phase_rule(drive)?;
+    opts.noise.amp_voltage_density = amp_noise;
+    opts.noise.temperature = temperature;
+    opts.full_scale = full_scale;
+    opts.min_settle_taus = min_settle_taus;
+    let touches = touches_from(contacts);
+    let arr = &array.arr;
+    let b = py
+        .detach(|| tactile::crb::cramer_rao(arr, &touches, &opts))
+        .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("labels", b.labels.clone())?;
+    d.set_item("resistance_sd", PyArray1::from_slice(py, &b.resistance_sd))?;
+    d.set_item("position_sd", PyArray1::from_slice(py, &b.position_sd))?;
+    d.set_item("ring_up_bias", PyArray1::from_slice(py, &b.ring_up_bias))?;
+    let rows: Vec<Vec<f64>> = (0..b.fisher.nrows())
+        .map(|i| b.fisher.row(i).iter().copied().collect())
+        .collect();
+    d.set_item("fisher", rows)?;
+    d.set_item("tone_noise", PyArray1::from_slice(py, &b.tone_noise))?;
+    d.set_item("samples", b.samples)?;
+    let det = pyo3::types::PyList::empty(py);
+    for x in &b.detection {
+        let e = PyDict::new(py);
+        e.set_item("label", x.label)?;
+        e.set_item("separation", x.separation)?;
+        e.set_item("error_bound", x.error_bound)?;
+        e.set_item("threshold_margin", x.threshold_margin)?;
+        e.set_item("threshold_error", x.threshold_error)?;
+        det.append(e)?;
+    }
+    d.set_item("detection", det)?;
+    Ok(d)
+}
+
+/// The work and size budgets of the tactile crate (docs/tactile-limits.md).
+#[pyfunction]
+#[pyo3(name = "tactile_limits")]
+fn limits(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    use tactile::limits as l;
+    let d = PyDict::new(py);
+    d.set_item("max_elements", l::MAX_ELEMENTS)?;
+    d.set_item("max_frequency", l::MAX_FREQUENCY)?;
+    d.set_item("max_samples", l::MAX_SAMPLES)?;
+    d.set_item("max_drive_work", l::MAX_DRIVE_WORK)?;
+    d.set_item("max_simulation_work", l::MAX_SIMULATION_WORK)?;
+    d.set_item("max_switch_events", l::MAX_SWITCH_EVENTS)?;
+    d.set_item("max_bounce_toggles", l::MAX_BOUNCE_TOGGLES)?;
+    d.set_item("max_settle", l::MAX_SETTLE)?;
+    d.set_item("max_scenarios", l::MAX_SCENARIOS)?;
+    d.set_item("max_threads", l::max_threads())?;
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add_class::<PyPlan>()?;
     m.add_class::<PyCover>()?;
     m.add_class::<PyCalibration>()?;
@@ -806,5 +1008,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDecoder>()?;
     m.add_class::<PyArray>()?;
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(cramer_rao, m)?)?;
+    m.add_function(wrap_pyfunction!(best_design, m)?)?;
     Ok(())
 }
