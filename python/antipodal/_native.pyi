@@ -101,7 +101,10 @@ def find_grasps_2d(
         grasp ('squeezing'|'expanding'|None), min_friction, force_closure (bool at mu),
         certified (bool: proved unique in its box), excluded (bool: filtered by width/interval)
       families: list of dicts with keys kind ('arc'), pieces, start {params, points}, end {params, points},
-        length (in contact space), width_min, width_max, grasp, force_closure, samples: [u1, u2] params along it
+        length (in contact space), width_min, width_max, grasp, force_closure, samples: [u1, u2] params along it,
+        morse_term (int: its term in the Morse identity when proved, else None), proof (str: how, or why not)
+      morse_sum_families: int, the sum of the families' proved terms (the identity is
+        morse_sum + morse_sum_families == morse_expected)
       global_max, global_min: index into critical_points of the force-closure point of largest /
         smallest energy among those not excluded, or None
       elapsed_s: float, threads: int

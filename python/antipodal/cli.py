@@ -191,8 +191,9 @@ def format_table(res: GraspResult, title: str = "") -> str:
     meaning = {"multistart": " (Morse identity; multistart)", "certified": " (proved: certified subdivision)"}
     lines.append(
         f"certified: {'yes' if res.certified else 'NO'}{meaning.get(res.method, '')}   "
-        f"Morse sum: {res.morse_sum} ({counts or 'none'})   "
-        f"force-closure grasps: {len(res.grasps)}   "
+        f"Morse sum: {res.morse_sum} ({counts or 'none'})"
+        + (f" + families {res.morse_sum_families:+d}   " if res.families and not three_d else "   ")
+        + f"force-closure grasps: {len(res.grasps)}   "
         + ("" if three_d else f"boxes: {res.boxes_examined} examined, {res.unresolved_boxes} unresolved   ")
         + f"time: {res.elapsed_s * 1e3:.2f} ms"
     )
@@ -204,7 +205,8 @@ def format_table(res: GraspResult, title: str = "") -> str:
                 continue
             lines.append(
                 f"  F{k + 1}: {f.kind} from {_pt(f.start_params)} to {_pt(f.end_params)}, length {f.length:.4f}, "
-                f"width {f.width_min:.4f}..{f.width_max:.4f}, {f.grasp or '-'}, FC {'yes' if f.force_closure else 'no'}"
+                f"width {f.width_min:.4f}..{f.width_max:.4f}, {f.grasp or '-'}, FC {'yes' if f.force_closure else 'no'}, "
+                + (f"Morse term {f.morse_term:+d} (proved)" if f.morse_term is not None else "Morse term unknown (not proved)")
             )
     else:
         lines.append("families (non-isolated critical sets): none")

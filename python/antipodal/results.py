@@ -112,7 +112,12 @@ class CriticalPoint:
 
 @dataclass(frozen=True, eq=False)
 class Family:
-    """A non-isolated set of critical chords (an arc in contact space, e.g. between parallel edges)."""
+    """A non-isolated set of critical chords (an arc in contact space, e.g. between parallel edges).
+
+    ``morse_term`` is its term in the Morse identity when the arc is proved (exactly straight,
+    parallel edges: the local degree of grad E round it, -1, 0 or 1), else None; ``proof`` says
+    how it was proved or why its term is unknown.
+    """
 
     kind: str
     pieces: tuple[int, int]
@@ -126,6 +131,8 @@ class Family:
     grasp: Optional[str]
     force_closure: bool
     samples: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    morse_term: Optional[int] = None
+    proof: str = ""
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Family:
@@ -144,6 +151,8 @@ class Family:
             grasp=None if d.get("grasp") is None else str(d["grasp"]),
             force_closure=bool(d.get("force_closure", False)),
             samples=samples,
+            morse_term=None if d.get("morse_term") is None else int(d["morse_term"]),
+            proof=str(d.get("proof", "")),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -158,6 +167,8 @@ class Family:
             "grasp": self.grasp,
             "force_closure": self.force_closure,
             "samples": self.samples.tolist(),
+            "morse_term": self.morse_term,
+            "proof": self.proof,
         }
 
 
@@ -204,10 +215,12 @@ class Family3D:
 class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
 
-    ``certified`` is True only when every subdivision box was resolved and the Morse identity
-    holds; ``morse_sum`` is the sum of (-1)^index either way (``morse_expected`` the value the
-    identity asks for). ``global_max`` / ``global_min`` are the force-closure critical points of
-    largest / smallest energy that no filter excluded. ``method`` is 'subdivision' (2-D),
+    ``certified`` is True only when every subdivision box was resolved, every family is proved
+    with its term, and the Morse identity holds; ``morse_sum`` is the sum of (-1)^index over the
+    isolated points either way, ``morse_sum_families`` the sum of the families' terms (2-D), and
+    the identity reads ``morse_sum + morse_sum_families == morse_expected``. ``global_max`` /
+    ``global_min`` are the force-closure critical points of largest / smallest energy that no
+    filter excluded. ``method`` is 'subdivision' (2-D),
     'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
     D21..D26 was searched: dicts {subset, how, found}. ``families`` holds :class:`Family` arcs
     (2-D) or :class:`Family3D` sets (3-D).
@@ -229,6 +242,7 @@ class GraspResult:
     method: str = "subdivision"
     morse_expected: Optional[int] = None
     subsets: list[dict[str, Any]] = field(default_factory=list)
+    morse_sum_families: int = 0
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
@@ -254,6 +268,7 @@ class GraspResult:
                 {"subset": str(s["subset"]), "how": str(s["how"]), "found": int(s["found"])}
                 for s in d.get("subsets", [])
             ],
+            morse_sum_families=int(d.get("morse_sum_families", 0)),
         )
 
     @property
@@ -294,6 +309,7 @@ class GraspResult:
             "method": self.method,
             "morse_expected": self.morse_expected,
             "subsets": [dict(s) for s in self.subsets],
+            "morse_sum_families": self.morse_sum_families,
         }
 
     def to_json(self, indent: Optional[int] = 1) -> str:

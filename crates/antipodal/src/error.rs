@@ -43,7 +43,7 @@ pub enum GraspError {
         /// The smallest speed seen there.
         speed: f64,
     },
-    /// A closed curve crosses or touches itself.
+    /// A curve (closed, or one open piece) crosses or touches itself.
     #[error("the curve intersects itself: p({u1:.6}) = p({u2:.6}) = ({x:.6}, {y:.6})")]
     SelfIntersecting {
         /// First parameter.
@@ -53,6 +53,23 @@ pub enum GraspError {
         /// x of the crossing.
         x: f64,
         /// y of the crossing.
+        y: f64,
+    },
+    /// Two open pieces of one boundary (or one piece in an object of several) meet somewhere
+    /// other than at a junction (the end of one piece and the start of the next).
+    #[error("the boundary meets itself: piece {piece1} at u = {u1:.6} and piece {piece2} at u = {u2:.6} are both at ({x:.6}, {y:.6}); pieces of one boundary may only share the end of one piece with the start of the next")]
+    PiecesIntersect {
+        /// First piece.
+        piece1: usize,
+        /// Parameter on the first piece.
+        u1: f64,
+        /// Second piece.
+        piece2: usize,
+        /// Parameter on the second piece.
+        u2: f64,
+        /// x of the common point.
+        x: f64,
+        /// y of the common point.
         y: f64,
     },
     /// A closed curve that encloses no area (all points collinear, or a curve folded onto itself).
@@ -131,6 +148,13 @@ pub enum GraspError {
         v: f64,
         /// Its value there.
         cross: f64,
+    },
+    /// the star-shaped section goes round the axis more than once (or the wrong number of
+    /// times): each ray from the axis would meet it `|winding|` times.
+    #[error("section: it winds {winding} times round the axis (R-3 needs a star-shaped section that goes round it exactly once, so that every ray from the axis meets it once)")]
+    SectionWinding {
+        /// The winding number of the section about the axis.
+        winding: i64,
     },
     /// A superquadric radius that is not finite and > 0.
     #[error("superquadric: radius a{} must be finite and > 0, got {value}", .index + 1)]

@@ -109,26 +109,12 @@ fn invariant_under_listing_order_rigid_motion_scaling_and_relabelling() {
     }
 }
 
-/// A stadium: two straight parallel sides (collinear control points) joined by round caps.
-fn stadium() -> Vec<Vector2<f64>> {
-    let mut p = Vec::new();
-    for x in [-2.0, -1.0, 0.0, 1.0, 2.0] {
-        p.push(Vector2::new(x, -1.0));
-    }
-    p.push(Vector2::new(3.0, -0.5));
-    p.push(Vector2::new(3.0, 0.5));
-    for x in [2.0, 1.0, 0.0, -1.0, -2.0] {
-        p.push(Vector2::new(x, 1.0));
-    }
-    p.push(Vector2::new(-3.0, 0.5));
-    p.push(Vector2::new(-3.0, -0.5));
-    p
-}
-
 #[test]
 fn stadium_gives_a_family_not_points() {
-    let res = solve(stadium());
-    assert!(!res.certified);
+    let res = solve(common::stadium());
+    // the family is proved (exactly straight parallel sides) and counted with its term
+    assert!(res.certified);
+    assert_eq!(res.families[0].morse_term, Some(-1));
     assert!(!res.families.is_empty(), "{res:?}");
     let f = &res.families[0];
     // vertical chords between y = -1 and y = 1: width 2, for x over the straight overlap

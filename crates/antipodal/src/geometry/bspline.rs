@@ -305,20 +305,31 @@ impl<const D: usize> BSplineCurve<D> {
         Ok(b)
     }
 
-    /// A lower bound of `|p'|` on segment `i` (the distance from the origin to the convex hulls
-    /// of the hodograph's Bézier points on 8 sub-intervals, bounded from below by a separating
-    /// direction). Zero when it cannot prove anything.
+    /// A certified lower bound of `|p'|` on segment `i`: the distance from the origin to the
+    /// convex hull of the hodograph's Bézier points, bounded from below by a separating direction
+    /// ([`separation_lower_bound`]), on pieces subdivided (de Casteljau) until each piece's bound
+    /// is at least half of `|p'|` at its middle — so a piece whose hull contains the origin is
+    /// split until it no longer does, instead of the bound collapsing to zero. Zero only when no
+    /// positive bound is proved after 40 halvings (an irregular curve, which
+    /// [`BSplineCurve::new`] rejects).
     pub fn min_speed_lower_bound(&self, i: usize) -> f64 {
-        let h = self.segments[i].hodograph();
-        let pieces = 8;
+        let s = &self.segments[i];
+        let h = s.hodograph();
+        let mut stack: Vec<(f64, f64, u32)> = (0..8)
+            .map(|k| (k as f64 / 8.0, (k + 1) as f64 / 8.0, 0))
+            .collect();
         let mut m = f64::INFINITY;
-        for k in 0..pieces {
-            let a = k as f64 / pieces as f64;
-            let c = (k + 1) as f64 / pieces as f64;
-            let r = restrict_points(&h, a, c);
-            m = m.min(separation_lower_bound(&r));
+        while let Some((a, c, depth)) = stack.pop() {
+            let lb = separation_lower_bound(&restrict_points(&h, a, c));
+            let mid = 0.5 * (a + c);
+            if lb > 0.5 * s.d1(mid).norm() || depth >= 40 {
+                m = m.min(lb.max(0.0));
+                continue;
+            }
+            stack.push((mid, c, depth + 1));
+            stack.push((a, mid, depth + 1));
         }
-        m.max(0.0)
+        m
     }
 
     /// An upper bound of `|p''|` on segment `i` (exact: `p''` is linear on a segment).

@@ -7,7 +7,7 @@
 use nalgebra::Vector2;
 
 use crate::error::{GraspError, Result};
-use crate::geometry::bspline::BSplineCurve;
+use crate::geometry::bspline::{restrict_points, BSplineCurve, Segment};
 use crate::grasp::force_closure::{self, GraspSense};
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2};
 use crate::planar::pair_system::{chord_system, same_segment_chord_system};
@@ -66,6 +66,9 @@ impl PlanarObject {
 
     /// Several open pieces of one boundary, listed in order along it. Their orientation comes
     /// from the area of the boundary obtained by joining each piece's end to the next one's start.
+    /// The pieces are proved not to meet, except that a piece's end may coincide with the next
+    /// one's start ([`check_pieces_apart`]): a piece crossing itself or another piece is an error
+    /// naming both parameters (an `E = 0` configuration there would otherwise go unreported).
     pub fn open_pieces(pieces: Vec<Vec<Vector2<f64>>>) -> Result<Self> {
         if pieces.is_empty() {
             return Err(GraspError::InvalidObject(
@@ -109,9 +112,7 @@ impl PlanarObject {
             sigma: area.signum(),
             scale,
         };
-        if closed {
-            obj.check_simple()?;
-        }
+        obj.check_simple()?;
         Ok(obj)
     }
 
@@ -192,40 +193,125 @@ impl PlanarObject {
         force_closure::min_friction(&x1, &x2, &self.normal(k1, u1), &self.normal(k2, u2))
     }
 
-    /// Proves that the closed curve does not meet itself ([`check_simple_curve`]).
+    /// Proves that the boundary does not meet itself: the closed curve is simple
+    /// ([`check_simple_curve`]); open pieces are simple and meet only at their junctions
+    /// ([`check_pieces_apart`]).
     pub fn check_simple(&self) -> Result<()> {
-        check_simple_curve(&self.pieces[0])
+        if self.closed || self.pieces.len() == 1 {
+            check_simple_curve(&self.pieces[0])
+        } else {
+            check_pieces_apart(&self.pieces)
+        }
     }
 }
 
 /// Proves that a regular curve (closed or open) does not meet itself: for every segment pair the
 /// chord `d = p_i(s) − p_j(t)` has no zero (certified subdivision, bidegree (3, 3)), inside one
 /// segment `Q(s, t) = 0` has none off the diagonal, and next to the shared knot of adjacent
-/// segments a band `|u1 − u2| < h0`, `h0 = min|p'| / max|p''|`, holds none (the chord there has
-/// `d · p'(u1) > 0`). A root, a tangency or an unresolved box is reported as
-/// [`GraspError::SelfIntersecting`].
+/// segments a proven [`KnotWindows`] corner holds none but the knot itself. A root, a tangency or
+/// an unresolved box is reported as [`GraspError::SelfIntersecting`], naming both parameters.
+///
+/// An open curve whose end meets its start within `1e-12 · scale` (one piece closing a boundary)
+/// has that junction treated like a knot: the two ends may coincide, nothing else may.
 pub fn check_simple_curve(c: &Curve2) -> Result<()> {
-    let n = c.n_segments();
+    let closes = !c.is_closed() && ends_meet(c, c);
+    check_apart(c, c, true, closes, false).map_err(|(u1, u2)| {
+        let p = c.eval(u1);
+        GraspError::SelfIntersecting {
+            u1,
+            u2,
+            x: p.x,
+            y: p.y,
+        }
+    })
+}
+
+/// Whether the end of open curve `a` and the start of open curve `b` are one point (within
+/// `1e-12` of the larger scale).
+fn ends_meet(a: &Curve2, b: &Curve2) -> bool {
+    let gap = (a.eval(a.domain().1) - b.eval(0.0)).norm();
+    gap <= JOIN_TOL * a.scale().max(b.scale())
+}
+
+/// Ends of open pieces closer than this (relative to the scale) are one junction point.
+const JOIN_TOL: f64 = 1e-12;
+
+/// Proves that the open pieces of one boundary meet nowhere but at their junctions: every piece
+/// is simple ([`check_simple_curve`]), and two different pieces share no point, except that the
+/// end of piece `k` may coincide with the start of piece `k + 1` (cyclically: the end of the last
+/// with the start of the first), which is where the boundary passes from one piece to the next.
+/// Any other common point (a crossing, a touching, or two pieces meeting end to end out of
+/// order) is reported as [`GraspError::PiecesIntersect`] with both pieces and parameters.
+pub fn check_pieces_apart(pieces: &[Curve2]) -> Result<()> {
+    let count = pieces.len();
+    let meet =
+        |ka: usize, kb: usize| (kb == (ka + 1) % count) && ends_meet(&pieces[ka], &pieces[kb]);
+    for k1 in 0..count {
+        for k2 in 0..=k1 {
+            let (a, b) = (&pieces[k1], &pieces[k2]);
+            let same = k1 == k2;
+            let r = if same {
+                check_apart(a, a, true, count == 1 && meet(k1, k1), false)
+            } else {
+                check_apart(a, b, false, meet(k1, k2), meet(k2, k1))
+            };
+            if let Err((u1, u2)) = r {
+                let p = a.eval(u1);
+                return Err(GraspError::PiecesIntersect {
+                    piece1: k1,
+                    u1,
+                    piece2: k2,
+                    u2,
+                    x: p.x,
+                    y: p.y,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The certified no-common-point test behind [`check_simple_curve`] and [`check_pieces_apart`]:
+/// `a` and `b` are one curve when `same`; `a_to_b` says that `a`'s end is allowed to meet `b`'s
+/// start, `b_to_a` the converse. On failure the parameters `(u1 on a, u2 on b)` of the common
+/// point (or of the box that could not be resolved).
+fn check_apart(
+    a: &Curve2,
+    b: &Curve2,
+    same: bool,
+    a_to_b: bool,
+    b_to_a: bool,
+) -> std::result::Result<(), (f64, f64)> {
     let opts = SubdivisionOptions {
         min_width: 1e-9,
         ..Default::default()
     };
-    for i in 0..n {
-        for j in 0..=i {
-            let (sys, same) = if i == j {
-                (System2::new(same_segment_chord_system(c.segment(i))), true)
+    let (na, nb) = (a.n_segments(), b.n_segments());
+    for i in 0..na {
+        let jmax = if same { i + 1 } else { nb };
+        for j in 0..jmax {
+            let diag = same && i == j;
+            let sys = if diag {
+                System2::new(same_segment_chord_system(a.segment(i)))
             } else {
-                (
-                    System2::new(chord_system(c.segment(i), c.segment(j))),
-                    false,
-                )
+                System2::new(chord_system(a.segment(i), b.segment(j)))
             };
-            let band = diagonal_band(c, i, j);
-            let exclude = |b: &Box2| {
-                if same {
-                    b.s1 <= b.t0
+            let mut win = if same && !diag {
+                knot_windows(a, i, j, Aperture::Chord)
+            } else {
+                KnotWindows::default()
+            };
+            if a_to_b && i + 1 == na && j == 0 {
+                win.push(junction(a.segment(i), 1.0, b.segment(j), 0.0));
+            }
+            if b_to_a && i == 0 && j + 1 == nb {
+                win.push(junction(a.segment(i), 0.0, b.segment(j), 1.0));
+            }
+            let exclude = |bx: &Box2| {
+                if diag {
+                    bx.s1 <= bx.t0
                 } else {
-                    band.excludes(b)
+                    win.excludes(bx)
                 }
             };
             let out = sys.solve(&opts, exclude, |_| true);
@@ -240,19 +326,11 @@ pub fn check_simple_curve(c: &Curve2) -> Result<()> {
                     out.singular
                         .iter()
                         .chain(&out.unresolved)
-                        .map(|b| b.center()),
+                        .map(|bx| bx.center()),
                 );
             for (s, t) in candidates {
-                if same || !band.contains_point(s, t) {
-                    let u1 = c.wrap(i as f64 + s);
-                    let u2 = c.wrap(j as f64 + t);
-                    let p = c.eval(u1);
-                    return Err(GraspError::SelfIntersecting {
-                        u1,
-                        u2,
-                        x: p.x,
-                        y: p.y,
-                    });
+                if diag || !win.contains_point(s, t) {
+                    return Err((a.wrap(i as f64 + s), b.wrap(j as f64 + t)));
                 }
             }
         }
@@ -260,65 +338,219 @@ pub fn check_simple_curve(c: &Curve2) -> Result<()> {
     Ok(())
 }
 
-/// The band around the diagonal of a segment pair of one curve that provably holds no critical
-/// point and no self-intersection: `|u1 − u2| < h0` with `h0 = min|p'| / max|p''|` over the two
-/// segments (docs/critical-points.md). Only adjacent segments (sharing a knot, also across the seam of
-/// a closed curve) have one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DiagonalBand {
-    /// Global parameter offset `i − j` of the pair.
-    offset: f64,
-    /// Number of segments of a closed curve (for the circular distance); 0 for an open one.
-    period: f64,
-    /// Half-width; 0 when the segments are not adjacent.
-    h0: f64,
+/// What a knot window must prove about the configurations in it (other than the shared point).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Aperture {
+    /// No zero of the chord `d` (self-intersection test): the tangents in the window lie in an
+    /// open half-plane (a cone of aperture below π).
+    Chord,
+    /// No critical point of E: the tangents lie in a cone of aperture below π/2, so that
+    /// `d · p'(u1) > 0`.
+    Gradient,
 }
 
-impl DiagonalBand {
-    /// Whether every point of the local box is inside the band.
-    pub fn excludes(&self, b: &Box2) -> bool {
-        if self.h0 <= 0.0 {
-            return false;
+impl Aperture {
+    fn angle(self) -> f64 {
+        match self {
+            Aperture::Chord => std::f64::consts::PI,
+            Aperture::Gradient => std::f64::consts::FRAC_PI_2,
         }
-        let lo = self.offset + b.s0 - b.t1;
-        let hi = self.offset + b.s1 - b.t0;
-        // circular distance min(|Δ|, period − |Δ|) < h0 everywhere on [lo, hi]
-        (lo > -self.h0 && hi < self.h0)
-            || (self.period > 0.0 && lo > self.period - self.h0 && hi < self.period + self.h0)
+    }
+}
+
+/// A corner of a segment pair's unit square where the two segments share a point (a knot of
+/// one curve, or the junction of two pieces), with a proven window `[corner ± delta]²` around it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corner {
+    /// `s` of the shared point (0 or 1).
+    pub s: f64,
+    /// `t` of the shared point (0 or 1).
+    pub t: f64,
+    /// Side of the window (0: nothing proved).
+    pub delta: f64,
+}
+
+impl Corner {
+    fn range(end: f64, delta: f64) -> (f64, f64) {
+        if end == 0.0 {
+            (0.0, delta)
+        } else {
+            (1.0 - delta, 1.0)
+        }
     }
 
-    /// Whether the local point lies in the band.
+    /// Whether box `b` lies inside the window.
+    pub fn contains(&self, b: &Box2) -> bool {
+        let (s0, s1) = Self::range(self.s, self.delta);
+        let (t0, t1) = Self::range(self.t, self.delta);
+        self.delta > 0.0 && b.s0 >= s0 && b.s1 <= s1 && b.t0 >= t0 && b.t1 <= t1
+    }
+}
+
+/// The proven windows of one segment pair (at most two corners: a knot and a junction).
+///
+/// **The argument** (it needs no global lower bound of `|p'|`, only the direction of `p'` near
+/// the shared point). Let the two segments meet at `q`, one ending there and the other starting
+/// there, and let `H` be the convex hull of the Bézier points of both hodographs restricted to
+/// the window's parameter ranges (each of length `delta`). By the convex-hull property every
+/// tangent `p'(τ)` of the window lies in `H`. If all those points lie in a cone `C` of aperture
+/// below π (no two of them more than π apart in angle), then for `u1` on one side of the knot and
+/// `u2` on the other the chord `d = p(u1) − p(u2) = ∫ p'(τ) dτ` is a positive combination of
+/// vectors of `C`, hence in `C` and non-zero unless `u1 = u2 = q`: the window holds no
+/// self-intersection. If the aperture is below π/2, `d` and `p'(u1)` are two vectors of `C`, so
+/// `d · p'(u1) > 0` and `∂E/∂u1 ≠ 0`: the window holds no critical point of E either (the
+/// diagonal `u1 = u2` only touches it at its corner). `delta` is the largest of `1, ½, ¼, …`
+/// (down to `2⁻⁴⁰`) for which the cone test holds; the hull shrinks to the single tangent at `q`
+/// as `delta → 0`, so a regular curve always gets a window, however sharp (and however slow) its
+/// turn. The angles are computed with a margin of `1e-9` rad, and hull points shorter than `1e-6`
+/// of the longest are not trusted for their direction (the window is halved instead).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct KnotWindows {
+    corners: [Option<Corner>; 2],
+}
+
+impl KnotWindows {
+    fn push(&mut self, c: Option<Corner>) {
+        if let Some(slot) = self.corners.iter_mut().find(|x| x.is_none()) {
+            *slot = c;
+        }
+    }
+
+    /// The corners.
+    pub fn corners(&self) -> impl Iterator<Item = &Corner> {
+        self.corners.iter().flatten()
+    }
+
+    /// Whether every point of the local box is inside a window.
+    pub fn excludes(&self, b: &Box2) -> bool {
+        self.corners().any(|c| c.contains(b))
+    }
+
+    /// Whether the local point lies in a window.
     pub fn contains_point(&self, s: f64, t: f64) -> bool {
-        let b = Box2 {
+        self.excludes(&Box2 {
             s0: s,
             s1: s,
             t0: t,
             t1: t,
-        };
-        self.excludes(&b)
+        })
     }
 }
 
-/// The diagonal band of segment pair `(i, j)` (`i > j`) of curve `c`.
-pub fn diagonal_band(c: &Curve2, i: usize, j: usize) -> DiagonalBand {
-    let n = c.n_segments();
-    let adjacent = i == j + 1 || (c.is_closed() && i == n - 1 && j == 0);
-    let period = if c.is_closed() { n as f64 } else { 0.0 };
-    let h0 = if adjacent && i != j {
-        let m = c.min_speed_lower_bound(i).min(c.min_speed_lower_bound(j));
-        let big = c.max_curvature_vector(i).max(c.max_curvature_vector(j));
-        // The path between the two parameters stays inside the two segments while h0 <= 1.
-        let h = if big > 0.0 { m / big } else { 1.0 };
-        // a hair less than the bound, against rounding
-        (h * (1.0 - 1e-9)).min(1.0)
-    } else {
-        0.0
-    };
-    DiagonalBand {
-        offset: i as f64 - j as f64,
-        period,
-        h0,
+fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The angular range `[lo, hi]` (relative to `r`) of `pts`, when every point is long enough to
+/// trust its direction.
+fn angular_range(r: &Vector2<f64>, pts: &[Vector2<f64>]) -> Option<(f64, f64)> {
+    let big = pts.iter().map(|p| p.norm()).fold(r.norm(), f64::max);
+    if !(r.norm() > 1e-6 * big) {
+        return None;
     }
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for p in pts {
+        if !(p.norm() > 1e-6 * big) {
+            return None;
+        }
+        let a = cross(r, p).atan2(r.dot(p));
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    Some((lo, hi))
+}
+
+const ANGLE_MARGIN: f64 = 1e-9;
+
+/// The window of the corner `(s_end, t_end)` where segment `a` (finger 1) and segment `b` meet,
+/// one ending and the other starting there; `gap` is `p_a(s_end) − p_b(t_end)` (zero for a knot
+/// of one curve). With a non-zero gap the window is proved only if `d = 0` is impossible in it:
+/// `d − gap` lies in the cone (up to sign), so the gap's direction must lie outside it.
+fn corner_window(
+    a: &Segment<2>,
+    s_end: f64,
+    b: &Segment<2>,
+    t_end: f64,
+    gap: Option<Vector2<f64>>,
+    aperture: Aperture,
+) -> Option<Corner> {
+    let (ha, hb) = (a.hodograph(), b.hodograph());
+    let r = if s_end == 0.0 { ha[0] } else { ha[2] };
+    // d − gap = ±(a positive combination of tangents): + when a starts at the corner
+    let sign = if s_end == 0.0 { 1.0 } else { -1.0 };
+    for k in 0..=40 {
+        let delta = 0.5f64.powi(k);
+        let (a0, a1) = Corner::range(s_end, delta);
+        let (b0, b1) = Corner::range(t_end, delta);
+        let ra = restrict_points(&ha, a0, a1);
+        let rb = restrict_points(&hb, b0, b1);
+        let pts = [ra[0], ra[1], ra[2], rb[0], rb[1], rb[2]];
+        let Some((lo, hi)) = angular_range(&r, &pts) else {
+            continue;
+        };
+        if hi - lo >= aperture.angle() - ANGLE_MARGIN {
+            continue;
+        }
+        if let Some(g) = gap {
+            // a zero of d needs d − gap = −gap, i.e. −sign·gap in the cone
+            let v = -g * sign;
+            let ga = cross(&r, &v).atan2(r.dot(&v));
+            if ga >= lo - ANGLE_MARGIN && ga <= hi + ANGLE_MARGIN {
+                continue;
+            }
+        }
+        return Some(Corner {
+            s: s_end,
+            t: t_end,
+            delta,
+        });
+    }
+    None
+}
+
+/// The window where the end (`s_end = 1`) or start of segment `a` of one piece meets the start or
+/// end of segment `b` of another (or the same) piece, ends within [`JOIN_TOL`]; the gap counts as
+/// zero when it is below the tolerance.
+fn junction(a: &Segment<2>, s_end: f64, b: &Segment<2>, t_end: f64) -> Option<Corner> {
+    let g = a.eval(s_end) - b.eval(t_end);
+    let scale = a
+        .bezier
+        .iter()
+        .chain(&b.bezier)
+        .map(|p| p.norm())
+        .fold(0.0, f64::max);
+    let gap = (g.norm() > JOIN_TOL * scale).then_some(g);
+    corner_window(a, s_end, b, t_end, gap, Aperture::Chord)
+}
+
+/// The knot windows of segment pair `(i, j)` (`i > j`) of curve `c`: segments sharing a knot
+/// (`i = j + 1`, and `(n − 1, 0)` across the seam of a closed curve) get one, proved for
+/// `aperture`; others none.
+pub fn knot_windows(c: &Curve2, i: usize, j: usize, aperture: Aperture) -> KnotWindows {
+    let n = c.n_segments();
+    let mut w = KnotWindows::default();
+    if i == j + 1 {
+        // segment i starts (s = 0) where segment j ends (t = 1)
+        w.push(corner_window(
+            c.segment(i),
+            0.0,
+            c.segment(j),
+            1.0,
+            None,
+            aperture,
+        ));
+    }
+    if c.is_closed() && i == n - 1 && j == 0 && i != j + 1 {
+        w.push(corner_window(
+            c.segment(i),
+            1.0,
+            c.segment(j),
+            0.0,
+            None,
+            aperture,
+        ));
+    }
+    w
 }
 
 #[cfg(test)]
@@ -397,10 +629,16 @@ mod tests {
             Vector2::new(-1.0, 0.0),
             Vector2::new(-0.5, -0.5),
         ];
-        assert!(matches!(
-            PlanarObject::closed(loopy),
-            Err(GraspError::SelfIntersecting { .. })
-        ));
+        let curve = Curve2::new(loopy.clone(), true).unwrap();
+        match PlanarObject::closed(loopy) {
+            // a genuine loop names two different parameters, both at the crossing
+            Err(GraspError::SelfIntersecting { u1, u2, x, y }) => {
+                assert!(curve.param_distance(u1, u2) > 1e-3, "{u1} {u2}");
+                let p = Vector2::new(x, y);
+                assert!((curve.eval(u1) - p).norm() < 1e-9 && (curve.eval(u2) - p).norm() < 1e-9);
+            }
+            r => panic!("{r:?}"),
+        }
         // collinear: zero area
         let line: Vec<_> = (0..6)
             .map(|k| Vector2::new(k as f64, 2.0 * k as f64))

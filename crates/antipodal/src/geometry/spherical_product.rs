@@ -7,7 +7,9 @@
 //! - f and g regular (hodograph separation, [`BSplineCurve::check_regular`]);
 //! - `f1(0) = f1(m) = 0`, `f1 > 0` inside (Bernstein bounds of `f1 / t` and `f1 / (1 − t)`
 //!   on the end segments, of `f1` elsewhere, with subdivision), `f2'(0) = f2'(m) = 0`;
-//! - `g1 g2' − g1' g2` of one strict sign (its degree-5 Bernstein form per segment).
+//! - `g1 g2' − g1' g2` of one strict sign (its degree-5 Bernstein form per segment), and
+//!   the section's winding number about the axis exactly ±1 ([`section_winding`]): a strict sign
+//!   alone makes the polar angle monotone, but a section winding twice is monotone too.
 //!
 //! The outward normal is `σ s_u × s_v / |s_u × s_v|` (eq. 24), with `σ` the sign of the enclosed
 //! volume `V = ⅓ ∬ s · (s_u × s_v) = ⅓ ∫ (g × g') dv · ∫ f1 (f2 f1' − f1 f2') du`, so it does not
@@ -116,6 +118,37 @@ const GAUSS5: [(f64, f64); 5] = [
     (0.769_234_655_052_841, 0.239_314_335_249_683),
     (0.953_089_922_969_332, 0.118_463_442_528_095),
 ];
+
+/// The winding number of a closed planar curve about the origin, computed exactly: every segment
+/// is split (de Casteljau) until the Bézier points of each piece lie in an open half-plane through
+/// the origin (a separating direction, [`crate::geometry::bspline::separation_lower_bound`] > 0). Along
+/// such a piece the polar angle changes by less than π, so its change is the principal angle
+/// `atan2(a × b, a · b)` between the piece's end points `a`, `b`. The sum over all pieces is
+/// `2π w` exactly; in floating point each term is within a few ulps, so rounding the sum to the
+/// nearest multiple of 2π gives `w`. `None` when a piece still reaches the origin after 40
+/// halvings (the curve passes through the axis).
+pub fn section_winding(section: &BSplineCurve<2>) -> Option<i64> {
+    use crate::geometry::bspline::{restrict_points, separation_lower_bound};
+    let mut total = 0.0;
+    for seg in section.segments() {
+        let mut stack = vec![(0.0f64, 1.0f64, 0u32)];
+        while let Some((a, c, depth)) = stack.pop() {
+            let r = restrict_points(&seg.bezier, a, c);
+            if separation_lower_bound(&r) > 0.0 {
+                let (p, q) = (r[0], r[3]);
+                total += cross2(&p, &q).atan2(p.dot(&q));
+                continue;
+            }
+            if depth >= 40 {
+                return None;
+            }
+            let mid = 0.5 * (a + c);
+            stack.push((mid, c, depth + 1));
+            stack.push((a, mid, depth + 1));
+        }
+    }
+    Some((total / (2.0 * std::f64::consts::PI)).round() as i64)
+}
 
 impl SphericalProduct {
     /// Builds and validates the surface from the profile's `m + 3` control points `(r, z)` and
@@ -299,7 +332,14 @@ impl SphericalProduct {
                 });
             }
         }
-        Ok(sign)
+        match section_winding(section) {
+            Some(1) | Some(-1) => Ok(sign),
+            Some(winding) => Err(GraspError::SectionWinding { winding }),
+            None => Err(GraspError::SectionNotStarShaped {
+                v: 0.0,
+                cross: cross2(&section.eval(0.0), &section.d1(0.0)),
+            }),
+        }
     }
 
     /// The profile curve `f`.
@@ -867,6 +907,28 @@ mod tests {
         let prof = waist().profile().control_points().to_vec();
         let e = SphericalProduct::new(prof.clone(), off).unwrap_err();
         assert!(matches!(e, GraspError::SectionNotStarShaped { .. }), "{e}");
+        // a section that winds twice round the axis (monotone polar angle, two turns)
+        let twice: Vec<_> = (0..9)
+            .map(|k| {
+                let th = 4.0 * std::f64::consts::PI * k as f64 / 9.0;
+                Vector2::new(th.cos(), th.sin())
+            })
+            .collect();
+        assert_eq!(
+            section_winding(&BSplineCurve::new(twice.clone(), true).unwrap()),
+            Some(2)
+        );
+        let e = SphericalProduct::new(prof.clone(), twice.clone()).unwrap_err();
+        assert_eq!(e, GraspError::SectionWinding { winding: 2 }, "{e}");
+        assert!(e.to_string().contains("winds 2 times"), "{e}");
+        let mut back = twice;
+        back.reverse();
+        let e = SphericalProduct::new(prof.clone(), back).unwrap_err();
+        assert_eq!(e, GraspError::SectionWinding { winding: -2 }, "{e}");
+        for (n, w) in [(8usize, 1i64), (16, 1)] {
+            let s = BSplineCurve::new(ellipse_section(n, 1.0, 0.6), true).unwrap();
+            assert_eq!(section_winding(&s), Some(w));
+        }
         // an irregular profile (a stationary point), reported with the curve's name
         let mut irr = prof.clone();
         irr.insert(3, irr[3]);

@@ -371,6 +371,11 @@ impl System2 {
                 continue;
             }
             let nb = b.sub(cs, ct);
+            // the clipped box may have shrunk into an excluded region (a root on the edge of a
+            // proven window is approached by clipping, not by halving)
+            if exclude(&nb) {
+                continue;
+            }
             let shrink = (cs.1 - cs.0).min(ct.1 - ct.0);
             let w = nb.max_width();
             let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);

@@ -275,6 +275,8 @@ pub fn trace_families(obj: &PlanarObject, boxes: &[SingularBox], opts: &FindOpti
             force_closure: cp.force_closure,
             closed_loop: looped,
             samples: path.iter().step_by(stride).map(|x| norm(x).1).collect(),
+            morse_term: None,
+            proof: "traced by continuation through boxes the subdivision could not resolve: not proved to be a smooth arc of critical points, so it has no term in the Morse identity".into(),
         });
     }
     out

@@ -4,7 +4,9 @@
 //! - [`solver`]: certified subdivision of every segment pair ([`find_grasps`]);
 //! - [`contact_space`]: the segment pairs, E and its derivatives at a configuration, the
 //!   reporting convention and the classification of a critical point;
-//! - [`families`]: non-isolated arcs of critical chords (parallel straight edges);
+//! - [`families`]: non-isolated arcs of critical chords traced by continuation;
+//! - [`parallel_edges`]: arcs between exactly parallel straight edges, proved, with their terms
+//!   in the Morse identity;
 //! - [`multistart`]: the uncertified multistart Newton; [`trust`]: the paper's TRUST;
 //! - [`regions`]: exact maps of the force-closure regions; [`pair_system`]: the polynomial
 //!   systems of a segment pair.
@@ -21,6 +23,7 @@ pub(crate) mod contact_space;
 pub(crate) mod families;
 pub(crate) mod multistart;
 pub(crate) mod pair_system;
+pub mod parallel_edges;
 pub(crate) mod regions;
 pub(crate) mod solver;
 pub(crate) mod trust;
@@ -193,11 +196,14 @@ pub struct GraspResult {
     pub critical_points: Vec<CriticalPoint>,
     /// Non-isolated sets (arcs of critical chords).
     pub families: Vec<Family>,
-    /// True only when every box was resolved, no point is degenerate, no family was found and
-    /// the Morse identity holds.
+    /// True only when every box was resolved, no point is degenerate, every family is proved
+    /// with its Morse term, and the Morse identity holds with the families' terms.
     pub certified: bool,
     /// `Σ (−1)^index` over the isolated non-degenerate critical points.
     pub morse_sum: i64,
+    /// The sum of the families' proved Morse terms ([`Family::morse_term`]); the identity is
+    /// `morse_sum + morse_sum_families = morse_expected`.
+    pub morse_sum_families: i64,
     /// What the identity demands: `Some(0)` for a closed curve, `None` for open pieces (no
     /// identity applies to a surface with boundary).
     pub morse_expected: Option<i64>,
@@ -249,6 +255,12 @@ pub struct Family {
     pub closed_loop: bool,
     /// Points along the arc, `(u1, u2)` in the reporting convention.
     pub samples: Vec<[f64; 2]>,
+    /// Its term in the Morse identity, when the arc is proved to be a smooth arc of critical
+    /// points and its local degree is decided ([`parallel_edges`]); `None` otherwise (then the
+    /// result is not certified).
+    pub morse_term: Option<i64>,
+    /// How it was proved, or why its term is not known.
+    pub proof: String,
 }
 
 /// Serialized as the Python package's record of an arc: `kind: "arc"`, the ends as
@@ -258,7 +270,7 @@ impl serde::Serialize for Family {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use crate::util::wire::Configuration;
         use serde::ser::SerializeStruct;
-        let mut st = s.serialize_struct("Family", 11)?;
+        let mut st = s.serialize_struct("Family", 13)?;
         st.serialize_field("kind", "arc")?;
         st.serialize_field("pieces", &self.pieces)?;
         let end = |params, points| Configuration { params, points };
@@ -271,6 +283,8 @@ impl serde::Serialize for Family {
         st.serialize_field("force_closure", &self.force_closure)?;
         st.serialize_field("closed_loop", &self.closed_loop)?;
         st.serialize_field("samples", &self.samples)?;
+        st.serialize_field("morse_term", &self.morse_term)?;
+        st.serialize_field("proof", &self.proof)?;
         st.end()
     }
 }
@@ -300,10 +314,10 @@ impl CriticalPointLike for CriticalPoint {
     }
 }
 
-/// The answer from the classified points (sorted here by `(pieces, params)`) and the traced
-/// families: the Morse sum against the identity of a closed curve (`Σ (−1)^index = 0`,
-/// docs/critical-points.md), `certified` when nothing is unresolved, degenerate or
-/// non-isolated and the identity holds, and the global extrema.
+/// The answer from the classified points (sorted here by `(pieces, params)`) and the families:
+/// the Morse sum against the identity of a closed curve (`Σ (−1)^index + Σ_families term = 0`,
+/// docs/critical-points.md and docs/families.md), `certified` when nothing is unresolved or
+/// degenerate, every family has a proved term, and the identity holds; and the global extrema.
 pub(crate) fn assemble(
     obj: &PlanarObject,
     mut points: Vec<CriticalPoint>,
@@ -318,19 +332,21 @@ pub(crate) fn assemble(
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let morse_sum = critical::morse_sum(&points);
+    let morse_sum_families: i64 = families.iter().filter_map(|f| f.morse_term).sum();
     let morse_expected = obj.is_closed().then_some(0);
     let certified = unresolved == 0
-        && families.is_empty()
+        && families.iter().all(|f| f.morse_term.is_some())
         && points
             .iter()
             .all(|c| c.certified && c.kind != Kind::Degenerate)
-        && morse_expected.is_none_or(|m| m == morse_sum);
+        && morse_expected.is_none_or(|m| m == morse_sum + morse_sum_families);
     let (global_max, global_min) = critical::extrema(&points);
     GraspResult {
         critical_points: points,
         families,
         certified,
         morse_sum,
+        morse_sum_families,
         morse_expected,
         unresolved_boxes: unresolved,
         boxes_examined: boxes,

@@ -4,25 +4,32 @@
 //! The contact space of one closed curve with `n` segments is cut into the segment pairs
 //! `(i, j)`, `i ≥ j` (the swap symmetry `E(u1, u2) = E(u2, u1)` halves it; every grasp is
 //! reported once with `u1 > u2`). On each pair `∇E = 0` is a polynomial system (see
-//! [`crate::planar::pair_system`]) solved by certified subdivision ([`crate::numeric::subdivision`]): the
-//! diagonal is divided out inside one segment and excluded by a proven band next to a shared
-//! knot. Pairs run in parallel (rayon) and are collected in pair order, so the output does not
-//! depend on the number of threads. The result is checked against the Morse identity
-//! `Σ (−1)^index = 0` of the closed curve (docs/critical-points.md).
+//! [`crate::planar::pair_system`]) solved by certified subdivision
+//! ([`crate::numeric::subdivision`]): the diagonal is divided out inside one segment and
+//! excluded by a proven window next to a shared knot ([`crate::geometry::planar::KnotWindows`]).
+//! Pairs run in parallel (rayon) and are collected in pair order, so the output does not depend
+//! on the number of threads. The result is checked against the Morse identity
+//! `Σ (−1)^index + Σ_families term = 0` of the closed curve (docs/critical-points.md; a
+//! family's term is its local degree, docs/families.md).
 //!
 //! Parallel straight edges give arcs of critical chords, where the Hessian is singular and no box
-//! can be certified: such boxes are set aside, and each arc is traced by predictor–corrector
-//! continuation ([`crate::planar::families`]) and reported once as a [`Family`].
+//! can be certified. Edges that are exactly straight and parallel are recognised first and their
+//! arcs proved, with their terms in the Morse identity ([`crate::planar::parallel_edges`]); the
+//! cells around them are not subdivided. Any other box with a singular Jacobian is set aside,
+//! the arc through it traced by predictor–corrector continuation ([`crate::planar::families`])
+//! and reported once as a [`Family`](crate::planar::Family) without a term, which leaves the
+//! result uncertified.
 
 use rayon::prelude::*;
 
 use crate::error::Result;
-use crate::geometry::planar::{diagonal_band, PlanarObject};
+use crate::geometry::planar::{knot_windows, Aperture, PlanarObject};
 use crate::grasp::critical::Kind;
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
 use crate::planar::contact_space::{classify, normalize, pairs, same_config, Pair};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
+use crate::planar::parallel_edges::parallel_edge_families;
 use crate::planar::{assemble, CriticalPoint, FindOptions, GraspResult, COINCIDENT};
 use crate::util::threads::with_threads;
 
@@ -44,12 +51,13 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
     } else {
         System2::new(gradient_system(c1.segment(p.i), c2.segment(p.j)))
     };
-    let band = (p.k1 == p.k2 && !same_seg).then(|| diagonal_band(c1, p.i, p.j));
+    let window =
+        (p.k1 == p.k2 && !same_seg).then(|| knot_windows(c1, p.i, p.j, Aperture::Gradient));
     let exclude = |b: &Box2| {
         if same_seg {
             b.s1 <= b.t0
         } else {
-            band.is_some_and(|band| band.excludes(b))
+            window.is_some_and(|w| w.excludes(b))
         }
     };
     let singular = |b: &Box2| is_singular_box(&sys, b);
@@ -85,7 +93,12 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
 /// Every critical point of E off the diagonal, classified, with the completeness certificate.
 pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult> {
     opts.validate(obj)?;
-    let pairs = pairs(obj);
+    // families between parallel straight edges, proved exactly, and the cells around them
+    let proved = parallel_edge_families(obj, opts);
+    let pairs: Vec<Pair> = pairs(obj)
+        .into_iter()
+        .filter(|p| !proved.cells.covers(p.k1, p.i, p.k2, p.j))
+        .collect();
     let sub = opts.subdivision;
     let (outputs, threads) = with_threads(opts.threads, || {
         pairs
@@ -136,12 +149,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
             points.push(cp);
         }
     }
-    Ok(assemble(
-        obj,
-        points,
-        traced.families,
-        unresolved,
-        boxes,
-        threads,
-    ))
+    let mut families = proved.families;
+    families.extend(traced.families);
+    Ok(assemble(obj, points, families, unresolved, boxes, threads))
 }
