@@ -187,7 +187,7 @@ fn generated_sharp_turns_are_certified_or_rejected_for_a_checked_reason() {
     while t.cases < 104 {
         seed += 1;
         let n = 8 + (rng.next() * 9.0) as usize;
-        let at_knot = seed % 2 == 0;
+        let at_knot = seed.is_multiple_of(2);
         // log-uniform target speed ratio in [0.01, 0.1]
         let target = 10f64.powf(-2.0 + rng.next());
         let Some(pts) = with_ratio(n, seed, at_knot, target) else {

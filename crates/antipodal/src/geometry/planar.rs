@@ -445,12 +445,14 @@ fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
 /// trust its direction.
 fn angular_range(r: &Vector2<f64>, pts: &[Vector2<f64>]) -> Option<(f64, f64)> {
     let big = pts.iter().map(|p| p.norm()).fold(r.norm(), f64::max);
-    if !(r.norm() > 1e-6 * big) {
+    // a NaN length fails the test too
+    let trusted = |v: &Vector2<f64>| v.norm() > 1e-6 * big;
+    if !trusted(r) {
         return None;
     }
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
     for p in pts {
-        if !(p.norm() > 1e-6 * big) {
+        if !trusted(p) {
             return None;
         }
         let a = cross(r, p).atan2(r.dot(p));
