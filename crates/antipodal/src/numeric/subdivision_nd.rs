@@ -253,6 +253,31 @@ impl<const K: usize> SystemN<K> {
         })
     }
 
+    /// Whether Newton's method from the centre of `x`, kept inside `x` grown by its width on
+    /// every side, converges to a root whose Jacobian is regular to working precision (condition
+    /// number below `1e10`): evidence (not a proof: it only decides whether to subdivide further)
+    /// that the box's possibly singular Jacobian enclosure comes from an ill-conditioned but
+    /// isolated root in or next to it.
+    pub fn regular_root_near(&self, x: &BoxN<K>) -> bool {
+        let (r, residual) = self.newton(x.center(), &x.inflate(1.0, 0.0));
+        if !(residual <= 1e-12) {
+            return false;
+        }
+        let (_, j) = self.eval_jac(&r);
+        // rows scaled to unit norm: the condition of the system, not of its units
+        let j = nalgebra::DMatrix::<f64>::from_fn(K, K, |a, b| {
+            let n = j.row(a).norm();
+            if n > 0.0 {
+                j[(a, b)] / n
+            } else {
+                0.0
+            }
+        });
+        let sv = j.singular_values();
+        let (lo, hi) = (sv.min(), sv.max());
+        lo.is_finite() && lo > 1e-10 * hi
+    }
+
     /// Newton's method from `x`, kept inside `region`; the last iterate and its residual.
     pub fn newton(&self, mut x: [f64; K], region: &BoxN<K>) -> ([f64; K], f64) {
         for _ in 0..40 {
@@ -384,7 +409,14 @@ impl<const K: usize> SystemN<K> {
                 stack.push((nb, np));
                 continue;
             }
-            if w < opts.singular_width && self.maybe_singular(&nb) {
+            // a possibly singular Jacobian on a small box is a degenerate or non-isolated root
+            // only when no regular root is there: an isolated root of condition κ needs boxes
+            // about 1/κ of the size at which a well-conditioned one is proved, so the
+            // subdivision goes on while Newton from the box finds a regular root in its region
+            if w < opts.singular_width
+                && self.maybe_singular(&nb)
+                && (w < 1e-3 * opts.singular_width || !self.regular_root_near(&nb))
+            {
                 out.singular.push(nb);
                 continue;
             }

@@ -342,3 +342,72 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+    use nalgebra::Vector2;
+
+    pub(crate) fn load(name: &str) -> SphericalProduct {
+        let path = format!(
+            "{}/tests/fixtures/regressions/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(&path).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let grab = |key: &str| -> Vec<Vector2<f64>> {
+            v[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+                .collect()
+        };
+        SphericalProduct::new(grab("profile"), grab("section")).unwrap()
+    }
+
+    #[test]
+    #[ignore]
+    fn diag_can() {
+        let sp = load("fitted_can_spherical_product");
+        let mut o = FindOptions3::new(0.3);
+        o.threads = Some(2);
+        let ms = crate::grasps3d::find_grasps_3d(&sp, &o).unwrap();
+        o.method = Method::Certified;
+        let t = std::time::Instant::now();
+        let ce = crate::grasps3d::find_grasps_3d(&sp, &o).unwrap();
+        eprintln!("cert {:?}", t.elapsed());
+        for (name, r) in [("ms", &ms), ("cert", &ce)] {
+            eprintln!("{name}: {} pts certified {} morse {} {}", r.critical_points.len(), r.certified, r.morse_sum, r.subsets[0].how);
+            for c in &r.critical_points {
+                eprintln!("  {:?} {:?} idx {} w {:.5}", c.subset, c.params, c.index, c.width);
+            }
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn diag_pole_pair() {
+        let sp = load("fitted_can_spherical_product");
+        let m = sp.m() as f64;
+        let root = [0.6478119653990614, 6.066138727821195, 5.295098956160547, 6.066138727821195];
+        let c = pole_pair_reach(sp.m());
+        let (u1, u2) = (root[0], m - root[2]);
+        let base = if u2 >= u1 { 1 } else { 0 };
+        let (ub, uo) = if base == 1 { (u2, u1) } else { (u1, u2) };
+        let x = [ub / c, root[1] - 6.0, uo / ub, root[3] - 6.0];
+        eprintln!("base {base} x {x:?}");
+        let sys = crate::pole_pair::pole_pair_system(&sp, c, base, 6, 6);
+        for k in 0..4 {
+            eprintln!("G{k} = {:e} scale {:e}", sys[k].eval(&x), sys[k].to_bernstein().scale());
+        }
+        let s = SystemN::new(sys.to_vec());
+        let (_, j) = s.eval_jac(&x);
+        eprintln!("J = {j:e} det {:e}", j.determinant());
+        let opts = FindOptions3::new(0.3).subdivision;
+        let sub = s.solve(&opts, |_| false);
+        eprintln!("boxes {} roots {:?} singular {:?} unresolved {}", sub.boxes, sub.roots.iter().map(|r| r.x).collect::<Vec<_>>(), sub.singular, sub.unresolved.len());
+        let out = solve_pole_pair(&sp, base, [6, 6], &opts);
+        eprintln!("{out:?}");
+    }
+}
