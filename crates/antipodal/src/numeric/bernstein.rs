@@ -49,13 +49,17 @@ pub fn restrict1(c: &[f64], a: f64, b: f64, out: &mut [f64]) {
     let n = c.len();
     let mut l = [0.0; 16];
     let mut r = [0.0; 16];
-    if b.abs() > 1e-300 {
+    // an interval reaching below 0 is cut at a first, so that neither split extrapolates by
+    // more than the interval reaches beyond [0, 1] (cutting [0, b] at a / b < 0 would
+    // extrapolate by the interval's own width and amplify rounding by about 3^n)
+    if a >= 0.0 && b.abs() > 1e-300 {
         split1(c, b, &mut l[..n], &mut r[..n]);
         let lc = l;
         split1(&lc[..n], a / b, &mut l[..n], &mut r[..n]);
         out[..n].copy_from_slice(&r[..n]);
     } else {
-        // [a, b] near 0: split at a first, keep the right part, then cut it at (b-a)/(1-a).
+        // [a, b] near or below 0: split at a first, keep the right part, then cut it at
+        // (b-a)/(1-a).
         split1(c, a, &mut l[..n], &mut r[..n]);
         let rc = r;
         let u = if (1.0 - a).abs() > 1e-300 {

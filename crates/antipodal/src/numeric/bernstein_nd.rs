@@ -13,6 +13,30 @@
 //!
 //! Coefficients are stored row-major (the last variable varies fastest). Degrees per variable are
 //! at most [`MAX_DEG_N`] (the buffers of [`crate::numeric::bernstein::restrict1`]).
+//!
+//! **Rounding.** Every polynomial carries `err`, a bound on the absolute error of each of its
+//! coefficients against the exact polynomial (the one the inputs of [`PowerN::univariate`] and
+//! [`PowerN::constant`] define exactly: for a surface, the segments' stored power
+//! coefficients). With `u = 2⁻⁵³` and `γ_m = 1.01 m u` (valid for `m u < 0.01`):
+//! - `a · b`: each output is a sum of at most `m = min(#a, #b)` products, so
+//!   `err ≤ γ_m max_I Σ|a_J b_K| + e_a ‖b‖₁ + e_b ‖a‖₁ + e_a e_b m` (the sums of absolute
+//!   products are accumulated alongside);
+//! - `a + c b`: `err ≤ e_a + |c| e_b + 2.01 u (max|a| + |c| max|b|)`;
+//! - `∂/∂x_k`: `err ≤ p_k (e + 1.01 u max|a|)`;
+//! - power → Bernstein along a variable of degree `n`: `c_i = Σ_{k ≤ i} C(i,k)/C(n,k) a_k` with
+//!   exact binomials, weights in `[0, 1]` and row sums at most `n + 1`, so
+//!   `err ≤ (n + 1) (e + (n + 3) 1.01 u (max|a| + e))`;
+//! - a de Casteljau split at `t` of a fibre of degree `n`: with `A = |1 − t| + |t|` (1 inside
+//!   `[0, 1]`) every intermediate value is at most `A^r max|c|` at level `r` and each step
+//!   `fl(fl(1 − t) w_i + t w_{i+1})` errs by at most `4.01 u A` times the previous level's
+//!   bound, so `err ≤ A^n (e + 4.01 n u max|c|)` and `max|c| ≤ A^n max|c|` after it;
+//!   [`PolyN::restrict`] applies that to both splits of [`crate::numeric::bernstein::restrict1`], so
+//!   step-by-step restriction adds `8.02 n u max|c|` per restricted variable (of the box's own
+//!   coefficients, which shrink with the box) and extrapolation is paid for by `A^n`.
+//! The parameters `a / b` of the second split are rounded once: the coefficients then describe
+//! the polynomial on an interval whose ends are off by one ulp of the parent's coordinate, which
+//! the callers' margins absorb (clips are padded by `1e-9` of the box, Krawczyk regions by 5 %).
+//! Every bound is multiplied by `1 + 1e-6` against the rounding of its own evaluation.
 
 use crate::numeric::bernstein::{hull_zero_crossing, power_to_bernstein1, restrict1};
 
@@ -67,6 +91,42 @@ pub fn derivative_coeffs(a: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The unit roundoff of `f64`.
+const U: f64 = f64::EPSILON * 0.5;
+
+#[cfg(test)]
+thread_local! {
+    /// Test-only switch: when set, every rounding bound is zero (the tests show that the
+    /// enclosures then fail).
+    pub(crate) static NO_ROUNDING_BOUNDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// A computed rounding bound, made safe against the rounding of its own evaluation.
+fn bound(e: f64) -> f64 {
+    #[cfg(test)]
+    if NO_ROUNDING_BOUNDS.with(|c| c.get()) {
+        return 0.0;
+    }
+    e * (1.0 + 1e-6)
+}
+
+/// `γ_m = 1.01 m u`.
+fn gamma(m: usize) -> f64 {
+    1.01 * m as f64 * U
+}
+
+fn max_abs(c: &[f64]) -> f64 {
+    c.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// The rounding bound of a de Casteljau split at `t` of fibres of degree `n`: `(err, max|c|)`
+/// before it, after it.
+fn split_bound(e: f64, m: f64, t: f64, n: usize) -> (f64, f64) {
+    let a = ((1.0 - t).abs() + t.abs()).max(1.0);
+    let an = a.powi(n as i32) * (1.0 + 1e-12);
+    (an * (e + 4.01 * n as f64 * U * m), an * m)
+}
+
 fn horner(a: &[f64], t: f64) -> f64 {
     a.iter().rev().fold(0.0, |r, &c| r * t + c)
 }
@@ -78,6 +138,8 @@ pub struct PowerN<const K: usize> {
     pub deg: [usize; K],
     /// Coefficients, row-major.
     pub a: Vec<f64>,
+    /// Bound on the absolute rounding error of every coefficient (module docs).
+    pub err: f64,
 }
 
 impl<const K: usize> PowerN<K> {
@@ -90,6 +152,7 @@ impl<const K: usize> PowerN<K> {
         Self {
             deg,
             a: vec![0.0; size(&deg)],
+            err: 0.0,
         }
     }
 
@@ -98,6 +161,7 @@ impl<const K: usize> PowerN<K> {
         Self {
             deg: [0; K],
             a: vec![c],
+            err: 0.0,
         }
     }
 
@@ -136,6 +200,7 @@ impl<const K: usize> PowerN<K> {
             deg[k] = self.deg[k] + o.deg[k];
         }
         let mut out = Self::zero(deg);
+        let mut abs = vec![0.0; out.a.len()];
         for (fa, &ca) in self.a.iter().enumerate() {
             if ca == 0.0 {
                 continue;
@@ -152,8 +217,17 @@ impl<const K: usize> PowerN<K> {
                 }
                 let f = out.flat(&ic);
                 out.a[f] += ca * cb;
+                abs[f] += (ca * cb).abs();
             }
         }
+        let m = self.a.len().min(o.a.len());
+        let l1 = |p: &Self| p.a.iter().map(|x| x.abs()).sum::<f64>();
+        out.err = bound(
+            gamma(m + 1) * max_abs(&abs)
+                + self.err * l1(o)
+                + o.err * l1(self)
+                + self.err * o.err * m as f64,
+        );
         out
     }
 
@@ -172,6 +246,9 @@ impl<const K: usize> PowerN<K> {
             let i = out.flat(&Self::multi(&o.deg, f));
             out.a[i] += c * v;
         }
+        out.err = bound(
+            self.err + c.abs() * o.err + 2.01 * U * (max_abs(&self.a) + c.abs() * max_abs(&o.a)),
+        );
         out
     }
 
@@ -193,6 +270,7 @@ impl<const K: usize> PowerN<K> {
             let i = out.flat(&idx);
             out.a[i] += e * v;
         }
+        out.err = bound(self.deg[var] as f64 * (self.err + 1.01 * U * max_abs(&self.a)));
         out
     }
 
@@ -204,9 +282,12 @@ impl<const K: usize> PowerN<K> {
     /// Bernstein form on the unit box (the univariate conversion along every variable).
     pub fn to_bernstein(&self) -> PolyN<K> {
         let mut c = self.a.clone();
+        let mut err = self.err;
         let st = strides(&self.deg);
         for k in 0..K {
             let n = self.deg[k] + 1;
+            let d = self.deg[k] as f64;
+            err = bound((d + 1.0) * (err + (d + 3.0) * 1.01 * U * (max_abs(&c) + err)));
             let mut fib = [0.0; MAX_DEG_N + 1];
             let mut out = [0.0; MAX_DEG_N + 1];
             for s in fibre_starts(&self.deg, k) {
@@ -219,7 +300,11 @@ impl<const K: usize> PowerN<K> {
                 }
             }
         }
-        PolyN { deg: self.deg, c }
+        PolyN {
+            deg: self.deg,
+            c,
+            err,
+        }
     }
 }
 
@@ -230,6 +315,8 @@ pub struct PolyN<const K: usize> {
     pub deg: [usize; K],
     /// Coefficients, row-major.
     pub c: Vec<f64>,
+    /// Bound on the absolute rounding error of every coefficient (module docs).
+    pub err: f64,
 }
 
 fn de_casteljau(c: &[f64], t: f64) -> f64 {
@@ -245,6 +332,7 @@ impl<const K: usize> PolyN<K> {
     /// The polynomial restricted to the box `[lo_k, hi_k]`, re-parameterised to the unit box.
     pub fn restrict(&self, lo: &[f64; K], hi: &[f64; K]) -> PolyN<K> {
         let mut c = self.c.clone();
+        let (mut err, mut mag) = (self.err, max_abs(&self.c));
         let st = strides(&self.deg);
         for k in 0..K {
             if lo[k] == 0.0 && hi[k] == 1.0 {
@@ -254,6 +342,23 @@ impl<const K: usize> PolyN<K> {
             if n == 1 {
                 continue;
             }
+            // the two splits of restrict1
+            let (a, b) = (lo[k], hi[k]);
+            let (t1, t2) = if a >= 0.0 && b.abs() > 1e-300 {
+                (b, a / b)
+            } else {
+                (
+                    a,
+                    if (1.0 - a).abs() > 1e-300 {
+                        (b - a) / (1.0 - a)
+                    } else {
+                        0.0
+                    },
+                )
+            };
+            (err, mag) = split_bound(err, mag, t1, n - 1);
+            (err, mag) = split_bound(err, mag, t2, n - 1);
+            err = bound(err);
             let mut fib = [0.0; MAX_DEG_N + 1];
             let mut out = [0.0; MAX_DEG_N + 1];
             for s in fibre_starts(&self.deg, k) {
@@ -266,7 +371,32 @@ impl<const K: usize> PolyN<K> {
                 }
             }
         }
-        PolyN { deg: self.deg, c }
+        PolyN {
+            deg: self.deg,
+            c,
+            err,
+        }
+    }
+
+    /// A bound on the rounding error of [`PolyN::eval`] at a point of the unit box (de Casteljau
+    /// along every variable, the coefficients' own `err` included).
+    pub fn eval_err(&self) -> f64 {
+        let n: usize = self.deg.iter().sum();
+        bound(self.err + 4.01 * n as f64 * U * (max_abs(&self.c) + self.err))
+    }
+
+    /// A bound on the rounding error of the coefficient differences of [`PolyN::diff_bounds`]
+    /// along variable `k`.
+    pub fn diff_err(&self, k: usize) -> f64 {
+        let p = self.deg[k] as f64;
+        bound(p * (2.0 * self.err + 4.02 * U * (max_abs(&self.c) + self.err)))
+    }
+
+    /// A rigorous enclosure of the range on the unit box: the coefficients' hull widened by
+    /// `err`, rounded outward.
+    pub fn range(&self) -> (f64, f64) {
+        let (lo, hi) = self.bounds();
+        ((lo - self.err).next_down(), (hi + self.err).next_up())
     }
 
     /// (min, max) of the coefficients: an enclosure of the range on the unit box.
@@ -451,5 +581,234 @@ mod tests {
             .add_scaled(0.5, &PowerN::univariate(1, &[0.0, 1.0]))
             .to_bernstein();
         assert!(pos.clip(0, 0.0).is_none() && pos.clip(1, 0.0).is_none());
+    }
+
+    /// Double-double numbers (about 106 bits): the reference the rounding bounds are checked
+    /// against.
+    #[derive(Clone, Copy, Debug)]
+    struct Dd(f64, f64);
+
+    impl Dd {
+        fn of(x: f64) -> Self {
+            Dd(x, 0.0)
+        }
+        fn add(self, o: Dd) -> Dd {
+            let s = self.0 + o.0;
+            let bb = s - self.0;
+            let e = (self.0 - (s - bb)) + (o.0 - bb);
+            let t = e + self.1 + o.1;
+            let h = s + t;
+            Dd(h, t - (h - s))
+        }
+        fn mul(self, o: Dd) -> Dd {
+            let p = self.0 * o.0;
+            let e = self.0.mul_add(o.0, -p) + (self.0 * o.1 + self.1 * o.0);
+            let h = p + e;
+            Dd(h, e - (h - p))
+        }
+        fn neg(self) -> Dd {
+            Dd(-self.0, -self.1)
+        }
+        /// `|self − x|` for an f64 `x`, as f64 (rounded up a little).
+        fn dist(self, x: f64) -> f64 {
+            let d = self.add(Dd::of(-x));
+            (d.0.abs() + d.1.abs()) * (1.0 + 1e-15)
+        }
+    }
+
+    /// The same polynomial in double-double, row-major with the degrees of `deg`.
+    #[derive(Clone, Debug)]
+    struct DdPoly<const K: usize> {
+        deg: [usize; K],
+        c: Vec<Dd>,
+    }
+
+    fn dd_mul<const K: usize>(a: &DdPoly<K>, b: &DdPoly<K>) -> DdPoly<K> {
+        let mut deg = [0; K];
+        for k in 0..K {
+            deg[k] = a.deg[k] + b.deg[k];
+        }
+        let mut out = DdPoly {
+            deg,
+            c: vec![Dd::of(0.0); size(&deg)],
+        };
+        let st = strides(&deg);
+        for (fa, &ca) in a.c.iter().enumerate() {
+            let ia = PowerN::<K>::multi(&a.deg, fa);
+            for (fb, &cb) in b.c.iter().enumerate() {
+                let ib = PowerN::<K>::multi(&b.deg, fb);
+                let f: usize = (0..K).map(|k| (ia[k] + ib[k]) * st[k]).sum();
+                out.c[f] = out.c[f].add(ca.mul(cb));
+            }
+        }
+        out
+    }
+
+    fn dd_add_scaled<const K: usize>(a: &DdPoly<K>, c: f64, b: &DdPoly<K>) -> DdPoly<K> {
+        let mut deg = [0; K];
+        for k in 0..K {
+            deg[k] = a.deg[k].max(b.deg[k]);
+        }
+        let st = strides(&deg);
+        let mut out = DdPoly {
+            deg,
+            c: vec![Dd::of(0.0); size(&deg)],
+        };
+        for (p, w) in [(a, 1.0), (b, c)] {
+            for (f, &v) in p.c.iter().enumerate() {
+                let i = PowerN::<K>::multi(&p.deg, f);
+                let g: usize = (0..K).map(|k| i[k] * st[k]).sum();
+                out.c[g] = out.c[g].add(v.mul(Dd::of(w)));
+            }
+        }
+        out
+    }
+
+    /// Along every fibre of variable `k`, `op` on the fibre's coefficients.
+    fn dd_fibres<const K: usize>(p: &mut DdPoly<K>, k: usize, op: impl Fn(&[Dd]) -> Vec<Dd>) {
+        let st = strides(&p.deg)[k];
+        let n = p.deg[k] + 1;
+        for s in fibre_starts(&p.deg, k) {
+            let fib: Vec<Dd> = (0..n).map(|i| p.c[s + i * st]).collect();
+            for (i, v) in op(&fib).into_iter().enumerate() {
+                p.c[s + i * st] = v;
+            }
+        }
+    }
+
+    fn dd_to_bernstein<const K: usize>(p: &DdPoly<K>) -> DdPoly<K> {
+        let mut q = p.clone();
+        for k in 0..K {
+            let n = p.deg[k];
+            dd_fibres(&mut q, k, |a| {
+                (0..=n)
+                    .map(|i| {
+                        (0..=i).fold(Dd::of(0.0), |s, j| {
+                            // C(i, j) / C(n, j) in double-double
+                            let (num, den) = (
+                                crate::numeric::bernstein::binomial(i, j),
+                                crate::numeric::bernstein::binomial(n, j),
+                            );
+                            let q0 = num / den;
+                            let r = Dd::of(num).add(Dd::of(q0).mul(Dd::of(den)).neg());
+                            let w = Dd::of(q0).add(Dd::of(r.0 / den));
+                            s.add(w.mul(a[j]))
+                        })
+                    })
+                    .collect()
+            });
+        }
+        q
+    }
+
+    /// The restriction to `[0, b]` (`a = 0`) or `[a, 1]` (`b = 1`) along `k`: one split, as
+    /// [`crate::numeric::bernstein::restrict1`] does it for those (exactly parameterised) intervals.
+    fn dd_restrict<const K: usize>(p: &mut DdPoly<K>, k: usize, a: f64, b: f64) {
+        let (t, left) = if a == 0.0 { (b, true) } else { (a, false) };
+        dd_fibres(p, k, |c| {
+            let n = c.len();
+            let mut w = c.to_vec();
+            let (mut l, mut r) = (vec![w[0]; n], vec![w[n - 1]; n]);
+            let (tt, one_t) = (Dd::of(t), Dd::of(1.0).add(Dd::of(-t)));
+            for lev in 1..n {
+                for i in 0..n - lev {
+                    w[i] = one_t.mul(w[i]).add(tt.mul(w[i + 1]));
+                }
+                l[lev] = w[0];
+                r[n - 1 - lev] = w[n - 1 - lev];
+            }
+            if left {
+                l
+            } else {
+                r
+            }
+        });
+    }
+
+    fn lcg(st: &mut u64) -> f64 {
+        *st = st
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*st >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Random factors (irrational-looking coefficients of mixed sizes) multiplied and summed
+    /// into a system-like polynomial of degree up to (6, 6, 6), converted to Bernstein form, then
+    /// restricted step by step 60 times; at every stage each f64 coefficient must lie within
+    /// `err` of the double-double one. Returns the number of coefficients outside and the
+    /// largest ratio of error to bound seen.
+    fn enclosure_check(seed: u64) -> (usize, f64) {
+        let mut st = seed;
+        let rnd = |st: &mut u64| (lcg(st) - 0.5) * 10f64.powf(3.0 * lcg(st) - 1.5);
+        let factor = |st: &mut u64| {
+            let var = (lcg(st) * 3.0) as usize;
+            let deg = 1 + (lcg(st) * 3.0) as usize;
+            let a: Vec<f64> = (0..=deg).map(|_| rnd(st)).collect();
+            let pp = PowerN::<3>::univariate(var, &a);
+            let dd = DdPoly {
+                deg: pp.deg,
+                c: pp.a.iter().map(|&x| Dd::of(x)).collect(),
+            };
+            (pp, dd)
+        };
+        let (mut p, mut q) = factor(&mut st);
+        for _ in 0..3 {
+            let (a, da) = factor(&mut st);
+            let (b, db) = factor(&mut st);
+            let c = rnd(&mut st);
+            p = p.mul(&a).add_scaled(c, &b);
+            q = dd_add_scaled(&dd_mul(&q, &da), c, &db);
+        }
+        let mut b = p.to_bernstein();
+        let mut db = dd_to_bernstein(&q);
+        let mut bad = 0;
+        let mut worst = 0.0f64;
+        let mut check = |b: &PolyN<3>, db: &DdPoly<3>| {
+            for (x, y) in b.c.iter().zip(&db.c) {
+                let e = y.dist(*x);
+                if e > b.err {
+                    bad += 1;
+                }
+                if b.err > 0.0 {
+                    worst = worst.max(e / b.err);
+                }
+            }
+        };
+        check(&b, &db);
+        for _ in 0..60 {
+            let k = (lcg(&mut st) * 3.0) as usize;
+            let t = 0.3 + 0.4 * lcg(&mut st);
+            let (lo, hi) = if lcg(&mut st) < 0.5 {
+                (0.0, t)
+            } else {
+                (t, 1.0)
+            };
+            let (mut l, mut h) = ([0.0; 3], [1.0; 3]);
+            (l[k], h[k]) = (lo, hi);
+            b = b.restrict(&l, &h);
+            dd_restrict(&mut db, k, lo, hi);
+            check(&b, &db);
+        }
+        (bad, worst)
+    }
+
+    #[test]
+    fn rounding_bounds_enclose_the_exact_coefficients() {
+        let mut worst = 0.0f64;
+        for seed in 0..40 {
+            let (bad, w) = enclosure_check(seed);
+            assert_eq!(bad, 0, "seed {seed}");
+            worst = worst.max(w);
+        }
+        // the bound is not vacuous: the error reaches a visible fraction of it
+        assert!(worst > 1e-4, "{worst}");
+    }
+
+    #[test]
+    fn without_the_rounding_bounds_the_enclosures_fail() {
+        NO_ROUNDING_BOUNDS.with(|c| c.set(true));
+        let bad: usize = (0..40).map(|seed| enclosure_check(seed).0).sum();
+        NO_ROUNDING_BOUNDS.with(|c| c.set(false));
+        assert!(bad > 0);
     }
 }

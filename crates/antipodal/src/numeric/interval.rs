@@ -189,4 +189,47 @@ mod tests {
         assert!(Interval::new(-1.0, 1.0).contains_zero());
         assert_eq!(Interval::new(-3.0, 1.0).mag(), 3.0);
     }
+
+    /// The exact sum and product of two f64 as an unevaluated pair `(rounded, error)`.
+    fn two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let bb = s - a;
+        (s, (a - (s - bb)) + (b - bb))
+    }
+
+    fn two_prod(a: f64, b: f64) -> (f64, f64) {
+        let p = a * b;
+        (p, a.mul_add(b, -p))
+    }
+
+    /// Whether the real `x + e` (`|e|` below half an ulp of `x`) lies in `i`.
+    fn holds(i: &Interval, (x, e): (f64, f64)) -> bool {
+        (i.lo < x || (i.lo == x && e >= 0.0)) && (i.hi > x || (i.hi == x && e <= 0.0))
+    }
+
+    #[test]
+    fn outward_rounding_holds_the_exact_sums_and_products() {
+        // most of these sums and products are not representable: without the outward rounding
+        // the point intervals would miss the exact result
+        let mut st = 11u64;
+        let mut rnd = || {
+            st = st
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((st >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 7.3
+        };
+        let mut inexact = 0;
+        for _ in 0..2000 {
+            let (a, b) = (rnd(), rnd());
+            let (x, y) = (Interval::point(a), Interval::point(b));
+            let s = two_sum(a, b);
+            let d = two_sum(a, -b);
+            let p = two_prod(a, b);
+            assert!(holds(&(x + y), s), "{a} + {b}");
+            assert!(holds(&(x - y), d), "{a} - {b}");
+            assert!(holds(&(x * y), p), "{a} * {b}");
+            inexact += (s.1 != 0.0) as usize + (p.1 != 0.0) as usize;
+        }
+        assert!(inexact > 1000);
+    }
 }

@@ -104,14 +104,12 @@ pub struct CertifiedRoot {
 /// outside; the solvers that cut their domain into cells merge it with its twin next door.
 pub(crate) const EDGE_ROOT: f64 = 1e-9;
 /// Half-width, relative to the equation's scale, of the value and derivative enclosures of the
-/// Krawczyk test (rounding of a Bernstein evaluation). `4e-14` in K variables: degrees up to
-/// 15 per variable and four variables carry about four times the rounding of degree ≤ 5 in two.
+/// 2-variable Krawczyk test (rounding of a Bernstein evaluation). The K-variable solver uses
+/// the derived rounding bound each polynomial carries instead ([`crate::numeric::bernstein_nd`]).
 pub(crate) const KRAWCZYK_ROUNDING: f64 = 1e-14;
-/// The K-variable value of [`KRAWCZYK_ROUNDING`].
-pub(crate) const KRAWCZYK_ROUNDING_ND: f64 = 4e-14;
-/// A box is pruned when an equation's Bernstein range misses 0 by more than this (relative).
-/// The K-variable solver prunes at its enclosure's rounding, [`KRAWCZYK_ROUNDING_ND`]; the
-/// 2-variable one keeps a margin of ten times its enclosure's, which its tests were tuned with.
+/// A box is pruned when an equation's Bernstein range misses 0 by more than this (relative):
+/// the 2-variable solver keeps a margin of ten times its enclosure's, which its tests were
+/// tuned with. The K-variable solver prunes at its coefficients' derived rounding bound.
 pub(crate) const PRUNE: f64 = 1e-13;
 /// The midpoint Jacobian is singular when `|det| ≤ SINGULAR_DET · ‖M‖²`.
 pub(crate) const SINGULAR_DET: f64 = 1e-14;
@@ -133,6 +131,14 @@ pub(crate) const KRAWCZYK_WIDTH: f64 = 0.25;
 /// A clip that keeps less than this fraction of a side is clipped again; otherwise the box is
 /// bisected.
 pub(crate) const CLIP_AGAIN: f64 = 0.7;
+/// (K variables) A small box with a possibly singular Jacobian is subdivided further when
+/// Newton's method from it reaches a residual below this (relative to the equations' scales)...
+pub(crate) const REGULAR_RESIDUAL: f64 = 1e-12;
+/// ... at a point where the row-normalised Jacobian's smallest singular value exceeds this
+/// fraction of its largest (an isolated root, however ill-conditioned, not a singular one)...
+pub(crate) const REGULAR_CONDITION: f64 = 1e-10;
+/// ... down to this many times the smallest box width, where it is reported singular.
+pub(crate) const SINGULAR_FLOOR: f64 = 10.0;
 
 /// Tuning of the subdivision.
 #[derive(Debug, Clone, Copy, PartialEq)]

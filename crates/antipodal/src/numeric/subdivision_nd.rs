@@ -8,8 +8,11 @@
 //! the box). A box is accepted when the Krawczyk operator
 //! `K(X) = y − Y f(y) + (I − Y J(X)) (X − y)`, `Y ≈ J(y)⁻¹`, maps it strictly into itself
 //! (exactly one root in `X`; `K(X) ∩ X = ∅` proves none). `f(y)` and the interval Jacobian `J(X)`
-//! come from the Bernstein coefficients on `X` with outward-rounded [`Interval`] arithmetic,
-//! widened by a bound of their own rounding error.
+//! come from the Bernstein coefficients on `X`, restricted from the system's coefficients on the
+//! unit box each time and widened by their rounding bound ([`crate::bernstein_nd`]), with
+//! outward-rounded [`Interval`] arithmetic. Pruning and clipping use the coefficients each box
+//! carries from its parent, with their own bound (which grows with every restriction, by
+//! `8.02 n u` times the box's coefficient size per restricted variable).
 //!
 //! The 2-variable solver is not an instance of this one: its fixed-size arrays are about twice as
 //! fast as the heap-allocated coefficient vectors here, and the 2-D pipeline keeps its own hooks
@@ -21,7 +24,7 @@ use crate::numeric::bernstein_nd::{PolyN, PowerN};
 use crate::numeric::interval::Interval;
 use crate::numeric::subdivision::{
     SubdivisionOptions, CLIP_AGAIN, CLIP_NOISE, CLIP_PAD, KRAWCZYK_GROW, KRAWCZYK_GROW_ABS,
-    KRAWCZYK_ROUNDING_ND, KRAWCZYK_WIDTH, NEWTON_STALL,
+    KRAWCZYK_WIDTH, NEWTON_STALL, REGULAR_CONDITION, REGULAR_RESIDUAL, SINGULAR_FLOOR,
 };
 
 /// A box `Π [lo_k, hi_k]`.
@@ -145,6 +148,16 @@ impl<const K: usize> SystemN<K> {
         }
     }
 
+    #[cfg(test)]
+    pub(crate) fn bern_err(&self, k: usize) -> f64 {
+        self.bern[k].err
+    }
+
+    #[cfg(test)]
+    pub(crate) fn scale_of(&self, k: usize) -> f64 {
+        self.scale[k]
+    }
+
     /// `f(x)` and its Jacobian.
     pub fn eval_jac(&self, x: &[f64; K]) -> (SVector<f64, K>, SMatrix<f64, K, K>) {
         let f = SVector::<f64, K>::from_fn(|r, _| self.power[r].eval(x));
@@ -169,12 +182,12 @@ impl<const K: usize> SystemN<K> {
         let half = [0.5; K];
         for r in 0..K {
             let p = &polys[r];
-            let eps = KRAWCZYK_ROUNDING_ND * self.scale[r];
-            fy[r] = Interval::around(p.eval(&half), eps);
+            fy[r] = Interval::around(p.eval(&half), p.eval_err());
             for c in 0..K {
                 let (a, b) = p.diff_bounds(c);
-                let w = x.hi[c] - x.lo[c];
-                jx[r][c] = Interval::new(a, b).inflate(eps) * Interval::point(1.0 / w);
+                let w = Interval::point(x.hi[c]) - Interval::point(x.lo[c]);
+                jx[r][c] = Interval::new(a, b).inflate(p.diff_err(c))
+                    * Interval::new(1.0 / w.hi, 1.0 / w.lo).inflate(0.0);
             }
         }
         (fy, jx)
@@ -199,21 +212,22 @@ impl<const K: usize> SystemN<K> {
         if !y.iter().all(|v| v.is_finite()) {
             return KrawczykN::Unknown;
         }
-        let yc = x.center();
+        // f was enclosed at the exact centre of x, within one ulp of the rounded one
+        let yc: [Interval; K] = x.center().map(|c| Interval::point(c).inflate(0.0));
         let mut k = [Interval::point(0.0); K];
         for r in 0..K {
             let mut yf = Interval::point(0.0);
             for c in 0..K {
                 yf = yf + Interval::point(y[(r, c)]) * fy[c];
             }
-            let mut acc = Interval::point(yc[r]) - yf;
+            let mut acc = yc[r] - yf;
             for c in 0..K {
                 let mut yj = Interval::point(0.0);
                 for l in 0..K {
                     yj = yj + Interval::point(y[(r, l)]) * jx[l][c];
                 }
                 let e = Interval::point(if r == c { 1.0 } else { 0.0 }) - yj;
-                acc = acc + e * (Interval::new(x.lo[c], x.hi[c]) - Interval::point(yc[c]));
+                acc = acc + e * (Interval::new(x.lo[c], x.hi[c]) - yc[c]);
             }
             k[r] = acc;
         }
@@ -255,12 +269,12 @@ impl<const K: usize> SystemN<K> {
 
     /// Whether Newton's method from the centre of `x`, kept inside `x` grown by its width on
     /// every side, converges to a root whose Jacobian is regular to working precision (condition
-    /// number below `1e10`): evidence (not a proof: it only decides whether to subdivide further)
+    /// number below `1 / REGULAR_CONDITION`): evidence (not a proof: it only decides whether to subdivide further)
     /// that the box's possibly singular Jacobian enclosure comes from an ill-conditioned but
     /// isolated root in or next to it.
     pub fn regular_root_near(&self, x: &BoxN<K>) -> bool {
         let (r, residual) = self.newton(x.center(), &x.inflate(1.0, 0.0));
-        if !(residual <= 1e-12) {
+        if !(residual <= REGULAR_RESIDUAL) {
             return false;
         }
         let (_, j) = self.eval_jac(&r);
@@ -275,7 +289,7 @@ impl<const K: usize> SystemN<K> {
         });
         let sv = j.singular_values();
         let (lo, hi) = (sv.min(), sv.max());
-        lo.is_finite() && lo > 1e-10 * hi
+        lo.is_finite() && lo > REGULAR_CONDITION * hi
     }
 
     /// Newton's method from `x`, kept inside `region`; the last iterate and its residual.
@@ -334,15 +348,14 @@ impl<const K: usize> SystemN<K> {
             let mut pruned = false;
             for r in 0..K {
                 let f = &polys[r];
-                let tol = KRAWCZYK_ROUNDING_ND * self.scale[r];
-                let (lo, hi) = f.bounds();
-                if lo > tol || hi < -tol {
+                let (lo, hi) = f.range();
+                if lo > 0.0 || hi < 0.0 {
                     pruned = true;
                     break;
                 }
                 if f.scale() > CLIP_NOISE * self.scale[r] {
                     for (k, ck) in clip.iter_mut().enumerate() {
-                        match f.clip(k, tol) {
+                        match f.clip(k, f.err) {
                             Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
                             None => {
                                 pruned = true;
@@ -377,21 +390,9 @@ impl<const K: usize> SystemN<K> {
             let w = nb.max_width();
             let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);
             if w < KRAWCZYK_WIDTH {
-                let rlo: [f64; K] =
-                    std::array::from_fn(|k| (region.lo[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
-                let rhi: [f64; K] =
-                    std::array::from_fn(|k| (region.hi[k] - nb.lo[k]) / (nb.hi[k] - nb.lo[k]));
-                // extrapolating the box's own coefficients to the region is accurate only when
-                // the region is not much larger than the box along every variable (a box thinned
-                // by clipping to 1e-14 would amplify their rounding by (1e-9 / 1e-14)^degree)
-                let ok = (0..K).all(|k| rhi[k] - rlo[k] <= 2.0);
-                let verdict = if ok {
-                    let rp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&rlo, &rhi)).collect();
-                    self.krawczyk_of(&region, &rp)
-                } else {
-                    self.krawczyk(&region)
-                };
-                match verdict {
+                // the region's coefficients are restricted from the system's own (never
+                // extrapolated from the box's), so their rounding bound does not grow with depth
+                match self.krawczyk(&region) {
                     KrawczykN::Unique(k) => {
                         let (x, residual) = self.newton(k.center(), &region);
                         out.roots.push(RootN {
@@ -415,7 +416,7 @@ impl<const K: usize> SystemN<K> {
             // subdivision goes on while Newton from the box finds a regular root in its region
             if w < opts.singular_width
                 && self.maybe_singular(&nb)
-                && (w < 1e-3 * opts.singular_width || !self.regular_root_near(&nb))
+                && (w < SINGULAR_FLOOR * opts.min_width || !self.regular_root_near(&nb))
             {
                 out.singular.push(nb);
                 continue;
@@ -523,5 +524,99 @@ mod tests {
         let out = sys.solve(&opts, |_| false);
         assert!(out.roots.is_empty());
         assert!(!out.singular.is_empty() || !out.unresolved.is_empty());
+    }
+
+    fn ulps(x: f64, k: i32) -> f64 {
+        let mut y = x;
+        for _ in 0..k.abs() {
+            y = if k > 0 { y.next_up() } else { y.next_down() };
+        }
+        y
+    }
+
+    fn roots_of(out: &SubdivisionN<3>) -> Vec<[f64; 3]> {
+        let mut xs: Vec<[f64; 3]> = Vec::new();
+        for r in &out.roots {
+            if !xs
+                .iter()
+                .any(|y| (0..3).all(|k| (y[k] - r.x[k]).abs() < 1e-9))
+            {
+                xs.push(r.x);
+            }
+        }
+        xs
+    }
+
+    #[test]
+    fn a_root_within_ulps_of_a_box_corner_is_found_once() {
+        // the first splits are at 1/2 and 1/4: put the root a few ulps off that corner
+        let r = [ulps(0.5, 2), ulps(0.5, -3), ulps(0.25, 1)];
+        let x = |k: usize| lin(k, -r[k], 1.0);
+        let f1 = x(0)
+            .add_scaled(0.5, &x(1).mul(&x(1)))
+            .add_scaled(0.3, &x(2));
+        let f2 = x(1)
+            .add_scaled(-0.7, &x(0).mul(&x(2)))
+            .add_scaled(0.2, &x(0));
+        let f3 = x(2)
+            .add_scaled(0.4, &x(0).mul(&x(1)))
+            .add_scaled(-0.1, &x(1));
+        let sys = SystemN::new(vec![f1, f2, f3]);
+        let out = sys.solve(&SubdivisionOptions::default(), |_| false);
+        assert!(out.unresolved.is_empty() && out.singular.is_empty());
+        let xs = roots_of(&out);
+        assert_eq!(xs.len(), 1, "{xs:?}");
+        for k in 0..3 {
+            assert!((xs[0][k] - r[k]).abs() < 1e-15, "{xs:?}");
+        }
+    }
+
+    #[test]
+    fn two_roots_a_little_apart_are_both_proved() {
+        // x0 = 0.5 ± 1e-5 on the split plane's either side (a pair about to merge into a double
+        // root; closer pairs meet the rounding floor, |f| ≈ d² against coefficients of size 1)
+        let d = 1e-5;
+        let x0 = lin(0, -0.5, 1.0);
+        let f1 = x0.mul(&x0).add_scaled(-d * d, &PowerN::constant(1.0));
+        let f2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
+        let f3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
+        let sys = SystemN::new(vec![f1, f2, f3]);
+        let out = sys.solve(&SubdivisionOptions::default(), |_| false);
+        assert!(
+            out.unresolved.is_empty() && out.singular.is_empty(),
+            "{} {:?} {:?} {:?}",
+            out.boxes,
+            out.roots.iter().map(|r| r.x).collect::<Vec<_>>(),
+            out.singular,
+            out.unresolved
+        );
+        let mut xs: Vec<f64> = roots_of(&out).iter().map(|x| x[0]).collect();
+        xs.sort_by(f64::total_cmp);
+        assert_eq!(xs.len(), 2, "{xs:?}");
+        // (the stored constant 0.25 − d² is rounded: the roots move by about u / (2 d))
+        assert!((xs[0] - (0.5 - d)).abs() < 1e-11 && (xs[1] - (0.5 + d)).abs() < 1e-11);
+    }
+
+    #[test]
+    fn an_ill_conditioned_isolated_root_is_proved_not_called_singular() {
+        // Jacobian [[1, 1], [1, 1 + ε]] at the root: condition about 4 / ε
+        let eps = 1e-4;
+        let (a, b) = (0.37, 0.61);
+        let (x0, x1) = (lin(0, -a, 1.0), lin(1, -b, 1.0));
+        let f1 = x0.add_scaled(1.0, &x1);
+        let f2 = x0.add_scaled(1.0 + eps, &x1).add_scaled(1.0, &x0.mul(&x0));
+        let f3 = lin(2, -0.5, 1.0).add_scaled(0.3, &x0);
+        let sys = SystemN::new(vec![f1, f2, f3]);
+        let out = sys.solve(&SubdivisionOptions::default(), |_| false);
+        assert!(
+            out.unresolved.is_empty() && out.singular.is_empty(),
+            "{out:?}"
+        );
+        let xs = roots_of(&out);
+        assert!(
+            xs.iter()
+                .any(|x| (x[0] - a).abs() < 1e-12 && (x[1] - b).abs() < 1e-12),
+            "{xs:?}"
+        );
     }
 }
