@@ -26,7 +26,9 @@ def waist() -> ap.SphericalProduct:
 
 def test_ellipsoid_axis_pairs() -> None:
     res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3)
-    assert res.certified and res.morse_sum == 1
+    # a multistart is never certified (no proof); its Morse check is its own field
+    assert res.morse_consistent and not res.certified and res.morse_sum == 1
+    assert res.proof == {"method": "multistart", "boxes_examined": 0, "unresolved_boxes": 0, "singular_boxes": 0}
     assert sorted(c.index for c in res.critical_points) == [2, 3, 4]
     assert sorted(round(c.width, 9) for c in res.critical_points) == [2.0, 4.0, 6.0]
     for c in res.critical_points:
@@ -42,7 +44,7 @@ def test_spherical_product_search_and_threads() -> None:
     r1 = ap.find_grasps(s, mu=0.3, threads=1)
     r2 = ap.find_grasps(s, mu=0.3, threads=2)
     assert [c.to_dict() for c in r1.critical_points] == [c.to_dict() for c in r2.critical_points]
-    assert r1.certified and r1.morse_sum == 1
+    assert r1.morse_consistent and not r1.certified and r1.morse_sum == 1
     assert {"max", "saddle"} <= {c.kind for c in r1.critical_points}
     assert [c.subset for c in r1.critical_points].count("D26") == 1
     for c in r1.critical_points:
@@ -150,7 +152,8 @@ def test_cli_on_3d_files(tmp_path: Path, result_schema: dict) -> None:
     doc = json.loads(out.stdout)
     jsonschema.validate(doc, result_schema)
     assert doc["object"]["type"] == "spherical_product"
-    assert doc["certified"] is True and doc["morse_sum"] == 1
+    assert doc["certified"] is False and doc["morse_consistent"] is True and doc["morse_sum"] == 1
+    assert doc["proof"]["method"] == "multistart"
     assert {c["subset"] for c in doc["critical_points"]} == {"D21", "D26"}
     assert all(len(c["params"]) == 4 and len(c["points"][0]) == 3 for c in doc["critical_points"])
     png = tmp_path / "waist.png"
@@ -174,6 +177,9 @@ def test_certified_method_is_offered_and_checked() -> None:
     # a tiny box budget cannot resolve the contact space: never certified, always honest
     res = ap.surfaces.find_grasps_3d(surf, mu=0.3, method="certified", max_boxes=50)
     assert res.certified is False
+    # the box counts are reported, not zero: the proof ran out of its budget
+    assert res.proof["method"] == "subdivision" and res.proof["unresolved_boxes"] > 0
+    assert res.unresolved_boxes == res.proof["unresolved_boxes"] > 0 and res.boxes_examined > 0
     with pytest.raises(ValueError, match="method"):
         ap.surfaces.find_grasps_3d(surf, method="guess")
     with pytest.raises(ValueError, match="max_boxes"):
@@ -188,6 +194,8 @@ def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_
     ms = ap.find_grasps(s, mu=0.3)
     res = ap.find_grasps(s, mu=0.3, method="certified")
     assert res.certified is True and res.morse_sum == 1 and not res.families
+    assert res.morse_consistent and res.proof["method"] == "subdivision"
+    assert res.proof["unresolved_boxes"] == res.proof["singular_boxes"] == 0 < res.proof["boxes_examined"]
     assert res.method == "certified" and ms.method == "multistart"
     assert "0 unresolved, 0 singular" in res.subsets[0]["how"]
     assert len(res.critical_points) == len(ms.critical_points)
@@ -206,6 +214,11 @@ def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_
     doc = json.loads(out.stdout)
     jsonschema.validate(doc, result_schema)
     assert doc["certified"] is True and doc["method"] == "certified"
+    assert doc["proof"]["method"] == "subdivision" and doc["proof"]["unresolved_boxes"] == 0
+    out = run_cli("grasps", str(path))
+    assert "certified: yes (proved by subdivision)" in out.stdout
+    out = run_cli("grasps", str(path), "--method", "multistart")
+    assert "NOT certified (multistart, no proof; Morse identity consistent)" in out.stdout
 
 
 def test_trust_on_3d_objects() -> None:

@@ -25,8 +25,8 @@ fn bench(c: &mut Criterion) {
             ..FindOptions3::new(0.3)
         };
         // the result must satisfy the Morse identity for the timing to count
-        assert!(find_grasps_3d(&sp, &o).unwrap().certified);
-        assert!(find_grasps_3d(&ell, &o).unwrap().certified);
+        assert!(find_grasps_3d(&sp, &o).unwrap().morse_consistent);
+        assert!(find_grasps_3d(&ell, &o).unwrap().morse_consistent);
         g.bench_with_input(BenchmarkId::new("waist_m4_n8", threads), &o, |b, o| {
             b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
         });

@@ -187,13 +187,21 @@ def format_table(res: GraspResult, title: str = "") -> str:
         lines.append("   (no isolated critical point)")
     counts = ", ".join(f"{res.count(k)} {k}" for k in ("min", "saddle", "max", "degenerate") if res.count(k))
     lines.append("")
-    # what `certified` means depends on the solver: a proof, or (3-D multistart) the Morse identity
-    meaning = {"multistart": " (Morse identity; multistart)", "certified": " (proved: certified subdivision)"}
+    # `certified` means proved by subdivision; a multistart is never certified, only consistent
+    p = res.proof
+    if p.get("method") == "multistart":
+        status = (f"NOT certified (multistart, no proof; Morse identity "
+                  f"{'consistent' if res.morse_consistent else 'FAILS'})   ")
+        boxes = ""
+    else:
+        status = f"certified: {'yes (proved by subdivision)' if res.certified else 'NO'}   "
+        boxes = (f"boxes: {p.get('boxes_examined', 0)} examined, {p.get('unresolved_boxes', 0)} unresolved, "
+                 f"{p.get('singular_boxes', 0)} singular   ")
     lines.append(
-        f"certified: {'yes' if res.certified else 'NO'}{meaning.get(res.method, '')}   "
-        f"Morse sum: {res.morse_sum} ({counts or 'none'})   "
+        status
+        + f"Morse sum: {res.morse_sum} ({counts or 'none'})   "
         f"force-closure grasps: {len(res.grasps)}   "
-        + ("" if three_d else f"boxes: {res.boxes_examined} examined, {res.unresolved_boxes} unresolved   ")
+        + boxes
         + f"time: {res.elapsed_s * 1e3:.2f} ms"
     )
     if res.families:

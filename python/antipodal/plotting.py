@@ -238,8 +238,15 @@ def _save(fig: Figure, path: Union[str, os.PathLike[str]]) -> Path:
     return out
 
 
+def status_text(res: GraspResult) -> str:
+    """"certified" only for a proof by subdivision; a multistart says what it checked."""
+    if res.proof.get("method") == "multistart":
+        return "multistart (not certified), Morse " + ("consistent" if res.morse_consistent else "inconsistent")
+    return "certified" if res.certified else "NOT certified"
+
+
 def _subtitle(res: GraspResult) -> str:
-    cert = "certified" if res.certified else "NOT certified"
+    cert = status_text(res)
     return (f"{len(res.critical_points)} critical points ({res.count('max')} max, {res.count('saddle')} saddle, "
             f"{res.count('min')} min), {len(res.families)} families, {len(res.grasps)} force-closure at "
             f"$\\mu$ = {res.mu:g}; {cert}, Morse sum {res.morse_sum}")

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
-from .plotting import KIND_COLORS, KIND_MARKERS
+from .plotting import KIND_COLORS, KIND_MARKERS, status_text
 from .results import GraspResult
 from .surfaces import Surface3D
 
@@ -80,7 +80,7 @@ def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.Pa
         ax.view_init(elev=elev, azim=azim)
     counts = ", ".join(f"{res.count(kd)} {kd}" for kd in ("min", "saddle", "max", "degenerate") if res.count(kd))
     fig.suptitle(f"{len(res.critical_points)} critical pairs ({counts or 'none'}); Morse sum {res.morse_sum}, "
-                 f"certified {res.certified}; mu = {res.mu:g}", fontsize=10)
+                 f"{status_text(res)}; mu = {res.mu:g}", fontsize=10)
     fig.tight_layout()
     out = Path(os.fspath(path))
     fig.savefig(out, dpi=110)

@@ -200,12 +200,33 @@ class Family3D:
         }
 
 
+def _proof(d: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``proof`` record of a native or JSON result (older documents: from the box counts)."""
+    p = d.get("proof")
+    if p is None:
+        method = "multistart" if d.get("method") == "multistart" else "subdivision"
+        p = {"method": method, "boxes_examined": d.get("boxes_examined", 0),
+             "unresolved_boxes": d.get("unresolved_boxes", 0), "singular_boxes": 0}
+    return {
+        "method": str(p["method"]),
+        "boxes_examined": int(p["boxes_examined"]),
+        "unresolved_boxes": int(p["unresolved_boxes"]),
+        "singular_boxes": int(p["singular_boxes"]),
+    }
+
+
 @dataclass(frozen=True, eq=False)
 class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
 
-    ``certified`` is True only when every subdivision box was resolved and the Morse identity
-    holds; ``morse_sum`` is the sum of (-1)^index either way (``morse_expected`` the value the
+    ``certified`` means proved complete by subdivision, everywhere: True only when the search
+    was a subdivision (``proof['method'] == 'subdivision'``: every 2-D curve, a spherical product
+    with ``method='certified'``), every box was resolved and the Morse identity holds. A
+    multistart result is never certified; ``morse_consistent`` says whether its Morse identity
+    held (consistent, not proved: pairs can be missing in cancelling couples). ``proof`` is the
+    search's record {method, boxes_examined, unresolved_boxes, singular_boxes}, the same in 2-D
+    and 3-D (``unresolved_boxes`` / ``boxes_examined`` repeat two of its numbers).
+    ``morse_sum`` is the sum of the local degrees either way (``morse_expected`` the value the
     identity asks for). ``global_max`` / ``global_min`` are the force-closure critical points of
     largest / smallest energy that no filter excluded. ``method`` is 'subdivision' (2-D),
     'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
@@ -229,6 +250,8 @@ class GraspResult:
     method: str = "subdivision"
     morse_expected: Optional[int] = None
     subsets: list[dict[str, Any]] = field(default_factory=list)
+    morse_consistent: bool = False
+    proof: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
@@ -244,8 +267,8 @@ class GraspResult:
             object=obj,
             global_max_index=None if gmax is None else int(gmax),
             global_min_index=None if gmin is None else int(gmin),
-            unresolved_boxes=int(d.get("unresolved_boxes", 0)),
-            boxes_examined=int(d.get("boxes_examined", 0)),
+            unresolved_boxes=int(d.get("unresolved_boxes", _proof(d)["unresolved_boxes"])),
+            boxes_examined=int(d.get("boxes_examined", _proof(d)["boxes_examined"])),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
             threads=int(d.get("threads", 1)),
             method=str(d.get("method", "subdivision")),
@@ -254,6 +277,8 @@ class GraspResult:
                 {"subset": str(s["subset"]), "how": str(s["how"]), "found": int(s["found"])}
                 for s in d.get("subsets", [])
             ],
+            morse_consistent=bool(d.get("morse_consistent", d["certified"])),
+            proof=_proof(d),
         )
 
     @property
@@ -294,6 +319,8 @@ class GraspResult:
             "method": self.method,
             "morse_expected": self.morse_expected,
             "subsets": [dict(s) for s in self.subsets],
+            "morse_consistent": self.morse_consistent,
+            "proof": dict(self.proof),
         }
 
     def to_json(self, indent: Optional[int] = 1) -> str:
@@ -303,7 +330,8 @@ class GraspResult:
         return (
             f"GraspResult({len(self.critical_points)} critical points: {self.count('min')} min, "
             f"{self.count('saddle')} saddle, {self.count('max')} max, {self.count('degenerate')} degenerate; "
-            f"{len(self.families)} families; certified={self.certified}, morse_sum={self.morse_sum})"
+            f"{len(self.families)} families; certified={self.certified}, "
+            f"morse_consistent={self.morse_consistent}, morse_sum={self.morse_sum})"
         )
 
 

@@ -1,7 +1,8 @@
 //! Regressions of the certified 3-D mode on fitted spherical products: the certified set holds
 //! every pair the multistart finds, and the Morse identity holds.
-use antipodal::grasps3d::{find_grasps_3d, FindOptions3, GraspResult3, Method};
-use antipodal::spherical_product::SphericalProduct;
+use antipodal::geometry::{SphericalProduct, Surface};
+use antipodal::grasp::ProofMethod;
+use antipodal::spatial::{find_grasps_3d, FindOptions3, GraspResult3, Method};
 use nalgebra::Vector2;
 
 fn load(name: &str) -> SphericalProduct {
@@ -44,7 +45,7 @@ fn check(name: &str, want: Option<usize>) {
     let sp = load(name);
     let ms = run(&sp, Method::Multistart);
     let cert = run(&sp, Method::Certified);
-    let tol = 1e-6 * antipodal::surface::Surface::scale(&sp);
+    let tol = 1e-6 * sp.scale();
     for c in &ms.critical_points {
         assert!(
             holds(&cert, &c.points, tol),
@@ -55,6 +56,14 @@ fn check(name: &str, want: Option<usize>) {
         );
     }
     assert!(cert.certified, "{name}: {}", cert.subsets[0].how);
+    assert_eq!(cert.proof.method, ProofMethod::Subdivision);
+    assert_eq!(
+        (cert.proof.unresolved_boxes, cert.proof.singular_boxes),
+        (0, 0)
+    );
+    assert!(cert.proof.boxes_examined > 0 && cert.morse_consistent);
+    // the multistart's Morse check is its own field: never a proof
+    assert!(!ms.certified && ms.proof.method == ProofMethod::Multistart);
     assert_eq!(cert.morse_sum, 1, "{name}");
     if let Some(n) = want {
         assert_eq!(cert.critical_points.len(), n, "{name}");
@@ -69,4 +78,11 @@ fn fitted_can_certified_holds_every_multistart_pair() {
 #[test]
 fn multistart_misses_two_saddles_certified_finds_all_13() {
     check("multistart_misses_two_saddles", Some(13));
+    // the multistart's Morse sum came out right with two pairs missing: consistent, not proved
+    let sp = load("multistart_misses_two_saddles");
+    let ms = run(&sp, Method::Multistart);
+    assert!(!ms.certified);
+    if ms.critical_points.len() < 13 {
+        assert!(ms.morse_consistent);
+    }
 }

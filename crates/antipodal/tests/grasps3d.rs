@@ -24,7 +24,8 @@ fn ellipsoid_has_exactly_the_three_axis_pairs() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
     let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
     assert_eq!(r.critical_points.len(), 3, "{:#?}", r.critical_points);
-    assert!(r.certified && r.morse_sum == 1 && r.families.is_empty());
+    // a multistart is never certified (not a proof); its Morse check is its own field
+    assert!(!r.certified && r.morse_consistent && r.morse_sum == 1 && r.families.is_empty());
     let mut by_axis = [usize::MAX; 3];
     for c in &r.critical_points {
         let a = on_axis(&c.points[0]).expect("contact on an axis");
@@ -52,7 +53,7 @@ fn permuted_ellipsoids_put_a_true_pair_at_the_poles() {
         let q = Superquadric::new(radii, [1.0, 1.0]).unwrap();
         let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
         assert_eq!(r.critical_points.len(), 3, "{radii:?}");
-        assert!(r.certified);
+        assert!(r.morse_consistent && !r.certified);
         let poles: Vec<_> = r
             .critical_points
             .iter()
@@ -79,7 +80,7 @@ fn superquadrics_satisfy_the_conditions_and_the_morse_identity() {
             let q = Superquadric::new([3.0, 2.0, 1.0], [e1, e2]).unwrap();
             let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
             assert_eq!(r.morse_sum, 1, "e = ({e1}, {e2}): {:#?}", r.critical_points);
-            assert!(r.certified, "e = ({e1}, {e2})");
+            assert!(r.morse_consistent && !r.certified, "e = ({e1}, {e2})");
             assert!(r.critical_points.len() >= 3);
             for c in &r.critical_points {
                 assert!(c.residual <= 1e-7, "e = ({e1}, {e2}): {c:?}");
@@ -120,7 +121,7 @@ fn non_convex_spherical_product() {
     assert_eq!(r1.critical_points, r2.critical_points);
     assert_eq!((r1.threads, r2.threads), (1, 2));
     assert!(
-        r1.certified && r1.morse_sum == 1,
+        r1.morse_consistent && !r1.certified && r1.morse_sum == 1,
         "{:#?}",
         r1.critical_points
     );
@@ -166,7 +167,7 @@ fn non_convex_spherical_product() {
 fn a_sphere_is_one_degenerate_family() {
     let q = Superquadric::new([1.0, 1.0, 1.0], [1.0, 1.0]).unwrap();
     let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
-    assert!(!r.certified);
+    assert!(!r.certified && !r.morse_consistent);
     assert!(r.critical_points.is_empty(), "{:?}", r.critical_points);
     assert_eq!(r.families.len(), 1);
     let f = &r.families[0];
@@ -665,7 +666,7 @@ fn non_morse_pole_pairs_get_their_local_degree_and_are_certified() {
         assert!(c.certified && c.morse_sum == 1, "seed {seed}");
         // the multistart agrees, and its Morse check uses the same degree
         let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
-        assert!(ms.certified && ms.critical_points.len() == c.critical_points.len());
+        assert!(ms.morse_consistent && ms.critical_points.len() == c.critical_points.len());
         // Morse points keep their (−1)^index
         for p in c.critical_points.iter().filter(|p| p.subset != Subset::D26) {
             let parity = if p.index % 2 == 0 { 1 } else { -1 };

@@ -60,6 +60,70 @@ impl Kind {
     }
 }
 
+/// How a result's search was made, and so what its `certified` can mean.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum ProofMethod {
+    /// Bernstein subdivision with the Krawczyk test (every 2-D curve; the certified mode of a
+    /// spherical product): `certified` means proved complete.
+    Subdivision,
+    /// Multistart Newton: no proof of completeness; `certified` is always false and
+    /// `morse_consistent` says whether the Morse identity came out right.
+    Multistart,
+}
+
+impl ProofMethod {
+    /// "subdivision" or "multistart".
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ProofMethod::Subdivision => "subdivision",
+            ProofMethod::Multistart => "multistart",
+        }
+    }
+}
+
+/// The structured record of a search, the same in 2-D and 3-D: a result is `certified` only
+/// when `method` is [`ProofMethod::Subdivision`], no box is left unresolved or singular, and the
+/// Morse identity holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Proof {
+    /// Which search ran.
+    pub method: ProofMethod,
+    /// Boxes the subdivision examined (0 for a multistart).
+    pub boxes_examined: usize,
+    /// Boxes left neither excluded nor resolved (the box budget ran out, or a box reached the
+    /// smallest width).
+    pub unresolved_boxes: usize,
+    /// Small boxes whose Jacobian enclosure may be singular (degenerate or non-isolated roots).
+    /// 3-D: left unproved (the result is then not certified). 2-D: handed to the family tracer,
+    /// which lists the families it proves and counts the boxes it cannot explain as unresolved.
+    pub singular_boxes: usize,
+}
+
+impl Proof {
+    /// The record of a multistart (nothing subdivided).
+    pub fn multistart() -> Self {
+        Proof {
+            method: ProofMethod::Multistart,
+            boxes_examined: 0,
+            unresolved_boxes: 0,
+            singular_boxes: 0,
+        }
+    }
+
+    /// Whether the 3-D search proved completeness: a subdivision with every box resolved.
+    pub fn complete(&self) -> bool {
+        self.method == ProofMethod::Subdivision
+            && self.unresolved_boxes == 0
+            && self.singular_boxes == 0
+    }
+}
+
 /// `(−1)^index`: a Morse point's term in the Morse identity.
 pub fn parity(index: usize) -> i64 {
     if index.is_multiple_of(2) {

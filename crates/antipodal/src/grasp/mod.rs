@@ -10,7 +10,7 @@ pub(crate) mod trust;
 
 pub use critical::{
     chord_sense, extrema, is_stable, morse_sum, parity, stability_margin, CriticalPointLike, Kind,
-    DEGENERATE_EIGENVALUE,
+    Proof, ProofMethod, DEGENERATE_EIGENVALUE,
 };
 pub use energy::ContactJet;
 pub use force_closure::{

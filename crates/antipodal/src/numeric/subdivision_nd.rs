@@ -148,16 +148,6 @@ impl<const K: usize> SystemN<K> {
         }
     }
 
-    #[cfg(test)]
-    pub(crate) fn bern_err(&self, k: usize) -> f64 {
-        self.bern[k].err
-    }
-
-    #[cfg(test)]
-    pub(crate) fn scale_of(&self, k: usize) -> f64 {
-        self.scale[k]
-    }
-
     /// `f(x)` and its Jacobian.
     pub fn eval_jac(&self, x: &[f64; K]) -> (SVector<f64, K>, SMatrix<f64, K, K>) {
         let f = SVector::<f64, K>::from_fn(|r, _| self.power[r].eval(x));

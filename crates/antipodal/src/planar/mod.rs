@@ -13,7 +13,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use crate::error::{check_kappa, check_mu, GraspError, Result};
 use crate::geometry::planar::PlanarObject;
-use crate::grasp::critical::{self, parity, CriticalPointLike, Kind};
+use crate::grasp::critical::{self, parity, CriticalPointLike, Kind, Proof, ProofMethod};
 use crate::grasp::force_closure::GraspSense;
 use crate::numeric::subdivision::SubdivisionOptions;
 
@@ -205,6 +205,11 @@ pub struct GraspResult {
     pub unresolved_boxes: usize,
     /// Boxes examined by the subdivision.
     pub boxes_examined: usize,
+    /// The search's structured record (the same in 3-D).
+    pub proof: Proof,
+    /// The Morse identity holds (a closed curve), with no degenerate point and no family: what a
+    /// multistart can check, implied by `certified`.
+    pub morse_consistent: bool,
     /// Index of the force-closure, not excluded, critical point of largest energy (the maximal grasp).
     pub global_max: Option<usize>,
     /// Index of the one of smallest energy (the minimal grasp).
@@ -310,6 +315,7 @@ pub(crate) fn assemble(
     families: Vec<Family>,
     unresolved: usize,
     boxes: usize,
+    singular: usize,
     threads: usize,
 ) -> GraspResult {
     points.sort_by(|a, b| {
@@ -319,12 +325,10 @@ pub(crate) fn assemble(
     });
     let morse_sum = critical::morse_sum(&points);
     let morse_expected = obj.is_closed().then_some(0);
-    let certified = unresolved == 0
-        && families.is_empty()
-        && points
-            .iter()
-            .all(|c| c.certified && c.kind != Kind::Degenerate)
+    let morse_consistent = families.is_empty()
+        && points.iter().all(|c| c.kind != Kind::Degenerate)
         && morse_expected.is_none_or(|m| m == morse_sum);
+    let certified = unresolved == 0 && morse_consistent && points.iter().all(|c| c.certified);
     let (global_max, global_min) = critical::extrema(&points);
     GraspResult {
         critical_points: points,
@@ -334,6 +338,13 @@ pub(crate) fn assemble(
         morse_expected,
         unresolved_boxes: unresolved,
         boxes_examined: boxes,
+        proof: Proof {
+            method: ProofMethod::Subdivision,
+            boxes_examined: boxes,
+            unresolved_boxes: unresolved,
+            singular_boxes: singular,
+        },
+        morse_consistent,
         global_max,
         global_min,
         threads,

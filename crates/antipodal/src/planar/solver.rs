@@ -119,6 +119,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         .filter(apart)
         .collect();
 
+    let n_singular = singular.len();
     let traced = trace_families(obj, &singular, opts);
     unresolved += traced.unresolved;
     for &(k1, u1, k2, u2) in &traced.degenerate_points {
@@ -142,6 +143,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         traced.families,
         unresolved,
         boxes,
+        n_singular,
         threads,
     ))
 }

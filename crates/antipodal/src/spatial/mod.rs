@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, Matrix4, Vector3};
 
 use crate::error::{check_gamma, check_kappa, check_mu, GraspError, Result};
 use crate::geometry::surface::{Loc, Pole, Surface};
-use crate::grasp::critical::{self, CriticalPointLike, Kind};
+use crate::grasp::critical::{self, CriticalPointLike, Kind, Proof};
 use crate::grasp::force_closure::GraspSense;
 use crate::grasp::local_index::IndexMethod;
 use crate::numeric::subdivision::SubdivisionOptions;
@@ -296,8 +296,15 @@ pub struct GraspResult3 {
     pub critical_points: Vec<CriticalPoint3>,
     /// Non-isolated sets.
     pub families: Vec<Family3>,
-    /// The Morse identity holds, nothing is degenerate or flagged, no family.
+    /// Proved complete by subdivision: the certified mode resolved every box, and the Morse
+    /// identity holds with nothing degenerate or flagged and no family. Always false for a
+    /// multistart (see `morse_consistent`).
     pub certified: bool,
+    /// The Morse identity holds with every point's local degree known, no family, and every
+    /// point antipodal to `1e-7`: the multistart's completeness check (consistent, not proved).
+    pub morse_consistent: bool,
+    /// The search's structured record (the same in 2-D).
+    pub proof: Proof,
     /// `Σ (−1)^index` over the non-degenerate points.
     pub morse_sum: i64,
     /// What the identity demands (1 for a sphere-like surface).
@@ -402,14 +409,15 @@ impl CriticalPointLike for CriticalPoint3 {
     }
 }
 
-/// The result from its classified points and families, sorted by parameters: `certified` when
-/// the solver's own checks passed (`resolved`), the Morse identity holds (docs/critical-points.md,
-/// with every point's local degree known) and no point misses the antipodal conditions by more
-/// than `1e-7`; `how` is the search's description for every subset report.
+/// The result from its classified points and families, sorted by parameters:
+/// `morse_consistent` when the Morse identity holds (docs/critical-points.md, with every point's
+/// local degree known), there is no family and no point misses the antipodal conditions by more
+/// than `1e-7`; `certified` when, besides, the `proof` is a complete subdivision; `how` is the
+/// search's description for every subset report.
 pub(crate) fn assemble(
     mut points: Vec<CriticalPoint3>,
     families: Vec<Family3>,
-    resolved: bool,
+    proof: Proof,
     how: String,
     method: Method,
     threads: usize,
@@ -420,8 +428,7 @@ pub(crate) fn assemble(
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let morse = critical::morse_sum(&points);
-    let certified = resolved
-        && morse == 1
+    let morse_consistent = morse == 1
         && families.is_empty()
         && points
             .iter()
@@ -431,7 +438,9 @@ pub(crate) fn assemble(
     GraspResult3 {
         critical_points: points,
         families,
-        certified,
+        certified: proof.complete() && morse_consistent,
+        morse_consistent,
+        proof,
         morse_sum: morse,
         morse_expected: 1,
         subsets,

@@ -21,15 +21,17 @@
 //! **Completeness.** For a surface homeomorphic to a sphere, `Σ (−1)^index = 1` over the
 //! unordered off-diagonal critical pairs when all are non-degenerate (docs/critical-points.md). When
 //! the sum is wrong the solver adds rounds of starts (twice as many per pair each round, new
-//! seed) up to `max_rounds`; `certified` is true only when the identity holds, no point is
-//! degenerate or flagged, and no family was found. Multistart results satisfying the identity
-//! are consistent, not proved: `method` says which solver produced them.
+//! seed) up to `max_rounds`; `morse_consistent` is true only when the identity holds, no point
+//! is degenerate or flagged, and no family was found. A multistart result is never `certified`
+//! (that means proved complete by subdivision, [`crate::spatial::certified`]): the identity can
+//! hold with pairs missing (a saddle of index 1 and one of index 2 cancel).
 
 use nalgebra::{DMatrix, DVector, Vector4};
 use rayon::prelude::*;
 
 use crate::error::{GraspError, Result};
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
+use crate::grasp::critical::Proof;
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, CriticalPoint3, FindOptions3, GraspResult3, Method, Searchable,
@@ -288,7 +290,14 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
             ""
         }
     );
-    let mut r = assemble(points, families, true, how, Method::Multistart, threads);
+    let mut r = assemble(
+        points,
+        families,
+        Proof::multistart(),
+        how,
+        Method::Multistart,
+        threads,
+    );
     (r.starts, r.rounds) = (starts, rounds);
     Ok(r)
 }

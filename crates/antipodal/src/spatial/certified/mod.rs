@@ -33,6 +33,7 @@ use rayon::prelude::*;
 use crate::error::Result;
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
+use crate::grasp::critical::{Proof, ProofMethod};
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
@@ -297,11 +298,16 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         charts.reach()[0],
         m - charts.reach()[1],
     );
-    let resolved = unresolved == 0 && singular == 0;
+    let proof = Proof {
+        method: ProofMethod::Subdivision,
+        boxes_examined: boxes,
+        unresolved_boxes: unresolved,
+        singular_boxes: singular,
+    };
     Ok(assemble(
         points,
         families,
-        resolved,
+        proof,
         how,
         Method::Certified,
         threads,
@@ -339,247 +345,6 @@ mod tests {
             }
             assert_eq!(f[0].deg, [5, 6, 3, 3]);
             assert_eq!(f[1].deg, [3, 5, 3, 3]);
-        }
-    }
-}
-
-#[cfg(test)]
-mod diag {
-    use super::*;
-    use nalgebra::Vector2;
-
-    pub(crate) fn load(name: &str) -> SphericalProduct {
-        let path = format!(
-            "{}/tests/fixtures/regressions/{name}.json",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let text = std::fs::read_to_string(&path).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        let grab = |key: &str| -> Vec<Vector2<f64>> {
-            v[key]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|p| Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-                .collect()
-        };
-        SphericalProduct::new(grab("profile"), grab("section")).unwrap()
-    }
-
-    #[test]
-    #[ignore]
-    fn diag_can() {
-        let sp = load("fitted_can_spherical_product");
-        let mut o = FindOptions3::new(0.3);
-        o.threads = Some(2);
-        let ms = crate::grasps3d::find_grasps_3d(&sp, &o).unwrap();
-        o.method = Method::Certified;
-        let t = std::time::Instant::now();
-        let ce = crate::grasps3d::find_grasps_3d(&sp, &o).unwrap();
-        eprintln!("cert {:?}", t.elapsed());
-        for (name, r) in [("ms", &ms), ("cert", &ce)] {
-            eprintln!(
-                "{name}: {} pts certified {} morse {} {}",
-                r.critical_points.len(),
-                r.certified,
-                r.morse_sum,
-                r.subsets[0].how
-            );
-            for c in &r.critical_points {
-                eprintln!(
-                    "  {:?} {:?} idx {} w {:.5}",
-                    c.subset, c.params, c.index, c.width
-                );
-            }
-        }
-    }
-
-    #[test]
-    #[ignore]
-    fn diag_pole_pair() {
-        let sp = load("fitted_can_spherical_product");
-        let m = sp.m() as f64;
-        let root = [
-            0.6478119653990614,
-            6.066138727821195,
-            5.295098956160547,
-            6.066138727821195,
-        ];
-        let c = pole_pair_reach(sp.m());
-        let (u1, u2) = (root[0], m - root[2]);
-        let base = if u2 >= u1 { 1 } else { 0 };
-        let (ub, uo) = if base == 1 { (u2, u1) } else { (u1, u2) };
-        let x = [ub / c, root[1] - 6.0, uo / ub, root[3] - 6.0];
-        eprintln!("base {base} x {x:?}");
-        let sys = crate::pole_pair::pole_pair_system(&sp, c, base, 6, 6);
-        for k in 0..4 {
-            eprintln!(
-                "G{k} = {:e} scale {:e}",
-                sys[k].eval(&x),
-                sys[k].to_bernstein().scale()
-            );
-        }
-        let s = SystemN::new(sys.to_vec());
-        let (_, j) = s.eval_jac(&x);
-        eprintln!("J = {j:e} det {:e}", j.determinant());
-        let opts = FindOptions3::new(0.3).subdivision;
-        let sub = s.solve(&opts, |_| false);
-        eprintln!(
-            "boxes {} roots {:?} singular {:?} unresolved {}",
-            sub.boxes,
-            sub.roots.iter().map(|r| r.x).collect::<Vec<_>>(),
-            sub.singular,
-            sub.unresolved.len()
-        );
-        let out = solve_pole_pair(&sp, base, [6, 6], &opts);
-        eprintln!("{out:?}");
-    }
-
-    #[test]
-    #[ignore]
-    fn diag_jobs() {
-        let name = std::env::var("DIAG_OBJ").unwrap_or("fitted_can_spherical_product".into());
-        let sp = if name == "spindle" {
-            SphericalProduct::capped(
-                vec![
-                    Vector2::new(0.0, 1.2),
-                    Vector2::new(0.7, 0.0),
-                    Vector2::new(0.0, -1.2),
-                ],
-                vec![
-                    Vector2::new(1.0, 0.0),
-                    Vector2::new(0.0, 0.8),
-                    Vector2::new(-1.0, 0.0),
-                    Vector2::new(0.0, -0.8),
-                ],
-            )
-            .unwrap()
-        } else {
-            load(&name)
-        };
-        let charts = PoleCharts::new(&sp);
-        let (np, n) = (sp.n_patches(), sp.n());
-        let opts = FindOptions3::new(0.3).subdivision;
-        let mut rows = Vec::new();
-        let t0 = std::time::Instant::now();
-        for p in 0..np {
-            for q in p..np {
-                let t = std::time::Instant::now();
-                let o = solve_patches(&sp, &charts, p, q, &opts);
-                rows.push((
-                    t.elapsed().as_secs_f64(),
-                    format!("P {p} {q}"),
-                    o.boxes,
-                    o.roots.len(),
-                    o.singular,
-                    o.unresolved,
-                ));
-            }
-        }
-        for base in 0..2 {
-            for j1 in 0..n {
-                for j2 in 0..n {
-                    let t = std::time::Instant::now();
-                    let o = solve_pole_pair(&sp, base, [j1, j2], &opts);
-                    rows.push((
-                        t.elapsed().as_secs_f64(),
-                        format!("PP {base} {j1} {j2}"),
-                        o.boxes,
-                        o.roots.len(),
-                        o.singular,
-                        o.unresolved,
-                    ));
-                }
-            }
-        }
-        let total: f64 = rows.iter().map(|r| r.0).sum();
-        let pt: f64 = rows
-            .iter()
-            .filter(|r| r.1.starts_with("PP"))
-            .map(|r| r.0)
-            .sum();
-        let boxes: usize = rows.iter().map(|r| r.2).sum();
-        let pb: usize = rows
-            .iter()
-            .filter(|r| r.1.starts_with("PP"))
-            .map(|r| r.2)
-            .sum();
-        eprintln!(
-            "total {total:.2}s (wall {:?}) pole-pair {pt:.2}s boxes {boxes} pole-pair boxes {pb}",
-            t0.elapsed()
-        );
-        let withroots = rows.iter().filter(|r| r.3 > 0).count();
-        let nonzero = rows.iter().filter(|r| r.2 > 1).count();
-        eprintln!(
-            "jobs {} with >1 box {nonzero} with roots {withroots}",
-            rows.len()
-        );
-        for r in rows.iter().filter(|r| r.4 > 0) {
-            eprintln!(
-                "SING {:.3}s {} boxes {} roots {} sing {} unres {}",
-                r.0, r.1, r.2, r.3, r.4, r.5
-            );
-        }
-        rows.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for r in rows.iter().take(25) {
-            eprintln!(
-                "{:.3}s {} boxes {} roots {} sing {} unres {}",
-                r.0, r.1, r.2, r.3, r.4, r.5
-            );
-        }
-    }
-
-    #[test]
-    #[ignore]
-    fn diag_spindle_pair() {
-        let sp = SphericalProduct::capped(
-            vec![
-                Vector2::new(0.0, 1.2),
-                Vector2::new(0.7, 0.0),
-                Vector2::new(0.0, -1.2),
-            ],
-            vec![
-                Vector2::new(1.0, 0.0),
-                Vector2::new(0.0, 0.8),
-                Vector2::new(-1.0, 0.0),
-                Vector2::new(0.0, -0.8),
-            ],
-        )
-        .unwrap();
-        let n = sp.n();
-        let (p, q) = (0, 5);
-        let (a, b) = ((p / n, p % n), (q / n, q % n));
-        let sys = SystemN::new(patch_pair_system(&sp, a, b).to_vec());
-        let opts = FindOptions3::new(0.3).subdivision;
-        let x = [1.0, 0.0, 0.0, 1.0];
-        let (f, j) = sys.eval_jac(&x);
-        eprintln!("root f {f:e} sv {:e}", j.singular_values());
-        for h in [1e-3, 1e-5, 1e-7, 1e-9, 1e-11] {
-            let bx = BoxN {
-                lo: x.map(|v| v - h),
-                hi: x.map(|v| v + h),
-            };
-            eprintln!("h {h:e}: {:?}", sys.krawczyk(&bx));
-            let bx = BoxN {
-                lo: [1.0 - 2.0 * h, 0.0, 0.0, 1.0 - 2.0 * h],
-                hi: [1.0, 2.0 * h, 2.0 * h, 1.0],
-            }
-            .inflate(0.05, 1e-9);
-            eprintln!("   corner box inflated: {:?}", sys.krawczyk(&bx));
-        }
-        let sub = sys.solve(&opts, |_| false);
-        eprintln!("{:?} {:?}", sub.singular, sub.roots);
-        for bx in &sub.singular {
-            let (f, j) = sys.eval_jac(&bx.center());
-            eprintln!("f {f:e} J {j:e} sv {:e}", j.singular_values());
-            eprintln!("regular near {}", sys.regular_root_near(bx));
-            let r = bx.inflate(0.05, 1e-9);
-            eprintln!("kraw {:?}", sys.krawczyk(&r));
-            let (x, res) = sys.newton(bx.center(), &bx.inflate(1.0, 0.0));
-            eprintln!("newton {x:?} {res:e}");
-        }
-        for k in 0..4 {
-            eprintln!("err {:e} scale {:e}", sys.bern_err(k), sys.scale_of(k));
         }
     }
 }
