@@ -2,7 +2,9 @@
 //! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1) by multistart, and the
 //! spherical product by the certified subdivision, on 1 and 2 threads; the 1-thread time of each
 //! case is the baseline its 2-thread time is compared with, and the multistart the baseline of
-//! the certified mode.
+//! the certified mode. `grasps3d_fitted`: a spherical product fitted to a real can (m = 6,
+//! n = 8, 89 critical pairs, a nearly circular section), certified against the multistart in the
+//! same run, on 2 threads.
 use std::hint::black_box;
 
 use antipodal::geometry::SphericalProduct;
@@ -12,6 +14,48 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn waist() -> SphericalProduct {
     antipodal::geometry::examples::waist_object().unwrap()
+}
+
+/// The fitted can of the regression tests (crates/antipodal/tests/fixtures/regressions).
+fn fitted_can() -> SphericalProduct {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).unwrap();
+    let pts = |key: &str| -> Vec<nalgebra::Vector2<f64>> {
+        v[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| nalgebra::Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect()
+    };
+    SphericalProduct::new(pts("profile"), pts("section")).unwrap()
+}
+
+fn bench_fitted(c: &mut Criterion) {
+    let sp = fitted_can();
+    let mut g = c.benchmark_group("grasps3d_fitted");
+    g.sample_size(10);
+    let o = FindOptions3 {
+        threads: Some(2),
+        ..FindOptions3::new(0.3)
+    };
+    let oc = FindOptions3 {
+        method: Method::Certified,
+        ..o.clone()
+    };
+    // the certified timing counts only when the result is proved complete
+    assert!(find_grasps_3d(&sp, &oc).unwrap().certified);
+    g.bench_with_input(BenchmarkId::new("can_m6_n8_multistart", 2), &o, |b, o| {
+        b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
+    });
+    g.bench_with_input(BenchmarkId::new("can_m6_n8_certified", 2), &oc, |b, o| {
+        b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
+    });
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -48,5 +92,5 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_fitted);
 criterion_main!(benches);

@@ -33,6 +33,7 @@
 //!   [`PolyN::restrict`] applies that to both splits of [`crate::numeric::bernstein::restrict1`], so
 //!   step-by-step restriction adds `8.02 n u max|c|` per restricted variable (of the box's own
 //!   coefficients, which shrink with the box) and extrapolation is paid for by `A^n`.
+//!
 //! The parameters `a / b` of the second split are rounded once: the coefficients then describe
 //! the polynomial on an interval whose ends are off by one ulp of the parent's coordinate, which
 //! the callers' margins absorb (clips are padded by `1e-9` of the box, Krawczyk regions by 5 %).

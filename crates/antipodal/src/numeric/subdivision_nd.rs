@@ -264,7 +264,7 @@ impl<const K: usize> SystemN<K> {
     /// isolated root in or next to it.
     pub fn regular_root_near(&self, x: &BoxN<K>) -> bool {
         let (r, residual) = self.newton(x.center(), &x.inflate(1.0, 0.0));
-        if !(residual <= REGULAR_RESIDUAL) {
+        if residual.is_nan() || residual > REGULAR_RESIDUAL {
             return false;
         }
         let (_, j) = self.eval_jac(&r);
