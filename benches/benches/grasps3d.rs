@@ -2,7 +2,10 @@
 //! paper's Example-2 size (m = 4, n = 8) and the ellipsoid (3, 2, 1) by multistart, and the
 //! spherical product by the certified subdivision, on 1 and 2 threads; the 1-thread time of each
 //! case is the baseline its 2-thread time is compared with, and the multistart the baseline of
-//! the certified mode. Superquadrics (the ellipsoid and a fitted one with exponents
+//! the certified mode. `grasps3d_fitted`: a spherical product fitted to a real can (m = 6,
+//! n = 8, 89 critical pairs, a nearly circular section), certified against the multistart in the
+//! same run, on 2 threads.
+//! Superquadrics (the ellipsoid and a fitted one with exponents
 //! (0.98, 0.36)): the certified mode (symmetry reduction) against the multistart, on 2 threads.
 use std::hint::black_box;
 
@@ -13,6 +16,48 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn waist() -> SphericalProduct {
     antipodal::geometry::examples::waist_object().unwrap()
+}
+
+/// The fitted can of the regression tests (crates/antipodal/tests/fixtures/regressions).
+fn fitted_can() -> SphericalProduct {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).unwrap();
+    let pts = |key: &str| -> Vec<nalgebra::Vector2<f64>> {
+        v[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| nalgebra::Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect()
+    };
+    SphericalProduct::new(pts("profile"), pts("section")).unwrap()
+}
+
+fn bench_fitted(c: &mut Criterion) {
+    let sp = fitted_can();
+    let mut g = c.benchmark_group("grasps3d_fitted");
+    g.sample_size(10);
+    let o = FindOptions3 {
+        threads: Some(2),
+        ..FindOptions3::new(0.3)
+    };
+    let oc = FindOptions3 {
+        method: Method::Certified,
+        ..o.clone()
+    };
+    // the certified timing counts only when the result is proved complete
+    assert!(find_grasps_3d(&sp, &oc).unwrap().certified);
+    g.bench_with_input(BenchmarkId::new("can_m6_n8_multistart", 2), &o, |b, o| {
+        b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
+    });
+    g.bench_with_input(BenchmarkId::new("can_m6_n8_certified", 2), &oc, |b, o| {
+        b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
+    });
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -26,8 +71,8 @@ fn bench(c: &mut Criterion) {
             ..FindOptions3::new(0.3)
         };
         // the result must satisfy the Morse identity for the timing to count
-        assert!(find_grasps_3d(&sp, &o).unwrap().certified);
-        assert!(find_grasps_3d(&ell, &o).unwrap().certified);
+        assert!(find_grasps_3d(&sp, &o).unwrap().morse_consistent);
+        assert!(find_grasps_3d(&ell, &o).unwrap().morse_consistent);
         g.bench_with_input(BenchmarkId::new("waist_m4_n8", threads), &o, |b, o| {
             b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap()))
         });
@@ -66,7 +111,8 @@ fn bench_superquadric(c: &mut Criterion) {
                 ..FindOptions3::new(0.3)
             };
             // both must be complete (the certified one proved) for the timing to count
-            assert!(find_grasps_3d(q, &o).unwrap().certified);
+            let r = find_grasps_3d(q, &o).unwrap();
+            assert!(if method == Method::Certified { r.certified } else { r.morse_consistent });
             g.bench_with_input(BenchmarkId::new(name, method.as_str()), &o, |b, o| {
                 b.iter(|| black_box(find_grasps_3d(q, o).unwrap()))
             });
@@ -75,5 +121,5 @@ fn bench_superquadric(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, bench_superquadric);
+criterion_group!(benches, bench, bench_fitted, bench_superquadric);
 criterion_main!(benches);

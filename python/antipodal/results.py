@@ -233,14 +233,35 @@ class Family3D:
         return dataclasses.replace(self, samples=samples)
 
 
+def _proof(d: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``proof`` record of a native or JSON result (older documents: from the box counts)."""
+    p = d.get("proof")
+    if p is None:
+        method = "multistart" if d.get("method") == "multistart" else "subdivision"
+        p = {"method": method, "boxes_examined": d.get("boxes_examined", 0),
+             "unresolved_boxes": d.get("unresolved_boxes", 0), "singular_boxes": 0}
+    return {
+        "method": str(p["method"]),
+        "boxes_examined": int(p["boxes_examined"]),
+        "unresolved_boxes": int(p["unresolved_boxes"]),
+        "singular_boxes": int(p["singular_boxes"]),
+    }
+
+
 @dataclass(frozen=True, eq=False)
 class GraspResult:
     """Every critical point of E found on an object, with the completeness certificate.
 
-    ``certified`` is True only when every subdivision box was resolved, every family is proved
-    with its term, and the Morse identity holds; ``morse_sum`` is the sum of (-1)^index over the
-    isolated points either way, ``morse_sum_families`` the sum of the families' terms (2-D), and
-    the identity reads ``morse_sum + morse_sum_families == morse_expected``. ``global_max`` /
+    ``certified`` means proved complete by subdivision, everywhere: True only when the search
+    was a subdivision (``proof['method'] == 'subdivision'``: every 2-D curve, a spherical product
+    or a superquadric with ``method='certified'``), every box was resolved, every family is proved
+    with its term, and the Morse identity holds. A multistart result is never certified;
+    ``morse_consistent`` says whether its Morse identity held (consistent, not proved: pairs can
+    be missing in cancelling couples). ``proof`` is the search's record {method, boxes_examined,
+    unresolved_boxes, singular_boxes}, the same in 2-D and 3-D (``unresolved_boxes`` /
+    ``boxes_examined`` repeat two of its numbers). ``morse_sum`` is the sum of the local degrees
+    of the isolated points, ``morse_sum_families`` the sum of the families' terms (2-D), and the
+    identity reads ``morse_sum + morse_sum_families == morse_expected``. ``global_max`` /
     ``global_min`` are the force-closure critical points of largest / smallest energy that no
     filter excluded. ``method`` is 'subdivision' (2-D),
     'multistart' or 'certified' (3-D); ``subsets`` (3-D) reports how each of the paper's subsets
@@ -267,6 +288,8 @@ class GraspResult:
     subsets: list[dict[str, Any]] = field(default_factory=list)
     pose: Optional[Pose] = None
     morse_sum_families: int = 0
+    morse_consistent: bool = False
+    proof: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], mu: float, kappa: float, obj: dict[str, Any]) -> GraspResult:
@@ -282,8 +305,8 @@ class GraspResult:
             object=obj,
             global_max_index=None if gmax is None else int(gmax),
             global_min_index=None if gmin is None else int(gmin),
-            unresolved_boxes=int(d.get("unresolved_boxes", 0)),
-            boxes_examined=int(d.get("boxes_examined", 0)),
+            unresolved_boxes=int(d.get("unresolved_boxes", _proof(d)["unresolved_boxes"])),
+            boxes_examined=int(d.get("boxes_examined", _proof(d)["boxes_examined"])),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
             threads=int(d.get("threads", 1)),
             method=str(d.get("method", "subdivision")),
@@ -293,6 +316,8 @@ class GraspResult:
                 for s in d.get("subsets", [])
             ],
             morse_sum_families=int(d.get("morse_sum_families", 0)),
+            morse_consistent=bool(d.get("morse_consistent", d["certified"])),
+            proof=_proof(d),
         )
 
     def in_frame(self, pose: Pose) -> GraspResult:
@@ -345,6 +370,8 @@ class GraspResult:
             "morse_expected": self.morse_expected,
             "subsets": [dict(s) for s in self.subsets],
             "morse_sum_families": self.morse_sum_families,
+            "morse_consistent": self.morse_consistent,
+            "proof": dict(self.proof),
         } | ({} if self.pose is None else {"pose": self.pose.to_dict()})
 
     def to_json(self, indent: Optional[int] = 1) -> str:
@@ -354,7 +381,8 @@ class GraspResult:
         return (
             f"GraspResult({len(self.critical_points)} critical points: {self.count('min')} min, "
             f"{self.count('saddle')} saddle, {self.count('max')} max, {self.count('degenerate')} degenerate; "
-            f"{len(self.families)} families; certified={self.certified}, morse_sum={self.morse_sum})"
+            f"{len(self.families)} families; certified={self.certified}, "
+            f"morse_consistent={self.morse_consistent}, morse_sum={self.morse_sum})"
         )
 
 

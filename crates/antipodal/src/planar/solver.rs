@@ -130,6 +130,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         .filter(apart)
         .collect();
 
+    let n_singular = singular.len();
     let traced = trace_families(obj, &singular, opts);
     unresolved += traced.unresolved;
     let mut seen = ConfigSet::new(obj);
@@ -148,5 +149,13 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     }
     let mut families = proved.families;
     families.extend(traced.families);
-    Ok(assemble(obj, points, families, unresolved, boxes, threads))
+    Ok(assemble(
+        obj,
+        points,
+        families,
+        unresolved,
+        boxes,
+        n_singular,
+        threads,
+    ))
 }

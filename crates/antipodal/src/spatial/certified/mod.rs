@@ -33,6 +33,7 @@ use rayon::prelude::*;
 use crate::error::Result;
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
+use crate::grasp::critical::{Proof, ProofMethod};
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
@@ -297,11 +298,16 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         charts.reach()[0],
         m - charts.reach()[1],
     );
-    let resolved = unresolved == 0 && singular == 0;
+    let proof = Proof {
+        method: ProofMethod::Subdivision,
+        boxes_examined: boxes,
+        unresolved_boxes: unresolved,
+        singular_boxes: singular,
+    };
     Ok(assemble(
         points,
         families,
-        resolved,
+        proof,
         how,
         Method::Certified,
         threads,
