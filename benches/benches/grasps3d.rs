@@ -112,7 +112,11 @@ fn bench_superquadric(c: &mut Criterion) {
             };
             // both must be complete (the certified one proved) for the timing to count
             let r = find_grasps_3d(q, &o).unwrap();
-            assert!(if method == Method::Certified { r.certified } else { r.morse_consistent });
+            assert!(if method == Method::Certified {
+                r.certified
+            } else {
+                r.morse_consistent
+            });
             g.bench_with_input(BenchmarkId::new(name, method.as_str()), &o, |b, o| {
                 b.iter(|| black_box(find_grasps_3d(q, o).unwrap()))
             });

@@ -130,7 +130,8 @@ def format_table(res: GraspResult, title: str = "") -> str:
         )
         boxes = ""
     else:
-        status = f"certified: {'yes (proved)' if res.certified else 'NO'}   "
+        how = "symmetry reduction" if p.get("method") == "reduction" else "subdivision"
+        status = f"certified: {f'yes (proved by {how})' if res.certified else 'NO'}   "
         boxes = (
             f"boxes: {p.get('boxes_examined', 0)} examined, {p.get('unresolved_boxes', 0)} unresolved, "
             f"{p.get('singular_boxes', 0)} singular   "

@@ -74,14 +74,20 @@ pub enum ProofMethod {
     /// Multistart Newton: no proof of completeness; `certified` is always false and
     /// `morse_consistent` says whether the Morse identity came out right.
     Multistart,
+    /// A reduction that proves where every critical pair lies, with the pairs enclosed by
+    /// interval arithmetic (a superquadric's central symmetry and strict convexity: the pairs are
+    /// the `{p, −p}` with `p` parallel to its normal, in closed form): `certified` means proved
+    /// complete, with no box to subdivide.
+    Reduction,
 }
 
 impl ProofMethod {
-    /// "subdivision" or "multistart".
+    /// "subdivision", "multistart" or "reduction".
     pub fn as_str(&self) -> &'static str {
         match self {
             ProofMethod::Subdivision => "subdivision",
             ProofMethod::Multistart => "multistart",
+            ProofMethod::Reduction => "reduction",
         }
     }
 }
@@ -116,10 +122,24 @@ impl Proof {
         }
     }
 
-    /// Whether the 3-D search proved completeness: a subdivision with every box resolved.
+    /// The record of a proof by reduction: `resolved` when every pair was enclosed (otherwise
+    /// the undecided ones count as one unresolved box).
+    pub fn reduction(resolved: bool) -> Self {
+        Proof {
+            method: ProofMethod::Reduction,
+            boxes_examined: 0,
+            unresolved_boxes: usize::from(!resolved),
+            singular_boxes: 0,
+        }
+    }
+
+    /// Whether the 3-D search proved completeness: a subdivision with every box resolved, or a
+    /// reduction with every pair enclosed.
     pub fn complete(&self) -> bool {
-        self.method == ProofMethod::Subdivision
-            && self.unresolved_boxes == 0
+        matches!(
+            self.method,
+            ProofMethod::Subdivision | ProofMethod::Reduction
+        ) && self.unresolved_boxes == 0
             && self.singular_boxes == 0
     }
 }

@@ -150,12 +150,6 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     let mut families = proved.families;
     families.extend(traced.families);
     Ok(assemble(
-        obj,
-        points,
-        families,
-        unresolved,
-        boxes,
-        n_singular,
-        threads,
+        obj, points, families, unresolved, boxes, n_singular, threads,
     ))
 }

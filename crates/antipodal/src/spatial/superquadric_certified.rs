@@ -32,6 +32,7 @@ use rayon::prelude::*;
 use crate::error::Result;
 use crate::geometry::superquadric::Superquadric;
 use crate::geometry::surface::Loc;
+use crate::grasp::critical::Proof;
 use crate::numeric::interval::Interval;
 use crate::numeric::interval_fn::spow;
 use crate::spatial::classify::classify3;
@@ -127,7 +128,14 @@ pub fn find_grasps_certified(q: &Superquadric, o: &FindOptions3) -> Result<Grasp
         );
     }
     let resolved = st.undecided.is_empty() && hidden == 0;
-    let mut r = assemble(points, families, resolved, how, Method::Certified, threads);
+    let mut r = assemble(
+        points,
+        families,
+        Proof::reduction(resolved),
+        how,
+        Method::Certified,
+        threads,
+    );
     r.starts = 0;
     r.rounds = 1;
     Ok(r)
