@@ -108,7 +108,9 @@ mod tests {
         assert_eq!(spow(&Interval::point(0.0), 0.5), Interval::point(0.0));
         let q = spow(&Interval::new(0.0, 1e-300), 0.1);
         assert_eq!(q.lo, 0.0);
-        assert!(q.hi >= 1e-30);
+        // the f64 exponent 0.1 is a little above 1/10, so the exact power is 22 ulps below 1e-30
+        let exact = 1e-300f64.powf(0.1);
+        assert!(q.hi > exact && q.hi < 1.000_000_1e-30, "{q:?}");
         // a dense check: the power of every sample lies inside the enclosure
         let x = Interval::new(-0.4, 0.9);
         let r = spow(&x, 0.73);
