@@ -29,8 +29,11 @@ fn a_planar_result_serialises_to_the_python_record() {
             "families",
             "global_max",
             "global_min",
+            "morse_consistent",
             "morse_expected",
             "morse_sum",
+            "morse_sum_families",
+            "proof",
             "threads",
             "unresolved_boxes"
         ]
