@@ -190,8 +190,8 @@ def test_certified_method_is_offered_and_checked() -> None:
     assert res.certified is True and res.method == "certified" and res.morse_sum == 1
     assert len(res.critical_points) == 13 and all(c.certified for c in res.critical_points)
     assert sum(c.kind == "max" for c in res.critical_points) == 4
-    ms = ap.find_grasps(sq, mu=0.3)
-    assert ms.certified is True and len(ms.critical_points) == 13
+    ms = ap.find_grasps(sq, mu=0.3)  # the multistart: the same 13 pairs, consistent but not a proof
+    assert ms.morse_consistent is True and ms.certified is False and len(ms.critical_points) == 13
 
 
 def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_schema: dict) -> None:
@@ -220,7 +220,7 @@ def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_
     jsonschema.validate(doc, result_schema)
     assert doc["certified"] is True and doc["method"] == "certified"
     assert doc["proof"]["method"] == "subdivision" and doc["proof"]["unresolved_boxes"] == 0
-    out = run_cli("grasps", str(path))
+    out = run_cli("grasps", str(path), "--method", "certified")
     assert "certified: yes (proved by subdivision)" in out.stdout
     out = run_cli("grasps", str(path), "--method", "multistart")
     assert "NOT certified (multistart, no proof; Morse identity consistent)" in out.stdout

@@ -28,6 +28,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import NoReturn, Optional, cast
 
+import numpy as np
+
 from . import __version__, example_path, find_grasps, load
 from ._curve import BSplineCurve
 from ._report import format_plan, format_table

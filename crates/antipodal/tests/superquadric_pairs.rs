@@ -215,7 +215,8 @@ fn multistart_equals_the_reference_near_one_and_for_boxes() {
             for &e2 in &es {
                 let q = Superquadric::new(r, [e1, e2]).unwrap();
                 let res = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
-                assert!(res.certified, "{}", q.describe());
+                // a multistart is never certified; its Morse check must hold
+                assert!(res.morse_consistent && !res.certified, "{}", q.describe());
                 check_against_reference(&q, &res, "multistart");
             }
         }
@@ -244,7 +245,7 @@ fn the_fitted_reproducer_has_its_maxima_for_every_seed() {
         let mut o = FindOptions3::new(0.3);
         o.seed = seed;
         let r = find_grasps_3d(&q, &o).unwrap();
-        assert!(r.certified && r.morse_sum == 1, "seed {seed}");
+        assert!(r.morse_consistent && r.morse_sum == 1, "seed {seed}");
         check_against_reference(&q, &r, "multistart");
         // the four maxima sit 2.5e-13 above the plane z = 0, the index-3 pairs below them on it
         let maxima: Vec<&CriticalPoint3> = r
