@@ -34,4 +34,4 @@ def test_pyproject_declares_the_version_dynamic() -> None:
 
 def test_no_placeholder_repository_url() -> None:
     for path in [ROOT / "Cargo.toml", *ROOT.glob("crates/*/Cargo.toml"), ROOT / "pyproject.toml"]:
-        assert "example.invalid" not in path.read_text(encoding="utf-8"), path
+        assert "example" + ".invalid" not in path.read_text(encoding="utf-8"), path
