@@ -7,6 +7,7 @@
 //! check, certify, rank) against the 3-D multistart alone.
 use std::hint::black_box;
 
+use antipodal::geometry::examples::paper_example1;
 use antipodal::geometry::PlanarObject;
 use antipodal::geometry::SphericalProduct;
 use antipodal::geometry::Superquadric;
@@ -27,17 +28,7 @@ use rand_chacha::rand_core::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn example1() -> PlanarObject {
-    let pts = [
-        (-0.3845, 0.3564),
-        (0.0444, 0.9921),
-        (0.2051, 0.4734),
-        (0.9340, 0.1131),
-        (0.2584, -0.3308),
-        (-0.1699, -1.1929),
-        (-0.1800, -0.2975),
-        (-0.9086, -0.0149),
-    ];
-    PlanarObject::closed(pts.iter().map(|&(x, y)| Vector2::new(x, y)).collect()).unwrap()
+    PlanarObject::closed(paper_example1()).unwrap()
 }
 
 /// Seeded uniform numbers in `[0, 1)` (ChaCha8, the generator of the crates).
