@@ -3,7 +3,7 @@
 use antipodal::planar::{self, FindOptions};
 use antipodal::planning::{self, Contact2, Contact3};
 use antipodal::planning::{
-    plan_result, Approach, Fingertip, Gripper, PlanContext, PlannedGrasp, RankOptions,
+    plan_result, Approach, Fingertip, Gripper, PlanSummary, PlannedGrasp, RankOptions,
 };
 use antipodal::GraspError;
 use nalgebra::{SVector, Vector2, Vector3};
@@ -83,14 +83,19 @@ impl GripperSpec {
     }
 }
 
-/// What a plan's dict holds besides the search result and the plans: the context's numbers.
-pub(crate) struct PlanNumbers<'a, const D: usize> {
-    pub tolerance: f64,
-    pub error_bound: f64,
-    pub torque_scale: f64,
-    pub origin: &'a SVector<f64, D>,
-    pub triangles: Option<usize>,
-    pub elapsed: f64,
+/// The ranking options of a planner call: the keys, `feasible_first`, and the margin's torque
+/// scale and reference (`D` = 2 or 3 coordinates).
+pub(crate) fn rank_options<const D: usize>(
+    rank: &str,
+    feasible_first: bool,
+    torque_scale: Option<f64>,
+    origin: Option<[f64; D]>,
+) -> PyResult<RankOptions<D>> {
+    let mut opts = RankOptions::by(rank).map_err(to_py_err)?;
+    opts.feasible_first = feasible_first;
+    opts.torque_scale = torque_scale;
+    opts.origin = origin.map(SVector::from);
+    Ok(opts)
 }
 
 /// The dict of `plan_grasps_2d` / `plan_grasps_3d`: the search result, each plan (its serde
@@ -101,7 +106,8 @@ pub(crate) fn plan_dict<'py, C, const D: usize>(
     planned: &[PlannedGrasp<C>],
     contacts: impl Fn(&C) -> ([SVector<f64, D>; 2], [SVector<f64, D>; 2]),
     grip: &Gripper,
-    n: PlanNumbers<'_, D>,
+    n: &PlanSummary<D>,
+    elapsed: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let list = PyList::empty(py);
     for g in planned {
@@ -124,8 +130,8 @@ pub(crate) fn plan_dict<'py, C, const D: usize>(
         d.set_item("triangles", t)?;
     }
     d.set_item("torque_scale", n.torque_scale)?;
-    d.set_item("origin", arr(n.origin))?;
-    d.set_item("elapsed_s", n.elapsed)?;
+    d.set_item("origin", arr(&n.origin))?;
+    d.set_item("elapsed_s", elapsed)?;
     Ok(d)
 }
 
@@ -148,10 +154,7 @@ pub fn plan_grasps_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let obj = object_from_pieces(&pieces)?;
     let grip = gripper.gripper()?;
-    let mut opts = RankOptions::by(rank).map_err(to_py_err)?;
-    opts.feasible_first = feasible_first;
-    opts.torque_scale = torque_scale;
-    opts.origin = origin.map(Vector2::from);
+    let opts = rank_options(rank, feasible_first, torque_scale, origin)?;
     let find = FindOptions {
         kappa,
         threads,
@@ -161,27 +164,19 @@ pub fn plan_grasps_2d<'py>(
     let (res, planned, ctx) = py
         .detach(|| -> antipodal::Result<_> {
             let res = planar::find_grasps(&obj, &find)?;
-            let planned = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
-            let ctx = PlanContext::new(&obj, &grip, &opts)?;
+            let (planned, ctx) = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
             Ok((res, planned, ctx))
         })
         .map_err(to_py_err)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let numbers = PlanNumbers {
-        tolerance: ctx.tolerance,
-        error_bound: ctx.obstacle.error_bound(),
-        torque_scale: ctx.torque_scale,
-        origin: &ctx.origin,
-        triangles: None,
-        elapsed,
-    };
     plan_dict(
         py,
         result_dict(py, &res, elapsed)?,
         &planned,
         |c| (c.points, c.normals),
         &grip,
-        numbers,
+        &ctx.summary(),
+        elapsed,
     )
 }
 

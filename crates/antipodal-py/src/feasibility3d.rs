@@ -1,14 +1,13 @@
 //! Bindings of the 3-D planner: `plan_grasps_3d` (find, fingers, interference, soft-finger
 //! certificate and margin, ranking) on a spherical product or superquadric. Conversions only;
 //! the GIL is released during the solve.
-use antipodal::planning::{plan_result_3d, RankOptions};
+use antipodal::planning::plan_result_3d;
 use antipodal::spatial::{find_grasps_3d, FindOptions3};
 use antipodal::GraspError;
-use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::feasibility::{plan_dict, GripperSpec, PlanNumbers};
+use crate::feasibility::{plan_dict, rank_options, GripperSpec};
 use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
 
@@ -34,10 +33,7 @@ pub fn plan_grasps_3d<'py>(
     feasible_first: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let grip = gripper.gripper()?;
-    let mut opts = RankOptions::by(rank).map_err(to_py_err)?;
-    opts.feasible_first = feasible_first;
-    opts.torque_scale = torque_scale;
-    opts.origin = origin.map(Vector3::from);
+    let opts = rank_options(rank, feasible_first, torque_scale, origin)?;
     let find = FindOptions3 {
         kappa,
         gamma,
@@ -68,21 +64,14 @@ pub fn plan_grasps_3d<'py>(
     }
     .map_err(to_py_err)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let numbers = PlanNumbers {
-        tolerance: ctx.tolerance,
-        error_bound: ctx.error_bound,
-        torque_scale: ctx.torque_scale,
-        origin: &ctx.origin,
-        triangles: Some(ctx.triangles),
-        elapsed,
-    };
     plan_dict(
         py,
         result_dict(py, &res, elapsed)?,
         &planned,
         |c| (c.points, c.normals),
         &grip,
-        numbers,
+        &ctx.summary(),
+        elapsed,
     )
 }
 

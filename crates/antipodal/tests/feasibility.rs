@@ -190,7 +190,8 @@ fn grasp_across_a_prong_is_blocked_by_the_other_prong() {
         &rank,
         None,
     )
-    .unwrap();
+    .unwrap()
+    .0;
     let short = plan_result(
         &obj,
         &res,
@@ -199,7 +200,8 @@ fn grasp_across_a_prong_is_blocked_by_the_other_prong() {
         &rank,
         None,
     )
-    .unwrap();
+    .unwrap()
+    .0;
     let pick = |v: &[PlannedGrasp]| v.iter().find(|p| p.index == k).unwrap().clone();
     let (l, s) = (pick(&long), pick(&short));
     assert!(l.certificate.force_closure && s.certificate.force_closure);
@@ -229,7 +231,9 @@ fn example1_gripper_too_small_for_the_global_maximum() {
     let gmax = res.global_max.unwrap();
     let wmax = res.critical_points[gmax].width;
     let g = Gripper::round(0.0, 0.9 * wmax, 0.02, 0.3);
-    let planned = plan_result(&obj, &res, MU, &g, &RankOptions::default(), None).unwrap();
+    let planned = plan_result(&obj, &res, MU, &g, &RankOptions::default(), None)
+        .unwrap()
+        .0;
     assert_eq!(planned.len(), res.critical_points.len());
     let top = planned.iter().find(|p| p.index == gmax).unwrap();
     assert!(!top.opening_ok && !top.feasible && top.certificate.force_closure);
@@ -246,7 +250,7 @@ fn example1_gripper_too_small_for_the_global_maximum() {
         filter_opening: true,
         ..Default::default()
     };
-    let p2 = plan_result(&obj, &res, MU, &g, &filt, None).unwrap();
+    let p2 = plan_result(&obj, &res, MU, &g, &filt, None).unwrap().0;
     assert!(p2.iter().all(|p| p.index != gmax && p.opening_ok));
     // certificate = core on every critical point, margin > 0 exactly for force closure
     for p in &planned {
@@ -261,12 +265,14 @@ fn example1_gripper_too_small_for_the_global_maximum() {
     }
     // deterministic whatever the thread count
     for t in [1, 2] {
-        let again = plan_result(&obj, &res, MU, &g, &RankOptions::default(), Some(t)).unwrap();
+        let again = plan_result(&obj, &res, MU, &g, &RankOptions::default(), Some(t))
+            .unwrap()
+            .0;
         assert_eq!(again, planned);
     }
     // ranking by stability puts the stable ones first
     let by = RankOptions::by("stability").unwrap();
-    let s = plan_result(&obj, &res, MU, &g, &by, None).unwrap();
+    let s = plan_result(&obj, &res, MU, &g, &by, None).unwrap().0;
     let fs: Vec<_> = s.iter().filter(|p| p.feasible).collect();
     assert!(fs
         .windows(2)
@@ -340,7 +346,7 @@ fn box_fingertips_and_a_tip_too_round_for_a_concavity() {
         },
         ..from_above(0.05, 0.1)
     };
-    let p = plan_result(&obj, &res, MU, &pads, &rank, None).unwrap();
+    let p = plan_result(&obj, &res, MU, &pads, &rank, None).unwrap().0;
     let g = p.iter().find(|p| p.index == k).unwrap();
     assert!(
         g.interference
@@ -358,7 +364,7 @@ fn box_fingertips_and_a_tip_too_round_for_a_concavity() {
         },
         ..from_above(0.05, 0.1)
     };
-    let p = plan_result(&obj, &res, MU, &wide, &rank, None).unwrap();
+    let p = plan_result(&obj, &res, MU, &wide, &rank, None).unwrap().0;
     let g = p.iter().find(|p| p.index == k).unwrap();
     assert!(
         g.interference.blocked_by.contains(&Blocker::Tip(0))

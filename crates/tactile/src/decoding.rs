@@ -257,7 +257,7 @@ impl Decoder {
         out
     }
 
-    /// Reactance table X[i][k] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz).
+    /// Reactance table X\[i\]\[k\] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz).
     pub fn reactances(&self, tones: &[f64]) -> Vec<Vec<f64>> {
         self.cal
             .elements

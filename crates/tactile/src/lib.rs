@@ -8,7 +8,7 @@
 //! tolerances, contact resistance, strips), [`nodal`] (exact phasor solution by modified nodal
 //! analysis), [`topology`] (the wiring trait and topology A), [`excitation`] (multisine, impulse,
 //! chirp), [`simulation`] (exact piecewise-linear time domain, ADC, noise, EMI, lock-in),
-//! [`plan`] (frequency plans and the designer), [`calibration`], [`decoding`], [`array`]
+//! [`plan`] (frequency plans and the designer), [`calibration`], [`decoding`], [`array`](mod@array)
 //! (a built array and its readings), [`montecarlo`] (evaluation and sweeps), [`rng`], [`error`].
 //!
 //! ```

@@ -682,7 +682,7 @@ pub fn simulate(
 }
 
 /// Lock-in (single-bin DFT over the whole window) of a record at frequency `f`:
-/// V = (2/M) sum_m v[m] e^{-j 2 pi f t_m}, so that v(t) = Re(V e^{j 2 pi f t}) for an on-grid tone.
+/// V = (2/M) sum_m v\[m\] e^{-j 2 pi f t_m}, so that v(t) = Re(V e^{j 2 pi f t}) for an on-grid tone.
 /// Computed with the Goertzel recursion s_m = v_m + 2 cos(w h) s_{m-1} - s_{m-2}.
 pub fn lock_in(samples: &[f64], t0: f64, sample_rate: f64, f: f64) -> C64 {
     let m = samples.len();

@@ -204,7 +204,7 @@ impl Topology for TopologyA {
         })
     }
 
-    /// States: [V_line if C_p > 0] then per active branch [i, v_C, (v_sw if open)].
+    /// States: \[V_line if C_p > 0\] then per active branch \[i, v_C, (v_sw if open)\].
     /// I = (u + e_0 - V)/R_t; C_p dV/dt = I - G V - sum i; L di/dt = V - R i - v_C - v_sw + e_k;
     /// C dv_C/dt = i; C_sw dv_sw/dt = i. With C_p = 0, V = (u/R_t - sum i)/(1/R_t + G) is
     /// substituted. Noise inputs: e_0 (Johnson noise of R_s + R_m, in series with the drive), then

@@ -665,7 +665,7 @@ fn errors_of(trials: &[&Trial], diagonal: f64) -> FitErrors {
     }
 }
 
-/// Fits one closed curve to samples of a contour (ordered or not, see [`order`]).
+/// Fits one closed curve to samples of a contour (ordered or not, see `order`).
 pub fn fit_closed_curve(points: &[Vector2<f64>], opts: &CurveFitOptions) -> Result<CurveFit> {
     check_options(opts)?;
     let diag = check_samples(points, 8, "a closed curve")?;

@@ -294,7 +294,7 @@ impl<const D: usize> BSplineCurve<D> {
 
     /// A certified lower bound of `|p'|` on segment `i`: the distance from the origin to the
     /// convex hull of the hodograph's Bézier points, bounded from below by a separating direction
-    /// ([`separation_lower_bound`]), on pieces subdivided (de Casteljau) until each piece's bound
+    /// (`separation_lower_bound`), on pieces subdivided (de Casteljau) until each piece's bound
     /// is at least half of `|p'|` at its middle — so a piece whose hull contains the origin is
     /// split until it no longer does, instead of the bound collapsing to zero. Zero only when no
     /// positive bound is proved after 40 halvings (an irregular curve, which

@@ -67,7 +67,7 @@ impl PlanarObject {
     /// Several open pieces of one boundary, listed in order along it. Their orientation comes
     /// from the area of the boundary obtained by joining each piece's end to the next one's start.
     /// The pieces are proved not to meet, except that a piece's end may coincide with the next
-    /// one's start ([`check_pieces_apart`]): a piece crossing itself or another piece is an error
+    /// one's start (`check_pieces_apart`): a piece crossing itself or another piece is an error
     /// naming both parameters (an `E = 0` configuration there would otherwise go unreported).
     pub fn open_pieces(pieces: Vec<Vec<Vector2<f64>>>) -> Result<Self> {
         if pieces.is_empty() {
@@ -194,8 +194,8 @@ impl PlanarObject {
     }
 
     /// Proves that the boundary does not meet itself: the closed curve is simple
-    /// ([`check_simple_curve`]); open pieces are simple and meet only at their junctions
-    /// ([`check_pieces_apart`]).
+    /// (`check_simple_curve`); open pieces are simple and meet only at their junctions
+    /// (`check_pieces_apart`).
     pub fn check_simple(&self) -> Result<()> {
         if self.closed || self.pieces.len() == 1 {
             check_simple_curve(&self.pieces[0])

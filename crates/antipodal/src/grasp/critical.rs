@@ -221,6 +221,29 @@ pub trait CriticalPointLike {
     fn is_extremum_candidate(&self) -> bool;
 }
 
+/// The [`CriticalPointLike`] accessors that read the field of the same name (`energy`,
+/// `width`, `min_friction`, `kind`, `grasp`), shared by the 2-D and 3-D critical-point types.
+macro_rules! critical_point_fields {
+    () => {
+        fn energy(&self) -> f64 {
+            self.energy
+        }
+        fn width(&self) -> f64 {
+            self.width
+        }
+        fn min_friction(&self) -> f64 {
+            self.min_friction
+        }
+        fn kind(&self) -> $crate::grasp::critical::Kind {
+            self.kind
+        }
+        fn grasp(&self) -> Option<$crate::grasp::force_closure::GraspSense> {
+            self.grasp
+        }
+    };
+}
+pub(crate) use critical_point_fields;
+
 /// The Morse sum: the known local degrees of the points.
 pub fn morse_sum<C: CriticalPointLike>(points: &[C]) -> i64 {
     points.iter().filter_map(|c| c.local_degree()).sum()

@@ -119,19 +119,7 @@ pub fn local_index(
             },
         ) => {
             if let (Some(a), Some(b)) = (q1, q2) {
-                let m1 = a * (l * s1);
-                let m2 = b * (-l * s2);
-                let mut h = DMatrix::<f64>::zeros(4, 4);
-                for r in 0..2 {
-                    h[(r, r)] = 1.0;
-                    h[(r + 2, r + 2)] = 1.0;
-                    h[(r, r + 2)] = -1.0;
-                    h[(r + 2, r)] = -1.0;
-                    for c in 0..2 {
-                        h[(r, c)] += m1[(r, c)];
-                        h[(r + 2, c + 2)] += m2[(r, c)];
-                    }
-                }
+                let h = pair_hessian(&(a * (l * s1)), &(b * (-l * s2)));
                 let (index, nullity) = eigen_index(&(h * kappa), DEGENERATE_EIGENVALUE);
                 return LocalIndex {
                     index,
@@ -207,6 +195,23 @@ pub fn local_index(
     }
 }
 
+/// The Hessian (over `κ`) of `E` in the two contacts' tangent coordinates when each contact's
+/// surface is, to second order, the graph of the form `M_k`: `[[I + M_1, −I], [−I, I + M_2]]`.
+fn pair_hessian(m1: &Matrix2<f64>, m2: &Matrix2<f64>) -> DMatrix<f64> {
+    let mut h = DMatrix::<f64>::zeros(4, 4);
+    for r in 0..2 {
+        h[(r, r)] = 1.0;
+        h[(r + 2, r + 2)] = 1.0;
+        h[(r, r + 2)] = -1.0;
+        h[(r + 2, r)] = -1.0;
+        for c in 0..2 {
+            h[(r, c)] += m1[(r, c)];
+            h[(r + 2, c + 2)] += m2[(r, c)];
+        }
+    }
+    h
+}
+
 /// The least-squares quadratic form `eᵀ S e` of samples of `φ(θ)`.
 fn fit_quadratic(phi: &[f64]) -> Matrix2<f64> {
     let n = phi.len();
@@ -229,17 +234,7 @@ fn fit_quadratic(phi: &[f64]) -> Matrix2<f64> {
 fn nearest_quadratic(phi1: &[f64], phi2: &[f64], kappa: f64) -> Option<LocalIndex> {
     let n = phi1.len();
     let (s1, s2) = (fit_quadratic(phi1), fit_quadratic(phi2));
-    let mut h = DMatrix::<f64>::zeros(4, 4);
-    for r in 0..2 {
-        h[(r, r)] = 1.0;
-        h[(r + 2, r + 2)] = 1.0;
-        h[(r, r + 2)] = -1.0;
-        h[(r + 2, r)] = -1.0;
-        for c in 0..2 {
-            h[(r, c)] += s1[(r, c)];
-            h[(r + 2, c + 2)] += s2[(r, c)];
-        }
-    }
+    let h = pair_hessian(&s1, &s2);
     let eig = h.clone().symmetric_eigenvalues();
     let lmin = eig.iter().fold(f64::INFINITY, |m, v| m.min(v.abs()));
     let dth = 2.0 * std::f64::consts::PI / n as f64;

@@ -1,9 +1,9 @@
 //! Numerics: interval arithmetic with outward rounding, Bernstein polynomials in one, two and
 //! `K` variables, and certified enumeration of the roots of square polynomial systems.
 //!
-//! There are two root finders side by side: [`subdivision`] for two variables (the 2-D solver's
+//! There are two root finders side by side: `subdivision.rs` for two variables (the 2-D solver's
 //! segment pairs, fixed-size arrays of degree ≤ 5 and a dedicated Krawczyk test), and
-//! [`subdivision_nd`] for `K` variables (the 3-D certified mode's 4-D patch pairs and blown-up
+//! `subdivision_nd.rs` for `K` variables (the 3-D certified mode's 4-D patch pairs and blown-up
 //! pole systems, degree ≤ 15 per variable), which reuses the 2-variable options. The 2-variable
 //! one is kept because the 2-D solver runs it millions of times on small systems.
 

@@ -1,14 +1,14 @@
 //! The 2-D solver: every critical point of the grasping energy on a planar object (paper
 //! Secs. II–III and V-A), its data types and the assembly of its answer.
 //!
-//! - [`solver`]: certified subdivision of every segment pair ([`find_grasps`]);
-//! - [`contact_space`]: the segment pairs, E and its derivatives at a configuration, the
+//! - `solver.rs`: certified subdivision of every segment pair ([`find_grasps`]);
+//! - `contact_space.rs`: the segment pairs, E and its derivatives at a configuration, the
 //!   reporting convention and the classification of a critical point;
-//! - [`families`]: non-isolated arcs of critical chords traced by continuation;
+//! - `families.rs`: non-isolated arcs of critical chords traced by continuation;
 //! - [`parallel_edges`]: arcs between exactly parallel straight edges, proved, with their terms
 //!   in the Morse identity;
 //! - [`multistart`]: the uncertified multistart Newton; [`trust`]: the paper's TRUST;
-//! - [`regions`]: exact maps of the force-closure regions; [`pair_system`]: the polynomial
+//! - `regions.rs`: exact maps of the force-closure regions; `pair_system.rs`: the polynomial
 //!   systems of a segment pair.
 
 use nalgebra::{Matrix2, Vector2};
@@ -295,21 +295,7 @@ impl serde::Serialize for Family {
 }
 
 impl CriticalPointLike for CriticalPoint {
-    fn energy(&self) -> f64 {
-        self.energy
-    }
-    fn width(&self) -> f64 {
-        self.width
-    }
-    fn min_friction(&self) -> f64 {
-        self.min_friction
-    }
-    fn kind(&self) -> Kind {
-        self.kind
-    }
-    fn grasp(&self) -> Option<GraspSense> {
-        self.grasp
-    }
+    crate::grasp::critical::critical_point_fields!();
     fn local_degree(&self) -> Option<i64> {
         (self.kind != Kind::Degenerate).then(|| parity(self.index))
     }

@@ -1,7 +1,7 @@
-//! From critical points to executable grasps: the parallel-jaw gripper ([`gripper`]), the
-//! interference check against a tessellation ([`collision`]), force-closure certificates and
-//! wrench margins ([`wrench`]), ranking ([`ranking`]), and the pipelines on planar objects
-//! ([`planar`]) and surfaces ([`spatial`]).
+//! From critical points to executable grasps: the parallel-jaw gripper (`gripper.rs`), the
+//! interference check against a tessellation (`collision.rs`), force-closure certificates and
+//! wrench margins (`wrench.rs`), ranking (`ranking.rs`), and the pipelines on planar objects
+//! (`planar.rs`) and surfaces (`spatial.rs`).
 
 pub(crate) mod collision;
 pub(crate) mod gripper;
@@ -15,7 +15,7 @@ pub use collision::{
 };
 pub use gripper::{Approach, FingerPose, Fingertip, Gripper};
 pub use planar::{area_centroid, plan_grasps, plan_one, plan_result, PlanContext};
-pub use ranking::{rank, Criterion, PlannedGrasp, RankKey, RankOptions};
+pub use ranking::{rank, Criterion, PlanSummary, PlannedGrasp, RankKey, RankOptions};
 pub use spatial::{
     contacts_of, plan_grasps_3d, plan_one_3d, plan_result_3d, PlanContext3, VolumeCentroid,
 };

@@ -12,7 +12,7 @@
 
 use nalgebra::Vector2;
 
-use crate::error::{check_mu, GraspError, Result};
+use crate::error::{check_mu, Result};
 use crate::geometry::mesh::tessellation::Tessellate;
 use crate::geometry::planar::PlanarObject;
 use crate::grasp::critical::stability_margin;
@@ -20,7 +20,9 @@ use crate::planar::solver::find_grasps;
 use crate::planar::{CriticalPoint, FindOptions, GraspResult};
 use crate::planning::collision::{check_grasp_2d, Obstacle2};
 use crate::planning::gripper::Gripper;
-use crate::planning::ranking::{plan_and_rank, PlannedGrasp, RankOptions};
+use crate::planning::ranking::{
+    check_torque_reference, plan_and_rank, PlanSummary, PlannedGrasp, RankOptions,
+};
 use crate::planning::wrench::{certify_2d, margin_2d, Contact2};
 
 /// The centroid of the region an object bounds, exact: `C = (∮ ½x² dy, −∮ ½y² dx) / A` by
@@ -92,25 +94,25 @@ impl PlanContext {
         let tolerance = gripper.tolerance_for(obj.scale());
         let poly = obj.tessellate(0.25 * tolerance)?;
         let torque_scale = rank.torque_scale.unwrap_or(obj.scale());
-        if !(torque_scale.is_finite() && torque_scale > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name: "torque_scale",
-                reason: format!("must be finite and > 0, got {torque_scale}"),
-            });
-        }
         let origin = rank.origin.unwrap_or_else(|| area_centroid(obj));
-        if !(origin.x.is_finite() && origin.y.is_finite()) {
-            return Err(GraspError::InvalidOption {
-                name: "origin",
-                reason: "the torque reference point has a non-finite coordinate".into(),
-            });
-        }
+        check_torque_reference(torque_scale, &origin)?;
         Ok(Self {
             obstacle: Obstacle2::new(&poly)?,
             tolerance,
             torque_scale,
             origin,
         })
+    }
+
+    /// The context's numbers, as the 3-D planner reports them.
+    pub fn summary(&self) -> PlanSummary<2> {
+        PlanSummary {
+            tolerance: self.tolerance,
+            error_bound: self.obstacle.error_bound(),
+            triangles: None,
+            torque_scale: self.torque_scale,
+            origin: self.origin,
+        }
     }
 }
 
@@ -149,7 +151,8 @@ pub fn plan_one(
 }
 
 /// Plans every critical point of an existing search result, in parallel (rayon, on
-/// `threads` workers or the global pool), and ranks them.
+/// `threads` workers or the global pool), and ranks them; also returns the context (as
+/// [`crate::planning::plan_result_3d`] does).
 pub fn plan_result(
     obj: &PlanarObject,
     res: &GraspResult,
@@ -157,12 +160,13 @@ pub fn plan_result(
     gripper: &Gripper,
     opts: &RankOptions,
     threads: Option<usize>,
-) -> Result<Vec<PlannedGrasp>> {
+) -> Result<(Vec<PlannedGrasp>, PlanContext)> {
     check_mu(mu)?;
     let ctx = PlanContext::new(obj, gripper, opts)?;
-    plan_and_rank(&res.critical_points, opts, threads, |i, c| {
+    let planned = plan_and_rank(&res.critical_points, opts, threads, |i, c| {
         plan_one(&ctx, i, c, mu, gripper)
-    })
+    })?;
+    Ok((planned, ctx))
 }
 
 /// The pipeline: find every critical point ([`find_grasps`]), check, certify and rank them.
@@ -174,7 +178,7 @@ pub fn plan_grasps(
 ) -> Result<Vec<PlannedGrasp>> {
     gripper.validate()?;
     let res = find_grasps(obj, find)?;
-    plan_result(obj, &res, find.mu, gripper, opts, find.threads)
+    Ok(plan_result(obj, &res, find.mu, gripper, opts, find.threads)?.0)
 }
 
 #[cfg(test)]

@@ -157,6 +157,44 @@ impl<const D: usize> RankOptions<D> {
     }
 }
 
+/// What the planner derived from an object before planning it, 2-D or 3-D: the tessellation's
+/// tolerated penetration and proven error bound, its triangle count (3-D), and the wrench
+/// margin's torque scale `ℓ` and reference `o`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanSummary<const D: usize> {
+    /// The tolerated penetration.
+    pub tolerance: f64,
+    /// The tessellation's proven distance bound to the true boundary.
+    pub error_bound: f64,
+    /// Triangles of the 3-D mesh (`None` in 2-D).
+    pub triangles: Option<usize>,
+    /// `ℓ` of the margin.
+    pub torque_scale: f64,
+    /// The torque reference `o`.
+    pub origin: SVector<f64, D>,
+}
+
+/// Checks the margin's torque scale `ℓ` (finite and > 0) and reference `o` (finite), the
+/// user's or the object's default, before any grasp is planned.
+pub(crate) fn check_torque_reference<const D: usize>(
+    torque_scale: f64,
+    origin: &SVector<f64, D>,
+) -> Result<()> {
+    if !(torque_scale.is_finite() && torque_scale > 0.0) {
+        return Err(GraspError::InvalidOption {
+            name: "torque_scale",
+            reason: format!("must be finite and > 0, got {torque_scale}"),
+        });
+    }
+    if !origin.iter().all(|v| v.is_finite()) {
+        return Err(GraspError::InvalidOption {
+            name: "origin",
+            reason: "the torque reference point has a non-finite coordinate".into(),
+        });
+    }
+    Ok(())
+}
+
 /// A critical point (2-D [`crate::planar::CriticalPoint`] or 3-D
 /// [`crate::spatial::CriticalPoint3`]) with everything a planner needs to execute it.
 #[derive(Debug, Clone, PartialEq)]
@@ -172,7 +210,7 @@ pub struct PlannedGrasp<C = CriticalPoint> {
     /// The clarabel force-closure certificate at the search's μ (and γ in 3-D).
     pub certificate: Certificate,
     /// The exact wrench margin (0 when not force closure; module docs of
-    /// [`crate::planning::wrench`]).
+    /// `crate::planning::wrench`).
     pub margin: f64,
     /// `λ_min(σH)` ([`crate::grasp::critical::stability_margin`]); NaN without a Hessian or a
     /// sense.

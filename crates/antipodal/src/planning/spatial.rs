@@ -27,14 +27,16 @@
 //! threads.
 use nalgebra::Vector3;
 
-use crate::error::{check_gamma, check_mu, GraspError, Result};
+use crate::error::{check_gamma, check_mu, Result};
 use crate::geometry::mesh::tessellation::{Tessellate, TriangleMesh};
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::geometry::superquadric::Superquadric;
 use crate::grasp::critical::stability_margin;
 use crate::planning::collision::{check_grasp_3d, Obstacle3};
 use crate::planning::gripper::Gripper;
-use crate::planning::ranking::{plan_and_rank, PlannedGrasp, RankOptions};
+use crate::planning::ranking::{
+    check_torque_reference, plan_and_rank, PlanSummary, PlannedGrasp, RankOptions,
+};
 use crate::planning::wrench::{certify_soft_3d, margin_soft_3d, Contact3};
 use crate::spatial::solver::find_grasps_3d;
 use crate::spatial::{CriticalPoint3, FindOptions3, GraspResult3, Searchable};
@@ -122,24 +124,13 @@ impl PlanContext3 {
         let tolerance = gripper.tolerance_for(obj.scale());
         let mesh = obj.tessellate(0.25 * tolerance)?;
         let origin = opts.origin.unwrap_or_else(|| obj.volume_centroid());
-        if !origin.iter().all(|v| v.is_finite()) {
-            return Err(GraspError::InvalidOption {
-                name: "origin",
-                reason: "the torque reference point has a non-finite coordinate".into(),
-            });
-        }
         let radius = mesh
             .vertices
             .iter()
             .map(|v| (v - origin).norm())
             .fold(0.0, f64::max);
         let torque_scale = opts.torque_scale.unwrap_or(radius);
-        if !(torque_scale.is_finite() && torque_scale > 0.0) {
-            return Err(GraspError::InvalidOption {
-                name: "torque_scale",
-                reason: format!("must be finite and > 0, got {torque_scale}"),
-            });
-        }
+        check_torque_reference(torque_scale, &origin)?;
         Ok(Self {
             obstacle: Obstacle3::new(&mesh)?,
             tolerance,
@@ -148,6 +139,17 @@ impl PlanContext3 {
             torque_scale,
             origin,
         })
+    }
+
+    /// The context's numbers, as the 2-D planner reports them.
+    pub fn summary(&self) -> PlanSummary<3> {
+        PlanSummary {
+            tolerance: self.tolerance,
+            error_bound: self.error_bound,
+            triangles: Some(self.triangles),
+            torque_scale: self.torque_scale,
+            origin: self.origin,
+        }
     }
 }
 

@@ -104,7 +104,7 @@ pub type Contact3 = Contact<Vector3<f64>>;
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Certificate {
-    /// Force closure: `s* > ` [`SLACK_TOL`] and `G` of full rank.
+    /// Force closure: `s* > ` `SLACK_TOL` and `G` of full rank.
     pub force_closure: bool,
     /// The optimal slack `s*` of the internal-force SOCP (normalised by `Σ f_n = 2`): the
     /// distance of the best internal force from the cones' boundaries. `−∞` when no internal

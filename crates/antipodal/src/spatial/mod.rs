@@ -1,13 +1,13 @@
 //! The 3-D solver: every critical pair of the grasping energy on a closed surface homeomorphic
 //! to a sphere (paper Secs. IV and V-B), its data types and the assembly of its answer.
 //!
-//! - [`solver`]: [`find_grasps_3d`], the parallel multistart Newton with the Morse check;
-//! - [`certified`]: the certified mode of spherical products (Bernstein subdivision and
+//! - `solver.rs`: [`find_grasps_3d`], the parallel multistart Newton with the Morse check;
+//! - `certified/`: the certified mode of spherical products (Bernstein subdivision and
 //!   Krawczyk on 4-D patch pairs, the pole pair blown up, proven exclusion regions);
-//! - [`classify`]: the classification of a critical pair and the merging of duplicates;
-//! - [`superquadric_pairs`]: every critical pair of a superquadric in closed form (its
-//!   symmetry reduction), and [`superquadric_certified`], its certified mode;
-//! - [`trust`]: the paper's TRUST on a surface.
+//! - `classify.rs`: the classification of a critical pair and the merging of duplicates;
+//! - `superquadric_pairs.rs`: every critical pair of a superquadric in closed form (its
+//!   symmetry reduction), and `superquadric_certified.rs`, its certified mode;
+//! - `trust.rs`: the paper's TRUST on a surface.
 //!
 //! What the solver needs of a surface beyond its charts ([`Surface`]) is the trait
 //! [`Searchable`]: the certified search, the pole pair's local degree and critical pairs known
@@ -171,8 +171,8 @@ pub enum Method {
     /// Parallel multistart Newton with the Morse check (any [`Surface`]).
     Multistart,
     /// Proved complete when `certified`: Bernstein subdivision and Krawczyk on 4-D patch pairs
-    /// for spherical products ([`crate::spatial::certified`]), the symmetry reduction with
-    /// interval enclosures for superquadrics ([`crate::spatial::superquadric_certified`]).
+    /// for spherical products (`crate::spatial::certified`), the symmetry reduction with
+    /// interval enclosures for superquadrics (`crate::spatial::superquadric_certified`).
     Certified,
 }
 
@@ -400,21 +400,7 @@ impl serde::Serialize for Family3 {
 }
 
 impl CriticalPointLike for CriticalPoint3 {
-    fn energy(&self) -> f64 {
-        self.energy
-    }
-    fn width(&self) -> f64 {
-        self.width
-    }
-    fn min_friction(&self) -> f64 {
-        self.min_friction
-    }
-    fn kind(&self) -> Kind {
-        self.kind
-    }
-    fn grasp(&self) -> Option<GraspSense> {
-        self.grasp
-    }
+    crate::grasp::critical::critical_point_fields!();
     fn local_degree(&self) -> Option<i64> {
         self.local_degree
     }

@@ -48,7 +48,7 @@ use crate::util::rng::Rng;
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TrustResult3 {
     /// The user-facing parameters `(p1, q1, p2, q2)` (as in
-    /// [`crate::spatial::solver::CriticalPoint3::params`]), finger 1 nearer the north pole.
+    /// [`crate::spatial::CriticalPoint3::params`]), finger 1 nearer the north pole.
     pub params: [f64; 4],
     /// The contacts in the surface's charts.
     #[cfg_attr(feature = "serde", serde(skip))]

@@ -101,7 +101,7 @@ impl Tessellate for PlanarObject {
     type Output = Polygon;
 
     /// The polygon of the module docs. A tolerance that would need more than
-    /// [`MAX_VERTICES`] vertices (or that rounding cannot reach) is an error.
+    /// `MAX_VERTICES` vertices (or that rounding cannot reach) is an error.
     fn tessellate(&self, tol: f64) -> Result<Polygon> {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(GraspError::InvalidOption {
