@@ -747,15 +747,7 @@ impl Surface for SphericalProduct {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    pub(crate) fn ellipse_section(n: usize, a: f64, b: f64) -> Vec<Vector2<f64>> {
-        (0..n)
-            .map(|k| {
-                let t = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-                Vector2::new(a * t.cos(), b * t.sin())
-            })
-            .collect()
-    }
+    use crate::geometry::examples::ellipse;
 
     fn waist() -> SphericalProduct {
         crate::geometry::examples::waist_object().unwrap()
@@ -794,7 +786,7 @@ mod tests {
     #[test]
     fn the_normal_does_not_depend_on_listing_order() {
         let a = waist();
-        let mut sec = ellipse_section(8, 1.0, 0.7);
+        let mut sec = ellipse(8, 1.0, 0.7);
         sec.reverse();
         let prof: Vec<_> = a.profile().control_points().iter().rev().copied().collect();
         let b = SphericalProduct::new(prof, sec).unwrap();
@@ -864,7 +856,7 @@ mod tests {
 
     #[test]
     fn validation_errors_name_the_condition() {
-        let sec = ellipse_section(8, 1.0, 0.7);
+        let sec = ellipse(8, 1.0, 0.7);
         // an end off the axis
         let bad = vec![
             Vector2::new(0.5, 1.0),
@@ -926,7 +918,7 @@ mod tests {
         let e = SphericalProduct::new(prof.clone(), back).unwrap_err();
         assert_eq!(e, GraspError::SectionWinding { winding: -2 }, "{e}");
         for (n, w) in [(8usize, 1i64), (16, 1)] {
-            let s = BSplineCurve::new(ellipse_section(n, 1.0, 0.6), true).unwrap();
+            let s = BSplineCurve::new(ellipse(n, 1.0, 0.6), true).unwrap();
             assert_eq!(section_winding(&s), Some(w));
         }
         // an irregular profile (a stationary point), reported with the curve's name

@@ -234,15 +234,7 @@ impl TriangleMesh {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn ellipse(n: usize, a: f64, b: f64) -> Vec<Vector2<f64>> {
-        (0..n)
-            .map(|k| {
-                let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-                Vector2::new(a * th.cos(), b * th.sin())
-            })
-            .collect()
-    }
+    use crate::geometry::examples::ellipse;
 
     #[test]
     fn bound_holds_against_dense_sampling() {
