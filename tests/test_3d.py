@@ -73,6 +73,26 @@ def test_sphere_is_a_family() -> None:
     assert not res.certified and not res.critical_points
     assert len(res.families) == 1 and res.families[0].dimension == 2
     assert json.loads(res.to_json())["families"][0]["dimension"] == 2
+    # the multistart groups a family but cannot prove its term
+    assert res.families[0].morse_term is None
+
+
+def test_symmetric_families_are_certified_with_their_terms() -> None:
+    # every diameter of a sphere: one family with the term 1
+    res = ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3, method="certified")
+    assert res.certified and not res.critical_points
+    assert res.families[0].morse_term == 1 and res.morse_sum_families == 1
+    doc = json.loads(res.to_json())
+    assert doc["families"][0]["morse_term"] == 1 and doc["morse_sum_families"] == 1
+    assert ap.results.Family3D.from_dict(doc["families"][0]).morse_term == 1
+    # a surface of revolution: two circles (terms 0) and the pole pair
+    rev = ap.find_grasps(ap.Superquadric(radii=(1, 1, 0.6), exponents=(0.6, 1)), mu=0.3, method="certified")
+    assert rev.certified and [f.morse_term for f in rev.families] == [0, 0]
+    assert rev.morse_sum + rev.morse_sum_families == rev.morse_expected == 1
+    # a circular section with no rotation of the surface onto itself: not proved, and said so
+    odd = ap.find_grasps(ap.Superquadric(radii=(1, 0.7, 1), exponents=(1, 0.6)), mu=0.3, method="certified")
+    assert not odd.certified and odd.families[0].morse_term is None
+    assert "not proved" in odd.subsets[0]["how"]
 
 
 @pytest.mark.parametrize(

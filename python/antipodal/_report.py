@@ -139,7 +139,7 @@ def format_table(res: GraspResult, title: str = "") -> str:
     lines.append(
         status
         + f"Morse sum: {res.morse_sum} ({counts or 'none'})"
-        + (f" + families {res.morse_sum_families:+d}   " if res.families and not three_d else "   ")
+        + (f" + families {res.morse_sum_families:+d}   " if res.families else "   ")
         + f"force-closure grasps: {len(res.grasps)}   "
         + boxes
         + f"time: {res.elapsed_s * 1e3:.2f} ms"
@@ -148,7 +148,10 @@ def format_table(res: GraspResult, title: str = "") -> str:
         lines.append(f"families (non-isolated critical sets): {len(res.families)}")
         for k, f in enumerate(res.families):
             if isinstance(f, Family3D):
-                lines.append(f"  F{k + 1}: {f.dimension}-dimensional set, {f.count} points, width {f.width_min:.4f}..{f.width_max:.4f}")
+                lines.append(
+                    f"  F{k + 1}: {f.dimension}-dimensional set, {f.count} points, width {f.width_min:.4f}..{f.width_max:.4f}, "
+                    + (f"Morse term {f.morse_term:+d} (proved)" if f.morse_term is not None else "Morse term unknown (not proved)")
+                )
                 continue
             lines.append(
                 f"  F{k + 1}: {f.kind} from {_pt(f.start_params)} to {_pt(f.end_params)}, length {f.length:.4f}, "

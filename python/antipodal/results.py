@@ -190,7 +190,12 @@ class Family:
 
 @dataclass(frozen=True, eq=False)
 class Family3D:
-    """A non-isolated set of critical pairs on a surface (e.g. every diameter of a sphere)."""
+    """A non-isolated set of critical pairs on a surface (e.g. every diameter of a sphere).
+
+    ``morse_term`` is its term in the Morse identity when proved (0 for a circle that a rotation
+    of the surface maps onto itself, 1 for every diameter of a sphere; docs/families.md), else
+    None.
+    """
 
     kind: str
     dimension: int
@@ -200,6 +205,7 @@ class Family3D:
     grasp: Optional[str]
     force_closure: bool
     samples: list[dict[str, Any]] = field(default_factory=list)
+    morse_term: Optional[int] = None
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Family3D:
@@ -212,6 +218,7 @@ class Family3D:
             grasp=d.get("grasp"),
             force_closure=bool(d.get("force_closure", False)),
             samples=[{"params": list(s["params"]), "points": [list(p) for p in s["points"]]} for s in d.get("samples", [])],
+            morse_term=None if d.get("morse_term") is None else int(d["morse_term"]),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -224,6 +231,7 @@ class Family3D:
             "grasp": self.grasp,
             "force_closure": self.force_closure,
             "samples": self.samples,
+            "morse_term": self.morse_term,
         }
 
 
@@ -260,7 +268,7 @@ class GraspResult:
     be missing in cancelling couples). ``proof`` is the search's record {method, boxes_examined,
     unresolved_boxes, singular_boxes}, the same in 2-D and 3-D (``unresolved_boxes`` /
     ``boxes_examined`` repeat two of its numbers). ``morse_sum`` is the sum of the local degrees
-    of the isolated points, ``morse_sum_families`` the sum of the families' terms (2-D), and the
+    of the isolated points, ``morse_sum_families`` the sum of the families' proved terms, and the
     identity reads ``morse_sum + morse_sum_families == morse_expected``. ``global_max`` /
     ``global_min`` are the force-closure critical points of largest / smallest energy that no
     filter excluded. ``method`` is 'subdivision' (2-D),

@@ -180,16 +180,17 @@ pub(crate) fn check_torque_reference<const D: usize>(
     torque_scale: f64,
     origin: &SVector<f64, D>,
 ) -> Result<()> {
-    if !(torque_scale.is_finite() && torque_scale > 0.0) {
-        return Err(GraspError::InvalidOption {
-            name: "torque_scale",
-            reason: format!("must be finite and > 0, got {torque_scale}"),
-        });
-    }
+    // the origin first: a default torque scale is measured from it
     if !origin.iter().all(|v| v.is_finite()) {
         return Err(GraspError::InvalidOption {
             name: "origin",
             reason: "the torque reference point has a non-finite coordinate".into(),
+        });
+    }
+    if !(torque_scale.is_finite() && torque_scale > 0.0) {
+        return Err(GraspError::InvalidOption {
+            name: "torque_scale",
+            reason: format!("must be finite and > 0, got {torque_scale}"),
         });
     }
     Ok(())

@@ -289,6 +289,10 @@ pub struct Family3 {
     pub grasp: Option<GraspSense>,
     /// Force closure at μ (of its first point).
     pub force_closure: bool,
+    /// Its term in the Morse identity when proved (docs/families.md): 0 for a circle of pairs
+    /// that is an orbit of a rotational symmetry, 1 for every diameter of a sphere; `None` when
+    /// not proved (every family the multistart groups from degenerate points).
+    pub morse_term: Option<i64>,
 }
 
 /// What was done in one subset.
@@ -322,6 +326,9 @@ pub struct GraspResult3 {
     pub proof: Proof,
     /// `Σ (−1)^index` over the non-degenerate points.
     pub morse_sum: i64,
+    /// The sum of the families' proved Morse terms ([`Family3::morse_term`]); the identity is
+    /// `morse_sum + morse_sum_families = morse_expected`, as in 2-D.
+    pub morse_sum_families: i64,
     /// What the identity demands (1 for a sphere-like surface).
     pub morse_expected: i64,
     /// Per-subset report.
@@ -386,7 +393,7 @@ impl serde::Serialize for Family3 {
             .iter()
             .map(|(params, points)| Configuration { params, points })
             .collect();
-        let mut st = s.serialize_struct("Family3", 8)?;
+        let mut st = s.serialize_struct("Family3", 9)?;
         st.serialize_field("kind", "degenerate_set")?;
         st.serialize_field("dimension", &self.dimension)?;
         st.serialize_field("count", &self.count)?;
@@ -395,6 +402,7 @@ impl serde::Serialize for Family3 {
         st.serialize_field("grasp", &self.grasp)?;
         st.serialize_field("force_closure", &self.force_closure)?;
         st.serialize_field("samples", &samples)?;
+        st.serialize_field("morse_term", &self.morse_term)?;
         st.end()
     }
 }
@@ -412,8 +420,8 @@ impl CriticalPointLike for CriticalPoint3 {
 
 /// The result from its classified points and families, sorted by parameters:
 /// `morse_consistent` when the Morse identity holds (docs/critical-points.md, with every point's
-/// local degree known), there is no family and no point misses the antipodal conditions by more
-/// than `1e-7`; `certified` when, besides, the `proof` is a complete subdivision; `how` is the
+/// local degree known and every family's term proved: `morse_sum + morse_sum_families = 1`) and
+/// no point misses the antipodal conditions by more than `1e-7`; `certified` when, besides, the `proof` is a complete subdivision; `how` is the
 /// search's description for every subset report.
 pub(crate) fn assemble(
     mut points: Vec<CriticalPoint3>,
@@ -429,8 +437,9 @@ pub(crate) fn assemble(
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     let morse = critical::morse_sum(&points);
-    let morse_consistent = morse == 1
-        && families.is_empty()
+    let morse_sum_families: i64 = families.iter().filter_map(|f| f.morse_term).sum();
+    let morse_consistent = morse + morse_sum_families == 1
+        && families.iter().all(|f| f.morse_term.is_some())
         && points
             .iter()
             .all(|c| c.local_degree.is_some() && c.residual <= ANTIPODAL_RESIDUAL);
@@ -443,6 +452,7 @@ pub(crate) fn assemble(
         morse_consistent,
         proof,
         morse_sum: morse,
+        morse_sum_families,
         morse_expected: 1,
         subsets,
         method: method.as_str(),
@@ -520,6 +530,7 @@ pub(crate) fn split_families(
                     samples: vec![(c.params, c.points)],
                     grasp: c.grasp,
                     force_closure: c.force_closure,
+                    morse_term: None,
                 },
             )),
         }

@@ -18,10 +18,15 @@
 //! `1 − N/2` from the sign changes of `G − a3²`, monotone on two pieces per quadrant), each
 //! decided exactly from the exponents and radii or by an interval that excludes 0.
 //!
+//! (4) A circle of critical pairs that is an orbit of a rotation of the surface onto itself (a
+//! surface of revolution, `e2 = 1` and `a1 = a2`; or an ellipsoid with two equal radii) enters
+//! the identity with the term 0, and the diameters of a sphere with the term 1
+//! (docs/families.md): such objects are certified with their families listed.
+//!
 //! Where the proof does not close, the result is not certified and says why: an interval
-//! comparison that could not be decided, a circle of critical pairs (a circular section through
-//! the centre: the families are listed, their Morse–Bott terms are not yet part of the
-//! certificate), or a pair that lies within the underflow range of a plane (an exponent within
+//! comparison that could not be decided, a circular plane section of a surface without the
+//! matching rotation (`e1 = 1` and two equal radii, `e2 ≠ 1`: the circle's term is not proved),
+//! or a pair that lies within the underflow range of a plane (an exponent within
 //! about `1e-3` of 1 and very unequal radii), whose contacts coincide in double precision with
 //! those of the pair below it.
 
@@ -102,7 +107,7 @@ pub fn find_grasps_certified(q: &Superquadric, o: &FindOptions3) -> Result<Grasp
     let families: Vec<Family3> = st
         .families
         .iter()
-        .map(|f| family(q, o, &f.samples, f.dimension))
+        .map(|f| family(q, o, &f.samples, f.dimension, f.morse_term))
         .collect();
     let count = |s: fn(&Stratum) -> bool| st.pairs.iter().filter(|p| s(&p.stratum)).count();
     let mut how = format!(
@@ -115,7 +120,17 @@ pub fn find_grasps_certified(q: &Superquadric, o: &FindOptions3) -> Result<Grasp
         count(|s| matches!(s, Stratum::Octant)),
     );
     for f in &st.families {
-        how += &format!("; not certified: {}", f.description);
+        how += &match f.morse_term {
+            Some(t) => format!(
+                "; a family: {} (Morse term {t:+}, proved by the surface's symmetry)",
+                f.description
+            ),
+            None => format!(
+                "; not certified: {} (a circle without a rotation of the surface onto itself: \
+                 its Morse term is not proved)",
+                f.description
+            ),
+        };
     }
     for u in &st.undecided {
         how += &format!("; not certified: {u}");
@@ -167,7 +182,13 @@ fn implicit_enclosure(q: &Superquadric, x: &Vector3<f64>) -> Interval {
 }
 
 /// A family from contacts `p` on it (finger 2 at `−p`), classified at its first sample.
-fn family(q: &Superquadric, o: &FindOptions3, samples: &[Vector3<f64>], dim: usize) -> Family3 {
+fn family(
+    q: &Superquadric,
+    o: &FindOptions3,
+    samples: &[Vector3<f64>],
+    dim: usize,
+    morse_term: Option<i64>,
+) -> Family3 {
     let w = samples
         .iter()
         .map(|p| 2.0 * p.norm())
@@ -190,6 +211,7 @@ fn family(q: &Superquadric, o: &FindOptions3, samples: &[Vector3<f64>], dim: usi
             .collect(),
         grasp: first.grasp,
         force_closure: first.force_closure,
+        morse_term,
     }
 }
 
@@ -222,13 +244,48 @@ mod tests {
     }
 
     #[test]
+    fn symmetric_families_are_certified_with_their_terms() {
+        let mut o = FindOptions3::new(0.3);
+        o.method = Method::Certified;
+        // a surface of revolution: the equator's diameters and the circle at the meridian's
+        // critical latitude (terms 0), and the pole pair (degree 1)
+        let rev = Superquadric::new([1.0, 1.0, 0.6], [0.6, 1.0]).unwrap();
+        let r = find_grasps_3d(&rev, &o).unwrap();
+        assert!(r.certified, "{}", r.subsets[0].how);
+        assert_eq!(r.families.len(), 2);
+        assert!(r.families.iter().all(|f| f.morse_term == Some(0)));
+        assert_eq!((r.morse_sum, r.morse_sum_families), (1, 0));
+        assert!(r.subsets[0].how.contains("surface of revolution"));
+        // an ellipsoid of revolution about y (a1 = a3): the circle y = 0 and the y-axis pair
+        let ell = Superquadric::new([1.0, 0.6, 1.0], [1.0, 1.0]).unwrap();
+        let r = find_grasps_3d(&ell, &o).unwrap();
+        assert!(r.certified, "{}", r.subsets[0].how);
+        assert_eq!((r.families.len(), r.critical_points.len()), (1, 1));
+        assert_eq!(r.morse_sum + r.morse_sum_families, 1);
+        // a sphere: every diameter, one family of dimension 2 with the term 1
+        let sphere = Superquadric::new([0.8, 0.8, 0.8], [1.0, 1.0]).unwrap();
+        let r = find_grasps_3d(&sphere, &o).unwrap();
+        assert!(r.certified, "{}", r.subsets[0].how);
+        assert!(r.critical_points.is_empty());
+        assert_eq!(r.families[0].dimension, 2);
+        assert_eq!((r.morse_sum, r.morse_sum_families), (0, 1));
+    }
+
+    #[test]
     fn circular_sections_and_underflow_are_not_certified_and_say_why() {
         let mut o = FindOptions3::new(0.3);
         o.method = Method::Certified;
-        let rev = Superquadric::new([1.0, 1.0, 0.6], [0.6, 1.0]).unwrap();
-        let r = find_grasps_3d(&rev, &o).unwrap();
-        assert!(!r.certified && r.families.len() == 2);
-        assert!(r.subsets[0].how.contains("surface of revolution"));
+        // e1 = 1 and a1 = a3: the section y = 0 is a circle, but with e2 ≠ 1 no rotation maps
+        // the surface onto itself, so the circle's term is not proved
+        let circle = Superquadric::new([1.0, 0.7, 1.0], [1.0, 0.6]).unwrap();
+        let r = find_grasps_3d(&circle, &o).unwrap();
+        assert!(
+            !r.certified && r.families.len() == 1,
+            "{}",
+            r.subsets[0].how
+        );
+        assert_eq!(r.families[0].morse_term, None);
+        assert!(r.subsets[0].how.contains("not certified: the section"));
         let tiny = Superquadric::new([3.0, 1.0, 0.5], [0.9999, 0.5]).unwrap();
         let r = find_grasps_3d(&tiny, &o).unwrap();
         assert!(!r.certified);

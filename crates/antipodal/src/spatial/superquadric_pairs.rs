@@ -93,6 +93,12 @@ pub struct StructuralFamily {
     pub description: String,
     /// A few contacts `p` on it (finger 2 at `−p`).
     pub samples: Vec<Vector3<f64>>,
+    /// Its term in the Morse identity, when proved (docs/families.md): 0 for a circle that is an
+    /// orbit of a rotation of the surface onto itself (the rotation's generator, orthogonal to
+    /// `∇E` and nowhere zero near the circle, deforms `∇E` to a field without zeros), 1 for the
+    /// diameters of a sphere (a Morse–Bott maximum over `RP²`: `(−1)² χ(RP²)`); `None` for a
+    /// circular plane section of a surface without that rotation.
+    pub morse_term: Option<i64>,
 }
 
 /// Every critical pair of E on a superquadric.
@@ -421,6 +427,7 @@ impl Superquadric {
                 dimension: 2,
                 description: "a sphere: every diameter is a critical pair".into(),
                 samples: circle(&|t| Vector3::new(a1 * t.cos(), 0.0, a1 * t.sin())),
+                morse_term: Some(1),
             });
             return;
         }
@@ -429,6 +436,7 @@ impl Superquadric {
                 dimension: 1,
                 description: "a surface of revolution: every diameter of the equator z = 0".into(),
                 samples: circle(&|t| Vector3::new(a1 * t.cos(), a1 * t.sin(), 0.0)),
+                morse_term: Some(0),
             });
             if s1 != 0 {
                 // the meridian's critical point, at every longitude
@@ -440,6 +448,7 @@ impl Superquadric {
                                   meridian's critical latitude"
                         .into(),
                     samples: circle(&|t| Vector3::new(p.x * t.cos(), p.x * t.sin(), p.z)),
+                    morse_term: Some(0),
                 });
             }
         }
@@ -459,6 +468,9 @@ impl Superquadric {
                                 Vector3::new(0.0, a * t.cos(), a * t.sin())
                             }
                         }),
+                        // with e2 = 1 too the surface is an ellipsoid of revolution about the
+                        // plane's normal and the circle is an orbit; otherwise not proved
+                        morse_term: (s2 == 0).then_some(0),
                     });
                 }
             }
