@@ -29,6 +29,7 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from ._checks import checked_call
+from ._log import logger
 from ._curve import BSplineCurve
 from .errors import AntipodalError, ArgumentTypeError
 from .formats import AnyObject, load, parse
@@ -185,11 +186,23 @@ def _run(
         counter.step()
         return r
 
+    logger.info("batch: %d objects, %d at a time with %s threads each", len(items), parallel, per)
     if parallel == 1:
-        return [one(x) for x in items]
+        return _log_failures(items, [one(x) for x in items])
     # Each native call releases the GIL, so threads run the objects in parallel; map keeps order.
     with ThreadPoolExecutor(max_workers=parallel, thread_name_prefix="antipodal-batch") as pool:
-        return list(pool.map(one, items))
+        return _log_failures(items, list(pool.map(one, items)))
+
+
+def _log_failures(items: Sequence[Any], results: list[Any]) -> list[Any]:
+    """Logs (WARNING) each object of a batch that failed, and returns the results unchanged."""
+    for k, (item, r) in enumerate(zip(items, results)):
+        if isinstance(r, BaseException):
+            what = os.fspath(item) if isinstance(item, (str, os.PathLike)) else type(item).__name__
+            logger.warning("batch: object %d (%s) failed: %s", k, what, " ".join(str(r).split()))
+    failed = sum(isinstance(r, BaseException) for r in results)
+    logger.info("batch: %d solved, %d failed", len(results) - failed, failed)
+    return results
 
 
 def _run_dask(items: list[Any], plan: bool, client: Any, counter: _Counter, options: dict[str, Any]) -> list[Any]:
@@ -203,7 +216,7 @@ def _run_dask(items: list[Any], plan: bool, client: Any, counter: _Counter, opti
     futures = client.map(_solve, [_portable(x) for x in items], plan=plan, options=options, pure=False)
     for _ in as_completed(futures):
         counter.step()
-    return list(client.gather(futures))
+    return _log_failures(items, list(client.gather(futures)))
 
 
 @checked_call

@@ -3,10 +3,13 @@
     antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
                      [--max-width W] [--gamma G] [--method multistart|certified] [--json]
                      [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
-                     [--finger-length L] [--rank KEYS]
+                     [--finger-length L] [--rank KEYS] [--exclude PIECE:LO:HI ...] [-v]
     antipodal batch FILES_OR_DIRS... --out grasps.parquet [--scheduler ADDRESS] [--mu 0.3] ...
     antipodal example [--out DIR] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W] [--max-width W]
     antipodal tactile-demo ...
+
+``-v`` / ``--verbose`` (before or after the command) logs what the library decides on stderr
+(``-vv``: more detail).
 
 Exit codes: 0 success; 2 bad input (a missing or malformed object file, an invalid object, a bad
 or inapplicable option), with one line on stderr; 1 an internal or solver failure, or a failure to write an
@@ -30,7 +33,8 @@ from typing import NoReturn, Optional, cast
 
 import numpy as np
 
-from . import __version__, example_path, find_grasps, load
+from . import __version__, _log, example_path, find_grasps, load
+from ._optional import MissingDependencyError
 from ._curve import BSplineCurve
 from ._report import format_plan, format_table
 from .errors import SolverError
@@ -93,6 +97,36 @@ def _threads(text: str) -> int:
     return v
 
 
+def _exclude(text: str) -> tuple[int, float, float]:
+    """``PIECE:LO:HI`` (``--exclude``) as (piece, u_lo, u_hi); the ranges are checked against
+    the object by :func:`antipodal.find_grasps`."""
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise argparse.ArgumentTypeError(f"expected PIECE:LO:HI (e.g. 0:1.5:2), got {text!r}")
+    try:
+        piece = int(parts[0])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"PIECE must be an integer in {text!r}") from None
+    try:
+        lo, hi = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"LO and HI must be numbers in {text!r}") from None
+    if piece < 0 or not (math.isfinite(lo) and math.isfinite(hi)) or not lo < hi:
+        raise argparse.ArgumentTypeError(f"need PIECE >= 0 and finite LO < HI, got {text!r}")
+    return piece, lo, hi
+
+
+def _verbose(p: argparse.ArgumentParser, top: bool = False) -> None:
+    """``-v`` / ``--verbose`` (on the tool and on each command, so that either place works)."""
+    p.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0 if top else argparse.SUPPRESS,
+        help="log what the library decides on stderr (-vv: more detail)",
+    )
+
+
 def _tactile_cli() -> Optional[ModuleType]:
     try:
         return importlib.import_module("antipodal.tactile_cli")
@@ -112,6 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit codes: 0 success, 2 bad input, 1 internal or output failure.",
     )
     parser.add_argument("--version", action="version", version=f"antipodal {__version__}")
+    _verbose(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
 
@@ -119,6 +154,15 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("object", metavar="OBJECT.json", help="object file (see the README for the format)")
     _solver_options(g)
     _surface_options(g)
+    g.add_argument(
+        "--exclude",
+        action="append",
+        type=_exclude,
+        default=None,
+        metavar="PIECE:LO:HI",
+        help="2-D: no finger on piece PIECE (0 for a closed curve) for LO <= u <= HI; repeatable, added "
+        "to the intervals the object file gives",
+    )
     g.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     g.add_argument("--plot", metavar="OUT.png", type=Path, help="also draw the object with its grasps")
     g.add_argument("--gripper-width", nargs=2, type=_nonneg, metavar=("MIN", "MAX"), help="gripper opening range")
@@ -158,6 +202,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers")
     b.add_argument("--method", choices=("multistart", "certified"), default="multistart", help="3-D solver")
 
+    for cmd in (g, f, e, b):
+        _verbose(cmd)
     tactile = _tactile_cli()
     if tactile is not None:
         tactile.add_parser(sub)
@@ -198,6 +244,9 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
     if _is_3d(obj) and (args.min_width is not None or args.max_width is not None):
         raise UserError("--min-width and --max-width apply to 2-D objects only (for a 3-D object give the "
                         "gripper's opening as --gripper-width MIN MAX with --finger-radius R)")
+    exclude = getattr(args, "exclude", None)
+    if exclude and _is_3d(obj):
+        raise UserError("--exclude applies to 2-D objects only (parameter intervals of a curve's pieces)")
     return find_grasps(
         obj,
         mu=args.mu,
@@ -205,6 +254,7 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
         threads=args.threads,
         min_width=args.min_width,
         max_width=args.max_width,
+        excluded=exclude,
         gamma=getattr(args, "gamma", 0.1),
         method=getattr(args, "method", None) or "multistart",
     )
@@ -260,6 +310,9 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     "clearance" and "margin", and the figure with the fingers drawn."""
     if args.finger_radius is None:
         raise UserError("--gripper-width and --rank need --finger-radius R (the fingertip radius)")
+    if args.exclude or getattr(obj, "excluded", None):
+        raise UserError("excluded intervals (--exclude, or 'excluded' in the object file) cannot be combined "
+                        "with the gripper options yet: grasp planning would ignore them")
     if args.min_width is not None or args.max_width is not None:
         raise UserError("with a gripper, give its opening as --gripper-width MIN MAX, not --min-width/--max-width")
     lo, hi = (0.0, math.inf) if args.gripper_width is None else args.gripper_width
@@ -292,6 +345,9 @@ def _read_fit_input(path: Path, pixel_size: float) -> tuple[np.ndarray, Optional
     """(points, mask image or None) from a .npy / .csv point file or a .png mask."""
     suffix = path.suffix.lower()
     if suffix == ".png":
+        from . import _optional
+
+        _optional.require("matplotlib", "reading a .png mask")
         import matplotlib.image
 
         img = np.asarray(matplotlib.image.imread(str(path)), dtype=float)
@@ -416,6 +472,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     }
     try:
         args = build_parser().parse_args(argv)  # --help and usage errors exit here (0 or 2)
+        _log.enable(getattr(args, "verbose", 0))
         code = commands.get(args.command, _cmd_tactile)(args)
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
         return code
@@ -425,7 +482,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (UserError, ValueError) as e:
         # ValueError covers AntipodalError, FormatError and json errors: all are input problems
         return _fail(str(e) or type(e).__name__, EXIT_USAGE)
-    except OutputError as e:
+    except (OutputError, MissingDependencyError) as e:
         return _fail(str(e), EXIT_FAILURE)
     except SolverError as e:
         return _fail(f"solver failure (the input was valid): {e}", EXIT_FAILURE)

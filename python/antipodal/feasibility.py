@@ -334,6 +334,11 @@ def plan_grasps(
     (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`); widths,
     margins and gripper sizes are unchanged by a rigid motion.
     """
+    if getattr(obj, "excluded", None):
+        raise AntipodalError(
+            "plan_grasps: the object carries excluded intervals, which grasp planning does not apply yet; "
+            "pass list(obj) to plan without them, or use find_grasps"
+        )
     if pose is not None:
         dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
         p = _pose(pose, dim)
@@ -505,6 +510,9 @@ def margin(
 def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
     """Draws both fingers of every force-closure grasp: tip (disc or pad) and body, green when
     feasible, red when not."""
+    from . import _optional
+
+    _optional.require("matplotlib", "drawing the fingers")
     from matplotlib.patches import Circle, Polygon
 
     for g in plan.grasps:

@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from ._log import logger
 from ._curve import BSplineCurve, as_points
 from .errors import AntipodalError
 from .pose import Pose
@@ -179,6 +180,17 @@ def fit_curve(
         d = _native.fit_curve_2d(pts, segments=seg, tol=t, smooth=lam, ordered=None if ordered is None else bool(ordered))
     curves = [BSplineCurve.from_native(c) for c in d["curves"]]
     obj: FitObject = curves[0] if curves[0].closed else curves
+    logger.info(
+        "fit_curve: %s, segments %s, smooth %s%s; Hausdorff %.6g of size %.6g",
+        "closed curve" if curves[0].closed else f"{len(curves)} open arcs",
+        [int(x) for x in d["segments"]],
+        [float(x) for x in d["smooth"]],
+        ", samples put in order first" if d["reordered"] else "",
+        float(d["hausdorff"]),
+        float(d["diagonal"]),
+    )
+    if any(float(x) > lam for x in d["smooth"]):
+        logger.info("fit_curve: the bending weight was raised from %g to keep the curve valid", lam)
     return Fit(
         object=obj,
         pose=Pose(d["rotation"], d["translation"]),
@@ -249,6 +261,7 @@ def contour_from_mask(mask: npt.ArrayLike, pixel_size: float = 1.0, *, method: s
         except ImportError:
             if method == "skimage":
                 raise AntipodalError("method='skimage' needs scikit-image (pip install antipodal[image])") from None
+            logger.info("contour_from_mask: scikit-image is not installed; falling back to the native marching squares")
         else:
             loops = measure.find_contours(np.pad(m, 1), 0.5)
             # (row, col) in the padded image, closed (the first point repeated last)

@@ -4,8 +4,11 @@ One object per file, a JSON object whose ``type`` names its kind:
 
 ``{"type": "bspline_curve", "closed": true, "control_points": [[x, y], ...]}``
     a closed (or open) uniform cubic B-spline curve in the plane;
-``{"type": "bspline_pieces", "pieces": [{"control_points": [[x, y], ...]}, ...]}``
-    a planar object seen as several open B-spline pieces (occluded parts left out);
+``{"type": "bspline_pieces", "pieces": [{"control_points": [[x, y], ...], "excluded": [[lo, hi], ...]}, ...]}``
+    a planar object seen as several open B-spline pieces (occluded parts left out); each piece
+    may list ``excluded`` parameter intervals ``[u_lo, u_hi]`` (0 <= u_lo < u_hi <= m, the
+    piece's m segments) where no finger may touch, and :func:`load` returns the pieces as a
+    :class:`Pieces` list that carries them into :func:`antipodal.find_grasps`;
 ``{"type": "spherical_product", "profile": [[r, z], ...], "section": [[x, y], ...]}``
 ``{"type": "superquadric", "radii": [a, b, c], "exponents": [e1, e2]}``
     3-D objects (:class:`antipodal.SphericalProduct`, :class:`antipodal.Superquadric`).
@@ -18,8 +21,9 @@ from __future__ import annotations
 
 import json
 import math
+import operator
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
@@ -32,6 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FormatError",
+    "Pieces",
     "Object2D",
     "AnyObject",
     "KNOWN_TYPES",
@@ -42,6 +47,56 @@ __all__ = [
     "dumps",
     "save",
 ]
+
+#: An excluded interval: (piece, u_lo, u_hi), no finger in u_lo <= u <= u_hi on that piece.
+Interval = tuple[int, float, float]
+
+
+class Pieces(list[BSplineCurve]):
+    """The open pieces of an occluded object, with the parameter intervals no finger may touch.
+
+    A ``list`` of open :class:`BSplineCurve` (usable wherever a list of pieces is), which
+    :func:`load` returns for a ``bspline_pieces`` file; :func:`antipodal.find_grasps` adds its
+    ``excluded`` intervals to the ones it is given, and :func:`save` writes them back per piece.
+
+    Parameters
+    ----------
+    pieces : iterable of BSplineCurve
+        The open pieces.
+    excluded : iterable of (int, float, float), optional
+        (piece, u_lo, u_hi) intervals, 0 <= u_lo < u_hi <= the piece's number of segments.
+
+    Raises
+    ------
+    AntipodalError
+        When an interval names a piece that does not exist or lies outside its piece's domain.
+    """
+
+    excluded: list[Interval]
+
+    def __init__(self, pieces: Iterable[BSplineCurve] = (), excluded: Iterable[Sequence[Any]] = ()) -> None:
+        super().__init__(pieces)
+        self.excluded = [_interval(iv, self, f"excluded[{k}]") for k, iv in enumerate(excluded)]
+
+    def __repr__(self) -> str:
+        return f"Pieces({list.__repr__(self)}, excluded={self.excluded!r})"
+
+
+def _interval(item: Any, pieces: Sequence[BSplineCurve], where: str) -> Interval:
+    """`item` as a checked (piece, u_lo, u_hi) of `pieces`, or an AntipodalError naming `where`."""
+    try:
+        piece, lo, hi = item
+        piece_i = operator.index(piece)
+        lo_f, hi_f = float(lo), float(hi)
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{where} must be (piece, u_lo, u_hi), got {item!r}") from None
+    if not 0 <= piece_i < len(pieces):
+        raise AntipodalError(f"{where}: piece {piece_i} does not exist ({len(pieces)} pieces)")
+    a, b = pieces[piece_i].domain
+    if not (math.isfinite(lo_f) and math.isfinite(hi_f)) or not (a <= lo_f < hi_f <= b):
+        raise AntipodalError(f"{where}: need {a:g} <= u_lo < u_hi <= {b:g}, got ({lo_f}, {hi_f})")
+    return (piece_i, lo_f, hi_f)
+
 
 #: A planar object: one curve, or the open pieces of an occluded object.
 Object2D = Union[BSplineCurve, list[BSplineCurve]]
@@ -58,7 +113,7 @@ _FIELDS: dict[str, tuple[frozenset[str], frozenset[str]]] = {
     "spherical_product": (frozenset({"profile", "section"}), frozenset()),
     "superquadric": (frozenset({"radii", "exponents"}), frozenset()),
 }
-_PIECE_FIELDS = frozenset({"control_points", "closed", "description"})
+_PIECE_FIELDS = frozenset({"control_points", "closed", "description", "excluded"})
 
 KNOWN_TYPES: tuple[str, ...] = tuple(_FIELDS)
 
@@ -125,6 +180,31 @@ def _closed(spec: Mapping[str, Any], default: bool, where: str) -> bool:
     return closed
 
 
+def _piece_intervals(value: Any, curve: BSplineCurve, where: str) -> list[tuple[float, float]]:
+    """A piece's ``excluded`` field: a list of [u_lo, u_hi] inside the piece's domain."""
+    if not isinstance(value, Sequence) or isinstance(value, (str, bytes)):
+        raise FormatError(f"{where}field 'excluded' must be a list of [u_lo, u_hi] intervals, got {value!r}")
+    a, b = curve.domain
+    out = []
+    for k, row in enumerate(value):
+        ok = (
+            isinstance(row, Sequence)
+            and not isinstance(row, (str, bytes))
+            and len(row) == 2
+            and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in row)
+        )
+        if not ok:
+            raise FormatError(f"{where}field 'excluded': interval {k} must be [u_lo, u_hi], got {row!r}")
+        lo, hi = _float(row[0]), _float(row[1])
+        if not (math.isfinite(lo) and math.isfinite(hi) and a <= lo < hi <= b):
+            raise FormatError(
+                f"{where}field 'excluded': interval {k} must have {a:g} <= u_lo < u_hi <= {b:g} "
+                f"(the piece's parameter range), got {row!r}"
+            )
+        out.append((lo, hi))
+    return out
+
+
 def parse(spec: Any, source: str = "") -> AnyObject:
     """Validates an object description (a decoded JSON value) and builds the object.
 
@@ -152,7 +232,7 @@ def parse(spec: Any, source: str = "") -> AnyObject:
         pieces = spec["pieces"]
         if not isinstance(pieces, Sequence) or isinstance(pieces, (str, bytes)) or not pieces:
             raise FormatError(f"{where}field 'pieces' must be a non-empty list of pieces")
-        curves = []
+        curves = Pieces()
         for k, piece in enumerate(pieces):
             at = f"{where}pieces[{k}]: "
             if not isinstance(piece, Mapping):
@@ -160,7 +240,9 @@ def parse(spec: Any, source: str = "") -> AnyObject:
             _check_fields(piece, frozenset({"control_points"}), _PIECE_FIELDS - {"control_points"}, at)
             if _closed(piece, False, at):
                 raise FormatError(f"{at}field 'closed': pieces are open curves")
-            curves.append(BSplineCurve(_points(piece["control_points"], "control_points", 2, at), closed=False))
+            curve = BSplineCurve(_points(piece["control_points"], "control_points", 2, at), closed=False)
+            curves.append(curve)
+            curves.excluded.extend((k, lo, hi) for lo, hi in _piece_intervals(piece.get("excluded", []), curve, at))
         return curves
     from .surfaces import SphericalProduct, Superquadric
 
@@ -216,6 +298,8 @@ def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
         if any(p.closed for p in obj):
             raise AntipodalError("bspline_pieces: every piece must be an open curve (closed=False)")
         spec = {"type": "bspline_pieces", "pieces": [{"control_points": p.control_points.tolist()} for p in obj]}
+        for piece, lo, hi in getattr(obj, "excluded", []):
+            spec["pieces"][piece].setdefault("excluded", []).append([lo, hi])
     else:
         from .surfaces import SphericalProduct, Superquadric, surface_spec
 

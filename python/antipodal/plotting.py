@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
+from . import _optional
 from ._curve import BSplineCurve
 from .errors import AntipodalError
 from .results import Family, GraspResult
@@ -49,12 +50,7 @@ Obj = Union[BSplineCurve, Sequence[BSplineCurve]]
 
 
 def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
+    return _optional.pyplot()
 
 
 def _pieces(obj: Obj) -> list[BSplineCurve]:

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 
+from . import _optional
 from .plotting import KIND_COLORS, KIND_MARKERS, status_text
 from .results import GraspResult
 from .surfaces import Surface3D
@@ -23,12 +24,7 @@ __all__ = ["draw_surface", "save_surface_figure", "draw_fingers_3d", "save_surfa
 
 
 def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
+    return _optional.pyplot()
 
 
 def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True) -> None:

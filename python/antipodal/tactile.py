@@ -673,11 +673,9 @@ def plot(
     """Draws the line spectrum |H(f)| with the element resonances and the measured tones, and the
     decoded (and, if given, true) contacts on the unrolled joint cover. Writes ``path`` if given;
     returns the matplotlib Figure (Agg backend)."""
-    import matplotlib
+    from . import _optional
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
+    plt = _optional.pyplot("tactile.plot")
     truth = _contacts(true_contacts) if true_contacts is not None else []
     cal = array.calibrate()
     res = np.asarray(cal.resonances)
