@@ -61,7 +61,7 @@ def test_evaluation_and_normals() -> None:
     q = ap.Superquadric(radii=(3, 2, 1), exponents=(0.3, 1.5))
     assert q.normal([0.0], [0.0]) == pytest.approx(np.array([[1.0, 0, 0]]))
     # Barr's trigonometric form at the pole (cos(pi/2) is 6e-17 in floats, raised to 0.3)
-    assert q.evaluate(np.pi / 2, 0.0) == pytest.approx(np.array([[0, 0, 1.0]]), abs=1e-4)
+    assert q.evaluate(np.pi / 2, 0.0) == pytest.approx(np.array([0, 0, 1.0]), abs=1e-4)  # scalars: one point
     with pytest.raises(ValueError, match="same length"):
         s.evaluate([0.1, 0.2], [0.3])
     with pytest.raises(ValueError, match="outside the domain"):

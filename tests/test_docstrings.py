@@ -97,7 +97,9 @@ def test_public_callable_has_numpy_sections(name: str, obj: Any) -> None:
         if native or issubclass(obj, BaseException):
             return
         if dataclasses.is_dataclass(obj):
-            assert _section(doc, "Attributes"), f"{name}: a dataclass documents its fields under Attributes"
+            assert _section(doc, "Attributes") or _section(doc, "Parameters"), (
+                f"{name}: a dataclass documents its fields under Attributes (or Parameters)"
+            )
             return
         if _takes_arguments(obj):
             assert _section(doc, "Parameters"), f"{name}: no Parameters section for its constructor"

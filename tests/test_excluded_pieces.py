@@ -146,7 +146,7 @@ def test_cli_exclude_on_a_closed_curve(capsys: pytest.CaptureFixture[str]) -> No
 )
 def test_cli_bad_exclude_is_a_usage_error(value: str, message: str, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as info:
-        main(["grasps", str(ap.example_path()), "--exclude", value])
+        main(["grasps", str(ap.example_path()), f"--exclude={value}"])
     assert info.value.code == 2
     assert message in capsys.readouterr().err
 

@@ -26,7 +26,7 @@ def test_pyproject_sets_the_manylinux_policy() -> None:
     maturin = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["maturin"]
     assert maturin["compatibility"] == POLICY
     script = (ROOT / "scripts" / "wheel.sh").read_text()
-    assert POLICY in script and "maturin\" build --release" in script
+    assert POLICY in script and '"$MATURIN" build --release' in script
 
 
 def test_the_policy_fits_this_glibc() -> None:

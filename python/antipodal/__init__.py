@@ -78,5 +78,17 @@ __all__ = [
 
 
 def example_path() -> Path:
-    """The path of the built-in object: the paper's Example 1 (an 8-segment closed B-spline)."""
+    """The path of the built-in object file: the paper's Example 1.
+
+    Returns
+    -------
+    Path
+        A JSON object file (an 8-segment closed B-spline, docs/example1.md) for :func:`load`.
+
+    Examples
+    --------
+    >>> import antipodal as ap
+    >>> ap.load(ap.example_path())
+    BSplineCurve(closed, 8 segments, 8 control points)
+    """
     return Path(str(resources.files(__package__).joinpath("data", "paper_example1.json")))

@@ -14,7 +14,7 @@ import math
 import operator
 import os
 from collections.abc import Callable
-from typing import Any, Optional, TypeVar
+from typing import Any, Literal, Optional, TypeVar, cast
 
 from .errors import AntipodalError, ArgumentTypeError
 
@@ -44,6 +44,8 @@ MAX_STARTS_PER_PAIR = 100_000
 
 #: The methods of the 3-D solvers (2-D curves are always certified by subdivision).
 METHODS = ("multistart", "certified")
+#: Their type.
+SolverMethod = Literal["multistart", "certified"]
 
 
 def max_threads() -> int:
@@ -119,11 +121,11 @@ def non_negative(x: Any, name: str) -> float:
     return v
 
 
-def method(value: Any) -> str:
+def method(value: Any) -> SolverMethod:
     """One of :data:`METHODS`."""
     if not isinstance(value, str) or value not in METHODS:
         raise AntipodalError(f"method must be one of {', '.join(map(repr, METHODS))}, got {value!r}")
-    return value
+    return cast(SolverMethod, value)
 
 
 F = TypeVar("F", bound=Callable[..., Any])

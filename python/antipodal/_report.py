@@ -87,7 +87,20 @@ def _object_line(res: GraspResult) -> str:
 
 
 def format_table(res: GraspResult, title: str = "") -> str:
-    """The result as a readable table, like the paper's Table I with saddles and the certificate."""
+    """The result as a readable table, like the paper's Table I with saddles and the certificate.
+
+    Parameters
+    ----------
+    res : GraspResult
+        A search's result.
+    title : str, optional
+        A first line.
+
+    Returns
+    -------
+    str
+        The table (what ``antipodal grasps`` prints).
+    """
     lines = []
     if title:
         lines.append(title)
@@ -161,7 +174,18 @@ def format_table(res: GraspResult, title: str = "") -> str:
 
 
 def format_plan(plan: PlanView) -> str:
-    """The ranked grasps as a table: rank, critical point number, feasibility and why not."""
+    """The ranked grasps as a table: rank, critical point number, feasibility and why not.
+
+    Parameters
+    ----------
+    plan : Plan
+        A plan from :func:`antipodal.plan_grasps`.
+
+    Returns
+    -------
+    str
+        The table, one line per grasp.
+    """
     head = (
         f"{'rank':>4}  {'#':>2}  {'kind':<8} {'grasp':<10} {'width':>7} {'feasible':<8} "
         f"{'clearance':>9} {'margin':>8} {'stab.':>8}  note"

@@ -63,8 +63,23 @@ TABLE_COLUMNS = (
 
 
 def object_files(paths: Iterable[Union[str, os.PathLike[str]]]) -> list[Path]:
-    """The object files named by `paths`: a file as it is, a directory as its ``*.json`` files
-    (sorted by name, not recursive). A path that does not exist is an error naming it."""
+    """The object files named by paths and directories.
+
+    Parameters
+    ----------
+    paths : iterable of str or path
+        Files (taken as they are) and directories (their ``*.json`` files, sorted by name, not
+        recursive).
+
+    Returns
+    -------
+    list of Path
+
+    Raises
+    ------
+    AntipodalError
+        For a path that does not exist, naming it.
+    """
     out: list[Path] = []
     for p in paths:
         path = Path(p)
@@ -262,8 +277,26 @@ def plan_grasps_many(
     progress: Progress = False,
     **options: Any,
 ) -> list[Any]:
-    """:func:`antipodal.plan_grasps` on every object of a batch (see :func:`find_grasps_many`);
-    each slot a :class:`antipodal.Plan` or the :class:`antipodal.AntipodalError` raised."""
+    """:func:`antipodal.plan_grasps` on every object of a batch, in parallel.
+
+    Parameters
+    ----------
+    objects : sequence
+        As for :func:`find_grasps_many`.
+    client : dask.distributed.Client, optional
+        As for :func:`find_grasps_many`.
+    progress : bool or callable, optional
+        As for :func:`find_grasps_many`.
+    **options
+        The keyword arguments of :func:`antipodal.plan_grasps` (``mu``, ``gripper``, ``rank``,
+        ...), the same for every object.
+
+    Returns
+    -------
+    list
+        In the order of `objects`: each object's :class:`antipodal.Plan`, or the
+        :class:`antipodal.AntipodalError` its input raised.
+    """
     return _run(objects, True, client, progress, dict(options))
 
 
@@ -328,11 +361,30 @@ def write_grasp_table(
     path: Union[str, os.PathLike[str]],
     ids: Optional[Sequence[Any]] = None,
 ) -> int:
-    """Writes a grasp table: one row per critical point of every result (an object that failed
-    gets one row with its ``error``), columns :data:`TABLE_COLUMNS`. ``.parquet`` (needs pyarrow)
-    or ``.jsonl`` by the extension of `path`; both read back with pandas
-    (``pd.read_parquet`` / ``pd.read_json(path, lines=True)``). ``ids``: one name per result
-    (default: its position). Returns the number of rows written."""
+    """Writes a grasp table: one row per critical point of every result.
+
+    Parameters
+    ----------
+    results : sequence
+        :class:`GraspResult`, :class:`Plan` or the errors of a batch (an object that failed
+        gets one row with its ``error``).
+    path : str or path
+        ``.parquet`` (needs pyarrow) or ``.jsonl``, chosen by the extension; both read back
+        with pandas (``pd.read_parquet`` / ``pd.read_json(path, lines=True)``).
+    ids : sequence, optional
+        One name per result, the ``object`` column (default: its position).
+
+    Returns
+    -------
+    int
+        The number of rows written; the columns are :data:`TABLE_COLUMNS`.
+
+    Raises
+    ------
+    AntipodalError
+        For another extension, ``ids`` of the wrong length, a result of another type, or
+        ``.parquet`` without pyarrow.
+    """
     results = list(results)
     names = list(range(len(results))) if ids is None else list(ids)
     if len(names) != len(results):

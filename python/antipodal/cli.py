@@ -286,8 +286,7 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
     res = _solve(obj, args)
     elapsed = time.perf_counter() - t0
     if args.json:
-        doc = res.to_dict()
-        doc["object"] = to_spec(obj)
+        doc = res.to_dict()  # its object: the file's, with the intervals of --exclude added
         doc["elapsed_s"] = elapsed
         print(json.dumps(doc, indent=1, allow_nan=False))
     else:

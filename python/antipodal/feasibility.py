@@ -62,14 +62,38 @@ def _num(value: Any, name: str, *, lo: float = 0.0, strict: bool = False, allow_
 class Gripper:
     """A parallel-jaw gripper.
 
-    ``min_opening`` / ``max_opening``: the range of grasp widths (distance between the contacts)
-    the jaws can hold. Fingertips: round of ``radius`` (a disc touching the object, its centre
-    offset by the radius along the normal), or ``box=(width, thickness)``. ``finger_length``:
-    the body beyond the tip (0: tip only), ``body_width`` (default: the tip's width).
-    ``approach``: None (each finger along its contact's outward normal), a direction (both
-    fingers along it), or with ``cone_half_angle`` (radians) a cone about it, of which the
-    member nearest the normal is used. ``tolerance``: tolerated penetration (default 1e-3 of the
-    object's size).
+    Parameters
+    ----------
+    min_opening, max_opening : float, optional
+        The range of grasp widths (distance between the contacts) the jaws can hold (default
+        0 and inf).
+    radius : float or None, optional
+        A round fingertip of this radius (default 0.01): a disc touching the object, its centre
+        offset by the radius along the normal.
+    box : (float, float), optional
+        A flat fingertip (width, thickness) instead of a round one.
+    finger_length : float, optional
+        The finger's body beyond the tip (default 0: tip only).
+    body_width : float, optional
+        The body's width (default: the tip's).
+    approach : sequence of float, optional
+        None (each finger along its contact's outward normal), or a direction both fingers
+        move along.
+    cone_half_angle : float, optional
+        With ``approach``: a cone of directions about it (radians), of which the member nearest
+        the normal is used.
+    tolerance : float, optional
+        Tolerated penetration (default 1e-3 of the object's size).
+
+    Attributes
+    ----------
+    The parameters, as given.
+
+    Raises
+    ------
+    AntipodalError
+        For a negative or non-finite size, ``max_opening < min_opening``, no fingertip, a zero
+        approach direction or a cone without an axis.
     """
 
     min_opening: float = 0.0
@@ -115,7 +139,13 @@ class Gripper:
                 raise AntipodalError(f"cone_half_angle must be in [0, pi], got {h}")
 
     def native_kwargs(self) -> dict[str, Any]:
-        """The keyword arguments of :func:`antipodal._native.plan_grasps_2d`."""
+        """The gripper as the native planner takes it.
+
+        Returns
+        -------
+        dict
+            The keyword arguments of :func:`antipodal._native.plan_grasps_2d` (``gripper=``).
+        """
         kw: dict[str, Any] = {
             "min_opening": float(self.min_opening),
             "max_opening": float(self.max_opening),
@@ -132,6 +162,13 @@ class Gripper:
         return kw
 
     def to_dict(self) -> dict[str, Any]:
+        """The gripper as JSON-ready data (the ``gripper`` of a plan's document).
+
+        Returns
+        -------
+        dict
+            The sizes given (``max_opening`` None when infinite; ``radius`` or ``box``).
+        """
         d: dict[str, Any] = {
             "min_opening": self.min_opening,
             "max_opening": None if math.isinf(self.max_opening) else self.max_opening,
@@ -171,9 +208,38 @@ def _finger_in_frame(f: Mapping[str, Any], pose: Pose) -> dict[str, Any]:
 @dataclass(frozen=True, eq=False)
 class PlannedGrasp:
     """A critical point with its gripper opening check, interference check, clarabel
-    certificate, margin and stability. ``critical`` is the critical point itself, ``index`` its
-    position in ``Plan.result.critical_points``; ``fingers`` the two finger placements (dicts:
-    contact, normal, tip_center, axis, body_start, body_length, body_width)."""
+    certificate, margin and stability.
+
+    Attributes
+    ----------
+    index : int
+        The critical point's position in ``Plan.result.critical_points``.
+    critical : CriticalPoint
+        The critical point itself.
+    feasible : bool
+        Force closure (certified), not excluded, within the opening, and collision free.
+    opening_ok, collision_free : bool
+        The two gripper checks.
+    clearance : float
+        The smallest distance between a finger and the object (negative: penetration).
+    tip_clearance, body_clearance : tuple
+        Per finger, of the tip and of the body (None: no body).
+    finger_gap : float
+        The distance between the two fingers.
+    blocked_by : tuple of str
+        What blocks an infeasible grasp ('opening', 'tip 1', 'body 2', ...).
+    margin : float
+        The wrench margin (docs/force-closure.md).
+    force_closure : bool
+        The clarabel certificate's verdict.
+    slack : float
+        The certificate's slack.
+    stability, stable : float, bool
+        The grasp's stiffness measure and whether it is stable.
+    fingers : tuple of dict
+        The two finger placements: contact, normal, tip_center, axis, body_start, body_length,
+        body_width.
+    """
 
     index: int
     critical: CriticalPoint
@@ -194,6 +260,19 @@ class PlannedGrasp:
 
     @classmethod
     def from_native(cls, d: Mapping[str, Any], critical: CriticalPoint) -> PlannedGrasp:
+        """Builds a planned grasp from the native planner's record.
+
+        Parameters
+        ----------
+        d : mapping
+            One entry of the native plan's ``planned`` list.
+        critical : CriticalPoint
+            The critical point it plans.
+
+        Returns
+        -------
+        PlannedGrasp
+        """
         body = d["body_clearance"]
         return cls(
             index=int(d["index"]),
@@ -215,7 +294,13 @@ class PlannedGrasp:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The fields the CLI adds to each critical point of the JSON document."""
+        """The fields a plan adds to each critical point of the JSON document.
+
+        Returns
+        -------
+        dict
+            feasible, clearance, margin, opening_ok, collision_free, blocked_by, stable.
+        """
         return {
             "feasible": self.feasible,
             "clearance": self.clearance,
@@ -227,7 +312,18 @@ class PlannedGrasp:
         }
 
     def in_frame(self, pose: Pose) -> PlannedGrasp:
-        """The planned grasp with its contact, fingers and approach axes mapped by ``pose``."""
+        """The planned grasp in the frame ``pose`` maps the object into.
+
+        Parameters
+        ----------
+        pose : Pose
+            Where the object sits in the data's frame.
+
+        Returns
+        -------
+        PlannedGrasp
+            Its contact, fingers and approach axes mapped by ``pose``.
+        """
         fingers = tuple(_finger_in_frame(f, pose) for f in self.fingers)
         return dataclasses.replace(self, critical=self.critical.in_frame(pose), fingers=(fingers[0], fingers[1]))
 
@@ -240,8 +336,29 @@ class PlannedGrasp:
 
 @dataclass(frozen=True, eq=False)
 class Plan:
-    """The answer of :func:`plan_grasps`: the search ``result`` and every critical point
-    planned and ranked in ``grasps``."""
+    """The answer of :func:`plan_grasps`.
+
+    Attributes
+    ----------
+    result : GraspResult
+        The search.
+    grasps : list of PlannedGrasp
+        Every critical point planned, in rank order (``feasible`` and ``best`` pick from it).
+    gripper : Gripper
+        The gripper planned for.
+    rank : str
+        The ranking keys.
+    tolerance, error_bound : float
+        The tolerated penetration and the tessellation's proven error bound.
+    torque_scale : float
+        The length dividing torques in the margin.
+    origin : tuple of float
+        The torque reference point.
+    elapsed_s : float
+        Wall time of the planning.
+    extra : dict
+        More of the planner's record (3-D).
+    """
 
     result: GraspResult
     grasps: list[PlannedGrasp]
@@ -266,15 +383,41 @@ class Plan:
         return f[0] if f else None
 
     def by_index(self, index: int) -> PlannedGrasp:
-        """The planned grasp of critical point ``index``."""
+        """The planned grasp of one critical point.
+
+        Parameters
+        ----------
+        index : int
+            The critical point's position in ``result.critical_points``.
+
+        Returns
+        -------
+        PlannedGrasp
+
+        Raises
+        ------
+        AntipodalError
+            When there is no such critical point.
+        """
         for g in self.grasps:
             if g.index == index:
                 return g
         raise AntipodalError(f"no critical point {index} (there are {len(self.grasps)})")
 
     def in_frame(self, pose: Pose) -> Plan:
-        """The plan in the frame ``pose`` maps the object into: the result, every finger
-        placement and the torque origin mapped (see :meth:`GraspResult.in_frame`)."""
+        """The plan in the frame ``pose`` maps the object into.
+
+        Parameters
+        ----------
+        pose : Pose
+            Where the object sits in the data's frame.
+
+        Returns
+        -------
+        Plan
+            The result, every finger placement and the torque origin mapped (see
+            :meth:`GraspResult.in_frame`).
+        """
         res = self.result.in_frame(pose)
         grasps = [
             dataclasses.replace(g.in_frame(pose), critical=res.critical_points[g.index]) for g in self.grasps
@@ -283,9 +426,15 @@ class Plan:
         return dataclasses.replace(self, result=res, grasps=grasps, origin=origin)
 
     def to_dict(self) -> dict[str, Any]:
-        """The result's JSON document with per critical point "feasible", "clearance", "margin"
-        (and a few more), plus "gripper", "ranking" (critical point indices in rank order) and
-        "feasibility" (tolerance, tessellation error bound, torque scale and origin)."""
+        """The plan's JSON document (what ``antipodal grasps --finger-radius R --json`` prints).
+
+        Returns
+        -------
+        dict
+            The result's document with per critical point "feasible", "clearance", "margin"
+            (and a few more), plus "gripper", "ranking" (critical point indices in rank order)
+            and "feasibility" (tolerance, tessellation error bound, torque scale and origin).
+        """
         doc = self.result.to_dict()
         for g in self.grasps:
             doc["critical_points"][g.index].update(g.to_dict())
@@ -318,21 +467,54 @@ def plan_grasps(
     gamma: float = 0.1,
     pose: Optional[Pose] = None,
 ) -> Plan:
-    """Finds every critical point of E, places the gripper's fingers at each, certifies force
-    closure (clarabel), computes the wrench margin and ranks them (see the module docs).
+    """Every critical point of E with the gripper's fingers placed, force closure certified
+    (clarabel), the wrench margin computed, and the grasps ranked (see the module docs).
 
-    2-D objects: point contacts with friction ``mu``; ``torque_scale``: the length dividing
-    torques in the margin (default: the object's size); ``origin``: the torque reference
-    (default: the area centroid). 3-D objects (:class:`SphericalProduct`,
-    :class:`Superquadric`): soft fingers with torsional friction ``gamma`` (a length), the
-    surface tessellated with a proven error bound, the margin about the volume centroid
-    (``origin`` a 3-D point to override) with the object's radius about it as the default
-    ``torque_scale``.
+    Parameters
+    ----------
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric
+        The object (2-D: point contacts with friction; 3-D: soft fingers).
+    mu : float, optional
+        Friction coefficient, > 0 (default 0.3).
+    gripper : Gripper, optional
+        The gripper (default ``Gripper()``).
+    rank : str, optional
+        Comma-separated ranking keys among margin, min_friction, width, energy, stability,
+        clearance; a leading '-' reverses one (default 'margin').
+    kappa : float, optional
+        Spring constant of E, > 0 (default 1).
+    threads : int, optional
+        Worker threads (None: all cores).
+    torque_scale : float, optional
+        The length dividing torques in the margin (default: the object's size; 3-D: its radius
+        about the volume centroid).
+    origin : sequence of float, optional
+        The torque reference (default: the area centroid; 3-D: the volume centroid).
+    feasible_first : bool, optional
+        Rank the feasible grasps first (default True).
+    gamma : float, optional
+        3-D: torsional friction of the soft fingers, a length (default 0.1). The surface is
+        tessellated with a proven error bound for the interference checks.
+    pose : Pose, optional
+        Where the object sits in the data's frame (e.g. ``Fit.pose``). The gripper's
+        ``approach`` and ``origin`` are then given in the data's frame, and the plan comes back
+        in it (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`);
+        widths, margins and gripper sizes are unchanged by a rigid motion.
 
-    ``pose``: where the object sits in the data's frame (e.g. ``Fit.pose``). The gripper's
-    ``approach`` and ``origin`` are then given in the data's frame, and the plan comes back in it
-    (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`); widths,
-    margins and gripper sizes are unchanged by a rigid motion.
+    Returns
+    -------
+    Plan
+        ``grasps`` ranked, ``feasible``, ``best``, and the search's ``result``.
+
+    Raises
+    ------
+    AntipodalError
+        For bad input, and for an object that carries excluded intervals (not applied by the
+        planner yet).
+    ArgumentTypeError
+        When ``gripper`` is not a Gripper or ``rank`` not a string.
+    SolverError
+        When the conic solver of a certificate fails on valid input.
     """
     if getattr(obj, "excluded", None):
         raise AntipodalError(
@@ -459,10 +641,33 @@ def _plan_3d(
 def certify(
     points: Any, normals: Any, mu: float, gamma: Optional[float] = None, torque_scale: float = 1.0
 ) -> dict[str, Any]:
-    """The clarabel force-closure certificate of two contacts given as plain data: (2, 2) points
-    and outward unit normals (point contacts with friction), or (2, 3) with ``gamma`` (soft
-    fingers, torsion |tau_n| <= gamma f_n). Returns force_closure, slack, rank_sigma, iterations,
-    witness (the internal contact forces)."""
+    """The clarabel force-closure certificate of two contacts given as plain data.
+
+    Parameters
+    ----------
+    points, normals : array_like, shape (2, 2) or (2, 3)
+        The contacts and their outward unit normals: point contacts with friction in 2-D, soft
+        fingers in 3-D.
+    mu : float
+        Friction coefficient.
+    gamma : float, optional
+        3-D only (required there): torsional friction, |tau_n| <= gamma f_n.
+    torque_scale : float, optional
+        The length dividing torques (default 1).
+
+    Returns
+    -------
+    dict
+        force_closure (bool), slack, rank_sigma, iterations, witness (the internal contact
+        forces).
+
+    Raises
+    ------
+    AntipodalError
+        For shapes that disagree, or ``gamma`` given in 2-D / missing in 3-D.
+    SolverError
+        When the conic solver fails.
+    """
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)
     if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
@@ -487,7 +692,31 @@ def margin(
     origin: Optional[Any] = None,
 ) -> float:
     """The wrench margin of two contacts: exact in 2-D, the cross-polytope radius for 3-D soft
-    fingers (``gamma`` given)."""
+    fingers (docs/force-closure.md).
+
+    Parameters
+    ----------
+    points, normals : array_like, shape (2, 2) or (2, 3)
+        The contacts and their outward unit normals.
+    mu : float
+        Friction coefficient.
+    gamma : float, optional
+        3-D only (required there): torsional friction.
+    torque_scale : float, optional
+        The length dividing torques (default 1).
+    origin : array_like, optional
+        The torque reference point (default: the origin).
+
+    Returns
+    -------
+    float
+        The margin (0 when not force closure).
+
+    Raises
+    ------
+    AntipodalError
+        For shapes that disagree, or ``gamma`` given in 2-D / missing in 3-D.
+    """
     p = np.asarray(points, dtype=float)
     n = np.asarray(normals, dtype=float)
     if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
@@ -508,8 +737,23 @@ def margin(
 
 
 def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
-    """Draws both fingers of every force-closure grasp: tip (disc or pad) and body, green when
-    feasible, red when not."""
+    """Draws both fingers of every force-closure grasp of a 2-D plan: tip (disc or pad) and
+    body, green when feasible, red when not.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Where to draw.
+    plan : Plan
+        A 2-D plan.
+    feasible_only : bool, optional
+        Draw only the feasible grasps (default False).
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib (``pip install 'antipodal[plot]'``).
+    """
     from . import _optional
 
     _optional.require("matplotlib", "drawing the fingers")
@@ -542,8 +786,27 @@ def draw_fingers(ax: Any, plan: Plan, feasible_only: bool = False) -> None:
 
 
 def save_plan_figure(obj: Any, plan: Plan, path: Any) -> Any:
-    """The object with its grasps (as :func:`antipodal.plotting.save_object_figure`) and the
-    fingers of every force-closure grasp drawn on it."""
+    """Writes the object with its grasps and the fingers of every force-closure grasp.
+
+    Parameters
+    ----------
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric
+        The object planned.
+    plan : Plan
+        Its plan.
+    path : str or path
+        The image file (the format from its extension).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib (``pip install 'antipodal[plot]'``).
+    """
     from . import plotting
 
     if isinstance(obj, (SphericalProduct, Superquadric)):

@@ -78,8 +78,18 @@ class Fit:
         return self.chamfer / self.size
 
     def sample(self, count: int = 400) -> FloatArray:
-        """``count`` points of the fitted curve(s) in the data's frame, shape (k, 2) (for
-        overlays: the pieces of an occluded contour one after the other)."""
+        """Points of the fitted curve(s) in the data's frame, for overlays.
+
+        Parameters
+        ----------
+        count : int, optional
+            About how many points (default 400), shared among the pieces.
+
+        Returns
+        -------
+        ndarray, shape (k, 2)
+            The pieces of an occluded contour one after the other.
+        """
         pieces = self.object if isinstance(self.object, list) else [self.object]
         k = max(2, int(count) // len(pieces))
         out = []

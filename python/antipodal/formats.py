@@ -208,9 +208,32 @@ def _piece_intervals(value: Any, curve: BSplineCurve, where: str) -> list[tuple[
 def parse(spec: Any, source: str = "") -> AnyObject:
     """Validates an object description (a decoded JSON value) and builds the object.
 
-    ``source`` (a file name) prefixes error messages. Raises :class:`FormatError` for a
-    description that breaks the format, and :class:`~antipodal.AntipodalError` for a valid
-    description of an invalid curve (self-intersecting, irregular, ...).
+    Parameters
+    ----------
+    spec : dict
+        The description, in the file format (docs/object-format.md).
+    source : str, optional
+        A file name that prefixes error messages.
+
+    Returns
+    -------
+    BSplineCurve, Pieces, SphericalProduct or Superquadric
+        ``bspline_pieces`` gives a :class:`Pieces` (a list of open curves with the excluded
+        intervals of the file).
+
+    Raises
+    ------
+    FormatError
+        For a description that breaks the format (an unknown field or type, a missing field,
+        a bad value), naming the field.
+    AntipodalError
+        For a valid description of an invalid object (self-intersecting, irregular, ...).
+
+    Examples
+    --------
+    >>> import antipodal as ap
+    >>> ap.parse({"type": "superquadric", "radii": [3, 2, 1], "exponents": [1, 1]})
+    Superquadric(radii=(3.0, 2.0, 1.0), exponents=(1.0, 1.0))
     """
     where = f"{source}: " if source else ""
     if not isinstance(spec, Mapping):
@@ -254,7 +277,26 @@ def parse(spec: Any, source: str = "") -> AnyObject:
 
 
 def loads(text: str, source: str = "") -> AnyObject:
-    """Parses an object from a JSON string."""
+    """Parses an object from a JSON string.
+
+    Parameters
+    ----------
+    text : str
+        The JSON document.
+    source : str, optional
+        A file name that prefixes error messages.
+
+    Returns
+    -------
+    BSplineCurve, Pieces, SphericalProduct or Superquadric
+
+    Raises
+    ------
+    FormatError
+        For text that is not JSON or breaks the format.
+    AntipodalError
+        For a valid description of an invalid object.
+    """
     where = f"{source}: " if source else ""
     try:
         spec = json.loads(text)
@@ -270,11 +312,27 @@ def loads(text: str, source: str = "") -> AnyObject:
 def load(path: PathLike) -> AnyObject:
     """Loads an object file.
 
-    Raises :class:`~antipodal.errors.ObjectFileNotFoundError` (a ``FileNotFoundError``) for a
-    missing file, :class:`~antipodal.errors.ObjectFileError` (an ``OSError``) for one that cannot be
-    read, :class:`FormatError` for one that breaks the format, and
-    :class:`~antipodal.AntipodalError` for a valid description of an invalid object; all of them
-    are :class:`~antipodal.AntipodalError`.
+    Parameters
+    ----------
+    path : str or path
+        A JSON object file (docs/object-format.md).
+
+    Returns
+    -------
+    BSplineCurve, Pieces, SphericalProduct or Superquadric
+        A ``bspline_pieces`` file gives a :class:`Pieces`, whose ``excluded`` intervals
+        :func:`antipodal.find_grasps` applies.
+
+    Raises
+    ------
+    ObjectFileNotFoundError
+        (a ``FileNotFoundError``) For a missing file.
+    ObjectFileError
+        (an ``OSError``) For one that cannot be read.
+    FormatError
+        For one that breaks the format.
+    AntipodalError
+        For a valid description of an invalid object. All four are :class:`AntipodalError`.
     """
     name = os.fspath(path)
     try:
@@ -290,7 +348,26 @@ def load(path: PathLike) -> AnyObject:
 
 
 def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
-    """The JSON-ready description of a curve, of a list of open pieces, or of a 3-D object."""
+    """The JSON-ready description of an object (the file format).
+
+    Parameters
+    ----------
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric
+        The object (a :class:`Pieces` also writes its excluded intervals, per piece).
+    description : str, optional
+        Stored in the ``description`` field.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    AntipodalError
+        For a list with a closed curve.
+    ArgumentTypeError
+        For anything else than an object.
+    """
     spec: dict[str, Any]
     if isinstance(obj, BSplineCurve):
         spec = {"type": "bspline_curve", "closed": obj.closed, "control_points": obj.control_points.tolist()}
@@ -312,12 +389,34 @@ def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
 
 
 def dumps(obj: AnyObject, description: str | None = None) -> str:
-    """The object as a JSON string (the file format)."""
+    """The object as a JSON string (the file format).
+
+    Parameters
+    ----------
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric
+        The object.
+    description : str, optional
+        Stored in the ``description`` field.
+
+    Returns
+    -------
+    str
+    """
     return json.dumps(to_spec(obj, description), indent=1)
 
 
 def save(obj: AnyObject, path: PathLike, description: str | None = None) -> None:
-    """Writes the object to a file in the format that :func:`load` reads."""
+    """Writes the object to a file in the format that :func:`load` reads.
+
+    Parameters
+    ----------
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric
+        The object.
+    path : str or path
+        The file (overwritten).
+    description : str, optional
+        Stored in the ``description`` field.
+    """
     text = dumps(obj, description)
     with open(os.fspath(path), "w", encoding="utf-8") as f:
         f.write(text + "\n")

@@ -76,7 +76,22 @@ def _scale(pieces: list[BSplineCurve]) -> float:
 
 
 def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> None:
-    """Fig. 4: the object, its critical chords, contact points, normals and families."""
+    """Fig. 4: the object, its critical chords, contact points, normals and families.
+
+    Chords are coloured by kind (:data:`KIND_COLORS`), solid when squeezing, dashed when
+    expanding, dotted when neither; families are shaded bands.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Where to draw.
+    obj : BSplineCurve or list of BSplineCurve
+        The object searched.
+    res : GraspResult
+        Its result.
+    normals : bool, optional
+        Draw the outward normals at the contacts (default True).
+    """
     pieces = _pieces(obj)
     scale = _scale(pieces)
     for k, p in enumerate(pieces):
@@ -183,7 +198,27 @@ def _closed_single(obj: Obj) -> BSplineCurve:
 
 
 def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, depth: int = 7) -> None:
-    """Fig. 5: force-closure regions F- (squeezing) and F+ (expanding) at mu, exact boxes."""
+    """Fig. 5: the force-closure regions F- (squeezing) and F+ (expanding) at mu in contact space,
+    from the exact box classification :meth:`BSplineCurve.region_boxes`, critical points marked.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Where to draw.
+    curve : BSplineCurve
+        A closed curve.
+    res : GraspResult
+        Its result.
+    mu : float
+        The friction coefficient of the regions.
+    depth : int, optional
+        Subdivision depth of the classification (default 7).
+
+    Raises
+    ------
+    AntipodalError
+        For anything but one closed curve.
+    """
     from matplotlib.collections import PolyCollection
     from matplotlib.patches import Patch
 
@@ -214,7 +249,23 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
 
 def draw_energy(fig: Figure, ax: Axes, curve: BSplineCurve, res: GraspResult, kappa: float = 1.0,
                 resolution: int = 241) -> None:
-    """Fig. 6: the grasping energy E(u1, u2) on the contact space, with the critical points."""
+    """Fig. 6: the grasping energy E(u1, u2) on the contact space, with the critical points.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+        The figure (for the colour bar).
+    ax : matplotlib Axes
+        Where to draw.
+    curve : BSplineCurve
+        A closed curve.
+    res : GraspResult
+        Its result.
+    kappa : float, optional
+        Spring constant of E (default 1).
+    resolution : int, optional
+        Grid points per axis (default 241).
+    """
     n = float(curve.n_segments)
     u = np.linspace(0.0, n, resolution)
     g1, g2 = np.meshgrid(u, u)
@@ -252,7 +303,27 @@ def _subtitle(res: GraspResult) -> str:
 
 
 def save_object_figure(obj: Obj, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
-    """Writes Fig. 4 (the object with its grasps) to `path`."""
+    """Writes Fig. 4 (the object with its grasps).
+
+    Parameters
+    ----------
+    obj : BSplineCurve or list of BSplineCurve
+        The object searched.
+    res : GraspResult
+        Its result.
+    path : str or path
+        The image file (format from the extension; missing directories are made).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     fig, ax = _pyplot().subplots(figsize=(7.5, 7.0))
     draw_object(ax, obj, res)
     ax.set_title("Antipodal grasps (solid: squeezing, dashed: expanding, dotted: neither)\n" + _subtitle(res),
@@ -262,21 +333,84 @@ def save_object_figure(obj: Obj, res: GraspResult, path: Union[str, os.PathLike[
 
 def save_regions_figure(curve: BSplineCurve, res: GraspResult, path: Union[str, os.PathLike[str]],
                         depth: int = 7) -> Path:
-    """Writes Fig. 5 (force-closure regions at the result's mu) to `path`."""
+    """Writes Fig. 5 (the force-closure regions at the result's mu).
+
+    Parameters
+    ----------
+    curve : BSplineCurve
+        A closed curve.
+    res : GraspResult
+        Its result.
+    path : str or path
+        The image file.
+    depth : int, optional
+        Subdivision depth of the classification (default 7).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     fig, ax = _pyplot().subplots(figsize=(9.5, 6.5))
     draw_regions(ax, curve, res, res.mu, depth)
     return _save(fig, path)
 
 
 def save_energy_figure(curve: BSplineCurve, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
-    """Writes Fig. 6 (the energy landscape) to `path`."""
+    """Writes Fig. 6 (the energy landscape).
+
+    Parameters
+    ----------
+    curve : BSplineCurve
+        A closed curve.
+    res : GraspResult
+        Its result.
+    path : str or path
+        The image file.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     fig, ax = _pyplot().subplots(figsize=(8.0, 6.5))
     draw_energy(fig, ax, curve, res, res.kappa)
     return _save(fig, path)
 
 
 def write_figures(obj: Obj, res: GraspResult, out_dir: Union[str, os.PathLike[str]]) -> list[Path]:
-    """Writes the object figure, and for one closed curve the region and energy figures too."""
+    """Writes the object figure, and for one closed curve the region and energy figures too.
+
+    Parameters
+    ----------
+    obj : BSplineCurve or list of BSplineCurve
+        The object searched.
+    res : GraspResult
+        Its result.
+    out_dir : str or path
+        The directory (made when missing).
+
+    Returns
+    -------
+    list of Path
+        The files written: fig4_grasps.png, and for a closed curve fig5_regions.png and
+        fig6_energy.png.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [save_object_figure(obj, res, out / "fig4_grasps.png")]
@@ -289,9 +423,24 @@ def write_figures(obj: Obj, res: GraspResult, out_dir: Union[str, os.PathLike[st
 
 
 def draw_fit(ax: Axes, fit: Any, data: np.ndarray, image: Any = None, pixel_size: float = 1.0) -> None:
-    """The fit over its data in the data's frame: the samples (and the image they came from,
-    when given), the fitted curve, and its error band (the curve offset by +-hausdorff along
-    its normals, shaded)."""
+    """The fit over its data in the data's frame.
+
+    Draws the samples (and the image they came from, when given), the fitted curve, and its
+    error band (the curve offset by +-hausdorff along its normals, shaded).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Where to draw.
+    fit : Fit
+        The fit.
+    data : ndarray, shape (n, 2)
+        The samples it was fitted to.
+    image : array_like, optional
+        The mask image the samples came from.
+    pixel_size : float, optional
+        Data units per pixel of ``image`` (default 1).
+    """
     if image is not None:
         rows, cols = np.shape(image)[:2]
         h = 0.5 * pixel_size
@@ -323,7 +472,31 @@ def draw_fit(ax: Axes, fit: Any, data: np.ndarray, image: Any = None, pixel_size
 def save_fit_figure(
     fit: Any, data: np.ndarray, path: Union[str, os.PathLike[str]], image: Any = None, pixel_size: float = 1.0
 ) -> Path:
-    """Writes the fit drawn over its data (:func:`draw_fit`) to `path`."""
+    """Writes the fit drawn over its data (:func:`draw_fit`).
+
+    Parameters
+    ----------
+    fit : Fit
+        The fit.
+    data : ndarray, shape (n, 2)
+        The samples it was fitted to.
+    path : str or path
+        The image file.
+    image : array_like, optional
+        The mask image the samples came from.
+    pixel_size : float, optional
+        Data units per pixel of ``image`` (default 1).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     fig, ax = _pyplot().subplots(figsize=(7.5, 7.0))
     draw_fit(ax, fit, data, image, pixel_size)
     return _save(fig, path)

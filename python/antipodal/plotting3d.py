@@ -28,7 +28,19 @@ def _pyplot() -> Any:
 
 
 def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True) -> None:
-    """The surface (translucent), every critical chord, its contacts and normals."""
+    """The surface (translucent), every critical chord, its contacts and normals.
+
+    Parameters
+    ----------
+    ax : matplotlib 3-D Axes
+        Where to draw.
+    obj : SphericalProduct or Superquadric
+        The object searched.
+    res : GraspResult
+        Its result.
+    normals : bool, optional
+        Draw the outward normals at the contacts (default True).
+    """
     x, y, z = obj.grid()
     ax.plot_surface(x, y, z, color="#c9d6e3", alpha=0.35, linewidth=0.2, edgecolor="#8fa3b8", shade=True, zorder=1)
     span = float(max(np.ptp(x), np.ptp(y), np.ptp(z)))
@@ -67,7 +79,27 @@ def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True
 
 
 def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
-    """Writes the 3-D figure (two viewpoints, like the paper's Figs. 7 and 8) to ``path``."""
+    """Writes the 3-D figure (two viewpoints, like the paper's Figs. 7 and 8).
+
+    Parameters
+    ----------
+    obj : SphericalProduct or Superquadric
+        The object searched.
+    res : GraspResult
+        Its result.
+    path : str or path
+        The image file.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     plt = _pyplot()
     fig: Figure = plt.figure(figsize=(11, 5.2))
     for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
@@ -97,7 +129,17 @@ def _frame(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def draw_fingers_3d(ax: Any, plan: Any, feasible_only: bool = False) -> None:
     """Both fingers of every force-closure grasp of a 3-D plan: the fingertip (a ball, or a square
     pad on the tangent plane) and the body (a cylinder along the finger axis), green when the grasp
-    is feasible, red when not."""
+    is feasible, red when not.
+
+    Parameters
+    ----------
+    ax : matplotlib 3-D Axes
+        Where to draw.
+    plan : Plan
+        A 3-D plan.
+    feasible_only : bool, optional
+        Draw only the feasible grasps (default False).
+    """
     th = np.linspace(0.0, 2.0 * np.pi, 24)
     ph = np.linspace(0.0, np.pi, 12)
     for g in plan.grasps:
@@ -134,8 +176,28 @@ def draw_fingers_3d(ax: Any, plan: Any, feasible_only: bool = False) -> None:
 
 
 def save_surface_plan_figure(obj: Surface3D, plan: Any, path: Union[str, os.PathLike[str]]) -> Path:
-    """The 3-D figure of :func:`save_surface_figure` with the fingers of every force-closure grasp
-    drawn (green feasible, red blocked or out of reach); the axes include the fingers."""
+    """Writes the 3-D figure of :func:`save_surface_figure` with the fingers of every
+    force-closure grasp drawn (green feasible, red blocked or out of reach).
+
+    Parameters
+    ----------
+    obj : SphericalProduct or Superquadric
+        The object planned.
+    plan : Plan
+        Its plan.
+    path : str or path
+        The image file.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     plt = _pyplot()
     fig: Figure = plt.figure(figsize=(11, 5.2))
     ends = [np.asarray(f["body_start"], dtype=float) + float(f["body_length"]) * np.asarray(f["axis"], dtype=float)

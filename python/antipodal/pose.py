@@ -62,14 +62,42 @@ class Pose:
 
     @classmethod
     def identity(cls, dim: int = 2) -> Pose:
-        """The identity pose in ``dim`` (2 or 3) dimensions."""
+        """The identity pose.
+
+        Parameters
+        ----------
+        dim : {2, 3}, optional
+            The dimension (default 2).
+
+        Returns
+        -------
+        Pose
+        """
         if dim not in (2, 3):
             raise AntipodalError(f"dim must be 2 or 3, got {dim!r}")
         return cls(np.eye(dim))
 
     @classmethod
     def from_angle(cls, angle: float, translation: npt.ArrayLike | None = None) -> Pose:
-        """A planar pose rotating by ``angle`` radians (counter-clockwise)."""
+        """A planar pose from a rotation angle.
+
+        Parameters
+        ----------
+        angle : float
+            Counter-clockwise rotation, in radians.
+        translation : array_like, shape (2,), optional
+            Where the object frame's origin sits (default: zero).
+
+        Returns
+        -------
+        Pose
+
+        Examples
+        --------
+        >>> from antipodal import Pose
+        >>> Pose.from_angle(0.0, (1.0, 2.0)).apply([0.0, 0.0]).tolist()
+        [1.0, 2.0]
+        """
         c, s = np.cos(float(angle)), np.sin(float(angle))
         return cls([[c, -s], [s, c]], translation)
 
@@ -95,19 +123,66 @@ class Pose:
         return p
 
     def apply(self, points: npt.ArrayLike) -> FloatArray:
-        """Object-frame points to the data frame: ``R p + t`` (any shape (..., d))."""
+        """Maps object-frame points to the data frame: ``R p + t``.
+
+        Parameters
+        ----------
+        points : array_like, shape (..., d)
+            Points in the object's frame.
+
+        Returns
+        -------
+        ndarray, shape (..., d)
+
+        Raises
+        ------
+        AntipodalError
+            When the last axis is not of length d.
+        """
         return self._points(points) @ self._r.T + self._t
 
     def apply_vector(self, vectors: npt.ArrayLike) -> FloatArray:
-        """Object-frame directions to the data frame: ``R n`` (no translation)."""
+        """Maps object-frame directions (normals, approach axes) to the data frame: ``R n``.
+
+        Parameters
+        ----------
+        vectors : array_like, shape (..., d)
+            Directions in the object's frame.
+
+        Returns
+        -------
+        ndarray, shape (..., d)
+            Rotated, not translated.
+        """
         return self._points(vectors) @ self._r.T
 
     def inverse(self) -> Pose:
-        """The inverse pose ``(R^T, -R^T t)``: data-frame points to the object frame."""
+        """The inverse pose ``(R^T, -R^T t)``.
+
+        Returns
+        -------
+        Pose
+            Maps data-frame points to the object frame.
+        """
         return Pose(self._r.T, -(self._r.T @ self._t))
 
     def compose(self, other: Pose) -> Pose:
-        """``self @ other``: apply ``other`` first, then ``self``."""
+        """The composition ``self @ other``: ``other`` first, then ``self``.
+
+        Parameters
+        ----------
+        other : Pose
+            A pose of the same dimension.
+
+        Returns
+        -------
+        Pose
+
+        Raises
+        ------
+        AntipodalError
+            When ``other`` is not a Pose of the same dimension.
+        """
         if not isinstance(other, Pose) or other.dim != self.dim:
             raise AntipodalError("compose needs a Pose of the same dimension")
         return Pose(self._r @ other._r, self._r @ other._t + self._t)
@@ -116,12 +191,28 @@ class Pose:
         return self.compose(other)
 
     def to_dict(self) -> dict[str, Any]:
-        """``{"rotation": [[...]], "translation": [...]}`` (JSON-ready)."""
+        """The pose as JSON-ready data.
+
+        Returns
+        -------
+        dict
+            ``{"rotation": [[...]], "translation": [...]}``.
+        """
         return {"rotation": self._r.tolist(), "translation": self._t.tolist()}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> Pose:
-        """The inverse of :meth:`to_dict`."""
+        """Reads a pose written by :meth:`to_dict`.
+
+        Parameters
+        ----------
+        d : dict
+            ``{"rotation": [[...]], "translation": [...]}``.
+
+        Returns
+        -------
+        Pose
+        """
         return cls(d["rotation"], d["translation"])
 
     def __eq__(self, other: object) -> bool:

@@ -12,7 +12,7 @@ Thin wrappers of the native classes: they check array shapes, then delegate.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Literal, Optional, Union
+from typing import Any, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -24,8 +24,8 @@ from .errors import AntipodalError, ArgumentTypeError
 from . import _log
 from .results import GraspResult
 
-#: The methods of the 3-D search.
-SolverMethod = Literal["multistart", "certified"]
+#: The methods of the 3-D search: 'multistart' or 'certified'.
+SolverMethod = _checks.SolverMethod
 
 __all__ = ["SolverMethod", "SphericalProduct", "Superquadric", "Surface3D", "find_grasps_3d", "surface_spec"]
 

@@ -183,7 +183,18 @@ def _contacts(contacts: Iterable[Any]) -> List[Tuple[int, float, Optional[float]
 
 
 class FrequencyPlan:
-    """The nominal resonance and inductance of every element (label order)."""
+    """The nominal resonance and inductance of every element (label order).
+
+    Build one with :meth:`geometric`, :meth:`from_frequencies`, :meth:`from_components` or
+    :meth:`design`; the constructor wraps a native plan.
+
+    Parameters
+    ----------
+    native : antipodal._native.TactileFrequencyPlan
+        The native plan.
+    report : dict, optional
+        The designer's report, for a designed plan.
+    """
 
     def __init__(self, native: "_native.TactileFrequencyPlan", report: Optional[Dict[str, Any]] = None):
         self._native = native
@@ -192,7 +203,23 @@ class FrequencyPlan:
 
     @classmethod
     def geometric(cls, n: int, f_min: float, ratio: float, inductance: float) -> "FrequencyPlan":
-        """``n`` elements at ``f_min * ratio**k``, all with inductance ``inductance`` (H)."""
+        """A geometric plan: element k resonates at ``f_min * ratio**k``.
+
+        Parameters
+        ----------
+        n : int
+            Elements, >= 1.
+        f_min : float
+            The lowest resonance (Hz).
+        ratio : float
+            The ratio of neighbouring resonances, > 1.
+        inductance : float
+            Every element's inductance (H).
+
+        Returns
+        -------
+        FrequencyPlan
+        """
         return cls(
             _native.TactileFrequencyPlan.geometric(
                 _integer("n", n, 1), _real("f_min", f_min), _real("ratio", ratio), _real("inductance", inductance)
@@ -201,7 +228,19 @@ class FrequencyPlan:
 
     @classmethod
     def from_frequencies(cls, frequencies: Sequence[float], inductance: float) -> "FrequencyPlan":
-        """Elements at the given strictly increasing frequencies (Hz)."""
+        """A plan with the given resonances.
+
+        Parameters
+        ----------
+        frequencies : sequence of float
+            Strictly increasing resonances (Hz).
+        inductance : float
+            Every element's inductance (H).
+
+        Returns
+        -------
+        FrequencyPlan
+        """
         return cls(
             _native.TactileFrequencyPlan.from_frequencies(
                 [_real("frequencies", f) for f in frequencies], _real("inductance", inductance)
@@ -210,7 +249,17 @@ class FrequencyPlan:
 
     @classmethod
     def from_components(cls, inductances: Sequence[float], capacitances: Sequence[float]) -> "FrequencyPlan":
-        """Elements from (L, C) pairs."""
+        """A plan from the elements' components.
+
+        Parameters
+        ----------
+        inductances, capacitances : sequence of float
+            L (H) and C (F) of each element, in label order.
+
+        Returns
+        -------
+        FrequencyPlan
+        """
         return cls(
             _native.TactileFrequencyPlan.from_components(
                 [_real("inductances", v) for v in inductances], [_real("capacitances", v) for v in capacitances]
@@ -237,9 +286,40 @@ class FrequencyPlan:
         position_budget: float = 0.01,
         selectivity: float = 3.0,
     ) -> "FrequencyPlan":
-        """Fits ``n`` elements (or as many as fit, ``n=None``) between ``f_min`` and ``f_max``
-        under the selectivity, orthogonality, settling and tolerance constraints; raises
-        ``AntipodalError`` naming the failing constraint and by how much."""
+        """Designs a plan: ``n`` elements (or as many as fit) between ``f_min`` and ``f_max`` under
+        the selectivity, orthogonality, settling and tolerance constraints (docs/tactile-model.md §6).
+
+        Parameters
+        ----------
+        f_min, f_max : float
+            The band (Hz).
+        n : int, optional
+            Elements (None: as many as fit).
+        inductance, quality : float, optional
+            Fix the inductance (H) or the quality factor (None: chosen by the design rules).
+        r0, rho, series_resistance, contact_max : float, optional
+            The strip's resistances (ohm, ohm per strip) and the largest contact resistance.
+        tolerance : float, optional
+            Component tolerance (default 0.02).
+        calibrated : bool, optional
+            Whether the decoder is calibrated on the true components (default True).
+        settle, window : float, optional
+            The settling time and the measurement window (s).
+        position_budget : float, optional
+            Position error budget, a fraction of the strip (default 0.01).
+        selectivity : float, optional
+            Required separation of neighbouring resonances, in bandwidths (default 3).
+
+        Returns
+        -------
+        FrequencyPlan
+            With ``report``: ratio, binding constraint, constraints, ...
+
+        Raises
+        ------
+        AntipodalError
+            Naming the failing constraint and by how much.
+        """
         native, report = _native.TactileFrequencyPlan.design(
             f_min=_real("f_min", f_min),
             f_max=_real("f_max", f_max),
@@ -283,9 +363,23 @@ class JointCover:
     """A cylinder or sphere shell around a universal joint, split into ``rings * sectors`` strips.
 
     Label = ring * sectors + sector (0-based); positions run along the band (cylinder: along the
-    axis; sphere: along the polar angle). ``point(label, position, angles)`` gives the arm-frame
-    point for joint angles ``(theta1, theta2)``; ``locate(point, angles)`` the inverse (or None if
-    the point touches no strip)."""
+    axis; sphere: along the polar angle).
+
+    Parameters
+    ----------
+    shape : {'cylinder', 'sphere'}, optional
+        The shell (default 'cylinder').
+    radius, length : float, optional
+        Its size (m).
+    rings, sectors : int, optional
+        The strips' layout (default 1 x 8).
+    gap : float, optional
+        The gap between strips, a fraction of a sector (default 0.05).
+    centre : sequence of 3 floats, optional
+        The joint's centre in the arm frame.
+    carrier : {'distal', 'proximal'}, optional
+        Which link carries the cover.
+    """
 
     def __init__(
         self,
@@ -320,25 +414,81 @@ class JointCover:
         return len(self._native)
 
     def point(self, label: int, position: float, angles: Tuple[float, float] = (0.0, 0.0)) -> Tuple[float, float, float]:
+        """The arm-frame point of a strip position.
+
+        Parameters
+        ----------
+        label : int
+            The strip.
+        position : float
+            Along the strip, in [0, 1].
+        angles : (float, float), optional
+            The joint angles (theta1, theta2), radians.
+
+        Returns
+        -------
+        (float, float, float)
+        """
         return self._native.point(
             _integer("label", label), _real("position", position), _real("theta1", angles[0]), _real("theta2", angles[1])
         )
 
     def locate(self, point: Sequence[float], angles: Tuple[float, float] = (0.0, 0.0)) -> Optional[Tuple[int, float]]:
+        """The strip and position an arm-frame point touches: the inverse of :meth:`point`.
+
+        Parameters
+        ----------
+        point : sequence of 3 floats
+            An arm-frame point.
+        angles : (float, float), optional
+            The joint angles (theta1, theta2), radians.
+
+        Returns
+        -------
+        (int, float) or None
+            (label, position), or None when the point touches no strip.
+        """
         p = tuple(_real("point", v) for v in point)
         if len(p) != 3:
             raise AntipodalError(f"point must have 3 coordinates, got {len(p)}")
         return self._native.locate(p, _real("theta1", angles[0]), _real("theta2", angles[1]))
 
     def describe(self) -> Dict[str, Any]:
+        """The cover's geometry.
+
+        Returns
+        -------
+        dict
+            shape, radius, length, rings, sectors, gap, centre, carrier.
+        """
         return dict(self._native.describe())
 
 
 class SensorArray:
-    """An array built from a plan: true components drawn within ``tolerance`` (seeded), calibrated
-    on construction. Further keyword arguments: parasitic_capacitance, leakage_conductance,
-    coupling (mutual inductance k between neighbours), switch_capacitance, contact_resistance,
-    contact_force_resistance, contact_exponent, contact_threshold, cover (a JointCover)."""
+    """A sensor array built from a plan: the true components drawn within ``tolerance`` (seeded).
+
+    Parameters
+    ----------
+    plan : FrequencyPlan
+        The nominal elements.
+    r0, rho : float, optional
+        The strip's end resistance and resistance per strip (ohm).
+    source_resistance, sense_resistance : float, optional
+        The line's source and sense resistors (ohm).
+    tolerance : float, optional
+        Component tolerance the true values are drawn within (default 0).
+    seed : int, optional
+        Seed of the draw (default 0).
+    **kwargs
+        parasitic_capacitance, leakage_conductance, coupling (mutual inductance k between
+        neighbours), switch_capacitance, contact_resistance, contact_force_resistance,
+        contact_exponent, contact_threshold, cover (a :class:`JointCover`).
+
+    Raises
+    ------
+    AntipodalError
+        For a bad value or an unknown keyword.
+    """
 
     def __init__(
         self,
@@ -389,14 +539,31 @@ class SensorArray:
         return JointCover(_native_cover=self._native.cover)
 
     def calibrate(self) -> "Calibration":
-        """The calibration measured on the true components (what the decoder may know)."""
+        """The calibration measured on the true components (what the decoder may know).
+
+        Returns
+        -------
+        Calibration
+        """
         return self._native.calibrate()
 
     def nominal_calibration(self) -> "Calibration":
-        """A calibration that knows only the nominal component values."""
+        """A calibration that knows only the nominal component values.
+
+        Returns
+        -------
+        Calibration
+        """
         return self._native.nominal_calibration()
 
     def true_components(self) -> Dict[str, Any]:
+        """The components drawn for this array.
+
+        Returns
+        -------
+        dict
+            Per element inductances, capacitances and resistances.
+        """
         return dict(self._native.true_components())
 
     def simulate(
@@ -408,12 +575,29 @@ class SensorArray:
         seed: int = 0,
         **kwargs: Any,
     ) -> "Reading":
-        """One sampling period with ``contacts`` [(label, position[, force]), ...] closing at
-        t = 0: a time-domain simulation (exact between switch events) sampled by a ``adc_bits``
-        ADC with Johnson and amplifier noise; ``adc_bits=None`` is an ideal noiseless converter.
-        Keywords: steady_state (exact phasors), sample_rate, drive ('schroeder', 'newman', 'zero',
-        'impulse', 'chirp'), theta1, theta2, bounce_duration, bounce_toggles, before (contacts
-        present before t = 0), emi [(f, amplitude, phase)], amp_noise, temperature, full_scale."""
+        """Simulates one sampling period: a time-domain simulation (exact between switch events)
+        sampled by an ADC with Johnson and amplifier noise.
+
+        Parameters
+        ----------
+        contacts : iterable of (label, position[, force])
+            The contacts closing at t = 0.
+        settle, window : float, optional
+            Settling time and measurement window (s).
+        adc_bits : int or None, optional
+            The converter's bits (default 12; None: an ideal noiseless converter).
+        seed : int, optional
+            Seed of the noise (default 0).
+        **kwargs
+            steady_state (exact phasors), sample_rate, drive ('schroeder', 'newman', 'zero',
+            'impulse', 'chirp'), theta1, theta2, bounce_duration, bounce_toggles, before (contacts
+            present before t = 0), emi [(f, amplitude, phase)], amp_noise, temperature, full_scale.
+
+        Returns
+        -------
+        Reading
+            Tones, phasors, drive and samples of the period.
+        """
         kw = dict(kwargs)
         before = _contacts(kw.pop("before")) if "before" in kw else None
         emi = kw.pop("emi", None)
@@ -432,13 +616,38 @@ class SensorArray:
         )
 
     def spectrum(self, contacts: Iterable[ContactSpec], frequencies: Iterable[float]) -> np.ndarray:
-        """Exact line spectrum: sense current per drive volt H(f) (complex) with ``contacts``."""
+        """The exact line spectrum: sense current per drive volt H(f).
+
+        Parameters
+        ----------
+        contacts : iterable of (label, position[, force])
+            The closed contacts.
+        frequencies : iterable of float
+            Where to evaluate it (Hz).
+
+        Returns
+        -------
+        ndarray of complex
+        """
         return self._native.spectrum(_contacts(contacts), [_real("frequencies", f) for f in frequencies])
 
 
 class Decoder:
     """Decodes readings with a calibration: lock-in per tone, line-admittance inversion, detection
-    by in-phase conductance, joint Levenberg-Marquardt positions."""
+    by in-phase conductance, joint Levenberg-Marquardt positions.
+
+    Parameters
+    ----------
+    calibration : Calibration
+        From :meth:`SensorArray.calibrate`.
+    refine : bool, optional
+        Finish with the maximum-likelihood refinement on the tone phasors, which reaches the
+        Cramér–Rao bound (docs/tactile-crb.md); default True.
+    ring_up : bool, optional
+        In it, model the ring-up of contacts that closed at the start of the period (the
+        simulator's convention; turn it off for captures whose contacts were closed long
+        before the window); default True.
+    """
 
     def __init__(self, calibration: "Calibration", *, refine: bool = True, ring_up: bool = True):
         """``refine``: finish with the maximum-likelihood refinement on the tone phasors, which
@@ -451,13 +660,35 @@ class Decoder:
         self._native = _native.TactileDecoder(calibration, refine=bool(refine), ring_up=bool(ring_up))
 
     def decode(self, reading: "Reading") -> List["Contact"]:
-        """Contacts with .label .position .point (arm frame) .confidence .ambiguous .hidden_from."""
+        """Decodes one reading.
+
+        Parameters
+        ----------
+        reading : Reading
+            From :meth:`SensorArray.simulate` (or a capture in its form).
+
+        Returns
+        -------
+        list of Contact
+            With .label .position .point (arm frame) .confidence .ambiguous .hidden_from.
+        """
         if not isinstance(reading, _native.TactileReading):
             raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return list(self._native.decode(reading))
 
     def decode_details(self, reading: "Reading") -> Dict[str, Any]:
-        """As decode, plus the per-element admittances, thresholds and the fit residual."""
+        """Decodes one reading, with the decoder's intermediate figures.
+
+        Parameters
+        ----------
+        reading : Reading
+            From :meth:`SensorArray.simulate`.
+
+        Returns
+        -------
+        dict
+            The contacts, plus the per-element admittances, thresholds and the fit residual.
+        """
         if not isinstance(reading, _native.TactileReading):
             raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
@@ -481,16 +712,52 @@ def best_design(
     verify_scenarios: int = 2000,
     seed: int = 0,
 ) -> "SensorArray":
-    """The largest number of elements one line carries in ``sampling_period`` seconds with
-    position RMS <= ``rmse`` and recall (and precision) >= ``recall`` (docs/tactile-capacity.md):
-    searches the inductance, the settle/window split and the drive phases, spreads N elements
-    geometrically over [f_min, f_max], proves each candidate in a Monte Carlo of ``scenarios``
-    random 1..max_contacts-contact readings with an ``adc_bits`` ADC, and verifies the best one
-    with ``verify_scenarios`` more (another seed). Returns the best SensorArray; its ``design``
-    attribute is the report: n, closed_form_n (N = 1 + floor(ln(f_max/f_min)/ln r) of the design
-    rules for the same inductance and split), ratio, inductance, settle, window, phase_rule,
-    search and verified (Monte-Carlo figures), tried (every candidate). Raises ValueError naming
-    the binding constraint when no design meets the budget."""
+    """The largest number of elements one line carries in a sampling period within an error
+    budget (docs/tactile-capacity.md).
+
+    Searches the inductance, the settle/window split and the drive phases, spreads N elements
+    geometrically over [f_min, f_max], proves each candidate in a Monte Carlo of random
+    1..max_contacts-contact readings, and verifies the best one with more scenarios (another
+    seed).
+
+    Parameters
+    ----------
+    sampling_period : float
+        Seconds per reading.
+    rmse : float
+        Largest position RMS error (fraction of the strip).
+    recall : float
+        Smallest recall (and precision).
+    adc_bits : int, optional
+        The converter's bits (default 12).
+    f_min, f_max : float, optional
+        The band (Hz).
+    inductances, settle_fractions, phase_rules : sequence, optional
+        The candidates searched.
+    tolerance : float, optional
+        Component tolerance (default 0.02).
+    array_seed : int, optional
+        Seed of the arrays' components.
+    max_contacts : int, optional
+        Contacts per scenario, at most (default 4).
+    scenarios, verify_scenarios : int, optional
+        Monte-Carlo scenarios per candidate and for the verification.
+    seed : int, optional
+        Seed of the scenarios.
+
+    Returns
+    -------
+    SensorArray
+        The best array; its ``design`` attribute is the report: n, closed_form_n
+        (N = 1 + floor(ln(f_max/f_min)/ln r) of the design rules for the same inductance and
+        split), ratio, inductance, settle, window, phase_rule, search and verified (Monte-Carlo
+        figures), tried (every candidate).
+
+    Raises
+    ------
+    AntipodalError
+        Naming the binding constraint when no design meets the budget.
+    """
     native, report = _native.tactile_best_design(
         _real("sampling_period", sampling_period),
         _real("rmse", rmse),
@@ -531,16 +798,33 @@ def cramer_rao(
     adc_bits: Optional[int] = 12,
     **kwargs: Any,
 ) -> Dict[str, Any]:
-    """The Cramér–Rao lower bound of one sampling period with ``contacts`` for the simulator's
-    noise model (amplifier, quantisation of the ``adc_bits`` ADC, Johnson noise; the window and
-    sample rate of ``SensorArray.simulate``), from the Fisher information of the tone phasors
-    (docs/tactile-crb.md). Returns a dict: labels (the closed strips), resistance_sd (ohm),
-    position_sd (fraction of the strip), ring_up_bias (the design-rule size of the residual
-    ring-up after ``settle``, a bias the bound does not cover), fisher, tone_noise, samples, and
-    detection (per element: separation in noise standard deviations between touched at its
-    weakest and untouched, error_bound = Q(separation/2), threshold_margin and threshold_error
-    of the in-phase threshold detector given the crosstalk the tone spacing leaves).
-    Keywords: sample_rate, drive, amp_noise, temperature, full_scale, min_settle_taus."""
+    """The Cramér–Rao lower bound of one sampling period for the simulator's noise model
+    (amplifier, ADC quantisation, Johnson noise), from the Fisher information of the tone
+    phasors (docs/tactile-crb.md).
+
+    Parameters
+    ----------
+    array : SensorArray
+        The array.
+    contacts : iterable of (label, position[, force])
+        The closed contacts.
+    settle, window : float, optional
+        Settling time and measurement window (s), as for :meth:`SensorArray.simulate`.
+    adc_bits : int or None, optional
+        The converter's bits (default 12; None: ideal).
+    **kwargs
+        sample_rate, drive, amp_noise, temperature, full_scale, min_settle_taus.
+
+    Returns
+    -------
+    dict
+        labels (the closed strips), resistance_sd (ohm), position_sd (fraction of the strip),
+        ring_up_bias (the design-rule size of the residual ring-up after ``settle``, a bias the
+        bound does not cover), fisher, tone_noise, samples, and detection (per element:
+        separation in noise standard deviations between touched at its weakest and untouched,
+        error_bound = Q(separation/2), threshold_margin and threshold_error of the in-phase
+        threshold detector given the crosstalk the tone spacing leaves).
+    """
     if not isinstance(array, SensorArray):
         raise AntipodalError("cramer_rao needs a tactile.SensorArray")
     extra = _checked_kwargs("cramer_rao", kwargs, _CRB_KW)
@@ -564,9 +848,20 @@ def position_crb(
     adc_bits: Optional[int] = 12,
     **kwargs: Any,
 ) -> np.ndarray:
-    """The per-contact standard-deviation bound of the position (fraction of the strip) that any
-    unbiased decoder can reach from one sampling period, in the order of ``contacts`` (NaN for a
-    contact too light to close its switch); see ``cramer_rao`` for the keywords and details."""
+    """The per-contact standard-deviation bound of the position that any unbiased decoder can
+    reach from one sampling period.
+
+    Parameters
+    ----------
+    array, contacts, settle, window, adc_bits, **kwargs
+        As for :func:`cramer_rao`.
+
+    Returns
+    -------
+    ndarray of float
+        In the order of ``contacts``, a fraction of the strip (NaN for a contact too light to
+        close its switch).
+    """
     cs = _contacts(contacts)
     b = cramer_rao(array, cs, settle=settle, window=window, adc_bits=adc_bits, **kwargs)
     sd = dict(zip(b["labels"], b["position_sd"]))
@@ -575,9 +870,15 @@ def position_crb(
 
 def limits() -> Dict[str, Any]:
     """The work and size budgets every call is checked against before it allocates
-    (docs/tactile-limits.md): max_elements, max_frequency (Hz), max_samples (per simulated window),
-    max_drive_work, max_simulation_work, max_switch_events, max_bounce_toggles, max_settle (s),
-    max_scenarios, max_threads."""
+    (docs/tactile-limits.md).
+
+    Returns
+    -------
+    dict
+        max_elements, max_frequency (Hz), max_samples (per simulated window), max_drive_work,
+        max_simulation_work, max_switch_events, max_bounce_toggles, max_settle (s),
+        max_scenarios, max_threads.
+    """
     return dict(_native.tactile_limits())
 
 
@@ -592,11 +893,33 @@ def monte_carlo(
     **kwargs: Any,
 ) -> Dict[str, Any]:
     """Random scenarios of 1..max_contacts contacts, simulated and decoded in parallel (seeded,
-    deterministic for any thread count). Returns a dict with precision, recall, rmse, decode_s
-    (mean compute time per decode), max_error, touched, decoded, true_positives, ...
-    Keywords: calibration, min_contacts, steady_state, shared_strips, threads, amp_noise, and
-    bound=True to also compute each scenario's Cramér–Rao bound (adds bound_rms and
-    efficiency = rmse / bound_rms)."""
+    deterministic for any thread count).
+
+    Parameters
+    ----------
+    array : SensorArray
+        The array.
+    scenarios : int, optional
+        How many readings (default 1000).
+    max_contacts : int, optional
+        Contacts per scenario, at most (default 4).
+    settle, window : float, optional
+        Settling time and measurement window (s).
+    adc_bits : int or None, optional
+        The converter's bits (default 12; None: ideal).
+    seed : int, optional
+        Seed of the scenarios (default 0).
+    **kwargs
+        calibration, min_contacts, steady_state, shared_strips, threads, amp_noise, and
+        bound=True to also compute each scenario's Cramér–Rao bound.
+
+    Returns
+    -------
+    dict
+        precision, recall, rmse, decode_s (mean compute time per decode), max_error, touched,
+        decoded, true_positives, ...; with ``bound=True`` also bound_rms and
+        efficiency = rmse / bound_rms.
+    """
     if not isinstance(array, SensorArray):
         raise AntipodalError("monte_carlo needs a tactile.SensorArray")
     extra = _checked_kwargs("monte_carlo", kwargs, _MONTE_CARLO_KW)
@@ -631,8 +954,29 @@ def sweep(
     adc_bits: Optional[int] = 12,
     seed: int = 0,
 ) -> List[Tuple[Any, Dict[str, Any]]]:
-    """Monte-Carlo figures along one axis: 'adc_bits', 'amp_noise', 'tolerance', 'n',
-    'max_contacts' or 'window'. Returns [(value, stats), ...]."""
+    """Monte-Carlo figures along one axis of the design.
+
+    Parameters
+    ----------
+    axis : {'adc_bits', 'amp_noise', 'tolerance', 'n', 'max_contacts', 'window'}
+        What varies.
+    values : sequence
+        Its values.
+    n, f_min, ratio, inductance, tolerance, array_seed : optional
+        The geometric plan and array of the other points.
+    scenarios, max_contacts, settle, window, adc_bits, seed : optional
+        As for :func:`monte_carlo`.
+
+    Returns
+    -------
+    list of (value, dict)
+        Each value with the :func:`monte_carlo` figures.
+
+    Raises
+    ------
+    AntipodalError
+        For an unknown axis.
+    """
     axes = ("adc_bits", "amp_noise", "tolerance", "n", "max_contacts", "window")
     if axis not in axes:
         raise AntipodalError(f"sweep axis '{axis}' is unknown; use one of {', '.join(axes)}")
@@ -671,8 +1015,33 @@ def plot(
     title: Optional[str] = None,
 ) -> Any:
     """Draws the line spectrum |H(f)| with the element resonances and the measured tones, and the
-    decoded (and, if given, true) contacts on the unrolled joint cover. Writes ``path`` if given;
-    returns the matplotlib Figure (Agg backend)."""
+    decoded (and, if given, true) contacts on the unrolled joint cover.
+
+    Parameters
+    ----------
+    array : SensorArray
+        The array.
+    reading : Reading
+        The reading decoded.
+    contacts : sequence of Contact
+        The decoded contacts.
+    path : str or path, optional
+        Writes the figure there when given.
+    true_contacts : iterable of (label, position[, force]), optional
+        The true contacts, marked too.
+    title : str, optional
+        A title.
+
+    Returns
+    -------
+    matplotlib Figure
+        (Agg backend.)
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     from . import _optional
 
     plt = _optional.pyplot("tactile.plot")
