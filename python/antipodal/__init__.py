@@ -30,7 +30,7 @@ from .errors import (
 from .batch import find_grasps_many, plan_grasps_many, write_grasp_table
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .fit import Fit, contour_from_mask, fit_curve
-from .formats import FormatError, dumps, load, loads, parse, save, to_spec
+from .formats import FormatError, Pieces, dumps, load, loads, parse, save, to_spec
 from .pose import Pose
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, multistart, trust
@@ -50,6 +50,7 @@ __all__ = [
     "Gripper",
     "Plan",
     "PlannedGrasp",
+    "Pieces",
     "SolverError",
     "Pose",
     "SphericalProduct",

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, Optional, Union
 
 from . import _checks, _log, _native
-from ._checks import checked_call, positive
+from ._checks import SolverMethod, checked_call, positive
 from ._curve import BSplineCurve
 from .errors import AntipodalError, ArgumentTypeError
 from .formats import Interval, Object2D, Pieces, _interval, to_spec
@@ -16,7 +16,7 @@ from .results import CriticalPoint, GraspResult, TrustResult
 from .pose import Pose
 
 if TYPE_CHECKING:
-    from .surfaces import SolverMethod, SphericalProduct, Superquadric
+    from .surfaces import SphericalProduct, Superquadric
 
 __all__ = ["find_grasps", "multistart", "trust"]
 
