@@ -207,6 +207,9 @@ def build_parser() -> argparse.ArgumentParser:
     tactile = _tactile_cli()
     if tactile is not None:
         tactile.add_parser(sub)
+        demo = sub.choices.get("tactile-demo")
+        if demo is not None and not any("--verbose" in act.option_strings for act in demo._actions):
+            _verbose(demo)
     else:
         sub.add_parser("tactile-demo", help="tactile skin demo (not installed)", add_help=False).add_argument(
             "rest", nargs=argparse.REMAINDER
