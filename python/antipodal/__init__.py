@@ -30,7 +30,7 @@ from .errors import (
 from .batch import find_grasps_many, plan_grasps_many, write_grasp_table
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .fit import Fit, contour_from_mask, fit_curve
-from .formats import FormatError, dumps, load, loads, parse, save, to_spec
+from .formats import FormatError, Pieces, dumps, load, loads, parse, save, to_spec
 from .pose import Pose
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, multistart, trust
@@ -50,6 +50,7 @@ __all__ = [
     "Gripper",
     "Plan",
     "PlannedGrasp",
+    "Pieces",
     "SolverError",
     "Pose",
     "SphericalProduct",
@@ -78,5 +79,17 @@ __all__ = [
 
 
 def example_path() -> Path:
-    """The path of the built-in object: the paper's Example 1 (an 8-segment closed B-spline)."""
+    """The path of the built-in object file: the paper's Example 1.
+
+    Returns
+    -------
+    Path
+        A JSON object file (an 8-segment closed B-spline, docs/example1.md) for :func:`load`.
+
+    Examples
+    --------
+    >>> import antipodal as ap
+    >>> ap.load(ap.example_path())
+    BSplineCurve(closed, 8 segments, 8 control points)
+    """
     return Path(str(resources.files(__package__).joinpath("data", "paper_example1.json")))
