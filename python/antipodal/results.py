@@ -562,8 +562,8 @@ class GraspResult:
     morse_sum_families : int
         The sum of the families' proved terms (2-D arcs, 3-D circles and spheres).
     morse_consistent : bool
-        The Morse identity held with nothing degenerate and no family: what a multistart can
-        check (consistent, not proved: pairs can be missing in cancelling couples).
+        The Morse identity held with nothing degenerate and every family's term proved: what a
+        multistart can check (consistent, not proved: pairs can be missing in cancelling couples).
     proof : dict
         The search's record {method, boxes_examined, unresolved_boxes, singular_boxes}, the same
         in 2-D and 3-D.
