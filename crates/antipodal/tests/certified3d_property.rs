@@ -132,7 +132,9 @@ fn same(a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2], tol: f64) -> bool {
 #[test]
 fn certified_set_equals_the_dense_newton_reference() {
     let full = std::env::var("ANTIPODAL_PROPERTY_FULL").is_ok();
-    let (objects, max_mn, starts) = if full { (100, 8, 12) } else { (6, 4, 24) };
+    // 12 starts per patch pair missed a regular pair (|∇E| 1e-16) on one of the 100 objects
+    // (seed 47, a near-circular section with pairs at one latitude): the reference needs 48
+    let (objects, max_mn, starts) = if full { (100, 8, 48) } else { (6, 4, 24) };
     let margin = 0.02;
     let mut checked = 0;
     let mut pairs = 0;
