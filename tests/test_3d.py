@@ -25,7 +25,7 @@ def waist() -> ap.SphericalProduct:
 
 
 def test_ellipsoid_axis_pairs() -> None:
-    res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3)
+    res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3, method="multistart")
     # a multistart is never certified (no proof); its Morse check is its own field
     assert res.morse_consistent and not res.certified and res.morse_sum == 1
     assert res.proof == {"method": "multistart", "boxes_examined": 0, "unresolved_boxes": 0, "singular_boxes": 0}
@@ -69,7 +69,7 @@ def test_evaluation_and_normals() -> None:
 
 
 def test_sphere_is_a_family() -> None:
-    res = ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3)
+    res = ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3, method="multistart")
     assert not res.certified and not res.critical_points
     assert len(res.families) == 1 and res.families[0].dimension == 2
     assert json.loads(res.to_json())["families"][0]["dimension"] == 2
@@ -210,8 +210,13 @@ def test_certified_method_is_offered_and_checked() -> None:
     assert res.certified is True and res.method == "certified" and res.morse_sum == 1
     assert len(res.critical_points) == 13 and all(c.certified for c in res.critical_points)
     assert sum(c.kind == "max" for c in res.critical_points) == 4
-    ms = ap.find_grasps(sq, mu=0.3)  # the multistart: the same 13 pairs, consistent but not a proof
+    ms = ap.find_grasps(sq, mu=0.3, method="multistart")  # the same 13 pairs, consistent but not a proof
     assert ms.morse_consistent is True and ms.certified is False and len(ms.critical_points) == 13
+    # the default ('auto') runs the reduction on a superquadric
+    auto = ap.find_grasps(sq, mu=0.3)
+    assert auto.method == "certified" and auto.certified and auto.to_dict()["critical_points"] == res.to_dict()["critical_points"]
+    # and the multistart on a spherical product
+    assert ap.find_grasps(surf, mu=0.3).method == "multistart"
 
 
 def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_schema: dict) -> None:
@@ -282,8 +287,8 @@ def test_trust_on_3d_objects() -> None:
 @pytest.mark.parametrize(
     ("make", "method"),
     [
-        (lambda: ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(0.6, 1.5)), mu=0.3), "multistart"),
-        (lambda: ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3), "multistart"),
+        (lambda: ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(0.6, 1.5)), mu=0.3, method="multistart"), "multistart"),
+        (lambda: ap.find_grasps(ap.Superquadric(radii=(1, 1, 1), exponents=(1, 1)), mu=0.3), "certified"),
         (lambda: ap.find_grasps(waist(), mu=0.3, method="certified"), "certified"),
     ],
     ids=["superquadric-multistart", "sphere-family", "spherical-product-certified"],
@@ -310,8 +315,11 @@ def test_cli_3d_superquadric_json_validates(tmp_path: Path, result_schema: dict)
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
     jsonschema.validate(doc, result_schema)
-    assert doc["object"]["type"] == "superquadric" and doc["method"] == "multistart"
+    assert doc["object"]["type"] == "superquadric" and doc["method"] == "certified" and doc["certified"]
     assert all(len(c["points"][0]) == 3 for c in doc["critical_points"])
+    ms = json.loads(run_cli("grasps", str(path), "--json", "--method", "multistart").stdout)
+    jsonschema.validate(ms, result_schema)
+    assert ms["method"] == "multistart" and not ms["certified"]
 
 
 def test_3d_plan_document_validates(result_schema: dict) -> None:

@@ -55,7 +55,7 @@ def test_families_and_their_proofs_are_logged(caplog: pytest.LogCaptureFixture) 
 
 def test_a_multistart_logs_starts_rounds_and_why_it_is_not_certified(caplog: pytest.LogCaptureFixture) -> None:
     caplog.set_level(logging.INFO, logger="antipodal")
-    res = ap.find_grasps(ap.Superquadric((3, 2, 1), (0.8, 0.9)), mu=0.3)
+    res = ap.find_grasps(ap.Superquadric((3, 2, 1), (0.8, 0.9)), mu=0.3, method="multistart")
     text = _messages(caplog)
     assert "3-D object: method multistart" in text
     assert f"{res.starts} Newton starts in {res.rounds} rounds" in text

@@ -43,6 +43,7 @@ fn bench_fitted(c: &mut Criterion) {
     g.sample_size(10);
     let o = FindOptions3 {
         threads: Some(2),
+        method: Method::Multistart,
         ..FindOptions3::new(0.3)
     };
     let oc = FindOptions3 {
@@ -68,6 +69,7 @@ fn bench(c: &mut Criterion) {
     for threads in [1usize, 2] {
         let o = FindOptions3 {
             threads: Some(threads),
+            method: Method::Multistart,
             ..FindOptions3::new(0.3)
         };
         // the result must satisfy the Morse identity for the timing to count

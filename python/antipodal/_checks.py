@@ -42,10 +42,11 @@ MAX_COUNT = 2**32 - 1
 #: (36 is the default), and few enough that a whole run stays bounded.
 MAX_STARTS_PER_PAIR = 100_000
 
-#: The methods of the 3-D solvers (2-D curves are always certified by subdivision).
-METHODS = ("multistart", "certified")
+#: The methods of the 3-D solvers (2-D curves are always certified by subdivision); 'auto' picks
+#: 'certified' where it is as fast as the multistart (superquadrics), else 'multistart'.
+METHODS = ("auto", "multistart", "certified")
 #: Their type.
-SolverMethod = Literal["multistart", "certified"]
+SolverMethod = Literal["auto", "multistart", "certified"]
 
 
 def max_threads() -> int:

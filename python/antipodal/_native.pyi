@@ -428,7 +428,7 @@ def find_grasps_3d(
     threads: Optional[int] = None,
     seed: int = 0,
     starts_per_pair: int = 4,
-    method: str = "multistart",
+    method: str = "auto",
     max_boxes: Optional[int] = None,
 ) -> dict[str, Any]:
     """Every critical pair of E on a 3-D object: parallel multistart with the Morse check, or

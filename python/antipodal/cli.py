@@ -1,7 +1,7 @@
 """The ``antipodal`` command line tool (also ``python -m antipodal``).
 
     antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
-                     [--max-width W] [--gamma G] [--method multistart|certified] [--json]
+                     [--max-width W] [--gamma G] [--method auto|multistart|certified] [--json]
                      [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
                      [--finger-length L] [--rank KEYS] [--exclude PIECE:LO:HI ...] [-v]
     antipodal batch FILES_OR_DIRS... --out grasps.parquet [--scheduler ADDRESS] [--mu 0.3] ...
@@ -200,7 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--kappa", type=_positive, default=1.0, help="spring constant of E (default 1)")
     b.add_argument("--threads", type=_threads, default=None, help="threads per object (default 1)")
     b.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers")
-    b.add_argument("--method", choices=("multistart", "certified"), default="multistart", help="3-D solver")
+    b.add_argument("--method", choices=("auto", "multistart", "certified"), default="auto",
+                   help="3-D solver (default auto: certified on superquadrics, multistart on spherical products)")
 
     for cmd in (g, f, e, b):
         _verbose(cmd)
@@ -231,11 +232,12 @@ def _surface_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers (default 0.1)")
     p.add_argument(
         "--method",
-        choices=("multistart", "certified"),
+        choices=("auto", "multistart", "certified"),
         default=None,
-        help="3-D: parallel multistart with the Morse check (default), or certified: proved complete "
-        "(spherical products by subdivision, superquadrics by their symmetry reduction; not with the "
-        "gripper options). 2-D objects are always certified by subdivision.",
+        help="3-D: auto (default: certified on a superquadric, multistart on a spherical product), "
+        "multistart (parallel, with the Morse check), or certified: proved complete (spherical "
+        "products by subdivision, superquadrics by their symmetry reduction; not with the gripper "
+        "options). 2-D objects are always certified by subdivision.",
     )
 
 
@@ -259,7 +261,7 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
         max_width=args.max_width,
         excluded=exclude,
         gamma=getattr(args, "gamma", 0.1),
-        method=getattr(args, "method", None) or "multistart",
+        method=getattr(args, "method", None) or "auto",
     )
 
 
@@ -322,8 +324,9 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
         raise UserError(f"--gripper-width: MAX ({hi}) is below MIN ({lo})")
     if _is_3d(obj) and args.method == "certified":
         raise UserError("--method certified cannot be combined with the gripper options (--finger-radius, "
-                        "--gripper-width, --rank): grasp planning on a 3-D object searches by multistart; "
-                        "run without them for the proved-complete list")
+                        "--gripper-width, --rank): grasp planning on a 3-D object uses the default search (auto: "
+                        "certified on a superquadric, multistart on a spherical product); run without them for "
+                        "the proved-complete list")
     r = float(args.finger_radius)
     length = 4.0 * r if args.finger_length is None else float(args.finger_length)
     gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)

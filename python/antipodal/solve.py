@@ -88,7 +88,7 @@ def find_grasps(
     max_width: Optional[float] = None,
     excluded: Optional[Sequence[Interval]] = None,
     gamma: float = 0.1,
-    method: SolverMethod = "multistart",
+    method: SolverMethod = "auto",
     pose: Optional[Pose] = None,
     seed: int = 0,
     max_boxes: Optional[int] = None,
@@ -121,9 +121,10 @@ def find_grasps(
         curve), filtered as the widths are; added to the ones a loaded object carries.
     gamma : float, optional
         3-D: torsional friction of the soft fingers, >= 0 (default 0.1).
-    method : {'multistart', 'certified'}, optional
-        3-D: the search (see :func:`antipodal.surfaces.find_grasps_3d`); 'multistart' (default)
-        is never certified, 'certified' proves completeness. 2-D curves are always certified
+    method : {'auto', 'multistart', 'certified'}, optional
+        3-D: the search (see :func:`antipodal.surfaces.find_grasps_3d`); 'multistart' is never
+        certified, 'certified' proves completeness, 'auto' (default) runs 'certified' on a
+        superquadric and 'multistart' on a spherical product. 2-D curves are always certified
         by subdivision, whatever this says.
     pose : Pose, optional
         Where the object sits in the data's frame (e.g. ``Fit.pose``): the contacts and normals

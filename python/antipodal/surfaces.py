@@ -24,7 +24,7 @@ from .errors import AntipodalError, ArgumentTypeError
 from . import _log
 from .results import GraspResult
 
-#: The methods of the 3-D search: 'multistart' or 'certified'.
+#: The methods of the 3-D search: 'auto' (default), 'multistart' or 'certified'.
 SolverMethod = _checks.SolverMethod
 
 __all__ = ["SolverMethod", "SphericalProduct", "Superquadric", "Surface3D", "find_grasps_3d", "surface_spec"]
@@ -349,7 +349,7 @@ def find_grasps_3d(
     *,
     threads: Optional[int] = None,
     seed: int = 0,
-    method: SolverMethod = "multistart",
+    method: SolverMethod = "auto",
     max_boxes: Optional[int] = None,
     starts_per_pair: int = 4,
 ) -> GraspResult:
@@ -372,10 +372,12 @@ def find_grasps_3d(
         Worker threads (None: all cores); the result does not depend on it.
     seed : int, optional
         Seed of the multistart's starts (default 0): the same seed gives the same result.
-    method : {'multistart', 'certified'}, optional
-        'multistart' (default): parallel multistart Newton with the Morse check, never
-        ``certified``; ``morse_consistent`` says whether the identity holds. 'certified':
-        ``certified`` then means proved complete (see Notes).
+    method : {'auto', 'multistart', 'certified'}, optional
+        'multistart': parallel multistart Newton with the Morse check, never ``certified``;
+        ``morse_consistent`` says whether the identity holds. 'certified': ``certified`` then
+        means proved complete (see Notes). 'auto' (default): 'certified' on a superquadric
+        (its reduction is faster than the multistart), 'multistart' on a spherical product;
+        the result's ``method`` names the one that ran.
     max_boxes : int, optional
         Certified mode: the most subdivision boxes per patch pair (None: the solver's default).
     starts_per_pair : int, optional
@@ -403,7 +405,9 @@ def find_grasps_3d(
     Superquadrics: central symmetry and strict convexity reduce the critical pairs to the
     ``{p, -p}`` with ``p`` parallel to its normal, solved in closed form with interval
     enclosures (including the pairs within 1e-300 of a symmetry plane when an exponent is near
-    1); a circular section (a family of pairs) is reported and not certified.
+    1); a circle of pairs that a rotation of the surface maps onto itself counts 0 in the
+    Morse identity and every diameter of a sphere 1, so those objects are certified with their
+    families (docs/families.md).
     """
     method = _checks.method(method)
     boxes = _checks.count(max_boxes, "max_boxes")

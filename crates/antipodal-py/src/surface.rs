@@ -194,7 +194,7 @@ pub(crate) fn result_dict<'py>(
 
 /// Every critical pair of E on a 3-D object (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4, method = "multistart", max_boxes = None))]
+#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4, method = "auto", max_boxes = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn find_grasps_3d<'py>(
     py: Python<'py>,
@@ -211,10 +211,11 @@ pub fn find_grasps_3d<'py>(
     let method = match method {
         "multistart" => Method::Multistart,
         "certified" => Method::Certified,
+        "auto" => Method::Auto,
         other => {
             return Err(to_py_err(GraspError::InvalidOption {
                 name: "method",
-                reason: format!("must be 'multistart' or 'certified', got {other:?}"),
+                reason: format!("must be 'auto', 'multistart' or 'certified', got {other:?}"),
             }))
         }
     };

@@ -19,10 +19,33 @@ fn on_axis(p: &Vector3<f64>) -> Option<usize> {
     ((0..3).all(|k| k == big || p[k].abs() < 1e-9)).then_some(big)
 }
 
+/// Options running the multistart (the default, `Method::Auto`, proves a superquadric by its
+/// symmetry reduction instead).
+fn multistart(mu: f64) -> FindOptions3 {
+    FindOptions3 {
+        method: Method::Multistart,
+        ..FindOptions3::new(mu)
+    }
+}
+
+#[test]
+fn the_default_proves_a_superquadric_and_searches_a_spherical_product() {
+    let q = Superquadric::new([3.0, 2.0, 1.0], [0.6, 1.5]).unwrap();
+    let auto = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+    assert!(auto.certified && auto.method == "certified");
+    let ms = find_grasps_3d(&q, &multistart(0.3)).unwrap();
+    assert_eq!(auto.critical_points.len(), ms.critical_points.len());
+    let sp = antipodal::geometry::examples::waist_object().unwrap();
+    assert_eq!(
+        find_grasps_3d(&sp, &FindOptions3::new(0.3)).unwrap().method,
+        "multistart"
+    );
+}
+
 #[test]
 fn ellipsoid_has_exactly_the_three_axis_pairs() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [1.0, 1.0]).unwrap();
-    let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+    let r = find_grasps_3d(&q, &multistart(0.3)).unwrap();
     assert_eq!(r.critical_points.len(), 3, "{:#?}", r.critical_points);
     // a multistart is never certified (not a proof); its Morse check is its own field
     assert!(!r.certified && r.morse_consistent && r.morse_sum == 1 && r.families.is_empty());
@@ -51,7 +74,7 @@ fn permuted_ellipsoids_put_a_true_pair_at_the_poles() {
         ([2.0, 1.0, 3.0], 4),
     ] {
         let q = Superquadric::new(radii, [1.0, 1.0]).unwrap();
-        let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+        let r = find_grasps_3d(&q, &multistart(0.3)).unwrap();
         assert_eq!(r.critical_points.len(), 3, "{radii:?}");
         assert!(r.morse_consistent && !r.certified);
         let poles: Vec<_> = r
@@ -78,7 +101,7 @@ fn superquadrics_satisfy_the_conditions_and_the_morse_identity() {
     for &e1 in &es {
         for &e2 in &es {
             let q = Superquadric::new([3.0, 2.0, 1.0], [e1, e2]).unwrap();
-            let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+            let r = find_grasps_3d(&q, &multistart(0.3)).unwrap();
             assert_eq!(r.morse_sum, 1, "e = ({e1}, {e2}): {:#?}", r.critical_points);
             assert!(r.morse_consistent && !r.certified, "e = ({e1}, {e2})");
             assert!(r.critical_points.len() >= 3);
@@ -166,7 +189,7 @@ fn non_convex_spherical_product() {
 #[test]
 fn a_sphere_is_one_degenerate_family() {
     let q = Superquadric::new([1.0, 1.0, 1.0], [1.0, 1.0]).unwrap();
-    let r = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+    let r = find_grasps_3d(&q, &multistart(0.3)).unwrap();
     assert!(!r.certified && !r.morse_consistent);
     assert!(r.critical_points.is_empty(), "{:?}", r.critical_points);
     assert_eq!(r.families.len(), 1);

@@ -82,6 +82,12 @@ pub trait Searchable: Surface {
     fn closed_form_complete(&self) -> bool {
         false
     }
+    /// What [`Method::Auto`] runs on this surface: the certified mode where it is within a few
+    /// times the multistart's time (a superquadric's reduction is faster than the multistart),
+    /// else the multistart.
+    fn auto_method(&self) -> Method {
+        Method::Multistart
+    }
 }
 
 /// The index of a critical pair known in closed form.
@@ -174,14 +180,19 @@ pub enum Method {
     /// for spherical products (`crate::spatial::certified`), the symmetry reduction with
     /// interval enclosures for superquadrics (`crate::spatial::superquadric_certified`).
     Certified,
+    /// The default: [`Method::Certified`] where it costs at most a few multistarts
+    /// ([`Searchable::auto_method`]: superquadrics), else [`Method::Multistart`]. A result
+    /// names the method that ran.
+    Auto,
 }
 
 impl Method {
-    /// "multistart" or "certified".
+    /// "multistart", "certified" or "auto".
     pub fn as_str(&self) -> &'static str {
         match self {
             Method::Multistart => "multistart",
             Method::Certified => "certified",
+            Method::Auto => "auto",
         }
     }
 }
@@ -198,7 +209,7 @@ impl FindOptions3 {
             seed: 0,
             max_rounds: 3,
             max_iter: 40,
-            method: Method::Multistart,
+            method: Method::Auto,
             subdivision: SubdivisionOptions {
                 max_boxes: 20_000,
                 ..SubdivisionOptions::default()
@@ -333,7 +344,7 @@ pub struct GraspResult3 {
     pub morse_expected: i64,
     /// Per-subset report.
     pub subsets: Vec<SubsetReport>,
-    /// "multistart" or "certified".
+    /// "multistart", "certified" or "auto".
     pub method: &'static str,
     /// Newton starts run.
     pub starts: usize,

@@ -203,6 +203,13 @@ fn plane_round<S: Surface + ?Sized>(s: &S, o: &FindOptions3) -> Vec<Vec<[Loc; 2]
 /// Every critical pair of E on a sphere-like surface, classified, with the Morse check.
 pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result<GraspResult3> {
     o.validate()?;
+    if o.method == Method::Auto {
+        let o = FindOptions3 {
+            method: s.auto_method(),
+            ..o.clone()
+        };
+        return find_grasps_3d(s, &o);
+    }
     if o.method == Method::Certified {
         return match s.find_certified(o) {
             Some(r) => r,

@@ -71,6 +71,11 @@ impl Searchable for Superquadric {
             .collect()
     }
 
+    /// The reduction costs microseconds where the multistart costs a hundred milliseconds.
+    fn auto_method(&self) -> Method {
+        Method::Certified
+    }
+
     fn closed_form_complete(&self) -> bool {
         let s = self.structure();
         s.families.is_empty() && s.undecided.is_empty() && s.pairs.iter().all(|p| p.representable)
