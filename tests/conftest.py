@@ -39,6 +39,13 @@ def lemniscate_points(n: int = 12) -> np.ndarray:
     return np.c_[np.cos(t), np.sin(2 * t) / 2]
 
 
+def waist() -> ap.SphericalProduct:
+    """A capped spherical product with a waist (an elliptic section): 9 critical pairs, 2 max and 7 saddles."""
+    t = 2 * np.pi * np.arange(8) / 8
+    prof = [(0, 1), (0.7, 0.8), (0.35, 0), (0.7, -0.8), (0, -1)]
+    return ap.SphericalProduct.capped(prof, np.c_[np.cos(t), 0.7 * np.sin(t)])
+
+
 @pytest.fixture(scope="session")
 def example_path() -> Path:
     return ap.example_path()

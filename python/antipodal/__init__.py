@@ -31,6 +31,7 @@ from .batch import find_grasps_many, plan_grasps_many, write_grasp_table
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
 from .fit import Fit, contour_from_mask, fit_curve
 from .formats import FormatError, Pieces, dumps, load, loads, parse, save, to_spec
+from .interactive import to_html  # also registers GraspResult.to_html (plotly is loaded only when drawing)
 from .pose import Pose
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, multistart, trust
@@ -72,6 +73,7 @@ __all__ = [
     "plan_grasps",
     "plan_grasps_many",
     "save",
+    "to_html",
     "to_spec",
     "trust",
     "write_grasp_table",

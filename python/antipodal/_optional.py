@@ -1,7 +1,8 @@
 """Optional dependencies: imported when a feature needs them, with an error that says how to
 install them when they are missing.
 
-matplotlib is the ``plot`` extra (``pip install 'antipodal[plot]'``): ``import antipodal``,
+matplotlib is the ``plot`` extra (``pip install 'antipodal[plot]'``) and plotly the ``html`` one (the
+HTML view, ``pip install 'antipodal[html]'``): ``import antipodal``,
 the searches and the command line tool without a figure option work without it.
 """
 
@@ -14,7 +15,7 @@ from typing import Any
 __all__ = ["MissingDependencyError", "require", "pyplot"]
 
 #: The extra that installs each optional module.
-EXTRAS = {"matplotlib": "plot"}
+EXTRAS = {"matplotlib": "plot", "plotly": "html"}
 
 
 class MissingDependencyError(ImportError):

@@ -19,7 +19,7 @@ import numpy as np
 
 from .results import CriticalPoint, Family3D, GraspResult
 
-__all__ = ["format_table", "format_plan", "PlanView", "PlannedView"]
+__all__ = ["format_table", "format_plan", "fmt", "PlanView", "PlannedView"]
 
 
 class PlannedView(Protocol):
@@ -68,8 +68,16 @@ class PlanView(Protocol):
     def feasible(self) -> Sequence[PlannedView]: ...
 
 
+def fmt(v: float, digits: int = 3) -> str:
+    """``v`` with ``digits`` decimals, never as a negative zero (-0.0004 prints 0.000, not -0.000)."""
+    text = f"{v:.{digits}f}"
+    if text.startswith("-") and float(text) == 0.0:
+        return text[1:]
+    return text
+
+
 def _pt(x: Union[Sequence[float], np.ndarray]) -> str:
-    return "(" + ", ".join(f"{v:.3f}" for v in x) + ")"
+    return "(" + ", ".join(fmt(v) for v in x) + ")"
 
 
 def _object_line(res: GraspResult) -> str:
@@ -128,7 +136,7 @@ def format_table(res: GraspResult, title: str = "") -> str:
             notes.append(f"pieces {c.pieces[0]},{c.pieces[1]}")
         lines.append(
             f"{k + 1:>2}  {c.kind:<10} {c.grasp or '-':<10} {_pt(c.params):<{pw}} {_pt(c.points[0]):<{xw}} "
-            f"{_pt(c.points[1]):<{xw}} {c.energy:>8.4f} {c.width:>7.4f} {c.min_friction:>7.4f}  "
+            f"{_pt(c.points[1]):<{xw}} {fmt(c.energy, 4):>8} {fmt(c.width, 4):>7} {fmt(c.min_friction, 4):>7}  "
             f"{'yes' if c.force_closure else 'no':<3} {', '.join(notes)}".rstrip()
         )
     if not res.critical_points:
@@ -212,10 +220,10 @@ def format_plan(plan: PlanView) -> str:
             notes.append("blocked: " + ", ".join(g.blocked_by))
         if g.stable:
             notes.append("stable")
-        stab = "-" if math.isnan(g.stability) else f"{g.stability:8.4f}"
+        stab = "-" if math.isnan(g.stability) else fmt(g.stability, 4)
         lines.append(
-            f"{r + 1:>4}  {g.index + 1:>2}  {c.kind:<8} {c.grasp or '-':<10} {c.width:>7.4f} "
-            f"{'yes' if g.feasible else 'no':<8} {g.clearance:>9.4f} {g.margin:>8.4f} {stab:>8}  "
+            f"{r + 1:>4}  {g.index + 1:>2}  {c.kind:<8} {c.grasp or '-':<10} {fmt(c.width, 4):>7} "
+            f"{'yes' if g.feasible else 'no':<8} {fmt(g.clearance, 4):>9} {fmt(g.margin, 4):>8} {stab:>8}  "
             f"{', '.join(notes)}".rstrip()
         )
     lines.append(f"feasible grasps: {len(plan.feasible)} of {len(plan.grasps)}")

@@ -2,7 +2,7 @@
 
     antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
                      [--max-width W] [--gamma G] [--method auto|multistart|certified] [--json]
-                     [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
+                     [--plot OUT.png] [--html OUT.html] [--gripper-width MIN MAX] [--finger-radius R]
                      [--finger-length L] [--rank KEYS] [--exclude PIECE:LO:HI ...] [-v]
     antipodal batch FILES_OR_DIRS... --out grasps.parquet [--scheduler ADDRESS] [--mu 0.3] ...
     antipodal example [--out DIR] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W] [--max-width W]
@@ -165,6 +165,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
     g.add_argument("--plot", metavar="OUT.png", type=Path, help="also draw the object with its grasps")
+    g.add_argument("--html", metavar="OUT.html", type=Path, help="also write the interactive view: one offline HTML "
+                   "page (hover, filters by kind and force closure; needs plotly: pip install 'antipodal[html]')")
     g.add_argument("--gripper-width", nargs=2, type=_nonneg, metavar=("MIN", "MAX"), help="gripper opening range")
     g.add_argument("--finger-radius", type=_positive, metavar="R", help="round fingertip radius (plans the grasps)")
     g.add_argument("--finger-length", type=_nonneg, metavar="L", help="finger body length (default 4 R)")
@@ -283,8 +285,27 @@ def _write(what: str, path: Path, write: Callable[[], Path]) -> Path:
         raise OutputError(f"cannot write {what} {path}: {e.strerror or e}") from None
 
 
+def _need_plotly(args: argparse.Namespace) -> None:
+    """With --html, plotly must be there: said before the search, not after it (exit 1)."""
+    if args.html is None:
+        return
+    from .interactive import require_plotly
+
+    try:
+        require_plotly()
+    except ImportError as e:
+        raise OutputError(f"cannot write {args.html}: {e}") from None
+
+
+def _write_html(args: argparse.Namespace, write: Callable[[], object]) -> None:
+    if args.html is not None:
+        path = _write("the HTML view", args.html, lambda: Path(str(write())))
+        print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
+
+
 def _cmd_grasps(args: argparse.Namespace) -> int:
     obj = _load(args.object)
+    _need_plotly(args)
     if args.gripper_width is not None or args.finger_radius is not None or args.rank is not None:
         return _run_plan(obj, args)
     t0 = time.perf_counter()
@@ -306,6 +327,7 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
 
             path = _write("the figure", args.plot, lambda: save_object_figure(obj, res, args.plot))
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
+    _write_html(args, lambda: res.to_html(args.html, obj=obj))
     return 0
 
 
@@ -343,6 +365,7 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     if args.plot is not None:
         path = _write("the figure", args.plot, lambda: save_plan_figure(obj, plan, args.plot))
         print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
+    _write_html(args, lambda: plan.to_html(args.html, obj=obj))
     return 0
 
 

@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Optional, Union
 
 import numpy as np
@@ -424,6 +426,11 @@ class Plan:
         ]
         origin = tuple(float(v) for v in pose.apply(np.asarray(self.origin, dtype=float)))
         return dataclasses.replace(self, result=res, grasps=grasps, origin=origin)
+
+    def to_html(self, path: Optional[Union[str, os.PathLike[str]]] = None, obj: Any = None) -> Union[str, Path]:
+        """The interactive view of the plan (:meth:`GraspResult.to_html` with the fingers of every
+        force-closure grasp drawn, cyan feasible, purple not, and the margins in the hover text)."""
+        return self.result.to_html(path, obj=obj, plan=self)
 
     def to_dict(self) -> dict[str, Any]:
         """The plan's JSON document (what ``antipodal grasps --finger-radius R --json`` prints).

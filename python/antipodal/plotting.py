@@ -26,6 +26,7 @@ from .results import Family, GraspResult
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
 __all__ = [
     "KIND_COLORS",
@@ -43,8 +44,9 @@ __all__ = [
 KIND_COLORS = {"max": "#d62728", "saddle": "#2ca02c", "min": "#1f77b4", "degenerate": "#7f7f7f"}
 KIND_MARKERS = {"max": "^", "saddle": "X", "min": "o", "degenerate": "s"}
 KIND_ORDER = ("max", "saddle", "min", "degenerate")
-# F- (squeezing) blues, F+ (expanding) oranges: (inside, straddling)
-REGION_COLORS = {"squeezing": ("#4a7fb5", "#b9d3ea"), "expanding": ("#e08a3c", "#f8d6b3")}
+# F- (squeezing) blues, F+ (expanding) oranges: (inside, straddling); the straddling boxes are a
+# darker shade, drawn with an outline so that they show
+REGION_COLORS = {"squeezing": ("#4a7fb5", "#0b2f57"), "expanding": ("#e08a3c", "#9a3d00")}
 
 Obj = Union[BSplineCurve, Sequence[BSplineCurve]]
 
@@ -115,60 +117,114 @@ def draw_object(ax: Axes, obj: Obj, res: GraspResult, normals: bool = True) -> N
         for ends in (f.start_points, f.end_points):
             ax.plot(ends[:, 0], ends[:, 1], color="#d6278a", lw=1.0, zorder=1.6)
 
-    seen: set[str] = set()
     for c in res.critical_points:
         color = KIND_COLORS.get(c.kind, "black")
         style = "--" if c.grasp == "expanding" else (":" if c.grasp is None else "-")
         fc = c.force_closure and not c.excluded
-        label = None
-        if c.kind not in seen:
-            seen.add(c.kind)
-            label = c.kind
         ax.plot(c.points[:, 0], c.points[:, 1], ls=style, color=color, lw=1.8 if fc else 1.0,
-                alpha=1.0 if fc else 0.5, zorder=3, label=label)
+                alpha=1.0 if fc else 0.5, zorder=3)
         ax.plot(c.points[:, 0], c.points[:, 1], ls="none", marker=KIND_MARKERS.get(c.kind, "o"), color=color,
                 mec="black", mew=0.5, ms=7, zorder=4)
         if normals:
             ax.quiver(c.points[:, 0], c.points[:, 1], c.normals[:, 0], c.normals[:, 1], color=color,
                       angles="xy", scale_units="xy", scale=1.0 / (0.07 * scale), width=0.004, zorder=3.5)
+    texts = []
     gmax, gmin = res.global_max, res.global_min
     labels = [(gmax, "global max"), (gmin, "global min")]
     if gmax is not None and gmax is gmin:
         labels = [(gmax, "global max = global min")]
     for best, text in labels:
-        if best is not None:  # the label sits beyond the arrow at finger 1
-            at = best.points[0] + 0.1 * scale * best.normals[0]
-            ax.annotate(text, tuple(at), ha="center", va="center", fontsize=8, zorder=5,
-                        color=KIND_COLORS.get(best.kind, "black"),
-                        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8})
-    if any(c.grasp == "expanding" for c in res.critical_points):
-        ax.plot([], [], color="0.3", ls="--", label="expanding grasp")
+        if best is not None:  # the label sits beyond the arrow at finger 1, on the side it points to
+            n = best.normals[0]
+            at = best.points[0] + 0.08 * scale * n
+            ha = "left" if n[0] > 0.5 else ("right" if n[0] < -0.5 else "center")
+            va = "bottom" if n[1] > 0.5 else ("top" if n[1] < -0.5 else "center")
+            texts.append(ax.annotate(text, tuple(at), ha=ha, va=va, fontsize=8, zorder=5,
+                                     color=KIND_COLORS.get(best.kind, "black"),
+                                     bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8}))
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.08)
     ax.grid(True, lw=0.3, alpha=0.5)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    ax.legend(loc="best", fontsize=8, framealpha=0.85)
+    from matplotlib.lines import Line2D
+
+    handles, _ = ax.get_legend_handles_labels()
+    handles += kind_handles(res.critical_points)
+    if any(c.grasp == "expanding" for c in res.critical_points):
+        handles.append(Line2D([], [], color="0.3", ls="--", label="expanding grasp"))
+    # beside the axes, so that it covers nothing (a family, a chord or a label)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
+    fit_texts(ax, texts)
+
+
+def kind_handles(points: Sequence[Any], marker_size: float = 7.0) -> list[Line2D]:
+    """One legend entry per kind present: the kind's line with its contact marker."""
+    from matplotlib.lines import Line2D
+
+    kinds = {c.kind for c in points}
+    return [Line2D([], [], color=KIND_COLORS[k], lw=1.8, marker=KIND_MARKERS[k], mec="black", mew=0.5, ms=marker_size,
+                   label=k) for k in KIND_ORDER if k in kinds]
+
+
+def fit_texts(ax: Axes, texts: Sequence[Any]) -> None:
+    """Grows the axes' data limits until every text in ``texts`` lies inside the axes (a label
+    anchored near the object's border can otherwise fall outside them). The texts' extents join
+    the data limits, so the equal aspect and the margins still apply."""
+    if not texts:
+        return
+    fig = ax.figure
+    for _ in range(5):
+        fig.canvas.draw()
+        box = ax.get_window_extent()
+        ext = [t.get_window_extent() for t in texts]
+        if all(e.x0 >= box.x0 and e.x1 <= box.x1 and e.y0 >= box.y0 and e.y1 <= box.y1 for e in ext):
+            return
+        inv = ax.transData.inverted()
+        corners = np.vstack([inv.transform([(e.x0, e.y0), (e.x1, e.y1)]) for e in ext])
+        ax.update_datalim(corners)
+        ax.autoscale_view()
+
+
+def contact_pad(n: float) -> float:
+    """How far the contact-space figures show beyond the square [0, n]^2 (the torus is periodic):
+    room for the markers on its border and for their periodic copies there."""
+    return 0.04 * n
+
+
+def periodic_copies(uv: np.ndarray, n: float) -> np.ndarray:
+    """Every copy (u1 + i n, u2 + j n), i, j in {-1, 0, 1}, of the points ``uv`` (k, 2) that lies in
+    the shown window [-pad, n + pad]^2 (a point near the square's border has copies across it)."""
+    pad = contact_pad(n)
+    pts = np.asarray(uv, dtype=float).reshape(-1, 2)
+    shifts = np.array([(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)], dtype=float) * n
+    out = (pts[:, None, :] + shifts[None, :, :]).reshape(-1, 2)
+    inside = np.all((out >= -pad) & (out <= n + pad), axis=1)
+    return out[inside]
 
 
 def _mark_contact_space(ax: Axes, res: GraspResult, n: float) -> None:
-    """Critical points at (u1, u2) (filled) and at the swapped (u2, u1) (hollow)."""
+    """Critical points at (u1, u2) (filled) and at the swapped (u2, u1) (hollow), each with its
+    periodic copies in the window (:func:`periodic_copies`)."""
     for kind in KIND_ORDER:
         pts = np.array([c.params for c in res.critical_points if c.kind == kind]).reshape(-1, 2)
         if not len(pts):
             continue
         color, marker = KIND_COLORS[kind], KIND_MARKERS[kind]
-        ax.scatter(pts[:, 0], pts[:, 1], marker=marker, s=60, c=color, edgecolors="black", linewidths=0.6,
-                   zorder=5, clip_on=False, label=f"{kind} ({len(pts)})")
-        ax.scatter(pts[:, 1], pts[:, 0], marker=marker, s=60, facecolors=(1.0, 1.0, 1.0, 0.75), edgecolors=color,
-                   linewidths=1.5, zorder=5, clip_on=False)
+        filled, hollow = periodic_copies(pts, n), periodic_copies(pts[:, ::-1], n)
+        ax.scatter(filled[:, 0], filled[:, 1], marker=marker, s=60, c=color, edgecolors="black", linewidths=0.6,
+                   zorder=5, label=f"{kind} ({len(pts)})", gid=f"critical-{kind}")
+        ax.scatter(hollow[:, 0], hollow[:, 1], marker=marker, s=60, facecolors=(1.0, 1.0, 1.0, 0.75), edgecolors=color,
+                   linewidths=1.5, zorder=5, gid=f"critical-{kind}-swapped")
     label: str | None = f"family ({len(res.families)})"
+    shifts = [(i * n, j * n) for i in (-1, 0, 1) for j in (-1, 0, 1)]
     for f in _families(res):
         s = f.samples if len(f.samples) >= 2 else np.vstack([f.start_params, f.end_params])
         for run in _contact_runs(s, n):
-            ax.plot(run[:, 0], run[:, 1], color="#d6278a", lw=2.5, zorder=4, label=label)
-            label = None
-            ax.plot(run[:, 1], run[:, 0], color="#d6278a", lw=2.5, alpha=0.5, zorder=4)
+            for dx, dy in shifts:  # the axes clip the copies to the window
+                ax.plot(run[:, 0] + dx, run[:, 1] + dy, color="#d6278a", lw=2.5, zorder=4, label=label)
+                label = None
+                ax.plot(run[:, 1] + dx, run[:, 0] + dy, color="#d6278a", lw=2.5, alpha=0.5, zorder=4)
 
 
 def _contact_runs(samples: np.ndarray, n: float) -> list[np.ndarray]:
@@ -180,9 +236,14 @@ def _contact_runs(samples: np.ndarray, n: float) -> list[np.ndarray]:
 
 
 def _contact_axes(ax: Axes, n: float) -> None:
-    ax.plot([0, n], [0, n], color="0.4", lw=0.8, ls="--", zorder=4)
-    ax.set_xlim(0, n)
-    ax.set_ylim(0, n)
+    """The window [-pad, n + pad]^2 with the square [0, n]^2 outlined and the diagonal drawn."""
+    from matplotlib.patches import Rectangle
+
+    pad = contact_pad(n)
+    ax.plot([-pad, n + pad], [-pad, n + pad], color="0.4", lw=0.8, ls="--", zorder=4)
+    ax.add_patch(Rectangle((0.0, 0.0), n, n, fill=False, ec="0.2", lw=0.9, zorder=4.5))
+    ax.set_xlim(-pad, n + pad)
+    ax.set_ylim(-pad, n + pad)
     ax.set_xticks(np.arange(0, n + 1))
     ax.set_yticks(np.arange(0, n + 1))
     ax.set_aspect("equal")
@@ -223,19 +284,24 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
     from matplotlib.patches import Patch
 
     boxes = curve.region_boxes(mu, depth)
+    n = float(curve.n_segments)
+    boxes = _window_boxes(boxes, n)
     handles: list[Any] = []
     for col, sense, sym in ((4, "squeezing", "$F^-$"), (5, "expanding", "$F^+$")):
-        inside, straddle = REGION_COLORS[sense]
-        for state, color, what in ((1.0, inside, "inside"), (0.5, straddle, "boundary (straddling boxes)")):
+        inside, edge = REGION_COLORS[sense]
+        for state, color, what in ((1.0, inside, "inside"), (0.5, edge, "boundary (straddling boxes)")):
             sel = boxes[boxes[:, col] == state]
             if len(sel):
                 x0, x1, y0, y1 = sel[:, 0], sel[:, 1], sel[:, 2], sel[:, 3]
                 verts = np.stack([np.c_[x0, y0], np.c_[x1, y0], np.c_[x1, y1], np.c_[x0, y1]], axis=1)
-                ax.add_collection(PolyCollection(list(verts), facecolors=color, edgecolors="none", zorder=1))
+                # straddling boxes are thin (a box's width at this depth): an outline of their own
+                # colour keeps them visible at any resolution
+                lw = 0.0 if state == 1.0 else 1.3
+                ax.add_collection(PolyCollection(list(verts), facecolors=color, edgecolors=color, linewidths=lw,
+                                                 zorder=1 if state == 1.0 else 1.2, gid=f"{sense}-{what.split()[0]}"))
                 handles.append(Patch(color=color, label=f"{sym} {sense}: {what}"))
         if not np.any(boxes[:, col] > 0):
             handles.append(Patch(facecolor="white", edgecolor=inside, label=f"{sym} {sense}: empty at this $\\mu$"))
-    n = float(curve.n_segments)
     _contact_axes(ax, n)
     ax.grid(True, lw=0.3, color="0.5", alpha=0.4)
     _mark_contact_space(ax, res, n)
@@ -243,8 +309,22 @@ def draw_regions(ax: Axes, curve: BSplineCurve, res: GraspResult, mu: float, dep
     handles += pts
     ax.legend(handles, [str(h.get_label()) for h in handles[: len(handles) - len(pts)]] + labels, loc="upper left",
               bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
-    ax.set_title(f"Force-closure regions, $\\mu$ = {mu:g} (filled: critical points $u_1 > u_2$, hollow: swapped)",
-                 fontsize=9)
+    ax.set_title(f"Force-closure regions, $\\mu$ = {mu:g} (filled: critical points $u_1 > u_2$, hollow: swapped;\n"
+                 "the contact space is periodic: points near the border are marked again across it)", fontsize=9)
+
+
+def _window_boxes(boxes: np.ndarray, n: float) -> np.ndarray:
+    """The region boxes and their periodic copies that meet the window [-pad, n + pad]^2."""
+    pad = contact_pad(n)
+    out = []
+    for i in (-1, 0, 1):
+        for j in (-1, 0, 1):
+            b = boxes.copy()
+            b[:, 0:2] += i * n
+            b[:, 2:4] += j * n
+            keep = (b[:, 1] > -pad) & (b[:, 0] < n + pad) & (b[:, 3] > -pad) & (b[:, 2] < n + pad)
+            out.append(b[keep])
+    return np.vstack(out)
 
 
 def draw_energy(fig: Figure, ax: Axes, curve: BSplineCurve, res: GraspResult, kappa: float = 1.0,
@@ -267,16 +347,19 @@ def draw_energy(fig: Figure, ax: Axes, curve: BSplineCurve, res: GraspResult, ka
         Grid points per axis (default 241).
     """
     n = float(curve.n_segments)
-    u = np.linspace(0.0, n, resolution)
+    pad = contact_pad(n)
+    u = np.linspace(-pad, n + pad, resolution)
     g1, g2 = np.meshgrid(u, u)
-    e = curve.energy(g1.ravel(), g2.ravel(), kappa).reshape(g1.shape)
+    e = curve.energy(np.mod(g1.ravel(), n), np.mod(g2.ravel(), n), kappa).reshape(g1.shape)
     cs = ax.contourf(g1, g2, e, levels=24, cmap="viridis", zorder=0)
     ax.contour(g1, g2, e, levels=cs.levels, colors="white", linewidths=0.3, alpha=0.5, zorder=0.5)
     fig.colorbar(cs, ax=ax, label=f"E = $\\kappa$/2 |p($u_1$) - p($u_2$)|$^2$,  $\\kappa$ = {kappa:g}", shrink=0.85)
     _contact_axes(ax, n)
     _mark_contact_space(ax, res, n)
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
-    ax.set_title("Grasping energy (filled: critical points $u_1 > u_2$, hollow: swapped)", fontsize=9)
+    # below the axes: inside them it would cover part of the landscape
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=4, fontsize=8, frameon=False)
+    ax.set_title("Grasping energy (filled: critical points $u_1 > u_2$, hollow: swapped;\n"
+                 "the contact space is periodic: points near the border are marked again across it)", fontsize=9)
 
 
 def _save(fig: Figure, path: Union[str, os.PathLike[str]]) -> Path:
@@ -289,10 +372,13 @@ def _save(fig: Figure, path: Union[str, os.PathLike[str]]) -> Path:
 
 
 def status_text(res: GraspResult) -> str:
-    """"certified" only for a proof by subdivision; a multistart says what it checked."""
+    """What the result proves, in words: "certified (proved)" only for a completed proof (a
+    subdivision or a symmetry reduction); a multistart is "not certified (multistart)", with what
+    its Morse check said."""
     if res.proof.get("method") == "multistart":
-        return "multistart (not certified), Morse " + ("consistent" if res.morse_consistent else "inconsistent")
-    return "certified" if res.certified else "NOT certified"
+        morse = "consistent" if res.morse_consistent else "fails"
+        return f"not certified (multistart; Morse identity {morse})"
+    return "certified (proved)" if res.certified else "not certified (the proof is incomplete)"
 
 
 def _subtitle(res: GraspResult) -> str:

@@ -13,14 +13,14 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 
 from . import _optional
-from .plotting import KIND_COLORS, KIND_MARKERS, status_text
+from .plotting import KIND_COLORS, KIND_MARKERS, kind_handles, status_text
 from .results import GraspResult
 from .surfaces import Surface3D
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["draw_surface", "save_surface_figure", "draw_fingers_3d", "save_surface_plan_figure"]
+__all__ = ["draw_surface", "surface_figure", "save_surface_figure", "draw_fingers_3d", "save_surface_plan_figure"]
 
 
 def _pyplot() -> Any:
@@ -44,17 +44,11 @@ def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True
     x, y, z = obj.grid()
     ax.plot_surface(x, y, z, color="#c9d6e3", alpha=0.35, linewidth=0.2, edgecolor="#8fa3b8", shade=True, zorder=1)
     span = float(max(np.ptp(x), np.ptp(y), np.ptp(z)))
-    seen: set[str] = set()
     for c in res.critical_points:
         color = KIND_COLORS.get(c.kind, "black")
         style = "--" if c.grasp == "expanding" else (":" if c.grasp is None else "-")
-        label = None
-        if c.kind not in seen:
-            seen.add(c.kind)
-            label = c.kind
         p = c.points
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], ls=style, color=color, lw=2.0 if c.force_closure else 1.0, zorder=5,
-                label=label)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], ls=style, color=color, lw=2.0 if c.force_closure else 1.0, zorder=5)
         ax.scatter(p[:, 0], p[:, 1], p[:, 2], color=color, marker=KIND_MARKERS.get(c.kind, "o"), s=28,
                    edgecolors="black", linewidths=0.4, depthshade=False, zorder=6)
         if normals:
@@ -72,14 +66,54 @@ def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.set_zlabel("z")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # few, small ticks: the default ones overlap
+        axis.set_major_locator(MaxNLocator(nbins=4))
+    ax.tick_params(labelsize=7, pad=0)
+    ax.set_xlabel("x", labelpad=-2)
+    ax.set_ylabel("y", labelpad=-2)
+    ax.set_zlabel("z", labelpad=-2)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=kind_handles(res.critical_points, 6.0) + handles, loc="upper left", fontsize=8, framealpha=0.85)
+
+
+def surface_figure(obj: Surface3D, res: GraspResult) -> Figure:
+    """The 3-D figure (two viewpoints, like the paper's Figs. 7 and 8), titled with the counts, the
+    Morse sum and what the search proved (:func:`antipodal.plotting.status_text`).
+
+    Parameters
+    ----------
+    obj : SphericalProduct or Superquadric
+        The object searched.
+    res : GraspResult
+        Its result.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (close it with ``matplotlib.pyplot.close`` when done).
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
+    plt = _pyplot()
+    fig: Figure = plt.figure(figsize=(11, 5.2))
+    for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        draw_surface(ax, obj, res, normals=(k == 0))
+        ax.view_init(elev=elev, azim=azim)
+    counts = ", ".join(f"{res.count(kd)} {kd}" for kd in ("min", "saddle", "max", "degenerate") if res.count(kd))
+    fig.suptitle(f"{len(res.critical_points)} critical pairs ({counts or 'none'}); Morse sum {res.morse_sum}, "
+                 f"{status_text(res)}; mu = {res.mu:g}", fontsize=10)
+    fig.tight_layout()
+    return fig
 
 
 def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:
-    """Writes the 3-D figure (two viewpoints, like the paper's Figs. 7 and 8).
+    """Writes the 3-D figure (:func:`surface_figure`: two viewpoints, like the paper's Figs. 7 and 8).
 
     Parameters
     ----------
@@ -100,19 +134,10 @@ def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.Pa
     MissingDependencyError
         (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
     """
-    plt = _pyplot()
-    fig: Figure = plt.figure(figsize=(11, 5.2))
-    for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
-        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
-        draw_surface(ax, obj, res, normals=(k == 0))
-        ax.view_init(elev=elev, azim=azim)
-    counts = ", ".join(f"{res.count(kd)} {kd}" for kd in ("min", "saddle", "max", "degenerate") if res.count(kd))
-    fig.suptitle(f"{len(res.critical_points)} critical pairs ({counts or 'none'}); Morse sum {res.morse_sum}, "
-                 f"{status_text(res)}; mu = {res.mu:g}", fontsize=10)
-    fig.tight_layout()
+    fig = surface_figure(obj, res)
     out = Path(os.fspath(path))
     fig.savefig(out, dpi=110)
-    plt.close(fig)
+    _pyplot().close(fig)
     return out
 
 

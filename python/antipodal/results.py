@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Mapping
+import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, Optional, cast, get_args
 
 import numpy as np
@@ -85,6 +87,18 @@ def _freeze_fields(obj: Any, *names: str) -> None:
         v = getattr(obj, name)
         if v is not None:
             object.__setattr__(obj, name, _frozen(v))
+
+
+# The HTML view (antipodal.interactive) draws these types, so it imports this module; it registers
+# its renderer here (the package's __init__ imports it), and GraspResult.to_html calls it without
+# this module importing it back.
+_HTML_VIEW: Optional[Callable[..., str | Path]] = None
+
+
+def register_html_view(render: Callable[..., str | Path]) -> None:
+    """Sets the function :meth:`GraspResult.to_html` calls (``antipodal.interactive.to_html``)."""
+    global _HTML_VIEW
+    _HTML_VIEW = render
 
 
 def _arr(value: Any, shape: tuple[int, ...]) -> FloatArray:
@@ -754,6 +768,17 @@ class GraspResult:
             ``json.dumps(self.to_dict())``; never contains NaN or Infinity.
         """
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
+
+    def to_html(self, path: Optional[str | os.PathLike[str]] = None, obj: Any = None, plan: Any = None) -> str | Path:
+        """The interactive view of the result: one self-contained offline HTML page (plotly, its
+        JS embedded) with the object, every critical pair coloured by kind with hover text, and
+        filters by kind and force closure (see :mod:`antipodal.interactive`). ``obj``: the object
+        (default: the one ``self.object`` describes); ``plan``: a plan of this result, whose
+        fingers and margins are then shown. Returns the page, or writes it to ``path`` and returns
+        the path. Needs plotly (``pip install 'antipodal[html]'``), else raises ImportError."""
+        if _HTML_VIEW is None:  # pragma: no cover - the package's __init__ registers it
+            raise RuntimeError("the HTML view (antipodal.interactive) is not loaded")
+        return _HTML_VIEW(self, path, obj=obj, plan=plan)
 
     def __repr__(self) -> str:
         return (
