@@ -1,9 +1,9 @@
 """Optional dependencies: imported when a feature needs them, with an error that says how to
 install them when they are missing.
 
-matplotlib is the ``plot`` extra (``pip install 'antipodal[plot]'``) and plotly the ``html`` one (the
-HTML view, ``pip install 'antipodal[html]'``): ``import antipodal``,
-the searches and the command line tool without a figure option work without it.
+matplotlib is the ``plot`` extra (``pip install 'antipodal[plot]'``) and plotly the ``html`` one
+(the HTML view, ``pip install 'antipodal[html]'``): ``import antipodal``, the searches and the
+command line tool without a figure or HTML option work without them.
 """
 
 from __future__ import annotations
