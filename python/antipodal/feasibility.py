@@ -428,8 +428,27 @@ class Plan:
         return dataclasses.replace(self, result=res, grasps=grasps, origin=origin)
 
     def to_html(self, path: Optional[Union[str, os.PathLike[str]]] = None, obj: Any = None) -> Union[str, Path]:
-        """The interactive view of the plan (:meth:`GraspResult.to_html` with the fingers of every
-        force-closure grasp drawn, cyan feasible, purple not, and the margins in the hover text)."""
+        """The interactive view of the plan: :meth:`GraspResult.to_html` with both fingers of every
+        force-closure grasp drawn (cyan feasible, purple not) and the margins, clearances and
+        feasibility in the hover text and the table.
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where to write the page. Default: return it as a string.
+        obj : object, optional
+            The object to draw (default: the one ``self.result.object`` describes).
+
+        Returns
+        -------
+        str or Path
+            The page, or ``path`` when given.
+
+        Raises
+        ------
+        MissingDependencyError
+            (an ``ImportError``) Without plotly: ``pip install 'antipodal[html]'``.
+        """
         return self.result.to_html(path, obj=obj, plan=self)
 
     def to_dict(self) -> dict[str, Any]:

@@ -33,7 +33,7 @@ import numpy as np
 from . import _optional
 from ._report import fmt
 from .errors import AntipodalError
-from .results import CriticalPoint, Family, Family3D, GraspResult, register_html_view
+from .results import CriticalPoint, Family, Family3D, GraspResult, Kind, register_html_view
 
 if TYPE_CHECKING:
     from .feasibility import Plan, PlannedGrasp
@@ -42,7 +42,7 @@ __all__ = ["to_html", "require_plotly", "SURFACE_COLOR", "CURVE_COLOR"]
 
 # the colours the page draws with (also what its browser test looks for in a screenshot)
 KIND_COLORS = {"max": "#d62728", "saddle": "#2ca02c", "min": "#1f77b4", "degenerate": "#7f7f7f"}
-KIND_ORDER = ("max", "saddle", "min", "degenerate")
+KIND_ORDER: tuple[Kind, ...] = ("max", "saddle", "min", "degenerate")
 CURVE_COLOR = "#000000"
 SURFACE_COLOR = "#e0b070"
 FAMILY_COLOR = "#d6278a"
@@ -530,12 +530,33 @@ def to_html(
     plan: Optional[Plan] = None,
     title: Optional[str] = None,
 ) -> Union[str, Path]:
-    """The interactive view of a result (or of a plan) as one self-contained HTML page.
+    """The interactive view of a result (or of a plan) as one self-contained, offline HTML page.
 
-    ``obj``: the object to draw; by default the one ``res.object`` describes (the result keeps
-    its description). ``plan``: a :class:`~antipodal.Plan` of this result; its fingers, margins
-    and feasibility are then shown. Returns the page as a string, or, when ``path`` is given,
-    writes it there (creating the folder) and returns the path.
+    Parameters
+    ----------
+    res : GraspResult
+        The result to show.
+    path : str or path, optional
+        Where to write the page (its folder is created). Default: return it as a string.
+    obj : BSplineCurve, list of BSplineCurve, SphericalProduct or Superquadric, optional
+        The object to draw. Default: the one ``res.object`` describes.
+    plan : Plan, optional
+        A plan of this result (``plan.result is res``): its fingers, margins, clearances and
+        feasibility are then shown.
+    title : str, optional
+        The page's title (default "Antipodal grasps", "... and gripper plan" for a plan).
+
+    Returns
+    -------
+    str or Path
+        The page, or ``path`` when given.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without plotly: ``pip install 'antipodal[html]'``.
+    AntipodalError
+        When ``plan`` is the plan of another result.
     """
     go = require_plotly()
     import plotly.io as pio  # type: ignore[import-untyped]

@@ -770,12 +770,29 @@ class GraspResult:
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
 
     def to_html(self, path: Optional[str | os.PathLike[str]] = None, obj: Any = None, plan: Any = None) -> str | Path:
-        """The interactive view of the result: one self-contained offline HTML page (plotly, its
+        """The interactive view of the result: one self-contained, offline HTML page (plotly, its
         JS embedded) with the object, every critical pair coloured by kind with hover text, and
-        filters by kind and force closure (see :mod:`antipodal.interactive`). ``obj``: the object
-        (default: the one ``self.object`` describes); ``plan``: a plan of this result, whose
-        fingers and margins are then shown. Returns the page, or writes it to ``path`` and returns
-        the path. Needs plotly (``pip install 'antipodal[html]'``), else raises ImportError."""
+        filters by kind and force closure (:func:`antipodal.to_html`).
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where to write the page. Default: return it as a string.
+        obj : object, optional
+            The object to draw (default: the one ``self.object`` describes).
+        plan : Plan, optional
+            A plan of this result, whose fingers and margins are then shown.
+
+        Returns
+        -------
+        str or Path
+            The page, or ``path`` when given.
+
+        Raises
+        ------
+        MissingDependencyError
+            (an ``ImportError``) Without plotly: ``pip install 'antipodal[html]'``.
+        """
         if _HTML_VIEW is None:  # pragma: no cover - the package's __init__ registers it
             raise RuntimeError("the HTML view (antipodal.interactive) is not loaded")
         return _HTML_VIEW(self, path, obj=obj, plan=plan)
