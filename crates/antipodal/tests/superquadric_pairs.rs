@@ -214,7 +214,11 @@ fn multistart_equals_the_reference_near_one_and_for_boxes() {
         for &e1 in &es {
             for &e2 in &es {
                 let q = Superquadric::new(r, [e1, e2]).unwrap();
-                let res = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
+                let o = FindOptions3 {
+                    method: Method::Multistart,
+                    ..FindOptions3::new(0.3)
+                };
+                let res = find_grasps_3d(&q, &o).unwrap();
                 // a multistart is never certified; its Morse check must hold
                 assert!(res.morse_consistent && !res.certified, "{}", q.describe());
                 check_against_reference(&q, &res, "multistart");
@@ -244,6 +248,7 @@ fn the_fitted_reproducer_has_its_maxima_for_every_seed() {
     for seed in [0, 1, 2] {
         let mut o = FindOptions3::new(0.3);
         o.seed = seed;
+        o.method = Method::Multistart;
         let r = find_grasps_3d(&q, &o).unwrap();
         assert!(r.morse_consistent && r.morse_sum == 1, "seed {seed}");
         check_against_reference(&q, &r, "multistart");
