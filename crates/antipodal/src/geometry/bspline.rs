@@ -96,21 +96,36 @@ pub struct Aabb<const D: usize> {
 }
 
 impl<const D: usize> Aabb<D> {
-    fn empty() -> Self {
+    pub(crate) fn empty() -> Self {
         Self {
             min: Vector::<D>::repeat(f64::INFINITY),
             max: Vector::<D>::repeat(f64::NEG_INFINITY),
         }
     }
 
-    fn grow(&mut self, p: &Vector<D>) {
+    pub(crate) fn grow(&mut self, p: &Vector<D>) {
         self.min = self.min.inf(p);
         self.max = self.max.sup(p);
     }
 
-    fn merge(&mut self, o: &Aabb<D>) {
+    pub(crate) fn merge(&mut self, o: &Aabb<D>) {
         self.min = self.min.inf(&o.min);
         self.max = self.max.sup(&o.max);
+    }
+
+    /// The box of some points.
+    pub(crate) fn of_points(pts: &[Vector<D>]) -> Self {
+        let mut b = Self::empty();
+        for p in pts {
+            b.grow(p);
+        }
+        b
+    }
+
+    /// Grows the box by `eta` on every side.
+    pub(crate) fn inflate(&mut self, eta: f64) {
+        self.min.add_scalar_mut(-eta);
+        self.max.add_scalar_mut(eta);
     }
 
     /// The largest norm of a vector in the box.
@@ -415,12 +430,7 @@ pub fn restrict_points<const D: usize, const K: usize>(
 }
 
 fn restricted_box<const D: usize, const K: usize>(pts: &[Vector<D>; K], a: f64, c: f64) -> Aabb<D> {
-    let r = restrict_points(pts, a, c);
-    let mut b = Aabb::empty();
-    for p in &r {
-        b.grow(p);
-    }
-    b
+    Aabb::of_points(&restrict_points(pts, a, c))
 }
 
 /// A lower bound of the distance from the origin to the convex hull of `pts`: the best of

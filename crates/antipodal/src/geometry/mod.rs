@@ -3,6 +3,7 @@
 //! and built-in examples.
 
 pub(crate) mod bspline;
+pub mod bvh;
 pub mod examples;
 pub(crate) mod mesh;
 pub(crate) mod planar;

@@ -8,6 +8,7 @@ use nalgebra::Vector2;
 
 use crate::error::{GraspError, Result};
 use crate::geometry::bspline::{restrict_points, BSplineCurve, Segment};
+use crate::geometry::bvh::{boxes_apart, Bounds, Bvh, BOX_MARGIN};
 use crate::grasp::force_closure::{self, GraspSense};
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2};
 use crate::planar::pair_system::{chord_system, same_segment_chord_system};
@@ -215,7 +216,9 @@ impl PlanarObject {
 /// has that junction treated like a knot: the two ends may coincide, nothing else may.
 pub fn check_simple_curve(c: &Curve2) -> Result<()> {
     let closes = !c.is_closed() && ends_meet(c, c);
-    check_apart(c, c, true, closes, false).map_err(|(u1, u2)| {
+    let near = SegmentTree::new(std::slice::from_ref(c)).touching_pairs();
+    let near = near.iter().map(|p| (p.i, p.j));
+    check_apart(c, c, true, closes, false, near).map_err(|(u1, u2)| {
         let p = c.eval(u1);
         GraspError::SelfIntersecting {
             u1,
@@ -246,96 +249,167 @@ pub fn check_pieces_apart(pieces: &[Curve2]) -> Result<()> {
     let count = pieces.len();
     let meet =
         |ka: usize, kb: usize| (kb == (ka + 1) % count) && ends_meet(&pieces[ka], &pieces[kb]);
-    for k1 in 0..count {
-        for k2 in 0..=k1 {
-            let (a, b) = (&pieces[k1], &pieces[k2]);
-            let same = k1 == k2;
-            let r = if same {
-                check_apart(a, a, true, count == 1 && meet(k1, k1), false)
-            } else {
-                check_apart(a, b, false, meet(k1, k2), meet(k2, k1))
-            };
-            if let Err((u1, u2)) = r {
-                let p = a.eval(u1);
-                return Err(GraspError::PiecesIntersect {
-                    piece1: k1,
-                    u1,
-                    piece2: k2,
-                    u2,
-                    x: p.x,
-                    y: p.y,
-                });
-            }
+    let near = SegmentTree::new(pieces).touching_pairs();
+    for group in near.chunk_by(|x, y| (x.k1, x.k2) == (y.k1, y.k2)) {
+        let (k1, k2) = (group[0].k1, group[0].k2);
+        let (a, b) = (&pieces[k1], &pieces[k2]);
+        let same = k1 == k2;
+        let segs = group.iter().map(|p| (p.i, p.j));
+        let r = if same {
+            check_apart(a, a, true, count == 1 && meet(k1, k1), false, segs)
+        } else {
+            check_apart(a, b, false, meet(k1, k2), meet(k2, k1), segs)
+        };
+        if let Err((u1, u2)) = r {
+            let p = a.eval(u1);
+            return Err(GraspError::PiecesIntersect {
+                piece1: k1,
+                u1,
+                piece2: k2,
+                u2,
+                x: p.x,
+                y: p.y,
+            });
         }
     }
     Ok(())
 }
 
-/// The certified no-common-point test behind [`check_simple_curve`] and [`check_pieces_apart`]:
+/// The certified no-common-point test behind [`check_simple_curve`] and [`check_pieces_apart`]
+/// on the segment pairs `(i on a, j on b)` listed in `segs` (`i ≥ j` when `same`), in order:
 /// `a` and `b` are one curve when `same`; `a_to_b` says that `a`'s end is allowed to meet `b`'s
 /// start, `b_to_a` the converse. On failure the parameters `(u1 on a, u2 on b)` of the common
-/// point (or of the box that could not be resolved).
+/// point (or of the box that could not be resolved). The callers list only the pairs whose
+/// boxes touch ([`SegmentTree::touching_pairs`]): two segments in disjoint boxes share no point.
 fn check_apart(
     a: &Curve2,
     b: &Curve2,
     same: bool,
     a_to_b: bool,
     b_to_a: bool,
+    segs: impl Iterator<Item = (usize, usize)>,
 ) -> std::result::Result<(), (f64, f64)> {
     let opts = SubdivisionOptions {
         min_width: 1e-9,
         ..Default::default()
     };
     let (na, nb) = (a.n_segments(), b.n_segments());
-    for i in 0..na {
-        let jmax = if same { i + 1 } else { nb };
-        for j in 0..jmax {
-            let diag = same && i == j;
-            let sys = if diag {
-                System2::new(same_segment_chord_system(a.segment(i)))
+    for (i, j) in segs {
+        let diag = same && i == j;
+        let sys = if diag {
+            System2::new(same_segment_chord_system(a.segment(i)))
+        } else {
+            System2::new(chord_system(a.segment(i), b.segment(j)))
+        };
+        let mut win = if same && !diag {
+            knot_windows(a, i, j, Aperture::Chord)
+        } else {
+            KnotWindows::default()
+        };
+        if a_to_b && i + 1 == na && j == 0 {
+            win.push(junction(a.segment(i), 1.0, b.segment(j), 0.0));
+        }
+        if b_to_a && i == 0 && j + 1 == nb {
+            win.push(junction(a.segment(i), 0.0, b.segment(j), 1.0));
+        }
+        let exclude = |bx: &Box2| {
+            if diag {
+                bx.s1 <= bx.t0
             } else {
-                System2::new(chord_system(a.segment(i), b.segment(j)))
-            };
-            let mut win = if same && !diag {
-                knot_windows(a, i, j, Aperture::Chord)
-            } else {
-                KnotWindows::default()
-            };
-            if a_to_b && i + 1 == na && j == 0 {
-                win.push(junction(a.segment(i), 1.0, b.segment(j), 0.0));
+                win.excludes(bx)
             }
-            if b_to_a && i == 0 && j + 1 == nb {
-                win.push(junction(a.segment(i), 0.0, b.segment(j), 1.0));
-            }
-            let exclude = |bx: &Box2| {
-                if diag {
-                    bx.s1 <= bx.t0
-                } else {
-                    win.excludes(bx)
-                }
-            };
-            let out = sys.solve(&opts, exclude, |_| true);
-            let candidates = out
-                .roots
-                .iter()
-                .map(|r| (r.s, r.t))
-                .filter(|&(s, t)| {
-                    (-1e-12..=1.0 + 1e-12).contains(&s) && (-1e-12..=1.0 + 1e-12).contains(&t)
-                })
-                .chain(
-                    out.singular
-                        .iter()
-                        .chain(&out.unresolved)
-                        .map(|bx| bx.center()),
-                );
-            for (s, t) in candidates {
-                if diag || !win.contains_point(s, t) {
-                    return Err((a.wrap(i as f64 + s), b.wrap(j as f64 + t)));
-                }
+        };
+        let out = sys.solve(&opts, exclude, |_| true);
+        let candidates = out
+            .roots
+            .iter()
+            .map(|r| (r.s, r.t))
+            .filter(|&(s, t)| {
+                (-1e-12..=1.0 + 1e-12).contains(&s) && (-1e-12..=1.0 + 1e-12).contains(&t)
+            })
+            .chain(
+                out.singular
+                    .iter()
+                    .chain(&out.unresolved)
+                    .map(|bx| bx.center()),
+            );
+        for (s, t) in candidates {
+            if diag || !win.contains_point(s, t) {
+                return Err((a.wrap(i as f64 + s), b.wrap(j as f64 + t)));
             }
         }
     }
     Ok(())
+}
+
+/// Segment `i` of piece `k1` and segment `j` of piece `k2`, with `(k1, i) ≥ (k2, j)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct SegmentPair {
+    pub k1: usize,
+    pub k2: usize,
+    pub i: usize,
+    pub j: usize,
+}
+
+/// The bounding-volume tree ([`Bvh`]) over every segment of an object's pieces, piece after
+/// piece, with the margin `η` of its boxes.
+pub(crate) struct SegmentTree {
+    /// The tree; leaf `g` is segment `index[g]`.
+    pub tree: Bvh<2>,
+    /// `(piece, segment)` of each leaf.
+    pub index: Vec<(usize, usize)>,
+    /// The box margin: [`BOX_MARGIN`] times the largest coordinate magnitude of a control point.
+    pub eta: f64,
+}
+
+impl SegmentTree {
+    /// Builds the tree (`O(n)` for `n` segments).
+    pub fn new(pieces: &[Curve2]) -> Self {
+        let coord = pieces
+            .iter()
+            .flat_map(|c| c.control_points())
+            .map(|p| p.amax())
+            .fold(0.0, f64::max);
+        let mut index = Vec::new();
+        let mut leaves = Vec::new();
+        for (k, c) in pieces.iter().enumerate() {
+            for (i, s) in c.segments().iter().enumerate() {
+                index.push((k, i));
+                leaves.push(Bounds::of_segment(s, coord));
+            }
+        }
+        Self {
+            tree: Bvh::build(&leaves),
+            index,
+            eta: BOX_MARGIN * coord,
+        }
+    }
+
+    /// The segment pairs that `prune` does not rule out, sorted by `(k1, k2, i, j)`, and the
+    /// number of pairs pruned.
+    pub fn pairs(
+        &self,
+        prune: impl FnMut(&crate::geometry::bvh::Node<2>, &crate::geometry::bvh::Node<2>) -> bool,
+    ) -> (Vec<SegmentPair>, usize) {
+        let (found, pruned) = self.tree.pairs(prune);
+        let mut out: Vec<SegmentPair> = found
+            .into_iter()
+            .map(|(g1, g2)| {
+                let ((k1, i), (k2, j)) = (self.index[g1], self.index[g2]);
+                SegmentPair { k1, k2, i, j }
+            })
+            .collect();
+        out.sort_unstable();
+        (out, pruned)
+    }
+
+    /// The segment pairs whose boxes touch: every pair where two segments could share a point.
+    /// For a curve whose segments are not crowded together this is `O(n)` pairs, found in
+    /// `O(n log n)`.
+    pub fn touching_pairs(&self) -> Vec<SegmentPair> {
+        self.pairs(|a, b| boxes_apart(&a.bounds.bbox, &b.bounds.bbox))
+            .0
+    }
 }
 
 /// What a knot window must prove about the configurations in it (other than the shared point).

@@ -109,6 +109,10 @@ pub struct Proof {
     /// 3-D: left unproved (the result is then not certified). 2-D: handed to the family tracer,
     /// which lists the families it proves and counts the boxes it cannot explain as unresolved.
     pub singular_boxes: usize,
+    /// Segment pairs (2-D) or patch pairs (3-D) proved free of critical points by a
+    /// bounding-volume test before subdivision, and not subdivided (0 when the search prunes
+    /// nothing).
+    pub pairs_pruned: usize,
 }
 
 impl Proof {
@@ -119,6 +123,7 @@ impl Proof {
             boxes_examined: 0,
             unresolved_boxes: 0,
             singular_boxes: 0,
+            pairs_pruned: 0,
         }
     }
 
@@ -130,6 +135,7 @@ impl Proof {
             boxes_examined: 0,
             unresolved_boxes: usize::from(!resolved),
             singular_boxes: 0,
+            pairs_pruned: 0,
         }
     }
 

@@ -5,7 +5,8 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::geometry::planar::PlanarObject;
+use crate::geometry::bvh::{difference_box, Cone, Node};
+use crate::geometry::planar::{PlanarObject, SegmentTree};
 use crate::grasp::critical::{chord_sense, Kind, DEGENERATE_EIGENVALUE};
 use crate::grasp::energy::{curve_gradient, curve_hessian, curve_jet, morse_index, ContactJet};
 use crate::grasp::force_closure;
@@ -39,6 +40,39 @@ pub(crate) fn pairs(obj: &PlanarObject) -> Vec<Pair> {
         }
     }
     out
+}
+
+/// The segment pairs of [`pairs`] that may hold a critical point (in the same order), and the
+/// number of pairs proved to hold none, by a dual traversal of the [`SegmentTree`] that drops
+/// whole node pairs at once ([`no_critical_pair`]). `O(n log n)` node pairs for a curve whose
+/// critical pairs are `O(n)`, instead of the `n (n + 1) / 2` segment pairs.
+pub(crate) fn candidate_pairs(obj: &PlanarObject) -> (Vec<Pair>, usize) {
+    let tree = SegmentTree::new(obj.pieces());
+    let (found, pruned) = tree.pairs(|a, b| no_critical_pair(a, b, tree.eta));
+    let mut out: Vec<Pair> = found
+        .into_iter()
+        .map(|p| Pair {
+            k1: p.k1,
+            i: p.i,
+            k2: p.k2,
+            j: p.j,
+        })
+        .collect();
+    out.sort_unstable_by_key(|p| (p.k1, p.i, p.k2, p.j));
+    (out, pruned)
+}
+
+/// Proves that no configuration with finger 1 on the segments of node `a` and finger 2 on those
+/// of node `b` is a critical point of E off the diagonal. A critical point needs
+/// `∂E/∂u1 = κ d · p'(u1) = 0` and `∂E/∂u2 = −κ d · p'(u2) = 0` (eqs. 14–15) with the chord
+/// `d = p(u1) − p(u2)` in the difference of the nodes' boxes (margin `eta`). When that box misses
+/// the origin its cone bounds the direction of `d`; if no vector of it is orthogonal to a
+/// tangent of `a` (or of `b`), one of the two equations has no zero on the whole node pair. Node
+/// pairs whose boxes touch (a segment with itself or its neighbour, the two sides of a thin
+/// part) are never dropped: their chords can be short in any direction.
+pub(crate) fn no_critical_pair(a: &Node<2>, b: &Node<2>, eta: f64) -> bool {
+    let chord = Cone::of_box(&difference_box(&a.bounds.bbox, &b.bounds.bbox, eta));
+    chord.never_orthogonal(&a.bounds.cone) || chord.never_orthogonal(&b.bounds.cone)
 }
 
 /// The jet of piece `k` at `u`.

@@ -82,6 +82,10 @@ pub struct FindOptions {
     pub excluded: Vec<Excluded>,
     /// Tuning of the subdivision.
     pub subdivision: SubdivisionOptions,
+    /// Drop, before subdividing, the segment pairs a bounding-volume test proves free of
+    /// critical points (counted in [`Proof::pairs_pruned`]); `false` subdivides every pair (the
+    /// same answer, slower: for comparisons).
+    pub prune_pairs: bool,
 }
 
 impl FindOptions {
@@ -95,6 +99,7 @@ impl FindOptions {
             max_width: None,
             excluded: Vec::new(),
             subdivision: SubdivisionOptions::default(),
+            prune_pairs: true,
         }
     }
 
@@ -345,6 +350,7 @@ pub(crate) fn assemble(
             boxes_examined: boxes,
             unresolved_boxes: unresolved,
             singular_boxes: singular,
+            pairs_pruned: 0,
         },
         morse_consistent,
         global_max,

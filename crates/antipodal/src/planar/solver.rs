@@ -26,7 +26,9 @@ use crate::error::Result;
 use crate::geometry::planar::{knot_windows, Aperture, PlanarObject};
 use crate::grasp::critical::Kind;
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
-use crate::planar::contact_space::{classify, normalize, pairs, ConfigSet, Pair};
+use crate::planar::contact_space::{
+    candidate_pairs, classify, normalize, pairs, ConfigSet, Pair,
+};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
 use crate::planar::parallel_edges::parallel_edge_families;
@@ -95,7 +97,12 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     opts.validate(obj)?;
     // families between parallel straight edges, proved exactly, and the cells around them
     let proved = parallel_edge_families(obj, opts);
-    let pairs: Vec<Pair> = pairs(obj)
+    let (all, pruned) = if opts.prune_pairs {
+        candidate_pairs(obj)
+    } else {
+        (pairs(obj), 0)
+    };
+    let pairs: Vec<Pair> = all
         .into_iter()
         .filter(|p| !proved.cells.covers(p.k1, p.i, p.k2, p.j))
         .collect();
@@ -149,7 +156,9 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     }
     let mut families = proved.families;
     families.extend(traced.families);
-    Ok(assemble(
+    let mut r = assemble(
         obj, points, families, unresolved, boxes, n_singular, threads,
-    ))
+    );
+    r.proof.pairs_pruned = pruned;
+    Ok(r)
 }

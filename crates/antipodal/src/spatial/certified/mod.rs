@@ -303,6 +303,7 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         boxes_examined: boxes,
         unresolved_boxes: unresolved,
         singular_boxes: singular,
+        pairs_pruned: 0,
     };
     Ok(assemble(
         points,
