@@ -6,7 +6,7 @@ mod common;
 
 use antipodal::geometry::PlanarObject;
 use antipodal::grasp::GraspSense;
-use antipodal::planar::{find_grasps, FindOptions, GraspResult};
+use antipodal::planar::{FindOptions, GraspResult};
 use antipodal::Kind;
 use nalgebra::Vector2;
 
@@ -30,9 +30,10 @@ fn rounded_box(a: f64, b: f64, k: usize) -> Vec<Vector2<f64>> {
     p
 }
 
+/// The answer (checked to be the same with and without the pair pruning).
 fn solve(points: Vec<Vector2<f64>>) -> GraspResult {
     let obj = PlanarObject::closed(points).unwrap();
-    find_grasps(&obj, &FindOptions::new(0.3)).unwrap()
+    common::solve_both(&obj, &FindOptions::new(0.3))
 }
 
 /// The certificate with families: every family proved with its term, the identity holding

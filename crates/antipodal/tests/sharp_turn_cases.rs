@@ -9,7 +9,7 @@
 mod common;
 
 use antipodal::geometry::PlanarObject;
-use antipodal::planar::{find_grasps, FindOptions};
+use antipodal::planar::FindOptions;
 use antipodal::BSplineCurve;
 use antipodal::GraspError;
 use nalgebra::{Matrix2, Vector2};
@@ -204,7 +204,8 @@ fn generated_sharp_turns_are_certified_or_rejected_for_a_checked_reason() {
         t.ratio_max = t.ratio_max.max(ratio);
         match PlanarObject::closed(pts) {
             Ok(obj) => {
-                let res = find_grasps(&obj, &FindOptions::new(0.3)).unwrap();
+                // pruned and unpruned agree (checked inside), then against the reference
+                let res = common::solve_both(&obj, &FindOptions::new(0.3));
                 assert!(
                     res.certified,
                     "seed {seed} (n {n}, at knot {at_knot}, ratio {ratio:.4}): {} unresolved, {} families, morse {}",

@@ -402,7 +402,10 @@ mod tests {
             assert!(angle(&c.axis, &p.normalize()) <= c.half_angle);
         }
         // spread over more than a half-plane, or a zero vector: full
-        assert!(Cone::of_vectors(&[v(1.0, 0.0), v(-1.0, 0.1)]).is_full());
+        assert!(Cone::of_vectors(&[v(1.0, 0.0), v(-0.5, 0.9), v(-0.5, -0.9)]).is_full());
+        // two vectors 174° apart: their positive combinations fit in a cone below π/2
+        let wide = Cone::of_vectors(&[v(1.0, 0.0), v(-1.0, 0.1)]);
+        assert!(!wide.is_full() && wide.half_angle > 1.5);
         assert!(Cone::of_vectors(&[v(1.0, 0.0), v(0.0, 0.0)]).is_full());
         assert!(Cone::of_vectors(&[v(1.0, 0.0), v(f64::NAN, 0.0)]).is_full());
         let m = c.merge(&Cone::of_vectors(&[v(0.0, 1.0)]));

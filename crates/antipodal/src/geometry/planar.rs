@@ -735,6 +735,39 @@ mod tests {
         ));
     }
 
+    /// Checking only the segment pairs whose boxes touch gives the verdict of checking every
+    /// pair, with the same first crossing, on rough random curves (many of which cross).
+    #[test]
+    fn touching_pairs_give_the_all_pairs_verdict() {
+        let mut rng = crate::util::rng::Rng::new(11);
+        let (mut crossings, mut simple) = (0, 0);
+        for case in 0..80usize {
+            let n = 6 + case % 23;
+            let step = 2.0 * std::f64::consts::PI / n as f64;
+            let pts: Vec<_> = (0..n)
+                .map(|k| {
+                    let th = step * (k as f64 + 3.0 * (rng.uniform() - 0.5));
+                    let r = 1.0 + 1.4 * (rng.uniform() - 0.5);
+                    Vector2::new(r * th.cos(), r * th.sin())
+                })
+                .collect();
+            let Ok(c) = Curve2::new(pts, true) else {
+                continue;
+            };
+            let all = (0..n).flat_map(|i| (0..=i).map(move |j| (i, j)));
+            let slow = check_apart(&c, &c, true, false, false, all);
+            match (check_simple_curve(&c), slow) {
+                (Ok(()), Ok(())) => simple += 1,
+                (Err(GraspError::SelfIntersecting { u1, u2, .. }), Err((a, b))) => {
+                    assert_eq!((u1, u2), (a, b));
+                    crossings += 1;
+                }
+                (fast, slow) => panic!("case {case}: {fast:?} vs {slow:?}"),
+            }
+        }
+        assert!(crossings > 5 && simple > 5, "{crossings} {simple}");
+    }
+
     #[test]
     fn simple_curves_pass() {
         assert!(PlanarObject::closed(ellipse(4, 1.0, 1.0)).is_ok());

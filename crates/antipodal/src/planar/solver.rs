@@ -26,9 +26,7 @@ use crate::error::Result;
 use crate::geometry::planar::{knot_windows, Aperture, PlanarObject};
 use crate::grasp::critical::Kind;
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
-use crate::planar::contact_space::{
-    candidate_pairs, classify, normalize, pairs, ConfigSet, Pair,
-};
+use crate::planar::contact_space::{candidate_pairs, classify, normalize, pairs, ConfigSet, Pair};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
 use crate::planar::parallel_edges::parallel_edge_families;
