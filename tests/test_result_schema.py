@@ -48,6 +48,20 @@ def test_2d_results_validate(which: str, example_spec: dict, result_schema: dict
     jsonschema.validate(json.loads(res.to_json()), result_schema)
 
 
+def test_2d_proof_counts_the_pruned_pairs(result_schema: dict) -> None:
+    """A 64-point star: most of its 2 080 segment pairs are proved free of critical points by the
+    bounding-volume test, and the certificate says how many."""
+    t = 2 * np.pi * np.arange(64) / 64
+    r = 1.0 + 0.3 * np.cos(5 * t)
+    pts = np.c_[r * np.cos(t), r * np.sin(t)]
+    native = _native.find_grasps_2d([_native.BSplineCurve(pts, True)], 0.3)
+    doc = _document(native, _curve_object(pts), 0.3)
+    jsonschema.validate(doc, result_schema)
+    assert 1000 < doc["proof"]["pairs_pruned"] < 64 * 65 // 2
+    res = ap.GraspResult.from_native(native, 0.3, 1.0, doc["object"])
+    assert res.certified and res.proof["pairs_pruned"] == doc["proof"]["pairs_pruned"]
+
+
 def _surface_doc(obj: Any, spec: dict[str, Any], **kw: Any) -> dict[str, Any]:
     native = _native.find_grasps_3d(obj, 0.3, **kw)
     return _document(native, spec, 0.3)

@@ -101,7 +101,7 @@ def find_grasps_2d(
     ``excluded``: (piece, u_lo, u_hi) parameter intervals where no finger may touch.
     The returned dict has the keys
       certified: bool, morse_consistent: bool, proof: {method: 'subdivision'|'multistart',
-      boxes_examined, unresolved_boxes, singular_boxes}, morse_sum: int, unresolved_boxes: int, boxes_examined: int,
+      boxes_examined, unresolved_boxes, singular_boxes, pairs_pruned}, morse_sum: int, unresolved_boxes: int, boxes_examined: int,
       critical_points: list of dicts with keys
         params [u1, u2] (u1 > u2 on one closed piece), pieces [i, j], points [[x,y],[x,y]],
         normals [[x,y],[x,y]], energy, width, index (0, 1, 2), kind ('min'|'saddle'|'max'|'degenerate'),

@@ -147,7 +147,9 @@ def format_table(res: GraspResult, title: str = "") -> str:
         status = f"certified: {f'yes (proved by {how})' if res.certified else 'NO'}   "
         boxes = (
             f"boxes: {p.get('boxes_examined', 0)} examined, {p.get('unresolved_boxes', 0)} unresolved, "
-            f"{p.get('singular_boxes', 0)} singular   "
+            f"{p.get('singular_boxes', 0)} singular"
+            + (f", {p['pairs_pruned']} pairs pruned" if p.get("pairs_pruned") else "")
+            + "   "
         )
     lines.append(
         status

@@ -512,6 +512,7 @@ def _proof(d: Mapping[str, Any]) -> dict[str, Any]:
         "boxes_examined": int(p["boxes_examined"]),
         "unresolved_boxes": int(p["unresolved_boxes"]),
         "singular_boxes": int(p["singular_boxes"]),
+        "pairs_pruned": int(p.get("pairs_pruned", 0)),
     }
 
 
@@ -565,8 +566,9 @@ class GraspResult:
         The Morse identity held with nothing degenerate and every family's term proved: what a
         multistart can check (consistent, not proved: pairs can be missing in cancelling couples).
     proof : dict
-        The search's record {method, boxes_examined, unresolved_boxes, singular_boxes}, the same
-        in 2-D and 3-D.
+        The search's record {method, boxes_examined, unresolved_boxes, singular_boxes,
+        pairs_pruned}, the same in 2-D and 3-D (``pairs_pruned``: segment or patch pairs proved
+        free of critical points by a bounding-volume test and not subdivided).
     starts, rounds : int or None
         3-D multistart: the Newton starts run and the rounds of starts (1 + extra rounds added
         when the Morse check failed); None for a subdivision.
