@@ -1,53 +1,50 @@
 //! Growth of the 2-D certified solver with the number of segments:
-//! `cargo run --release -p antipodal --example planar_growth -- KIND N [threads]`, where KIND is
-//! `smooth` (a star of N control points whose radius is a smooth function of the angle, with
-//! N / 16 lobes, so its critical points grow linearly), `star5` (five lobes, whatever N) or
-//! `rough` (radii jittered independently at every control point).
+//! `cargo run --release -p antipodal --example planar_growth -- KIND N [threads] [noprune|build]`,
+//! where KIND is `ripple` (a rippled circle of N control points with N / 8 ripples: its
+//! critical points grow linearly with N), `star5` (a smooth five-lobed star, whatever N) or
+//! `rough` (a random star whose radius jumps at every control point: its critical points grow
+//! like N²). Prints the time to build (validate) the curve and to solve it, with the counts;
+//! `noprune` subdivides every segment pair (the baseline); `build` stops after validating.
 
+use antipodal::geometry::examples::{lobed_star, random_star, ripple_star};
 use antipodal::geometry::PlanarObject;
 use antipodal::planar::{find_grasps, FindOptions};
-use nalgebra::Vector2;
-
-fn star(n: usize, lobes: usize, amp: f64) -> Vec<Vector2<f64>> {
-    (0..n)
-        .map(|k| {
-            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-            let r = 1.0 + amp * (lobes as f64 * th).cos();
-            Vector2::new(r * th.cos(), r * th.sin())
-        })
-        .collect()
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let kind = args.get(1).map(String::as_str).unwrap_or("smooth");
+    let kind = args.get(1).map(String::as_str).unwrap_or("ripple");
     let n: usize = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(256);
     let threads = args.get(3).map(|t| t.parse()).transpose()?;
+    let prune = args.get(4).map(String::as_str) != Some("noprune");
     let pts = match kind {
-        "smooth" => {
-            let lobes = (n / 8).max(2);
-            let c: f64 = args.get(4).map(|s| s.parse()).transpose()?.unwrap_or(3.0);
-            star(n, lobes, c / (lobes * lobes) as f64)
-        }
-        "star5" => star(n, 5, 0.3),
-        _ => antipodal::geometry::examples::random_star(n, 7),
+        "ripple" => ripple_star(n),
+        "star5" => lobed_star(n, 5, 0.3),
+        "rough" => random_star(n, 7),
+        _ => return Err(format!("unknown curve {kind}: ripple, star5 or rough").into()),
     };
     let t = std::time::Instant::now();
     let obj = PlanarObject::closed(pts)?;
     let t_build = t.elapsed().as_secs_f64();
+    if args.get(4).map(String::as_str) == Some("build") {
+        println!("{kind} n={n} build {t_build:.4} s");
+        return Ok(());
+    }
     let o = FindOptions {
         threads,
+        prune_pairs: prune,
         ..FindOptions::new(0.3)
     };
     let t = std::time::Instant::now();
     let r = find_grasps(&obj, &o)?;
     let t_solve = t.elapsed().as_secs_f64();
     println!(
-        "{kind} n={n} build {t_build:.3} s solve {t_solve:.3} s: {} points, {} families, certified {}, boxes {}",
+        "{kind} n={n} build {t_build:.4} s solve {t_solve:.4} s: {} points, {} families, certified {}, boxes {}, pairs pruned {} of {}",
         r.critical_points.len(),
         r.families.len(),
         r.certified,
-        r.boxes_examined
+        r.boxes_examined,
+        r.proof.pairs_pruned,
+        n * (n + 1) / 2
     );
     Ok(())
 }

@@ -5,22 +5,11 @@
 
 mod common;
 
-use antipodal::geometry::examples::{ellipse, random_star};
+use antipodal::geometry::examples::{ellipse, lobed_star, random_star, ripple_star};
 use antipodal::geometry::PlanarObject;
 use antipodal::planar::FindOptions;
 use common::solve_both;
 use nalgebra::Vector2;
-
-/// A star whose radius is a smooth function of the angle, `1 + amp cos(lobes θ)`.
-fn lobed(n: usize, lobes: usize, amp: f64) -> Vec<Vector2<f64>> {
-    (0..n)
-        .map(|k| {
-            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
-            let r = 1.0 + amp * (lobes as f64 * th).cos();
-            Vector2::new(r * th.cos(), r * th.sin())
-        })
-        .collect()
-}
 
 fn closed(pts: Vec<Vector2<f64>>) -> PlanarObject {
     PlanarObject::closed(pts).unwrap()
@@ -66,8 +55,12 @@ fn generated_curves_are_unchanged_and_most_pairs_pruned() {
     }
     assert!(pruned > 0 && pruned < pairs);
     // smooth stars: most pairs go without a box
-    for (n, lobes, amp) in [(64, 8, 3.0 / 64.0), (128, 16, 3.0 / 256.0), (96, 5, 0.3)] {
-        let obj = closed(lobed(n, lobes, amp));
+    for (n, pts) in [
+        (64, ripple_star(64)),
+        (128, ripple_star(128)),
+        (96, lobed_star(96, 5, 0.3)),
+    ] {
+        let obj = closed(pts);
         let r = solve_both(&obj, &o);
         assert!(r.certified);
         assert!(

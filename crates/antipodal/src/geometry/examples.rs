@@ -50,6 +50,26 @@ pub fn random_star(n: usize, seed: u64) -> Vec<Vector2<f64>> {
         .collect()
 }
 
+/// `n` control points on the star `r(θ) = 1 + amp cos(lobes θ)`, evenly spaced in angle,
+/// counter-clockwise: a smooth curve whatever `n` (the star of the growth benchmarks).
+pub fn lobed_star(n: usize, lobes: usize, amp: f64) -> Vec<Vector2<f64>> {
+    (0..n)
+        .map(|k| {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let r = 1.0 + amp * (lobes as f64 * th).cos();
+            Vector2::new(r * th.cos(), r * th.sin())
+        })
+        .collect()
+}
+
+/// The rippled circle of the growth benchmarks: [`lobed_star`] with `n / 8` lobes (at least 2)
+/// of amplitude `3 / lobes²`, so that the ripples keep their shape (curvature `≈ 3`, with
+/// inflections) as `n` grows and the number of critical points grows linearly with `n`.
+pub fn ripple_star(n: usize) -> Vec<Vector2<f64>> {
+    let lobes = (n / 8).max(2);
+    lobed_star(n, lobes, 3.0 / (lobes * lobes) as f64)
+}
+
 /// A seeded irregular spherical product: 2–5 interior profile points with jittered radii and
 /// heights, a 5–10 point section with jittered radii and angles (not symmetric about any
 /// axis); `None` when the draw is not a valid surface.

@@ -211,6 +211,9 @@ impl PlanarObject {
 /// segment `Q(s, t) = 0` has none off the diagonal, and next to the shared knot of adjacent
 /// segments a proven [`KnotWindows`] corner holds none but the knot itself. A root, a tangency or
 /// an unresolved box is reported as [`GraspError::SelfIntersecting`], naming both parameters.
+/// Only the segment pairs whose bounding boxes touch are examined (the others share no point),
+/// found by a dual traversal of a bounding-volume tree ([`SegmentTree::touching_pairs`]): `O(n)`
+/// pairs and `O(n log n)` work for a curve of `n` segments, not `n (n + 1) / 2` pairs.
 ///
 /// An open curve whose end meets its start within `1e-12 · scale` (one piece closing a boundary)
 /// has that junction treated like a knot: the two ends may coincide, nothing else may.

@@ -7,6 +7,13 @@
 //! [`crate::planar::pair_system`]) solved by certified subdivision
 //! ([`crate::numeric::subdivision`]): the diagonal is divided out inside one segment and
 //! excluded by a proven window next to a shared knot ([`crate::geometry::planar::KnotWindows`]).
+//! Before that, a dual traversal of a bounding-volume tree over the segments
+//! ([`crate::geometry::bvh`]) drops, in bulk and by proof, the segment pairs whose chord cone is
+//! never orthogonal to one of their tangent cones (no zero of `∂E/∂u1` or of `∂E/∂u2`:
+//! [`crate::planar::contact_space::no_critical_pair`]); they are counted in
+//! [`Proof::pairs_pruned`](crate::grasp::Proof), and `FindOptions::prune_pairs = false`
+//! subdivides every pair instead (the same answer). On a smooth curve the pairs left grow like
+//! the number of segments, not its square.
 //! Pairs run in parallel (rayon) and are collected in pair order, so the output does not depend
 //! on the number of threads. The result is checked against the Morse identity
 //! `Σ (−1)^index + Σ_families term = 0` of the closed curve (docs/critical-points.md; a
