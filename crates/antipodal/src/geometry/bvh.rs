@@ -72,7 +72,7 @@ impl<const D: usize> Cone<D> {
 
     /// Whether this is the full cone.
     pub fn is_full(&self) -> bool {
-        !(self.half_angle < std::f64::consts::FRAC_PI_2)
+        self.half_angle >= std::f64::consts::FRAC_PI_2 || self.half_angle.is_nan()
     }
 
     /// A cone of half-angle below π/2 holding every positive combination of `vs`, about the
@@ -123,7 +123,7 @@ impl<const D: usize> Cone<D> {
         }
         let sum = self.axis + o.axis;
         let len = sum.norm();
-        if !(len > 0.0) {
+        if len.is_nan() || len <= 0.0 {
             return Self::full();
         }
         let axis = sum / len;
