@@ -7,6 +7,13 @@
 //! [`crate::planar::pair_system`]) solved by certified subdivision
 //! ([`crate::numeric::subdivision`]): the diagonal is divided out inside one segment and
 //! excluded by a proven window next to a shared knot ([`crate::geometry::planar::KnotWindows`]).
+//! Before that, a dual traversal of a bounding-volume tree over the segments
+//! ([`crate::geometry::bvh`]) drops, in bulk and by proof, the segment pairs whose chord cone is
+//! never orthogonal to one of their tangent cones (no zero of `∂E/∂u1` or of `∂E/∂u2`:
+//! [`crate::planar::contact_space::no_critical_pair`]); they are counted in
+//! [`Proof::pairs_pruned`](crate::grasp::Proof), and `FindOptions::prune_pairs = false`
+//! subdivides every pair instead (the same answer). On a smooth curve the pairs left grow like
+//! the number of segments, not its square.
 //! Pairs run in parallel (rayon) and are collected in pair order, so the output does not depend
 //! on the number of threads. The result is checked against the Morse identity
 //! `Σ (−1)^index + Σ_families term = 0` of the closed curve (docs/critical-points.md; a
@@ -26,7 +33,7 @@ use crate::error::Result;
 use crate::geometry::planar::{knot_windows, Aperture, PlanarObject};
 use crate::grasp::critical::Kind;
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2, EDGE_ROOT};
-use crate::planar::contact_space::{classify, normalize, pairs, ConfigSet, Pair};
+use crate::planar::contact_space::{candidate_pairs, classify, normalize, pairs, ConfigSet, Pair};
 use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
 use crate::planar::parallel_edges::parallel_edge_families;
@@ -95,7 +102,12 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     opts.validate(obj)?;
     // families between parallel straight edges, proved exactly, and the cells around them
     let proved = parallel_edge_families(obj, opts);
-    let pairs: Vec<Pair> = pairs(obj)
+    let (all, pruned) = if opts.prune_pairs {
+        candidate_pairs(obj)
+    } else {
+        (pairs(obj), 0)
+    };
+    let pairs: Vec<Pair> = all
         .into_iter()
         .filter(|p| !proved.cells.covers(p.k1, p.i, p.k2, p.j))
         .collect();
@@ -149,7 +161,9 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     }
     let mut families = proved.families;
     families.extend(traced.families);
-    Ok(assemble(
+    let mut r = assemble(
         obj, points, families, unresolved, boxes, n_singular, threads,
-    ))
+    );
+    r.proof.pairs_pruned = pruned;
+    Ok(r)
 }
