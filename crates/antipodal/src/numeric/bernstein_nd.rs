@@ -179,7 +179,7 @@ impl<const K: usize> PowerN<K> {
     }
 
     /// Flat index of a multi-index.
-    fn flat(&self, idx: &[usize; K]) -> usize {
+    pub(crate) fn flat(&self, idx: &[usize; K]) -> usize {
         let st = strides(&self.deg);
         idx.iter().zip(st.iter()).map(|(i, s)| i * s).sum()
     }

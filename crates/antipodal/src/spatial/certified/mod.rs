@@ -26,6 +26,7 @@
 //! (deterministic for any thread count).
 
 pub(crate) mod exclusion;
+pub(crate) mod meridian;
 pub(crate) mod pole_pair;
 
 use rayon::prelude::*;
@@ -38,7 +39,8 @@ use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
-use crate::spatial::certified::pole_pair::{pole_pair_system, to_global};
+use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
+use crate::spatial::certified::pole_pair::{pole_pair_split, pole_pair_system, to_global};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
@@ -57,17 +59,17 @@ impl Searchable for SphericalProduct {
     }
 }
 
-fn lift(var: usize, a: &[f64]) -> PowerN<4> {
-    PowerN::univariate(var, a)
-}
-
-/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
-/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`.
-pub fn patch_pair_system(
+/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` and the
+/// horizontal chord `d_xy`, in a `K`-variable system whose variables `vars = [s1, t1, s2, t2]`
+/// name the local parameters (`t1` and `t2` may be one variable: the diagonal of
+/// [`crate::spatial::certified::meridian`]).
+fn patch_pair_parts<const K: usize>(
     sp: &SphericalProduct,
     (i1, j1): (usize, usize),
     (i2, j2): (usize, usize),
-) -> [PowerN<4>; 4] {
+    vars: [usize; 4],
+) -> ([PowerN<K>; 4], [PowerN<K>; 2]) {
+    let lift = |var: usize, a: &[f64]| PowerN::<K>::univariate(vars[var], a);
     let (f, g) = (sp.profile(), sp.section());
     let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
     // finger k: variables (2k, 2k + 1)
@@ -90,24 +92,48 @@ pub fn patch_pair_system(
     };
     let (p1, su1, gd1) = parts(fa, ga, 0);
     let (p2, su2, gd2) = parts(fb, gb, 1);
-    let d: Vec<PowerN<4>> = (0..3).map(|c| p1[c].add_scaled(-1.0, &p2[c])).collect();
-    let dot3 = |w: &[PowerN<4>; 3], sign: f64| {
-        let mut acc = PowerN::<4>::constant(0.0);
+    let d: [PowerN<K>; 3] = [0, 1, 2].map(|c| p1[c].add_scaled(-1.0, &p2[c]));
+    let dot3 = |w: &[PowerN<K>; 3], sign: f64| {
+        let mut acc = PowerN::<K>::constant(0.0);
         for c in 0..3 {
             acc = acc.add_scaled(sign, &d[c].mul(&w[c]));
         }
         acc
     };
-    let dot2 = |w: &[PowerN<4>; 2], sign: f64| {
-        PowerN::<4>::constant(0.0)
-            .add_scaled(sign, &d[0].mul(&w[0]).add_scaled(1.0, &d[1].mul(&w[1])))
-    };
-    [
+    let dxy = [d[0].clone(), d[1].clone()];
+    let sys = [
         dot3(&su1, 1.0),
-        dot2(&gd1, 1.0),
+        dot2(&dxy, &gd1),
         dot3(&su2, -1.0),
-        dot2(&gd2, -1.0),
-    ]
+        PowerN::<K>::constant(0.0).add_scaled(-1.0, &dot2(&dxy, &gd2)),
+    ];
+    (sys, dxy)
+}
+
+/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
+/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`.
+pub fn patch_pair_system(
+    sp: &SphericalProduct,
+    a: (usize, usize),
+    b: (usize, usize),
+) -> [PowerN<4>; 4] {
+    patch_pair_parts(sp, a, b, [0, 1, 2, 3]).0
+}
+
+/// The same-meridian split of `F` when both patches lie on section segment `j`
+/// ([`crate::spatial::certified::meridian`]): the diagonal system in `(s1, t, s2)` and the
+/// off-diagonal one in `(s1, t1, s2, t2)` (`F_2 + F_4 = (t1 − t2) d_xy · h`).
+pub fn patch_pair_split(
+    sp: &SphericalProduct,
+    i1: usize,
+    i2: usize,
+    j: usize,
+) -> ([PowerN<3>; 3], [PowerN<4>; 4]) {
+    let ([f1, f2, f3, _], _) = patch_pair_parts::<3>(sp, (i1, j), (i2, j), [0, 1, 2, 1]);
+    let ([e1, e2, e3, _], dxy) = patch_pair_parts::<4>(sp, (i1, j), (i2, j), [0, 1, 2, 3]);
+    let seg = sp.section().segment(j);
+    let h = divided_difference::<4>(&[seg.power_component(0), seg.power_component(1)], 1, 3);
+    ([f1, f2, f3], [e1, e2, e3, dot2(&dxy, &h)])
 }
 
 /// What one patch pair or end-segment system produced.
@@ -163,13 +189,63 @@ fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f6
         .map(|r| r.x.map(|v| v.clamp(0.0, 1.0)))
 }
 
+/// Roots of the system `sys` in the unit box outside `exclude`, both given in the 4 variables
+/// of a patch pair or pole chart; for the diagonal system of
+/// [`crate::spatial::certified::meridian`] in 3 variables, lifted to 4.
+enum Split {
+    /// The whole system.
+    Whole([PowerN<4>; 4]),
+    /// The diagonal and off-diagonal systems of one section segment.
+    Meridian([PowerN<3>; 3], [PowerN<4>; 4]),
+}
+
+/// The box of the 4-variable system holding the diagonal system's box `b` (`t2 = t1`).
+fn lift_box(b: &BoxN<3>) -> BoxN<4> {
+    BoxN {
+        lo: lift_diagonal(&b.lo),
+        hi: lift_diagonal(&b.hi),
+    }
+}
+
+impl Split {
+    /// The subdivisions' counts and their roots inside the unit box, in 4 local variables.
+    fn solve(
+        self,
+        opts: &SubdivisionOptions,
+        exclude: impl Fn(&BoxN<4>) -> bool,
+    ) -> (JobOutput, Vec<[f64; 4]>) {
+        match self {
+            Split::Whole(f) => {
+                let sub = SystemN::new(f.to_vec()).solve(opts, &exclude);
+                (JobOutput::of(&sub), unit_roots(&sub).collect())
+            }
+            Split::Meridian(diag, off) => {
+                let s3 = SystemN::new(diag.to_vec()).solve(opts, |b| exclude(&lift_box(b)));
+                let s4 = SystemN::new(off.to_vec()).solve(opts, &exclude);
+                let (a, b) = (JobOutput::of(&s3), JobOutput::of(&s4));
+                let out = JobOutput {
+                    roots: Vec::new(),
+                    singular: a.singular + b.singular,
+                    unresolved: a.unresolved + b.unresolved,
+                    boxes: a.boxes + b.boxes,
+                };
+                let roots = unit_roots(&s3)
+                    .map(|x| lift_diagonal(&x))
+                    .chain(unit_roots(&s4))
+                    .collect();
+                (out, roots)
+            }
+        }
+    }
+}
+
 /// Patch `p` against patch `q`.
 fn solve_patches(
     sp: &SphericalProduct,
     charts: &PoleCharts,
-    p: usize,
-    q: usize,
+    (p, q): (usize, usize),
     opts: &SubdivisionOptions,
+    tuning: &Tuning,
 ) -> JobOutput {
     let n = sp.n();
     let (a, b) = ((p / n, p % n), (q / n, q % n));
@@ -191,10 +267,14 @@ fn solve_patches(
             || in_pole_pair_square(reach, m, &lo, &hi)
             || (adjacent && chord_regular(sp, &lo, &hi))
     };
-    let sys = SystemN::new(patch_pair_system(sp, a, b).to_vec());
-    let sub = sys.solve(opts, exclude);
-    let mut out = JobOutput::of(&sub);
-    out.roots = unit_roots(&sub).map(|x| to_global(&x)).collect();
+    let split = if tuning.meridian_split && a.1 == b.1 {
+        let (diag, off) = patch_pair_split(sp, a.0, b.0, a.1);
+        Split::Meridian(diag, off)
+    } else {
+        Split::Whole(patch_pair_system(sp, a, b))
+    };
+    let (mut out, roots) = split.solve(opts, exclude);
+    out.roots = roots.iter().map(to_global).collect();
     out
 }
 
@@ -206,13 +286,18 @@ fn solve_pole_pair(
     base: usize,
     j: [usize; 2],
     opts: &SubdivisionOptions,
+    tuning: &Tuning,
 ) -> JobOutput {
     let c = pole_pair_reach(sp.m());
-    let sys = SystemN::new(pole_pair_system(sp, c, base, j[0], j[1]).to_vec());
-    let sub = sys.solve(opts, |_| false);
-    let mut out = JobOutput::of(&sub);
+    let split = if tuning.meridian_split && j[0] == j[1] {
+        let (diag, off) = pole_pair_split(sp, c, base, j[0]);
+        Split::Meridian(diag, off)
+    } else {
+        Split::Whole(pole_pair_system(sp, c, base, j[0], j[1]))
+    };
+    let (mut out, roots) = split.solve(opts, |_| false);
     let tol = EDGE_ROOT;
-    for x in unit_roots(&sub) {
+    for x in roots {
         if x[0] <= tol {
             out.singular += 1;
         } else if x[2] > tol {
@@ -222,8 +307,33 @@ fn solve_pole_pair(
     out
 }
 
+/// Which of the speed-ups of the certified search are used (all by default; switched off only by
+/// the tests that compare the certified sets with and without them).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tuning {
+    /// Split same-section-segment systems by [`crate::spatial::certified::meridian`].
+    pub meridian_split: bool,
+}
+
+impl Default for Tuning {
+    fn default() -> Self {
+        Self {
+            meridian_split: true,
+        }
+    }
+}
+
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
 pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<GraspResult3> {
+    find_grasps_tuned(sp, o, &Tuning::default())
+}
+
+/// [`find_grasps_certified`] with the speed-ups `tuning`.
+pub(crate) fn find_grasps_tuned(
+    sp: &SphericalProduct,
+    o: &FindOptions3,
+    tuning: &Tuning,
+) -> Result<GraspResult3> {
     let charts = PoleCharts::new(sp);
     let (np, n) = (sp.n_patches(), sp.n());
     let jobs: Vec<Job> = (0..np)
@@ -236,8 +346,8 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
     let (outputs, threads) = with_threads(o.threads, || {
         jobs.par_iter()
             .map(|&job| match job {
-                Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts),
-                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts),
+                Job::Patches(p, q) => solve_patches(sp, &charts, (p, q), opts, tuning),
+                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts, tuning),
             })
             .collect::<Vec<JobOutput>>()
     })?;

@@ -51,6 +51,7 @@ use crate::geometry::spherical_product::SphericalProduct;
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::SubdivisionOptions;
 use crate::numeric::subdivision_nd::SystemN;
+use crate::spatial::certified::meridian::{divided_difference, dot2};
 
 /// The end segment of the profile at pole `k` (0 north, 1 south) as power coefficients of
 /// `(f1, f2)` in the local parameter measured from the pole inward (the south one from its control
@@ -68,34 +69,35 @@ pub fn end_segment(sp: &SphericalProduct, k: usize) -> ([f64; 4], [f64; 4]) {
 }
 
 /// `p(x)` for a univariate power polynomial `p` and a polynomial `x` (Horner).
-fn compose(p: &[f64], x: &PowerN<4>) -> PowerN<4> {
-    let one = PowerN::<4>::constant(1.0);
+fn compose<const K: usize>(p: &[f64], x: &PowerN<K>) -> PowerN<K> {
+    let one = PowerN::<K>::constant(1.0);
     p.iter().rev().fold(PowerN::constant(0.0), |acc, &c| {
         acc.mul(x).add_scaled(c, &one)
     })
 }
 
-/// The divided system `G` in `(σ, t1, λ, t2) ∈ [0, 1]⁴` for section segments `j1`, `j2`, in the
-/// chart where finger `base` (0 or 1) has `U = c σ` and the other `U = λ c σ`.
-pub fn pole_pair_system(
+/// The divided system `G` and the horizontal chord factor `D` in a `K`-variable system whose
+/// variables `vars = [σ, t1, λ, t2]` name the chart's (`t1` and `t2` may be one variable: the
+/// diagonal of [`crate::spatial::certified::meridian`]).
+fn pole_pair_parts<const K: usize>(
     sp: &SphericalProduct,
     c: f64,
     base: usize,
-    j1: usize,
-    j2: usize,
-) -> [PowerN<4>; 4] {
-    let sigma = PowerN::<4>::univariate(0, &[0.0, c]);
-    let lambda = PowerN::<4>::univariate(2, &[0.0, 1.0]);
-    let one = PowerN::<4>::constant(1.0);
+    [j1, j2]: [usize; 2],
+    vars: [usize; 4],
+) -> ([PowerN<K>; 4], [PowerN<K>; 2]) {
+    let sigma = PowerN::<K>::univariate(vars[0], &[0.0, c]);
+    let lambda = PowerN::<K>::univariate(vars[2], &[0.0, 1.0]);
+    let one = PowerN::<K>::constant(1.0);
     let g = sp.section();
-    struct Finger {
-        b: PowerN<4>,
-        a: PowerN<4>,
-        f1p: PowerN<4>,
-        f2: PowerN<4>,
-        r: PowerN<4>,
-        g: [PowerN<4>; 2],
-        gp: [PowerN<4>; 2],
+    struct Finger<const K: usize> {
+        b: PowerN<K>,
+        a: PowerN<K>,
+        f1p: PowerN<K>,
+        f2: PowerN<K>,
+        r: PowerN<K>,
+        g: [PowerN<K>; 2],
+        gp: [PowerN<K>; 2],
     }
     let finger = |k: usize, j: usize| {
         let (f1, f2) = end_segment(sp, k);
@@ -106,7 +108,7 @@ pub fn pole_pair_system(
         };
         let f2p = dcoef(&f2);
         let seg = g.segment(j);
-        let var = 2 * k + 1;
+        let var = vars[2 * k + 1];
         let gc = |c: usize| seg.power_component(c);
         Finger {
             b: compose(&f1[1..], &u),
@@ -125,20 +127,53 @@ pub fn pole_pair_system(
         }
     };
     let fs = [finger(0, j1), finger(1, j2)];
-    let d: Vec<PowerN<4>> = (0..2)
-        .map(|c| {
-            let w0 = fs[0].r.mul(&fs[0].b).mul(&fs[0].g[c]);
-            let w1 = fs[1].r.mul(&fs[1].b).mul(&fs[1].g[c]);
-            w0.add_scaled(-1.0, &w1)
-        })
-        .collect();
+    let d: [PowerN<K>; 2] = [0, 1].map(|c| {
+        let w0 = fs[0].r.mul(&fs[0].b).mul(&fs[0].g[c]);
+        let w1 = fs[1].r.mul(&fs[1].b).mul(&fs[1].g[c]);
+        w0.add_scaled(-1.0, &w1)
+    });
     let dz = fs[0].f2.add_scaled(-1.0, &fs[1].f2);
-    let dot = |w: &[PowerN<4>; 2]| d[0].mul(&w[0]).add_scaled(1.0, &d[1].mul(&w[1]));
-    let gu = |f: &Finger| {
+    let gu = |f: &Finger<K>| {
         let w = [f.f1p.mul(&f.g[0]), f.f1p.mul(&f.g[1])];
-        dot(&w).add_scaled(1.0, &dz.mul(&f.r).mul(&f.a))
+        dot2(&d, &w).add_scaled(1.0, &dz.mul(&f.r).mul(&f.a))
     };
-    [gu(&fs[0]), dot(&fs[0].gp), gu(&fs[1]), dot(&fs[1].gp)]
+    let sys = [
+        gu(&fs[0]),
+        dot2(&d, &fs[0].gp),
+        gu(&fs[1]),
+        dot2(&d, &fs[1].gp),
+    ];
+    (sys, d)
+}
+
+/// The divided system `G` in `(σ, t1, λ, t2) ∈ [0, 1]⁴` for section segments `j1`, `j2`, in the
+/// chart where finger `base` (0 or 1) has `U = c σ` and the other `U = λ c σ`.
+pub fn pole_pair_system(
+    sp: &SphericalProduct,
+    c: f64,
+    base: usize,
+    j1: usize,
+    j2: usize,
+) -> [PowerN<4>; 4] {
+    pole_pair_parts(sp, c, base, [j1, j2], [0, 1, 2, 3]).0
+}
+
+/// The same-meridian split of `G` when both fingers use section segment `j`
+/// ([`crate::spatial::certified::meridian`]): the diagonal system in `(σ, t, λ)` and the
+/// off-diagonal one in `(σ, t1, λ, t2)` (`G_2 − G_4 = (t1 − t2) D · h`).
+pub fn pole_pair_split(
+    sp: &SphericalProduct,
+    c: f64,
+    base: usize,
+    j: usize,
+) -> ([PowerN<3>; 3], [PowerN<4>; 4]) {
+    let (diag, _) = pole_pair_parts::<3>(sp, c, base, [j, j], [0, 1, 2, 1]);
+    let [g1, g2, g3, _] = diag;
+    let (full, d) = pole_pair_parts::<4>(sp, c, base, [j, j], [0, 1, 2, 3]);
+    let seg = sp.section().segment(j);
+    let h = divided_difference::<4>(&[seg.power_component(0), seg.power_component(1)], 1, 3);
+    let [f1, f2, f3, _] = full;
+    ([g1, g2, g3], [f1, f2, f3, dot2(&d, &h)])
 }
 
 /// The global `(u1, v1, u2, v2)` of the point `x = (σ, t1, λ, t2)` of the chart `base`.
