@@ -39,7 +39,7 @@
 //! the callers' margins absorb (clips are padded by `1e-9` of the box, Krawczyk regions by 5 %).
 //! Every bound is multiplied by `1 + 1e-6` against the rounding of its own evaluation.
 
-use crate::numeric::bernstein::{hull_zero_crossing, power_to_bernstein1, restrict1};
+use crate::numeric::bernstein::{binomial, hull_zero_crossing, restrict1, split1};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -90,6 +90,38 @@ pub fn derivative_coeffs(a: &[f64]) -> Vec<f64> {
         .skip(1)
         .map(|(k, &c)| k as f64 * c)
         .collect()
+}
+
+/// The weights `C(i, k) / C(n, k)` of [`crate::numeric::bernstein::power_to_bernstein1`] for every degree `n ≤ MAX_DEG_N`,
+/// computed once by the same expression (so the coefficients are the same to the bit).
+fn bernstein_weights() -> &'static [[[f64; MAX_DEG_N + 1]; MAX_DEG_N + 1]; MAX_DEG_N + 1] {
+    static W: std::sync::OnceLock<Box<[[[f64; MAX_DEG_N + 1]; MAX_DEG_N + 1]; MAX_DEG_N + 1]>> =
+        std::sync::OnceLock::new();
+    W.get_or_init(|| {
+        let mut w = Box::new([[[0.0; MAX_DEG_N + 1]; MAX_DEG_N + 1]; MAX_DEG_N + 1]);
+        for n in 0..=MAX_DEG_N {
+            for i in 0..=n {
+                for k in 0..=i {
+                    w[n][i][k] = binomial(i, k) / binomial(n, k);
+                }
+            }
+        }
+        w
+    })
+}
+
+/// [`crate::numeric::bernstein::power_to_bernstein1`] with its weights from a table: `c_i = Σ_{k ≤ i} w_{ik} a_k`, summed in
+/// the same order.
+fn power_to_bernstein_cached(a: &[f64], out: &mut [f64]) {
+    let n = a.len() - 1;
+    let w = &bernstein_weights()[n];
+    for i in 0..=n {
+        let mut s = 0.0;
+        for (k, ak) in a.iter().enumerate().take(i + 1) {
+            s += w[i][k] * ak;
+        }
+        out[i] = s;
+    }
 }
 
 /// The unit roundoff of `f64`.
@@ -194,6 +226,25 @@ impl<const K: usize> PowerN<K> {
         idx
     }
 
+    /// For every coefficient of `self`, its flat index in a polynomial of multidegree `deg`
+    /// (each `deg[k] ≥ self.deg[k]`).
+    fn offsets(&self, deg: &[usize; K]) -> Vec<usize> {
+        let st = strides(deg);
+        let mut out = Vec::with_capacity(self.a.len());
+        let mut idx = [0usize; K];
+        for _ in 0..self.a.len() {
+            out.push((0..K).map(|k| idx[k] * st[k]).sum());
+            for k in (0..K).rev() {
+                idx[k] += 1;
+                if idx[k] <= self.deg[k] {
+                    break;
+                }
+                idx[k] = 0;
+            }
+        }
+        out
+    }
+
     /// The product `self · o`.
     pub fn mul(&self, o: &Self) -> Self {
         let mut deg = [0; K];
@@ -202,21 +253,17 @@ impl<const K: usize> PowerN<K> {
         }
         let mut out = Self::zero(deg);
         let mut abs = vec![0.0; out.a.len()];
+        // the flat index of a product term is the sum of its factors' offsets in `deg`
+        let (oa, ob) = (self.offsets(&deg), o.offsets(&deg));
         for (fa, &ca) in self.a.iter().enumerate() {
             if ca == 0.0 {
                 continue;
             }
-            let ia = Self::multi(&self.deg, fa);
             for (fb, &cb) in o.a.iter().enumerate() {
                 if cb == 0.0 {
                     continue;
                 }
-                let ib = Self::multi(&o.deg, fb);
-                let mut ic = [0; K];
-                for k in 0..K {
-                    ic[k] = ia[k] + ib[k];
-                }
-                let f = out.flat(&ic);
+                let f = oa[fa] + ob[fb];
                 out.a[f] += ca * cb;
                 abs[f] += (ca * cb).abs();
             }
@@ -239,12 +286,10 @@ impl<const K: usize> PowerN<K> {
             deg[k] = self.deg[k].max(o.deg[k]);
         }
         let mut out = Self::zero(deg);
-        for (f, &v) in self.a.iter().enumerate() {
-            let i = out.flat(&Self::multi(&self.deg, f));
+        for (&i, &v) in self.offsets(&deg).iter().zip(&self.a) {
             out.a[i] += v;
         }
-        for (f, &v) in o.a.iter().enumerate() {
-            let i = out.flat(&Self::multi(&o.deg, f));
+        for (&i, &v) in o.offsets(&deg).iter().zip(&o.a) {
             out.a[i] += c * v;
         }
         out.err = bound(
@@ -295,7 +340,7 @@ impl<const K: usize> PowerN<K> {
                 for i in 0..n {
                     fib[i] = c[s + i * st[k]];
                 }
-                power_to_bernstein1(&fib[..n], &mut out[..n]);
+                power_to_bernstein_cached(&fib[..n], &mut out[..n]);
                 for i in 0..n {
                     c[s + i * st[k]] = out[i];
                 }
@@ -357,16 +402,30 @@ impl<const K: usize> PolyN<K> {
                     },
                 )
             };
-            (err, mag) = split_bound(err, mag, t1, n - 1);
-            (err, mag) = split_bound(err, mag, t2, n - 1);
+            // a cut at an end of [0, 1] is one de Casteljau split (the other split of
+            // restrict1, at 0 or 1, is the identity to the bit)
+            let one_cut = (a == 0.0 && b > 0.0) || (b == 1.0 && a >= 0.0 && a < 1.0);
+            if one_cut {
+                (err, mag) = split_bound(err, mag, if a == 0.0 { b } else { a }, n - 1);
+            } else {
+                (err, mag) = split_bound(err, mag, t1, n - 1);
+                (err, mag) = split_bound(err, mag, t2, n - 1);
+            }
             err = bound(err);
             let mut fib = [0.0; MAX_DEG_N + 1];
             let mut out = [0.0; MAX_DEG_N + 1];
+            let mut other = [0.0; MAX_DEG_N + 1];
             for s in fibre_starts(&self.deg, k) {
                 for i in 0..n {
                     fib[i] = c[s + i * st[k]];
                 }
-                restrict1(&fib[..n], lo[k], hi[k], &mut out[..n]);
+                if a == 0.0 && one_cut {
+                    split1(&fib[..n], b, &mut out[..n], &mut other[..n]);
+                } else if one_cut {
+                    split1(&fib[..n], a, &mut other[..n], &mut out[..n]);
+                } else {
+                    restrict1(&fib[..n], lo[k], hi[k], &mut out[..n]);
+                }
                 for i in 0..n {
                     c[s + i * st[k]] = out[i];
                 }
@@ -377,6 +436,64 @@ impl<const K: usize> PolyN<K> {
             c,
             err,
         }
+    }
+
+    /// The halves `x_k ≤ 1/2` and `x_k ≥ 1/2`, each re-parameterised to the unit box: one de
+    /// Casteljau split at `1/2` per fibre gives both (the same coefficients and bound as two
+    /// calls of [`PolyN::restrict`]).
+    pub fn bisect(&self, k: usize) -> (PolyN<K>, PolyN<K>) {
+        let n = self.deg[k] + 1;
+        let (mut l, mut r) = (self.clone(), self.clone());
+        if n == 1 {
+            return (l, r);
+        }
+        let (err, _) = split_bound(self.err, max_abs(&self.c), 0.5, n - 1);
+        l.err = bound(err);
+        r.err = l.err;
+        let st = strides(&self.deg)[k];
+        let mut fib = [0.0; MAX_DEG_N + 1];
+        let (mut lo, mut hi) = ([0.0; MAX_DEG_N + 1], [0.0; MAX_DEG_N + 1]);
+        for s in fibre_starts(&self.deg, k) {
+            for i in 0..n {
+                fib[i] = self.c[s + i * st];
+            }
+            split1(&fib[..n], 0.5, &mut lo[..n], &mut hi[..n]);
+            for i in 0..n {
+                l.c[s + i * st] = lo[i];
+                r.c[s + i * st] = hi[i];
+            }
+        }
+        (l, r)
+    }
+
+    /// [`PolyN::clip`] in every variable from one pass over the coefficients.
+    pub fn clip_all(&self, tol: f64) -> [Option<(f64, f64)>; K] {
+        let mut lo = [[f64::INFINITY; MAX_DEG_N + 1]; K];
+        let mut hi = [[f64::NEG_INFINITY; MAX_DEG_N + 1]; K];
+        let mut idx = [0usize; K];
+        for &v in &self.c {
+            for k in 0..K {
+                let i = idx[k];
+                lo[k][i] = lo[k][i].min(v);
+                hi[k][i] = hi[k][i].max(v);
+            }
+            // odometer, the last variable fastest (row-major)
+            for k in (0..K).rev() {
+                idx[k] += 1;
+                if idx[k] <= self.deg[k] {
+                    break;
+                }
+                idx[k] = 0;
+            }
+        }
+        std::array::from_fn(|k| {
+            let p = self.deg[k];
+            for i in 0..=p {
+                lo[k][i] -= tol;
+                hi[k][i] += tol;
+            }
+            hull_zero_crossing(&lo[k][..=p], &hi[k][..=p])
+        })
     }
 
     /// A bound on the rounding error of [`PolyN::eval`] at a point of the unit box (de Casteljau
@@ -438,20 +555,7 @@ impl<const K: usize> PolyN<K> {
     /// Projected-polyhedron clip in `x_k`: the interval of `x_k ∈ [0, 1]` where the convex hull
     /// of the control points `(i_k / p_k, c_I ± tol)` meets zero, or `None` (no root in the box).
     pub fn clip(&self, k: usize, tol: f64) -> Option<(f64, f64)> {
-        let p = self.deg[k];
-        let st = strides(&self.deg)[k];
-        let mut lo = [f64::INFINITY; MAX_DEG_N + 1];
-        let mut hi = [f64::NEG_INFINITY; MAX_DEG_N + 1];
-        for (f, &v) in self.c.iter().enumerate() {
-            let i = (f / st) % (p + 1);
-            lo[i] = lo[i].min(v);
-            hi[i] = hi[i].max(v);
-        }
-        for i in 0..=p {
-            lo[i] -= tol;
-            hi[i] += tol;
-        }
-        hull_zero_crossing(&lo[..=p], &hi[..=p])
+        self.clip_all(tol)[k]
     }
 }
 

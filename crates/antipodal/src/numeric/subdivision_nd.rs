@@ -123,7 +123,9 @@ pub struct SubdivisionN<const K: usize> {
 pub struct SystemN<const K: usize> {
     bern: Vec<PolyN<K>>,
     power: Vec<PowerN<K>>,
-    jac: Vec<Vec<PowerN<K>>>,
+    /// The Jacobian's power forms, built on first use (most systems of a surface have no root
+    /// and never need them).
+    jac: std::sync::OnceLock<Vec<Vec<PowerN<K>>>>,
     scale: Vec<f64>,
 }
 
@@ -136,10 +138,7 @@ impl<const K: usize> SystemN<K> {
             .iter()
             .map(|b| b.scale().max(f64::MIN_POSITIVE))
             .collect();
-        let jac = power
-            .iter()
-            .map(|p| (0..K).map(|k| p.derivative(k)).collect())
-            .collect();
+        let jac = std::sync::OnceLock::new();
         Self {
             bern,
             power,
@@ -151,7 +150,13 @@ impl<const K: usize> SystemN<K> {
     /// `f(x)` and its Jacobian.
     pub fn eval_jac(&self, x: &[f64; K]) -> (SVector<f64, K>, SMatrix<f64, K, K>) {
         let f = SVector::<f64, K>::from_fn(|r, _| self.power[r].eval(x));
-        let j = SMatrix::<f64, K, K>::from_fn(|r, c| self.jac[r][c].eval(x));
+        let jac = self.jac.get_or_init(|| {
+            self.power
+                .iter()
+                .map(|p| (0..K).map(|k| p.derivative(k)).collect())
+                .collect()
+        });
+        let j = SMatrix::<f64, K, K>::from_fn(|r, c| jac[r][c].eval(x));
         (f, j)
     }
 
@@ -344,8 +349,9 @@ impl<const K: usize> SystemN<K> {
                     break;
                 }
                 if f.scale() > CLIP_NOISE * self.scale[r] {
+                    let clips = f.clip_all(f.err);
                     for (k, ck) in clip.iter_mut().enumerate() {
-                        match f.clip(k, f.err) {
+                        match clips[k] {
                             Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
                             None => {
                                 pruned = true;
@@ -422,12 +428,8 @@ impl<const K: usize> SystemN<K> {
             let (mut l, mut r) = (nb, nb);
             l.hi[k] = m;
             r.lo[k] = m;
-            let (mut llo, mut lhi) = ([0.0; K], [1.0; K]);
-            lhi[k] = 0.5;
-            let lp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&llo, &lhi)).collect();
-            llo[k] = 0.5;
-            lhi[k] = 1.0;
-            let rp: Vec<PolyN<K>> = np.iter().map(|p| p.restrict(&llo, &lhi)).collect();
+            // both halves from one de Casteljau split per fibre
+            let (lp, rp): (Vec<PolyN<K>>, Vec<PolyN<K>>) = np.iter().map(|p| p.bisect(k)).unzip();
             stack.push((r, rp));
             stack.push((l, lp));
         }

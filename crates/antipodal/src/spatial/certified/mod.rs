@@ -28,6 +28,7 @@
 pub(crate) mod exclusion;
 pub(crate) mod meridian;
 pub(crate) mod pole_pair;
+pub(crate) mod prune;
 
 use rayon::prelude::*;
 
@@ -41,6 +42,7 @@ use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
 use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
 use crate::spatial::certified::pole_pair::{pole_pair_split, pole_pair_system, to_global};
+use crate::spatial::certified::prune::{pair_free, patch_cones, PatchCones};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
@@ -313,12 +315,15 @@ fn solve_pole_pair(
 pub(crate) struct Tuning {
     /// Split same-section-segment systems by [`crate::spatial::certified::meridian`].
     pub meridian_split: bool,
+    /// Drop patch pairs proved free by [`crate::spatial::certified::prune`].
+    pub prune_pairs: bool,
 }
 
 impl Default for Tuning {
     fn default() -> Self {
         Self {
             meridian_split: true,
+            prune_pairs: true,
         }
     }
 }
@@ -336,8 +341,20 @@ pub(crate) fn find_grasps_tuned(
 ) -> Result<GraspResult3> {
     let charts = PoleCharts::new(sp);
     let (np, n) = (sp.n_patches(), sp.n());
+    let cones: Vec<PatchCones> = if tuning.prune_pairs {
+        (0..np).map(|p| patch_cones(sp, p / n, p % n)).collect()
+    } else {
+        Vec::new()
+    };
+    let free = |p: usize, q: usize| tuning.prune_pairs && pair_free(&cones[p], &cones[q]);
+    let pruned = (0..np)
+        .flat_map(|p| (p..np).map(move |q| (p, q)))
+        .filter(|&(p, q)| free(p, q))
+        .count();
     let jobs: Vec<Job> = (0..np)
-        .flat_map(|p| (p..np).map(move |q| Job::Patches(p, q)))
+        .flat_map(|p| (p..np).map(move |q| (p, q)))
+        .filter(|&(p, q)| !free(p, q))
+        .map(|(p, q)| Job::Patches(p, q))
         .chain((0..2).flat_map(|base| {
             (0..n).flat_map(move |j1| (0..n).map(move |j2| Job::PolePair { base, j1, j2 }))
         }))
@@ -359,7 +376,8 @@ pub(crate) fn find_grasps_tuned(
             merged.push(sp, l);
         }
     }
-    let (mut boxes, mut unresolved, mut singular, mut d21) = (0, 0, 0, 0);
+    // each pair proved free by its cones counts as one box examined
+    let (mut boxes, mut unresolved, mut singular, mut d21) = (pruned, 0, 0, 0);
     let mut pole_pair_clean = true;
     let m = sp.m() as f64;
     for (out, job) in outputs.into_iter().zip(&jobs) {
@@ -398,8 +416,8 @@ pub(crate) fn find_grasps_tuned(
     let (points, families) = split_families(all, sp.scale());
     let c = pole_pair_reach(sp.m());
     let how = format!(
-        "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
-         end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
+        "certified subdivision (Bernstein, Krawczyk) of {} patch pairs ({pruned} of them proved \
+         free by their normal and chord cones) and {} blown-up end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
          unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by the \
          chord Jacobian, and in the pole charts u <= {:.4} and u >= {:.4}",
         np * (np + 1) / 2,
