@@ -1,1 +1,49 @@
-//! Criterion benchmarks of the workspace live in `benches/benches/`.
+//! Criterion benchmarks of the workspace live in `benches/benches/`; this library holds the
+//! objects they share.
+use antipodal::geometry::SphericalProduct;
+use nalgebra::Vector2;
+
+/// A smooth, irregular spherical product with `m` profile and `n` section segments, for the
+/// scaling benchmarks of the certified 3-D mode: a pole-capped profile through `m − 1` points of
+/// a wavy ellipse (radii modulated by `0.8 + 0.2 sin(2.1 k)`) and a section through `n` points of
+/// an elliptic three-lobed star (semi-axes 1 and 0.75, radius `1 + 0.12 cos 3θ + 0.05 sin 5θ`),
+/// neither symmetric about any axis.
+pub fn wavy_product(m: usize, n: usize) -> SphericalProduct {
+    let mut prof = vec![Vector2::new(0.0, 1.0)];
+    for k in 1..m {
+        let z = 1.0 - 2.0 * k as f64 / m as f64;
+        let r = (1.0 - z * z).sqrt() * (0.8 + 0.2 * (2.1 * k as f64).sin()) + 0.05;
+        prof.push(Vector2::new(r, 0.9 * z));
+    }
+    prof.push(Vector2::new(0.0, -1.0));
+    let sec = (0..n)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let r = 1.0 + 0.12 * (3.0 * t + 0.4).cos() + 0.05 * (5.0 * t).sin();
+            Vector2::new(r * t.cos(), 0.75 * r * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).expect("a valid spherical product")
+}
+
+/// The spherical product of a fixture file (`{"profile": [[x, z], ..], "section": [[x, y], ..]}`).
+pub fn spherical_product_from_json(text: &str) -> SphericalProduct {
+    let v: serde_json::Value = serde_json::from_str(text).expect("JSON");
+    let pts = |key: &str| -> Vec<Vector2<f64>> {
+        v[key]
+            .as_array()
+            .expect("an array of points")
+            .iter()
+            .map(|p| Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect()
+    };
+    SphericalProduct::new(pts("profile"), pts("section")).expect("a valid spherical product")
+}
+
+/// The fitted can of the regression tests (m = 6, n = 8, 89 critical pairs, a nearly circular
+/// section; crates/antipodal/tests/fixtures/regressions).
+pub fn fitted_can() -> SphericalProduct {
+    spherical_product_from_json(include_str!(
+        "../../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
+    ))
+}

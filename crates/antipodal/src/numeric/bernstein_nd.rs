@@ -70,7 +70,16 @@ fn collapse<const K: usize>(
     x: &[f64; K],
     one: fn(&[f64], f64) -> f64,
 ) -> f64 {
-    let mut buf = coeffs.to_vec();
+    // a stack buffer for the systems' sizes (a few hundred coefficients), the heap beyond
+    let mut stack = [0.0; 1024];
+    let mut heap = Vec::new();
+    let buf: &mut [f64] = if coeffs.len() <= stack.len() {
+        stack[..coeffs.len()].copy_from_slice(coeffs);
+        &mut stack[..coeffs.len()]
+    } else {
+        heap.extend_from_slice(coeffs);
+        &mut heap
+    };
     let mut len = buf.len();
     for k in (0..K).rev() {
         let n = deg[k] + 1;
@@ -554,6 +563,7 @@ impl<const K: usize> PolyN<K> {
 
     /// Projected-polyhedron clip in `x_k`: the interval of `x_k ∈ [0, 1]` where the convex hull
     /// of the control points `(i_k / p_k, c_I ± tol)` meets zero, or `None` (no root in the box).
+    #[cfg(test)]
     pub fn clip(&self, k: usize, tol: f64) -> Option<(f64, f64)> {
         self.clip_all(tol)[k]
     }

@@ -450,6 +450,79 @@ mod tests {
         crate::geometry::examples::waist_object().unwrap()
     }
 
+    /// A capped spherical product with `m` profile and `n` section segments whose section radii
+    /// vary by `jitter` (0.02: nearly circular, pairs on one meridian nearly a family).
+    fn product(seed: u64, m: usize, n: usize, jitter: f64) -> Option<SphericalProduct> {
+        use nalgebra::Vector2;
+        let mut st = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5DEE_CE66;
+        let mut rnd = || {
+            st = st
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut prof = vec![Vector2::new(0.0, 1.0 + 0.3 * rnd())];
+        for k in 1..m {
+            let z = 1.0 - 2.0 * (k as f64 + 0.3 * (rnd() - 0.5)) / m as f64;
+            prof.push(Vector2::new(0.3 + 0.9 * rnd(), 0.9 * z));
+        }
+        prof.push(Vector2::new(0.0, -1.0 - 0.3 * rnd()));
+        let sec = (0..n)
+            .map(|k| {
+                let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.2 * (rnd() - 0.5)) / n as f64;
+                let r = 1.0 + jitter * (rnd() - 0.5);
+                Vector2::new(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        SphericalProduct::capped(prof, sec).ok()
+    }
+
+    #[test]
+    fn pruning_and_the_meridian_split_lose_nothing() {
+        // the certified sets with and without the speed-ups are the same pairs, both proved
+        let plain = Tuning {
+            meridian_split: false,
+            prune_pairs: false,
+        };
+        let o = FindOptions3 {
+            method: Method::Certified,
+            ..FindOptions3::new(0.3)
+        };
+        let mut objects = vec![waist()];
+        for (seed, jitter) in [(1, 0.6), (2, 0.05), (3, 0.6), (5, 0.05)] {
+            objects.extend(product(seed, 3, 5, jitter));
+        }
+        assert!(objects.len() >= 4);
+        let mut pruned_any = false;
+        for sp in &objects {
+            let a = find_grasps_tuned(sp, &o, &plain).unwrap();
+            let b = find_grasps_tuned(sp, &o, &Tuning::default()).unwrap();
+            assert!(
+                a.certified && b.certified,
+                "{}\n{}",
+                a.subsets[0].how,
+                b.subsets[0].how
+            );
+            assert_eq!(a.critical_points.len(), b.critical_points.len());
+            let tol = 1e-9 * sp.scale();
+            for p in &a.critical_points {
+                assert!(
+                    b.critical_points.iter().any(|q| {
+                        (p.points[0] - q.points[0]).norm() + (p.points[1] - q.points[1]).norm()
+                            < tol
+                    }),
+                    "lost {:?}",
+                    p.params
+                );
+            }
+            assert_eq!(a.morse_sum, b.morse_sum);
+            pruned_any |= b.subsets[0].how.contains(" of them proved free") && {
+                !b.subsets[0].how.contains("(0 of them")
+            };
+        }
+        assert!(pruned_any);
+    }
+
     #[test]
     fn the_reduced_system_is_the_gradient_divided_by_f1() {
         let sp = waist();

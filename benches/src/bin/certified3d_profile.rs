@@ -1,0 +1,95 @@
+//! The certified 3-D mode on the benchmark objects, against the multistart, with its proof data:
+//! `cargo run --release -p antipodal-benches --bin certified3d_profile -- [threads] [--dump DIR]
+//! [object..]` (objects: `waist`, `can`, `wavy:M:N`; default all of the benchmarks). With
+//! `--dump`, each object's control points, times and certified force-closure pairs are written
+//! to `DIR/<object>.json` for `benches/sampler3d.py`.
+use antipodal::geometry::SphericalProduct;
+use antipodal::spatial::{find_grasps_3d, FindOptions3, GraspResult3, Method};
+use antipodal_benches::{fitted_can, wavy_product};
+
+fn object(name: &str) -> SphericalProduct {
+    match name {
+        "waist" => antipodal::geometry::examples::waist_object().unwrap(),
+        "can" => fitted_can(),
+        w => {
+            let p: Vec<usize> = w
+                .trim_start_matches("wavy:")
+                .split(':')
+                .map(|x| x.parse().expect("wavy:M:N"))
+                .collect();
+            wavy_product(p[0], p[1])
+        }
+    }
+}
+
+fn points(p: &[nalgebra::Vector2<f64>]) -> serde_json::Value {
+    p.iter().map(|q| vec![q.x, q.y]).collect::<Vec<_>>().into()
+}
+
+fn main() {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let threads = (!args.is_empty()).then(|| args.remove(0).parse().expect("threads"));
+    let dump = args.iter().position(|a| a == "--dump").map(|i| {
+        args.remove(i);
+        args.remove(i)
+    });
+    if args.is_empty() {
+        args = ["waist", "can", "wavy:7:12", "wavy:11:20", "wavy:19:30"]
+            .map(String::from)
+            .to_vec();
+    }
+    for name in args {
+        let sp = object(&name);
+        let mut seconds = [0.0; 2];
+        let mut cert: Option<GraspResult3> = None;
+        for (k, method) in [Method::Multistart, Method::Certified]
+            .into_iter()
+            .enumerate()
+        {
+            let o = FindOptions3 {
+                method,
+                threads,
+                ..FindOptions3::new(0.3)
+            };
+            let t = std::time::Instant::now();
+            let r = find_grasps_3d(&sp, &o).unwrap();
+            seconds[k] = t.elapsed().as_secs_f64();
+            println!(
+                "{name} (m {}, n {}) {}: {} pairs, certified {}, Morse sum {}, {} boxes ({} unresolved, \
+                 {} singular), {:.3} s",
+                sp.m(),
+                sp.n(),
+                method.as_str(),
+                r.critical_points.len(),
+                r.certified,
+                r.morse_sum,
+                r.proof.boxes_examined,
+                r.proof.unresolved_boxes,
+                r.proof.singular_boxes,
+                seconds[k]
+            );
+            if method == Method::Certified {
+                println!("  {}", r.subsets[0].how);
+                cert = Some(r);
+            }
+        }
+        if let (Some(dir), Some(r)) = (&dump, cert) {
+            let fc: Vec<Vec<f64>> = r
+                .critical_points
+                .iter()
+                .filter(|c| c.force_closure)
+                .map(|c| c.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect())
+                .collect();
+            let rec = serde_json::json!({
+                "profile": points(sp.profile().control_points()),
+                "section": points(sp.section().control_points()),
+                "multistart_seconds": seconds[0],
+                "certified_seconds": seconds[1],
+                "certified": r.certified,
+                "force_closure_pairs": fc,
+            });
+            let path = format!("{dir}/{}.json", name.replace(':', "_"));
+            std::fs::write(&path, rec.to_string()).expect("write the dump");
+        }
+    }
+}
