@@ -5,6 +5,9 @@
 //! the certified mode. `grasps3d_fitted`: a spherical product fitted to a real can (m = 6,
 //! n = 8, 89 critical pairs, a nearly circular section), certified against the multistart in the
 //! same run, on 2 threads.
+//! `certified3d_scaling`: the certified mode against the multistart on the smooth irregular
+//! spherical products `wavy_product(m, n)` of `antipodal_benches` for (m, n) = (7, 12), (11, 20)
+//! and (19, 30), on 1 and 2 threads.
 //! Superquadrics (the ellipsoid and a fitted one with exponents
 //! (0.98, 0.36)): the certified mode (symmetry reduction) against the multistart, on 2 threads.
 use std::hint::black_box;
@@ -18,24 +21,7 @@ fn waist() -> SphericalProduct {
     antipodal::geometry::examples::waist_object().unwrap()
 }
 
-/// The fitted can of the regression tests (crates/antipodal/tests/fixtures/regressions).
-fn fitted_can() -> SphericalProduct {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
-    );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).expect("the fixture")).unwrap();
-    let pts = |key: &str| -> Vec<nalgebra::Vector2<f64>> {
-        v[key]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| nalgebra::Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-            .collect()
-    };
-    SphericalProduct::new(pts("profile"), pts("section")).unwrap()
-}
+use antipodal_benches::{fitted_can, wavy_product};
 
 fn bench_fitted(c: &mut Criterion) {
     let sp = fitted_can();
@@ -127,5 +113,43 @@ fn bench_superquadric(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, bench_fitted, bench_superquadric);
+fn bench_scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("certified3d_scaling");
+    g.sample_size(10);
+    for (m, n) in [(7, 12), (11, 20), (19, 30)] {
+        let sp = wavy_product(m, n);
+        for threads in [1usize, 2] {
+            let o = FindOptions3 {
+                threads: Some(threads),
+                ..FindOptions3::new(0.3)
+            };
+            let oc = FindOptions3 {
+                method: Method::Certified,
+                ..o.clone()
+            };
+            // the certified timing counts only when the result is proved complete
+            assert!(find_grasps_3d(&sp, &oc).unwrap().certified);
+            let name = format!("wavy_m{m}_n{n}");
+            g.bench_with_input(
+                BenchmarkId::new(format!("{name}_multistart"), threads),
+                &o,
+                |b, o| b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap())),
+            );
+            g.bench_with_input(
+                BenchmarkId::new(format!("{name}_certified"), threads),
+                &oc,
+                |b, o| b.iter(|| black_box(find_grasps_3d(&sp, o).unwrap())),
+            );
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench,
+    bench_fitted,
+    bench_scaling,
+    bench_superquadric
+);
 criterion_main!(benches);
