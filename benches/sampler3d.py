@@ -35,6 +35,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import trimesh  # type: ignore[import-untyped]
 
 M = np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]], dtype=np.float64) / 6.0
 MU = 0.3
@@ -59,8 +60,6 @@ def _curve(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
 def tessellate(profile: np.ndarray, section: np.ndarray, nu: int, nv: int):
     """A closed triangle mesh of the spherical product: nu + 1 rings (the poles collapsed to one
     vertex each) of nv vertices."""
-    import trimesh
-
     f, g = _power(profile, closed=False), _power(section, closed=True)
     m, n = len(f), len(g)
     u = np.linspace(0.0, m, nu + 1)[1:-1]
@@ -83,7 +82,8 @@ def tessellate(profile: np.ndarray, section: np.ndarray, nu: int, nv: int):
     last = (rings - 1) * nv
     faces.append(np.stack([np.full(nv, bot), last + jn, last + j], 1))
     mesh = trimesh.Trimesh(verts, np.vstack(faces), process=False)
-    mesh.fix_normals()  # outward, consistently wound
+    if mesh.volume < 0:  # the rings are wound consistently: make the normals point outward
+        mesh.invert()
     return mesh
 
 

@@ -413,7 +413,7 @@ impl<const K: usize> PolyN<K> {
             };
             // a cut at an end of [0, 1] is one de Casteljau split (the other split of
             // restrict1, at 0 or 1, is the identity to the bit)
-            let one_cut = (a == 0.0 && b > 0.0) || (b == 1.0 && a >= 0.0 && a < 1.0);
+            let one_cut = (a == 0.0 && b > 0.0) || (b == 1.0 && (0.0..1.0).contains(&a));
             if one_cut {
                 (err, mag) = split_bound(err, mag, if a == 0.0 { b } else { a }, n - 1);
             } else {

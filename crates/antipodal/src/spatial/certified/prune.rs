@@ -59,7 +59,7 @@ impl Cone {
         let mut sum = Vector3::zeros();
         for v in vs {
             let n = v.norm();
-            if !(n > 2.0 * err) || !n.is_finite() {
+            if !n.is_finite() || n.is_nan() || n <= 2.0 * err || err.is_nan() {
                 return None;
             }
             sum += v / n;
@@ -98,7 +98,7 @@ impl Bounds {
         let r = ((self.hi - self.lo).norm() + (o.hi - o.lo).norm()) * 0.5 * (1.0 + 1e-12);
         let c = c1 - c2;
         let dist = c.norm() * (1.0 - 1e-12);
-        if !(dist > r) {
+        if dist.is_nan() || r.is_nan() || dist <= r {
             return None;
         }
         let half = (r / dist).asin() + ANGLE_SLACK;
