@@ -163,7 +163,7 @@ fn certified_set_equals_the_dense_newton_reference() {
         );
         assert_eq!(c.morse_sum, 1, "seed {seed}");
         let tol = 1e-6 * sp.scale();
-        let mut r = reference(&sp, starts, margin);
+        let r = reference(&sp, starts, margin);
         // every reference pair is certified ...
         for p in &r {
             assert!(
@@ -171,20 +171,12 @@ fn certified_set_equals_the_dense_newton_reference() {
                 "seed {seed}: the certified set misses {p:?}"
             );
         }
-        // ... and every certified pair away from the poles is a reference pair (a pair the
-        // reference's starts missed sends it back with ten times as many, once: the dense
-        // starts are the independent check, and on nearly circular sections their basins of
-        // attraction are thin)
+        // ... and every certified pair away from the poles is a reference pair
         let mf = sp.m() as f64;
-        let mut denser = false;
         for q in &c.critical_points {
             let inside = |u: f64| u > 2.0 * margin && u < mf - 2.0 * margin;
             if q.subset != Subset::D21 || !inside(q.params[0]) || !inside(q.params[2]) {
                 continue;
-            }
-            if !denser && !r.iter().any(|p| same(&q.points, p, tol)) {
-                r = reference(&sp, 10 * starts, margin);
-                denser = true;
             }
             assert!(
                 r.iter().any(|p| same(&q.points, p, tol)),
