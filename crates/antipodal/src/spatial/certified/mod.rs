@@ -26,7 +26,9 @@
 //! (deterministic for any thread count).
 
 pub(crate) mod exclusion;
+pub(crate) mod meridian;
 pub(crate) mod pole_pair;
+pub(crate) mod prune;
 
 use rayon::prelude::*;
 
@@ -38,7 +40,9 @@ use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
-use crate::spatial::certified::pole_pair::{pole_pair_system, to_global};
+use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
+use crate::spatial::certified::pole_pair::{pole_pair_split, pole_pair_system, to_global};
+use crate::spatial::certified::prune::{pair_free, patch_cones, PatchCones};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
@@ -57,17 +61,17 @@ impl Searchable for SphericalProduct {
     }
 }
 
-fn lift(var: usize, a: &[f64]) -> PowerN<4> {
-    PowerN::univariate(var, a)
-}
-
-/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
-/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`.
-pub fn patch_pair_system(
+/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` and the
+/// horizontal chord `d_xy`, in a `K`-variable system whose variables `vars = [s1, t1, s2, t2]`
+/// name the local parameters (`t1` and `t2` may be one variable: the diagonal of
+/// [`crate::spatial::certified::meridian`]).
+fn patch_pair_parts<const K: usize>(
     sp: &SphericalProduct,
     (i1, j1): (usize, usize),
     (i2, j2): (usize, usize),
-) -> [PowerN<4>; 4] {
+    vars: [usize; 4],
+) -> ([PowerN<K>; 4], [PowerN<K>; 2]) {
+    let lift = |var: usize, a: &[f64]| PowerN::<K>::univariate(vars[var], a);
     let (f, g) = (sp.profile(), sp.section());
     let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
     // finger k: variables (2k, 2k + 1)
@@ -90,24 +94,48 @@ pub fn patch_pair_system(
     };
     let (p1, su1, gd1) = parts(fa, ga, 0);
     let (p2, su2, gd2) = parts(fb, gb, 1);
-    let d: Vec<PowerN<4>> = (0..3).map(|c| p1[c].add_scaled(-1.0, &p2[c])).collect();
-    let dot3 = |w: &[PowerN<4>; 3], sign: f64| {
-        let mut acc = PowerN::<4>::constant(0.0);
+    let d: [PowerN<K>; 3] = [0, 1, 2].map(|c| p1[c].add_scaled(-1.0, &p2[c]));
+    let dot3 = |w: &[PowerN<K>; 3], sign: f64| {
+        let mut acc = PowerN::<K>::constant(0.0);
         for c in 0..3 {
             acc = acc.add_scaled(sign, &d[c].mul(&w[c]));
         }
         acc
     };
-    let dot2 = |w: &[PowerN<4>; 2], sign: f64| {
-        PowerN::<4>::constant(0.0)
-            .add_scaled(sign, &d[0].mul(&w[0]).add_scaled(1.0, &d[1].mul(&w[1])))
-    };
-    [
+    let dxy = [d[0].clone(), d[1].clone()];
+    let sys = [
         dot3(&su1, 1.0),
-        dot2(&gd1, 1.0),
+        dot2(&dxy, &gd1),
         dot3(&su2, -1.0),
-        dot2(&gd2, -1.0),
-    ]
+        PowerN::<K>::constant(0.0).add_scaled(-1.0, &dot2(&dxy, &gd2)),
+    ];
+    (sys, dxy)
+}
+
+/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
+/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`.
+pub fn patch_pair_system(
+    sp: &SphericalProduct,
+    a: (usize, usize),
+    b: (usize, usize),
+) -> [PowerN<4>; 4] {
+    patch_pair_parts(sp, a, b, [0, 1, 2, 3]).0
+}
+
+/// The same-meridian split of `F` when both patches lie on section segment `j`
+/// ([`crate::spatial::certified::meridian`]): the diagonal system in `(s1, t, s2)` and the
+/// off-diagonal one in `(s1, t1, s2, t2)` (`F_2 + F_4 = (t1 − t2) d_xy · h`).
+pub fn patch_pair_split(
+    sp: &SphericalProduct,
+    i1: usize,
+    i2: usize,
+    j: usize,
+) -> ([PowerN<3>; 3], [PowerN<4>; 4]) {
+    let ([f1, f2, f3, _], _) = patch_pair_parts::<3>(sp, (i1, j), (i2, j), [0, 1, 2, 1]);
+    let ([e1, e2, e3, _], dxy) = patch_pair_parts::<4>(sp, (i1, j), (i2, j), [0, 1, 2, 3]);
+    let seg = sp.section().segment(j);
+    let h = divided_difference::<4>(&[seg.power_component(0), seg.power_component(1)], 1, 3);
+    ([f1, f2, f3], [e1, e2, e3, dot2(&dxy, &h)])
 }
 
 /// What one patch pair or end-segment system produced.
@@ -163,13 +191,63 @@ fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f6
         .map(|r| r.x.map(|v| v.clamp(0.0, 1.0)))
 }
 
+/// Roots of the system `sys` in the unit box outside `exclude`, both given in the 4 variables
+/// of a patch pair or pole chart; for the diagonal system of
+/// [`crate::spatial::certified::meridian`] in 3 variables, lifted to 4.
+enum Split {
+    /// The whole system.
+    Whole([PowerN<4>; 4]),
+    /// The diagonal and off-diagonal systems of one section segment.
+    Meridian([PowerN<3>; 3], [PowerN<4>; 4]),
+}
+
+/// The box of the 4-variable system holding the diagonal system's box `b` (`t2 = t1`).
+fn lift_box(b: &BoxN<3>) -> BoxN<4> {
+    BoxN {
+        lo: lift_diagonal(&b.lo),
+        hi: lift_diagonal(&b.hi),
+    }
+}
+
+impl Split {
+    /// The subdivisions' counts and their roots inside the unit box, in 4 local variables.
+    fn solve(
+        self,
+        opts: &SubdivisionOptions,
+        exclude: impl Fn(&BoxN<4>) -> bool,
+    ) -> (JobOutput, Vec<[f64; 4]>) {
+        match self {
+            Split::Whole(f) => {
+                let sub = SystemN::new(f.to_vec()).solve(opts, &exclude);
+                (JobOutput::of(&sub), unit_roots(&sub).collect())
+            }
+            Split::Meridian(diag, off) => {
+                let s3 = SystemN::new(diag.to_vec()).solve(opts, |b| exclude(&lift_box(b)));
+                let s4 = SystemN::new(off.to_vec()).solve(opts, &exclude);
+                let (a, b) = (JobOutput::of(&s3), JobOutput::of(&s4));
+                let out = JobOutput {
+                    roots: Vec::new(),
+                    singular: a.singular + b.singular,
+                    unresolved: a.unresolved + b.unresolved,
+                    boxes: a.boxes + b.boxes,
+                };
+                let roots = unit_roots(&s3)
+                    .map(|x| lift_diagonal(&x))
+                    .chain(unit_roots(&s4))
+                    .collect();
+                (out, roots)
+            }
+        }
+    }
+}
+
 /// Patch `p` against patch `q`.
 fn solve_patches(
     sp: &SphericalProduct,
     charts: &PoleCharts,
-    p: usize,
-    q: usize,
+    (p, q): (usize, usize),
     opts: &SubdivisionOptions,
+    tuning: &Tuning,
 ) -> JobOutput {
     let n = sp.n();
     let (a, b) = ((p / n, p % n), (q / n, q % n));
@@ -191,10 +269,14 @@ fn solve_patches(
             || in_pole_pair_square(reach, m, &lo, &hi)
             || (adjacent && chord_regular(sp, &lo, &hi))
     };
-    let sys = SystemN::new(patch_pair_system(sp, a, b).to_vec());
-    let sub = sys.solve(opts, exclude);
-    let mut out = JobOutput::of(&sub);
-    out.roots = unit_roots(&sub).map(|x| to_global(&x)).collect();
+    let split = if tuning.meridian_split && a.1 == b.1 {
+        let (diag, off) = patch_pair_split(sp, a.0, b.0, a.1);
+        Split::Meridian(diag, off)
+    } else {
+        Split::Whole(patch_pair_system(sp, a, b))
+    };
+    let (mut out, roots) = split.solve(opts, exclude);
+    out.roots = roots.iter().map(to_global).collect();
     out
 }
 
@@ -206,13 +288,18 @@ fn solve_pole_pair(
     base: usize,
     j: [usize; 2],
     opts: &SubdivisionOptions,
+    tuning: &Tuning,
 ) -> JobOutput {
     let c = pole_pair_reach(sp.m());
-    let sys = SystemN::new(pole_pair_system(sp, c, base, j[0], j[1]).to_vec());
-    let sub = sys.solve(opts, |_| false);
-    let mut out = JobOutput::of(&sub);
+    let split = if tuning.meridian_split && j[0] == j[1] {
+        let (diag, off) = pole_pair_split(sp, c, base, j[0]);
+        Split::Meridian(diag, off)
+    } else {
+        Split::Whole(pole_pair_system(sp, c, base, j[0], j[1]))
+    };
+    let (mut out, roots) = split.solve(opts, |_| false);
     let tol = EDGE_ROOT;
-    for x in unit_roots(&sub) {
+    for x in roots {
         if x[0] <= tol {
             out.singular += 1;
         } else if x[2] > tol {
@@ -222,12 +309,52 @@ fn solve_pole_pair(
     out
 }
 
+/// Which of the speed-ups of the certified search are used (all by default; switched off only by
+/// the tests that compare the certified sets with and without them).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tuning {
+    /// Split same-section-segment systems by [`crate::spatial::certified::meridian`].
+    pub meridian_split: bool,
+    /// Drop patch pairs proved free by [`crate::spatial::certified::prune`].
+    pub prune_pairs: bool,
+}
+
+impl Default for Tuning {
+    fn default() -> Self {
+        Self {
+            meridian_split: true,
+            prune_pairs: true,
+        }
+    }
+}
+
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
 pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<GraspResult3> {
+    find_grasps_tuned(sp, o, &Tuning::default())
+}
+
+/// [`find_grasps_certified`] with the speed-ups `tuning`.
+pub(crate) fn find_grasps_tuned(
+    sp: &SphericalProduct,
+    o: &FindOptions3,
+    tuning: &Tuning,
+) -> Result<GraspResult3> {
     let charts = PoleCharts::new(sp);
     let (np, n) = (sp.n_patches(), sp.n());
+    let cones: Vec<PatchCones> = if tuning.prune_pairs {
+        (0..np).map(|p| patch_cones(sp, p / n, p % n)).collect()
+    } else {
+        Vec::new()
+    };
+    let free = |p: usize, q: usize| tuning.prune_pairs && pair_free(&cones[p], &cones[q]);
+    let pruned = (0..np)
+        .flat_map(|p| (p..np).map(move |q| (p, q)))
+        .filter(|&(p, q)| free(p, q))
+        .count();
     let jobs: Vec<Job> = (0..np)
-        .flat_map(|p| (p..np).map(move |q| Job::Patches(p, q)))
+        .flat_map(|p| (p..np).map(move |q| (p, q)))
+        .filter(|&(p, q)| !free(p, q))
+        .map(|(p, q)| Job::Patches(p, q))
         .chain((0..2).flat_map(|base| {
             (0..n).flat_map(move |j1| (0..n).map(move |j2| Job::PolePair { base, j1, j2 }))
         }))
@@ -236,8 +363,8 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
     let (outputs, threads) = with_threads(o.threads, || {
         jobs.par_iter()
             .map(|&job| match job {
-                Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts),
-                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts),
+                Job::Patches(p, q) => solve_patches(sp, &charts, (p, q), opts, tuning),
+                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts, tuning),
             })
             .collect::<Vec<JobOutput>>()
     })?;
@@ -249,7 +376,8 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
             merged.push(sp, l);
         }
     }
-    let (mut boxes, mut unresolved, mut singular, mut d21) = (0, 0, 0, 0);
+    // each pair proved free by its cones counts as one box examined
+    let (mut boxes, mut unresolved, mut singular, mut d21) = (pruned, 0, 0, 0);
     let mut pole_pair_clean = true;
     let m = sp.m() as f64;
     for (out, job) in outputs.into_iter().zip(&jobs) {
@@ -288,8 +416,8 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
     let (points, families) = split_families(all, sp.scale());
     let c = pole_pair_reach(sp.m());
     let how = format!(
-        "certified subdivision (Bernstein, Krawczyk) of {} patch pairs and {} blown-up \
-         end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
+        "certified subdivision (Bernstein, Krawczyk) of {} patch pairs ({pruned} of them proved \
+         free by their normal and chord cones) and {} blown-up end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
          unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by the \
          chord Jacobian, and in the pole charts u <= {:.4} and u >= {:.4}",
         np * (np + 1) / 2,
@@ -321,6 +449,79 @@ mod tests {
 
     fn waist() -> SphericalProduct {
         crate::geometry::examples::waist_object().unwrap()
+    }
+
+    /// A capped spherical product with `m` profile and `n` section segments whose section radii
+    /// vary by `jitter` (0.02: nearly circular, pairs on one meridian nearly a family).
+    fn product(seed: u64, m: usize, n: usize, jitter: f64) -> Option<SphericalProduct> {
+        use nalgebra::Vector2;
+        let mut st = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5DEE_CE66;
+        let mut rnd = || {
+            st = st
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut prof = vec![Vector2::new(0.0, 1.0 + 0.3 * rnd())];
+        for k in 1..m {
+            let z = 1.0 - 2.0 * (k as f64 + 0.3 * (rnd() - 0.5)) / m as f64;
+            prof.push(Vector2::new(0.3 + 0.9 * rnd(), 0.9 * z));
+        }
+        prof.push(Vector2::new(0.0, -1.0 - 0.3 * rnd()));
+        let sec = (0..n)
+            .map(|k| {
+                let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.2 * (rnd() - 0.5)) / n as f64;
+                let r = 1.0 + jitter * (rnd() - 0.5);
+                Vector2::new(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        SphericalProduct::capped(prof, sec).ok()
+    }
+
+    #[test]
+    fn pruning_and_the_meridian_split_lose_nothing() {
+        // the certified sets with and without the speed-ups are the same pairs, both proved
+        let plain = Tuning {
+            meridian_split: false,
+            prune_pairs: false,
+        };
+        let o = FindOptions3 {
+            method: Method::Certified,
+            ..FindOptions3::new(0.3)
+        };
+        let mut objects = vec![waist()];
+        for (seed, jitter) in [(1, 0.6), (2, 0.05), (3, 0.6), (5, 0.05)] {
+            objects.extend(product(seed, 3, 5, jitter));
+        }
+        assert!(objects.len() >= 4);
+        let mut pruned_any = false;
+        for sp in &objects {
+            let a = find_grasps_tuned(sp, &o, &plain).unwrap();
+            let b = find_grasps_tuned(sp, &o, &Tuning::default()).unwrap();
+            assert!(
+                a.certified && b.certified,
+                "{}\n{}",
+                a.subsets[0].how,
+                b.subsets[0].how
+            );
+            assert_eq!(a.critical_points.len(), b.critical_points.len());
+            let tol = 1e-9 * sp.scale();
+            for p in &a.critical_points {
+                assert!(
+                    b.critical_points.iter().any(|q| {
+                        (p.points[0] - q.points[0]).norm() + (p.points[1] - q.points[1]).norm()
+                            < tol
+                    }),
+                    "lost {:?}",
+                    p.params
+                );
+            }
+            assert_eq!(a.morse_sum, b.morse_sum);
+            pruned_any |= b.subsets[0].how.contains(" of them proved free") && {
+                !b.subsets[0].how.contains("(0 of them")
+            };
+        }
+        assert!(pruned_any);
     }
 
     #[test]
