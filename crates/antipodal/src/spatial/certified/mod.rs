@@ -431,7 +431,7 @@ pub(crate) fn find_grasps_tuned(
         boxes_examined: boxes,
         unresolved_boxes: unresolved,
         singular_boxes: singular,
-        pairs_pruned: 0,
+        pairs_pruned: pruned,
     };
     Ok(assemble(
         points,
