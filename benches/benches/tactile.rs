@@ -7,18 +7,15 @@ use tactile::circuit::Touch;
 use tactile::crb::cramer_rao;
 use tactile::decoding::{Decoder, DecoderOptions};
 use tactile::montecarlo::{self, ScenarioSpec};
-use tactile::plan::FrequencyPlan;
+use tactile::simulation::lock_in_many;
+use tactile::streaming::{StreamDecoder, StreamOptions};
 
 fn array() -> SensorArray {
-    let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
-    SensorArray::new(
-        &plan,
-        ArraySpec {
-            tolerance: 0.02,
-            seed: 1,
-            ..ArraySpec::default()
-        },
-    )
+    SensorArray::reference(ArraySpec {
+        tolerance: 0.02,
+        seed: 1,
+        ..ArraySpec::default()
+    })
     .unwrap()
 }
 
@@ -95,5 +92,67 @@ fn bench_monte_carlo(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_decode, bench_simulation, bench_monte_carlo);
+/// One frame of the streaming decoder (5 ms frame, 4 contacts, 12-bit): the lock-in of the
+/// frame's 1276 samples and the steady-state decode, against the frame's own length. The ratio
+/// (decode time / frame length) is printed from a same-run timing of the same call; the lock-in
+/// alone is the baseline.
+fn bench_stream(c: &mut Criterion) {
+    let arr = array();
+    let window = 5e-3;
+    let opts = ReadOptions::new(2e-3, window).with_adc(Some(12));
+    let (record, drive) = arr.stream(&[(0.0, touches())], 3, &opts, 7).unwrap();
+    let s = StreamDecoder::new(
+        arr.calibrate(),
+        DecoderOptions::default(),
+        drive.clone(),
+        record.sample_rate,
+        record.t0,
+        StreamOptions {
+            window,
+            hop: window,
+        },
+    )
+    .unwrap();
+    let m = s.frame_samples();
+    let frame = &record.samples[2 * m..3 * m];
+    let start = 2.0 * window;
+    assert_eq!(s.decode_frame(frame, start).unwrap().contacts.len(), 4);
+    c.bench_function("tactile/stream_frame_5ms_8_elements_4_contacts", |b| {
+        b.iter(|| black_box(s.decode_frame(black_box(frame), start).unwrap()))
+    });
+    c.bench_function("tactile/stream_frame_5ms_lock_in_only", |b| {
+        b.iter(|| {
+            black_box(lock_in_many(
+                black_box(frame),
+                start,
+                record.sample_rate,
+                &drive.tones,
+            ))
+        })
+    });
+    let reps = 2000;
+    let mut per: Vec<f64> = (0..5)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            for _ in 0..reps {
+                black_box(s.decode_frame(black_box(frame), start).unwrap());
+            }
+            t.elapsed().as_secs_f64() / reps as f64
+        })
+        .collect();
+    per.sort_by(f64::total_cmp);
+    println!(
+        "tactile/stream: decode per 5 ms frame {:.2} us = {:.3} % of the frame (median of 5 x {reps})",
+        per[2] * 1e6,
+        100.0 * per[2] / window
+    );
+}
+
+criterion_group!(
+    benches,
+    bench_decode,
+    bench_simulation,
+    bench_monte_carlo,
+    bench_stream
+);
 criterion_main!(benches);

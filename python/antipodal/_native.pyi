@@ -23,10 +23,13 @@ __all__ = [
     "TactileContact",
     "TactileDecoder",
     "TactileSensorArray",
+    "TactileDriftTracker",
     "tactile_monte_carlo",
     "tactile_limits",
     "tactile_cramer_rao",
     "tactile_best_design",
+    "tactile_stream",
+    "tactile_decode_stream",
     "SphericalProduct",
     "Superquadric",
     "find_grasps_3d",
@@ -207,6 +210,24 @@ class TactileCover:
 
 @final
 class TactileCalibration:
+    def __new__(
+        cls,
+        *,
+        inductances: Sequence[float],
+        capacitances: Sequence[float],
+        r0: Sequence[float],
+        rho: Sequence[float],
+        series_resistance: float,
+        transimpedance: float,
+        open_conductance: float,
+        open_capacitance: float,
+        contact_excess: float,
+        cover: TactileCover,
+    ) -> TactileCalibration: ...
+    @property
+    def open_conductance(self) -> float: ...
+    @property
+    def contact_excess(self) -> float: ...
     @property
     def resonances(self) -> npt.NDArray[np.float64]: ...
     @property
@@ -231,6 +252,23 @@ class TactileCalibration:
 
 @final
 class TactileReading:
+    @staticmethod
+    def from_capture(
+        samples: Sequence[float],
+        *,
+        sample_rate: float,
+        t0: float,
+        tones: Sequence[float],
+        drive: Sequence[Tuple[float, float]],
+        theta1: float = 0.0,
+        theta2: float = 0.0,
+        adc_bits: Optional[int] = None,
+        full_scale: Optional[float] = None,
+    ) -> TactileReading: ...
+    @property
+    def adc_bits(self) -> Optional[int]: ...
+    @property
+    def full_scale(self) -> Optional[float]: ...
     @property
     def tones(self) -> npt.NDArray[np.float64]: ...
     @property
@@ -274,6 +312,7 @@ class TactileDecoder:
     def __new__(cls, calibration: TactileCalibration, *, refine: bool = True, ring_up: bool = True) -> TactileDecoder: ...
     def decode(self, reading: TactileReading) -> List[TactileContact]: ...
     def decode_details(self, reading: TactileReading) -> Dict[str, Any]: ...
+    def decode_strips(self, reading: TactileReading, strips: Sequence[Tuple[int, int]], margin: float = 0.02) -> List[Dict[str, Any]]: ...
 
 @final
 class TactileSensorArray:
@@ -296,9 +335,13 @@ class TactileSensorArray:
         contact_exponent: float = 1.0,
         contact_threshold: float = 0.1,
         cover: Optional[TactileCover] = None,
+        inductance_tempco: float = 0.0,
+        capacitance_tempco: float = 0.0,
+        double_ended: Sequence[Tuple[int, int]] = ...,
     ) -> TactileSensorArray: ...
     def __len__(self) -> int: ...
     def calibrate(self) -> TactileCalibration: ...
+    def calibrate_noisy(self, *, window: float = 5e-3, adc_bits: Optional[int] = ..., windows: int = 1, seed: int = 0) -> TactileCalibration: ...
     def nominal_calibration(self) -> TactileCalibration: ...
     @property
     def plan(self) -> TactileFrequencyPlan: ...
@@ -327,7 +370,23 @@ class TactileSensorArray:
         temperature: float = 300.0,
         full_scale: Optional[float] = None,
         min_settle_taus: float = 2.0,
+        temperature_offset: float = 0.0,
     ) -> TactileReading: ...
+
+@final
+class TactileDriftTracker:
+    def __new__(
+        cls,
+        calibration: TactileCalibration,
+        *,
+        inductance_tempco: float,
+        capacitance_tempco: float,
+        gain: float = 1.0,
+        refine: bool = True,
+    ) -> TactileDriftTracker: ...
+    @property
+    def estimate(self) -> float: ...
+    def decode(self, reading: TactileReading) -> Tuple[List[TactileContact], Optional[float], float]: ...
 
 def tactile_monte_carlo(
     array: TactileSensorArray,
@@ -347,6 +406,32 @@ def tactile_monte_carlo(
     bound: bool = False,
 ) -> Dict[str, Any]: ...
 def tactile_limits() -> Dict[str, Any]: ...
+def tactile_stream(
+    array: TactileSensorArray,
+    timeline: Sequence[Tuple[float, Sequence[_ContactT]]],
+    *,
+    frames: int,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = ...,
+    seed: int = 0,
+    sample_rate: Optional[float] = None,
+    amp_noise: float = 3e-9,
+    temperature: float = 300.0,
+    full_scale: Optional[float] = None,
+    before: Sequence[_ContactT] = ...,
+) -> Dict[str, Any]: ...
+def tactile_decode_stream(
+    calibration: TactileCalibration,
+    samples: Sequence[float],
+    *,
+    sample_rate: float,
+    t0: float,
+    tones: Sequence[float],
+    drive: Sequence[Tuple[float, float]],
+    window: float,
+    hop: float,
+    refine: bool = True,
+) -> List[Dict[str, Any]]: ...
 def tactile_best_design(
     sampling_period: float,
     rmse: float,

@@ -6,7 +6,8 @@
                      [--finger-length L] [--rank KEYS] [--exclude PIECE:LO:HI ...] [-v]
     antipodal batch FILES_OR_DIRS... --out grasps.parquet [--scheduler ADDRESS] [--mu 0.3] ...
     antipodal example [--out DIR] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W] [--max-width W]
-    antipodal tactile-demo ...
+    antipodal tactile-demo ... [--save-capture CAPTURE.wav]
+    antipodal tactile-decode CAPTURE --calibration CAL.json [--window T] [--hop H] [--json]
 
 ``-v`` / ``--verbose`` (before or after the command) logs what the library decides on stderr
 (``-vv``: more detail).

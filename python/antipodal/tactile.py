@@ -29,22 +29,41 @@ import numpy as np
 
 from . import _native
 from .errors import AntipodalError
+from .tactile_capture import (
+    Capture,
+    CaptureSetup,
+    decode_capture,
+    read_calibration,
+    read_capture,
+    write_calibration,
+    write_capture,
+)
 
 __all__ = [
     "Calibration",
+    "Capture",
+    "CaptureSetup",
     "Contact",
     "Decoder",
+    "DriftTracker",
     "FrequencyPlan",
     "JointCover",
     "Reading",
     "SensorArray",
     "best_design",
     "cramer_rao",
+    "decode_capture",
+    "decode_stream",
     "limits",
     "monte_carlo",
     "plot",
     "position_crb",
+    "read_calibration",
+    "read_capture",
+    "simulate_stream",
     "sweep",
+    "write_calibration",
+    "write_capture",
 ]
 
 Calibration = _native.TactileCalibration
@@ -114,6 +133,8 @@ _ARRAY_KW: Dict[str, Any] = {
         "contact_force_resistance",
         "contact_exponent",
         "contact_threshold",
+        "inductance_tempco",
+        "capacitance_tempco",
     )
 }
 
@@ -141,6 +162,7 @@ _SIMULATE_KW: Dict[str, Any] = {
     "temperature": lambda v: _real("temperature", v),
     "full_scale": lambda v: _optional_real("full_scale", v),
     "min_settle_taus": lambda v: _real("min_settle_taus", v),
+    "temperature_offset": lambda v: _real("temperature_offset", v),
 }
 
 
@@ -151,6 +173,18 @@ def _checked_kwargs(where: str, kwargs: Dict[str, Any], allowed: Dict[str, Any])
         if k not in allowed:
             raise AntipodalError(f"{where} got an unknown keyword argument '{k}'; known: {', '.join(sorted(allowed))}")
         out[k] = allowed[k](v)
+    return out
+
+
+def _strip_pairs(value: Any) -> List[Tuple[int, int]]:
+    """[(near, far), ...] of double-ended strips, or a ValueError."""
+    out = []
+    for i, p in enumerate(value):
+        try:
+            near, far = p
+        except (TypeError, ValueError):
+            raise AntipodalError(f"double-ended strip {i} ({p!r}) must be a (near, far) pair of labels") from None
+        out.append((_integer(f"double-ended strip {i} near label", near), _integer(f"double-ended strip {i} far label", far)))
     return out
 
 
@@ -482,7 +516,10 @@ class SensorArray:
     **kwargs
         parasitic_capacitance, leakage_conductance, coupling (mutual inductance k between
         neighbours), switch_capacitance, contact_resistance, contact_force_resistance,
-        contact_exponent, contact_threshold, cover (a :class:`JointCover`).
+        contact_exponent, contact_threshold, cover (a :class:`JointCover`), inductance_tempco
+        and capacitance_tempco (ppm/K, with ``simulate(..., temperature_offset=K)``,
+        docs/tactile-drift.md), double_ended [(near, far)] (strips read from both ends,
+        docs/tactile-model.md §4; see :meth:`Decoder.decode_strips`).
 
     Raises
     ------
@@ -506,6 +543,7 @@ class SensorArray:
         cover = kwargs.pop("cover", None)
         if cover is not None and not isinstance(cover, JointCover):
             raise AntipodalError("cover must be a tactile.JointCover")
+        double_ended = _strip_pairs(kwargs.pop("double_ended", ()))
         self.plan = plan
         extra = _checked_kwargs("SensorArray", kwargs, _ARRAY_KW)
         self._native = _native.TactileSensorArray(
@@ -517,6 +555,7 @@ class SensorArray:
             tolerance=_real("tolerance", tolerance),
             seed=_integer("seed", seed),
             cover=None if cover is None else cover._native,
+            double_ended=double_ended,
             **extra,
         )
 
@@ -546,6 +585,29 @@ class SensorArray:
         Calibration
         """
         return self._native.calibrate()
+
+    def calibrate_noisy(self, window: float = 5e-3, adc_bits: Optional[int] = 12, windows: int = 1, seed: int = 0) -> "Calibration":
+        """The calibration fitted from noisy measurements (docs/tactile-drift.md §4).
+
+        Parameters
+        ----------
+        window : float
+            Window of each measurement (s).
+        adc_bits : int or None
+            ADC resolution; None is an exact (noiseless) calibration.
+        windows : int
+            Windows averaged per measured gain (the error falls as 1/sqrt(windows)).
+        seed : int
+            Noise seed.
+
+        Returns
+        -------
+        Calibration
+            What the decoder may know, with the error the noise leaves.
+        """
+        return self._native.calibrate_noisy(
+            window=_real("window", window), adc_bits=_bits(adc_bits), windows=_integer("windows", windows, 1), seed=_integer("seed", seed)
+        )
 
     def nominal_calibration(self) -> "Calibration":
         """A calibration that knows only the nominal component values.
@@ -676,6 +738,28 @@ class Decoder:
             raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return list(self._native.decode(reading))
 
+    def decode_strips(self, reading: "Reading", strips: Iterable[Tuple[int, int]], margin: float = 0.02) -> List[Dict[str, Any]]:
+        """Decodes a reading and resolves its double-ended strips (docs/tactile-model.md §4).
+
+        Parameters
+        ----------
+        reading : Reading
+            The reading.
+        strips : iterable of (near, far)
+            Element labels wired to the x = 0 and x = 1 ends of each double-ended strip.
+        margin : float
+            Two contacts are reported when the far end's position exceeds the near end's by more.
+
+        Returns
+        -------
+        list of dict
+            Per strip: near, far, kind ('none', 'one', 'two' or 'one_end_only', the last a flag
+            that only one end saw a contact) and positions (0, 1 or 2 floats, increasing).
+        """
+        if not isinstance(reading, _native.TactileReading):
+            raise AntipodalError("decode_strips needs a reading returned by SensorArray.simulate()")
+        return [dict(d) for d in self._native.decode_strips(reading, _strip_pairs(strips), _real("margin", margin))]
+
     def decode_details(self, reading: "Reading") -> Dict[str, Any]:
         """Decodes one reading, with the decoder's intermediate figures.
 
@@ -692,6 +776,190 @@ class Decoder:
         if not isinstance(reading, _native.TactileReading):
             raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
         return dict(self._native.decode_details(reading))
+
+
+class DriftTracker:
+    """Tracks the common temperature offset of the elements and decodes each reading with the
+    recalibrated elements (docs/tactile-drift.md §2).
+
+    Parameters
+    ----------
+    calibration : Calibration
+        The calibration at the reference temperature.
+    inductance_tempco, capacitance_tempco : float
+        Temperature coefficients of L and C (ppm/K).
+    gain : float
+        Smoothing gain in (0, 1]: 1 replaces the estimate by each reading's fit.
+    refine : bool
+        Finish each decode with the maximum-likelihood refinement.
+    """
+
+    def __init__(self, calibration: "Calibration", inductance_tempco: float, capacitance_tempco: float, gain: float = 1.0, refine: bool = True):
+        if not isinstance(calibration, _native.TactileCalibration):
+            raise AntipodalError("DriftTracker needs the calibration returned by SensorArray.calibrate()")
+        self._native = _native.TactileDriftTracker(
+            calibration,
+            inductance_tempco=_real("inductance_tempco", inductance_tempco),
+            capacitance_tempco=_real("capacitance_tempco", capacitance_tempco),
+            gain=_real("gain", gain),
+            refine=bool(refine),
+        )
+
+    @property
+    def estimate(self) -> float:
+        """The current temperature offset estimate (K)."""
+        return self._native.estimate
+
+    def decode(self, reading: "Reading") -> List["Contact"]:
+        """Decodes ``reading``, fits its temperature offset and updates the estimate.
+
+        Parameters
+        ----------
+        reading : Reading
+            The next reading.
+
+        Returns
+        -------
+        list of Contact
+            The contacts decoded with the calibration at the updated estimate.
+        """
+        if not isinstance(reading, _native.TactileReading):
+            raise AntipodalError("decode needs a reading returned by SensorArray.simulate()")
+        contacts, _, _ = self._native.decode(reading)
+        return list(contacts)
+
+
+def simulate_stream(
+    array: "SensorArray",
+    timeline: Iterable[Tuple[float, Iterable[ContactSpec]]],
+    frames: int,
+    window: float = 5e-3,
+    adc_bits: Optional[int] = 12,
+    seed: int = 0,
+    **kwargs: Any,
+) -> Dict[str, Any]:
+    """A continuous simulated signal of ``frames`` windows with contacts appearing and leaving.
+
+    Parameters
+    ----------
+    array : SensorArray
+        The array.
+    timeline : iterable of (t, contacts)
+        From time ``t`` (s, not decreasing, >= 0) on, the contacts are ``contacts``
+        [(label, position[, force]), ...]; before the first entry none (or ``before=``).
+    frames : int
+        Length of the signal in windows.
+    window : float
+        The reader's window (s): the multisine is built for it, so every frame of that length
+        holds whole cycles of every tone.
+    adc_bits : int or None
+        ADC resolution; None is an ideal noiseless converter.
+    seed : int
+        Noise seed.
+    **kwargs
+        sample_rate, amp_noise, temperature, full_scale, before.
+
+    Returns
+    -------
+    dict
+        samples (numpy, V), sample_rate, t0 (0), tones, drive (complex), adc_bits, full_scale,
+        clipped: what :func:`decode_stream` and :func:`write_capture` take.
+    """
+    if not isinstance(array, SensorArray):
+        raise AntipodalError("simulate_stream needs a tactile.SensorArray")
+    kw = dict(kwargs)
+    before = _contacts(kw.pop("before")) if "before" in kw else []
+    extra = _checked_kwargs(
+        "simulate_stream",
+        kw,
+        {
+            "sample_rate": lambda v: _optional_real("sample_rate", v),
+            "amp_noise": lambda v: _real("amp_noise", v),
+            "temperature": lambda v: _real("temperature", v),
+            "full_scale": lambda v: _optional_real("full_scale", v),
+        },
+    )
+    tl = []
+    for i, entry in enumerate(timeline):
+        try:
+            t, contacts = entry
+        except (TypeError, ValueError):
+            raise AntipodalError(f"timeline entry {i} must be a (time, contacts) pair") from None
+        tl.append((_real(f"time of timeline entry {i}", t), _contacts(contacts)))
+    return dict(
+        _native.tactile_stream(
+            array._native,
+            tl,
+            frames=_integer("frames", frames, 1),
+            window=_real("window", window),
+            adc_bits=_bits(adc_bits),
+            seed=_integer("seed", seed),
+            before=before,
+            **extra,
+        )
+    )
+
+
+def decode_stream(
+    calibration: "Calibration",
+    samples: Any,
+    *,
+    sample_rate: float,
+    tones: Sequence[float],
+    drive: Sequence[complex],
+    window: float,
+    hop: Optional[float] = None,
+    t0: float = 0.0,
+    refine: bool = True,
+) -> List[Dict[str, Any]]:
+    """Decodes a continuous signal frame by frame (sliding frames).
+
+    Parameters
+    ----------
+    calibration : Calibration
+        What the decoder knows.
+    samples : array_like
+        ADC input voltages (V), 1-D.
+    sample_rate : float
+        Sample rate (Hz).
+    tones, drive : sequence
+        The drive's tones (Hz) and complex amplitudes (V), one per element.
+    window : float
+        Frame length (s): every tone must make a whole number of cycles in it.
+    hop : float, optional
+        Time between frame starts (s), 0 < hop <= window; default ``window``.
+    t0 : float
+        Time of the first sample on the drive's time base (s).
+    refine : bool
+        Finish each frame with the maximum-likelihood refinement.
+
+    Returns
+    -------
+    list of dict
+        One per frame: index, start, end (s: the frame is complete at ``end``), contacts
+        (TactileContact list), appeared and left (labels that changed since the previous frame),
+        residual_rms. A change at t_c is seen by a frame ending by t_c + hop + window.
+    """
+    if not isinstance(calibration, _native.TactileCalibration):
+        raise AntipodalError("decode_stream needs the calibration returned by SensorArray.calibrate() or read_calibration()")
+    try:
+        v = np.asarray(samples, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise AntipodalError("samples must be a 1-D array of numbers") from None
+    return [
+        dict(f)
+        for f in _native.tactile_decode_stream(
+            calibration,
+            v,
+            sample_rate=_real("sample_rate", sample_rate),
+            t0=_real("t0", t0),
+            tones=[_real("tones", f) for f in tones],
+            drive=[(complex(u).real, complex(u).imag) for u in drive],
+            window=_real("window", window),
+            hop=_real("hop", window if hop is None else hop),
+            refine=bool(refine),
+        )
+    ]
 
 
 def best_design(

@@ -1,5 +1,8 @@
-"""The ``antipodal tactile-demo`` subcommand: design the illustrative plan, simulate one sampling
-period with chosen contacts, decode it, print true vs decoded contacts, and draw the figure."""
+"""The tactile subcommands. ``antipodal tactile-demo``: design the illustrative plan, simulate one
+sampling period with chosen contacts, decode it, print true vs decoded contacts, and draw the
+figure (``--save-capture`` also writes the period as a capture with its calibration file).
+``antipodal tactile-decode CAPTURE --calibration CAL.json``: decode a capture (.wav, .npy, .csv;
+docs/tactile-capture.md), one window as one reading, a longer one frame by frame."""
 
 from __future__ import annotations
 
@@ -13,6 +16,10 @@ from .errors import AntipodalError
 
 EXIT_FAILURE = 1
 EXIT_USAGE = 2
+
+
+class _SaveError(OSError):
+    """The capture or its calibration file could not be written."""
 
 
 def _parse_contacts(text: str) -> List[Tuple[int, float]]:
@@ -66,8 +73,118 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("tactile-demo"), help="figure directory (default tactile-demo)")
     p.add_argument("--no-plot", action="store_true", help="do not draw the figure")
     p.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
+    p.add_argument(
+        "--save-capture",
+        type=Path,
+        metavar="CAPTURE",
+        help="also write the simulated period as a capture (.wav, .npy or .csv) and its calibration file CAPTURE.cal.json",
+    )
     p.set_defaults(command="tactile-demo", func=run)
+    add_decode_parser(subparsers)
     return p
+
+
+def add_decode_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Registers ``tactile-decode``."""
+    p = subparsers.add_parser(
+        "tactile-decode",
+        help="decode a tactile capture (.wav, .npy, .csv) with a calibration file",
+        description="Decode a capture of the tactile line with a calibration file (docs/tactile-capture.md): "
+        "a capture of one window is one reading; a longer one is decoded frame by frame (sliding frames of "
+        "--window seconds every --hop seconds) with the contacts that appear and leave.",
+    )
+    p.add_argument("capture", type=Path, metavar="CAPTURE", help="the capture: .wav (PCM), .npy (float volts) or .csv (volts, # sample_rate_hz header)")
+    p.add_argument("--calibration", type=Path, required=True, metavar="CAL.json", help="the calibration file")
+    p.add_argument("--sample-rate", type=float, default=None, help="sample rate in Hz (needed for .npy unless the calibration file gives it)")
+    p.add_argument("--t0", type=float, default=None, help="time of the first sample on the drive's time base, s")
+    p.add_argument("--full-scale", type=float, default=None, help="ADC range +-V that scales a .wav's codes")
+    p.add_argument("--window", type=float, default=None, help="frame length in s (default: the calibration file's)")
+    p.add_argument("--hop", type=float, default=None, help="time between frame starts in s (default: the window)")
+    p.add_argument("--ring-up", dest="ring_up", action="store_true", default=None, help="model the ring-up of contacts closed at t = 0")
+    p.add_argument("--no-ring-up", dest="ring_up", action="store_false", help="do not model the ring-up")
+    p.add_argument("--no-refine", action="store_true", help="skip the maximum-likelihood refinement")
+    p.add_argument("--theta1", type=float, default=0.0, help="joint angle 1 in rad")
+    p.add_argument("--theta2", type=float, default=0.0, help="joint angle 2 in rad")
+    p.add_argument("--json", action="store_true", help="print one JSON document instead of the table")
+    p.set_defaults(command="tactile-decode", func=run)
+    return p
+
+
+def _contact_dict(c: Any) -> Dict[str, Any]:
+    return {
+        "label": c.label,
+        "position": c.position,
+        "point": list(c.point),
+        "confidence": c.confidence,
+        "ambiguity": c.ambiguity,
+    }
+
+
+def decode(args: argparse.Namespace) -> Dict[str, Any]:
+    """Runs ``tactile-decode`` and returns its results as a plain dict (raises AntipodalError, a ValueError, on bad input)."""
+    from . import tactile as tt
+
+    res = tt.decode_capture(
+        args.capture,
+        args.calibration,
+        sample_rate=args.sample_rate,
+        t0=args.t0,
+        full_scale=args.full_scale,
+        window=args.window,
+        hop=args.hop,
+        refine=not args.no_refine,
+        ring_up=args.ring_up,
+        angles=(args.theta1, args.theta2),
+    )
+    out: Dict[str, Any] = {
+        "capture": str(args.capture),
+        "mode": res["mode"],
+        "sample_rate": res["sample_rate"],
+        "t0": res["t0"],
+        "samples": res["samples"],
+    }
+    if res["mode"] == "reading":
+        out["contacts"] = [_contact_dict(c) for c in res["contacts"]]
+    else:
+        out["window"] = res["window"]
+        out["hop"] = res["hop"]
+        out["latency_bound"] = res["latency_bound"]
+        out["frames"] = [
+            {
+                "index": f["index"],
+                "start": f["start"],
+                "end": f["end"],
+                "appeared": list(f["appeared"]),
+                "left": list(f["left"]),
+                "contacts": [_contact_dict(c) for c in f["contacts"]],
+            }
+            for f in res["frames"]
+        ]
+    return out
+
+
+def _decode_table(res: Dict[str, Any]) -> str:
+    head = f"{res['capture']}: {res['samples']} samples at {res['sample_rate']:g} Hz from t0 = {res['t0']:g} s"
+
+    def row(c: Dict[str, Any]) -> str:
+        pt = "(" + ", ".join(f"{v:+.4f}" for v in c["point"]) + ")"
+        amb = "" if c["ambiguity"] == "single" else "  several contacts on strip"
+        return f"{c['label']:5d}  {c['position']:9.4f}  {c['confidence']:10.3f}  {pt}{amb}"
+
+    lines = [head]
+    if res["mode"] == "reading":
+        lines.append(f"{'label':>5}  {'position':>9}  {'confidence':>10}  point (m)")
+        lines.extend(row(c) for c in res["contacts"])
+        if not res["contacts"]:
+            lines.append("no contact")
+        return "\n".join(lines)
+    lines[0] += f"; {len(res['frames'])} frames of {res['window'] * 1e3:g} ms every {res['hop'] * 1e3:g} ms (latency <= {res['latency_bound'] * 1e3:g} ms + compute)"
+    lines.append(f"{'frame':>5}  {'end (ms)':>9}  contacts (label:position)  events")
+    for f in res["frames"]:
+        cs = " ".join(f"{c['label']}:{c['position']:.3f}" for c in f["contacts"]) or "-"
+        ev = " ".join([f"+{x}" for x in f["appeared"]] + [f"-{x}" for x in f["left"]])
+        lines.append(f"{f['index']:5d}  {f['end'] * 1e3:9.3f}  {cs:<25}  {ev}")
+    return "\n".join(lines)
 
 
 def demo(args: argparse.Namespace) -> Dict[str, Any]:
@@ -98,6 +215,15 @@ def demo(args: argparse.Namespace) -> Dict[str, Any]:
         theta2=args.theta2,
     )
     decoded = tt.Decoder(cal).decode(reading)
+    saved = None
+    if args.save_capture is not None:
+        try:
+            cap = tt.write_capture(args.save_capture, reading)
+            cal_path = cap.with_name(cap.name + ".cal.json")
+            tt.write_calibration(cal_path, cal, reading)
+        except OSError as e:
+            raise _SaveError(e.errno, e.strerror or str(e)) from None
+        saved = {"capture": str(cap), "calibration": str(cal_path)}
     figure = None
     if not args.no_plot:
         figure = args.out / "tactile-demo.png"
@@ -132,6 +258,7 @@ def demo(args: argparse.Namespace) -> Dict[str, Any]:
         "missed": sorted(set(truth) - {c.label for c in decoded}),
         "false": sorted({c.label for c in decoded} - set(truth)),
         "figure": None if figure is None else str(figure),
+        "saved": saved,
     }
 
 
@@ -153,19 +280,30 @@ def _table(res: Dict[str, Any]) -> str:
             lines.append(f"{lab:5d}  {t}  {'missed':>9}")
     if res["figure"]:
         lines.append(f"wrote {res['figure']}")
+    if res.get("saved"):
+        lines.append(f"wrote {res['saved']['capture']} and {res['saved']['calibration']}")
     return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Runs ``tactile-demo``; bad input prints one line on stderr and returns 2, a figure that
-    cannot be written one line and 1."""
+    """Runs ``tactile-demo`` or ``tactile-decode``; bad input prints one line on stderr and
+    returns 2, a figure that cannot be written one line and 1."""
+    if getattr(args, "command", "") == "tactile-decode":
+        try:
+            res = decode(args)
+        except ValueError as e:
+            print(f"antipodal: error: {' '.join(str(e).split())}", file=sys.stderr)
+            return EXIT_USAGE
+        print(json.dumps(res, indent=2) if args.json else _decode_table(res))
+        return 0
     try:
         res = demo(args)
     except ValueError as e:
         print(f"antipodal: error: {' '.join(str(e).split())}", file=sys.stderr)
         return EXIT_USAGE
     except OSError as e:
-        print(f"antipodal: error: cannot write the figure to {args.out}: {e.strerror or e}", file=sys.stderr)
+        where = f"the capture to {args.save_capture}" if isinstance(e, _SaveError) else f"the figure to {args.out}"
+        print(f"antipodal: error: cannot write {where}: {e.strerror or e}", file=sys.stderr)
         return EXIT_FAILURE
     if args.json:
         print(json.dumps(res, indent=2))

@@ -7,13 +7,17 @@ use std::f64::consts::PI;
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
 use tactile::capacity::{best_design as best_capacity, CapacitySpec};
-use tactile::circuit::{branch_states, ContactModel, Line, Touch};
+use tactile::capture::{Capture, DriveTones};
+use tactile::circuit::{branch_states, ContactModel, Line, Touch, C64};
 use tactile::decoding::{Ambiguity, Contact, Decoder, DecoderOptions, Measurement, Reading};
+use tactile::drift::{Drift, DriftTracker};
 use tactile::excitation::PhaseRule;
 use tactile::geometry::{Carrier, CoverShape, JointAngles, JointCover};
 use tactile::montecarlo::{self, ScenarioSpec};
 use tactile::plan::{DesignSpec, FrequencyPlan};
 use tactile::simulation::{Bounce, EmiTone};
+use tactile::streaming::{decode_stream as decode_frames, StreamOptions};
+use tactile::strips::{resolve as resolve_strips, DoubleEnded, StripContacts};
 
 use crate::to_py_err;
 
@@ -244,6 +248,13 @@ impl PyCover {
         d.set_item("sectors", self.cover.sectors())?;
         d.set_item("gap", self.cover.gap())?;
         d.set_item("centre", self.cover.centre().to_vec())?;
+        d.set_item(
+            "carrier",
+            match self.cover.carrier() {
+                Carrier::Distal => "distal",
+                Carrier::Cross => "cross",
+            },
+        )?;
         Ok(d)
     }
 }
@@ -257,6 +268,64 @@ pub struct PyCalibration {
 
 #[pymethods]
 impl PyCalibration {
+    /// A calibration from its parts (e.g. read from a calibration file), validated.
+    #[new]
+    #[pyo3(signature = (*, inductances, capacitances, r0, rho, series_resistance, transimpedance,
+        open_conductance, open_capacitance, contact_excess, cover))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        inductances: Vec<f64>,
+        capacitances: Vec<f64>,
+        r0: Vec<f64>,
+        rho: Vec<f64>,
+        series_resistance: f64,
+        transimpedance: f64,
+        open_conductance: f64,
+        open_capacitance: f64,
+        contact_excess: f64,
+        cover: &PyCover,
+    ) -> PyResult<Self> {
+        let n = inductances.len();
+        for (what, len) in [
+            ("capacitances", capacitances.len()),
+            ("r0", r0.len()),
+            ("rho", rho.len()),
+        ] {
+            if len != n {
+                return Err(to_py_err(format!(
+                    "calibration {what}: expected {n} entries (one per inductance), got {len}"
+                )));
+            }
+        }
+        let cal = Calibration {
+            elements: (0..n)
+                .map(|i| tactile::circuit::Element {
+                    inductance: inductances[i],
+                    capacitance: capacitances[i],
+                    r0: r0[i],
+                    rho: rho[i],
+                })
+                .collect(),
+            series_resistance,
+            transimpedance,
+            open_conductance,
+            open_capacitance,
+            contact_excess,
+            cover: cover.cover.clone(),
+        };
+        cal.validate().map_err(to_py_err)?;
+        Ok(PyCalibration { cal })
+    }
+    /// Open-line conductance (S).
+    #[getter]
+    fn open_conductance(&self) -> f64 {
+        self.cal.open_conductance
+    }
+    /// Largest contact resistance above the calibrated one (ohm).
+    #[getter]
+    fn contact_excess(&self) -> f64 {
+        self.cal.contact_excess
+    }
     /// Calibrated resonances (Hz).
     #[getter]
     fn resonances<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -326,6 +395,61 @@ pub struct PyReading {
 
 #[pymethods]
 impl PyReading {
+    /// A reading from a recorded window: samples (V) at `sample_rate` from `t0` on the drive's
+    /// time base, with the drive's tones (Hz) and phasors (V) as (re, im) pairs; `adc_bits` and
+    /// `full_scale` record the converter when known.
+    #[staticmethod]
+    #[pyo3(signature = (samples, *, sample_rate, t0, tones, drive, theta1=0.0, theta2=0.0,
+        adc_bits=None, full_scale=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_capture(
+        py: Python<'_>,
+        samples: Vec<f64>,
+        sample_rate: f64,
+        t0: f64,
+        tones: Vec<f64>,
+        drive: Vec<(f64, f64)>,
+        theta1: f64,
+        theta2: f64,
+        adc_bits: Option<u32>,
+        full_scale: Option<f64>,
+    ) -> PyResult<Self> {
+        let drive = DriveTones::new(
+            tones,
+            drive.into_iter().map(|(re, im)| C64::new(re, im)).collect(),
+        )
+        .map_err(to_py_err)?;
+        let quant = match (adc_bits, full_scale) {
+            (Some(b), Some(f)) => Some((b, f)),
+            _ => None,
+        };
+        let reading = py
+            .detach(|| {
+                Capture::new(samples, sample_rate, t0)?.reading(
+                    &drive,
+                    JointAngles { theta1, theta2 },
+                    quant,
+                )
+            })
+            .map_err(to_py_err)?;
+        Ok(PyReading { reading })
+    }
+    /// ADC bits of the record, or None (ideal converter, steady state, or unknown).
+    #[getter]
+    fn adc_bits(&self) -> Option<u32> {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => r.bits,
+            Measurement::Phasors(_) => None,
+        }
+    }
+    /// ADC range +-full_scale (V) of the record, or None.
+    #[getter]
+    fn full_scale(&self) -> Option<f64> {
+        match &self.reading.measurement {
+            Measurement::Samples(r) => r.full_scale,
+            Measurement::Phasors(_) => None,
+        }
+    }
     /// Tone of each element (Hz).
     #[getter]
     fn tones<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -488,6 +612,46 @@ impl PyDecoder {
         Ok(d.contacts.into_iter().map(|c| PyContact { c }).collect())
     }
 
+    /// Decodes a reading and resolves its double-ended strips [(near, far)]: one dict per strip
+    /// with near, far, kind ('none', 'one', 'two', 'one_end_only') and positions.
+    #[pyo3(signature = (reading, strips, margin=0.02))]
+    fn decode_strips<'py>(
+        &self,
+        py: Python<'py>,
+        reading: &PyReading,
+        strips: Vec<(usize, usize)>,
+        margin: f64,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let r = &reading.reading;
+        let strips: Vec<DoubleEnded> = strips
+            .into_iter()
+            .map(|(near, far)| DoubleEnded { near, far })
+            .collect();
+        let out = py
+            .detach(|| {
+                self.dec
+                    .decode(r)
+                    .and_then(|d| resolve_strips(&d, &strips, margin))
+            })
+            .map_err(to_py_err)?;
+        out.into_iter()
+            .map(|s| {
+                let d = PyDict::new(py);
+                d.set_item("near", s.strip.near)?;
+                d.set_item("far", s.strip.far)?;
+                let (kind, positions) = match s.contacts {
+                    StripContacts::None => ("none", vec![]),
+                    StripContacts::One { position } => ("one", vec![position]),
+                    StripContacts::Two { first, second } => ("two", vec![first, second]),
+                    StripContacts::OneEndOnly { position, .. } => ("one_end_only", vec![position]),
+                };
+                d.set_item("kind", kind)?;
+                d.set_item("positions", positions)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Decodes a reading; returns a dict with contacts, admittances, thresholds, residual_rms.
     fn decode_details<'py>(
         &self,
@@ -510,13 +674,75 @@ impl PyDecoder {
     }
 }
 
+/// Tracks the temperature offset of the elements over consecutive readings and decodes each
+/// with the recalibrated elements (docs/tactile-drift.md §2).
+#[pyclass(module = "antipodal._native", name = "TactileDriftTracker")]
+pub struct PyDriftTracker {
+    tracker: DriftTracker,
+}
+
+#[pymethods]
+impl PyDriftTracker {
+    #[new]
+    #[pyo3(signature = (calibration, *, inductance_tempco, capacitance_tempco, gain=1.0, refine=true))]
+    fn new(
+        calibration: &PyCalibration,
+        inductance_tempco: f64,
+        capacitance_tempco: f64,
+        gain: f64,
+        refine: bool,
+    ) -> PyResult<Self> {
+        let drift = Drift {
+            inductance_ppm_per_k: inductance_tempco,
+            capacitance_ppm_per_k: capacitance_tempco,
+        };
+        let opts = DecoderOptions {
+            refine,
+            ..DecoderOptions::default()
+        };
+        DriftTracker::new(calibration.cal.clone(), drift, opts, gain)
+            .map(|tracker| PyDriftTracker { tracker })
+            .map_err(to_py_err)
+    }
+
+    /// The current temperature offset estimate (K).
+    #[getter]
+    fn estimate(&self) -> f64 {
+        self.tracker.estimate()
+    }
+
+    /// Decodes a reading and updates the estimate; returns (contacts, fitted offset or None,
+    /// estimate).
+    fn decode(
+        &mut self,
+        py: Python<'_>,
+        reading: &PyReading,
+    ) -> PyResult<(Vec<PyContact>, Option<f64>, f64)> {
+        let r = &reading.reading;
+        let tracker = &mut self.tracker;
+        let t = py.detach(|| tracker.decode(r)).map_err(to_py_err)?;
+        Ok((
+            t.decoded
+                .contacts
+                .into_iter()
+                .map(|c| PyContact { c })
+                .collect(),
+            t.fitted,
+            t.estimate,
+        ))
+    }
+}
+
 /// A sensor array with true (toleranced) components and its calibration.
 #[pyclass(module = "antipodal._native", name = "TactileSensorArray", frozen)]
 pub struct PyArray {
     arr: SensorArray,
 }
 
-fn touches_from(contacts: Vec<(usize, f64, Option<f64>)>) -> Vec<Touch> {
+/// A contact as Python gives it: (label, position, force or None).
+type PyTouch = (usize, f64, Option<f64>);
+
+fn touches_from(contacts: Vec<PyTouch>) -> Vec<Touch> {
     contacts
         .into_iter()
         .map(|(label, position, force)| Touch {
@@ -548,7 +774,8 @@ impl PyArray {
     #[pyo3(signature = (plan, *, r0=5.0, rho=50.0, source_resistance=10.0, sense_resistance=10.0,
         parasitic_capacitance=100e-12, leakage_conductance=0.0, coupling=0.0,
         switch_capacitance=0.0, tolerance=0.0, seed=0, contact_resistance=0.0,
-        contact_force_resistance=0.0, contact_exponent=1.0, contact_threshold=0.1, cover=None))]
+        contact_force_resistance=0.0, contact_exponent=1.0, contact_threshold=0.1, cover=None,
+        inductance_tempco=0.0, capacitance_tempco=0.0, double_ended=Vec::new()))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -568,8 +795,19 @@ impl PyArray {
         contact_exponent: f64,
         contact_threshold: f64,
         cover: Option<&PyCover>,
+        inductance_tempco: f64,
+        capacitance_tempco: f64,
+        double_ended: Vec<(usize, usize)>,
     ) -> PyResult<Self> {
         let spec = ArraySpec {
+            double_ended: double_ended
+                .into_iter()
+                .map(|(near, far)| DoubleEnded { near, far })
+                .collect(),
+            drift: Drift {
+                inductance_ppm_per_k: inductance_tempco,
+                capacitance_ppm_per_k: capacitance_tempco,
+            },
             r0,
             rho,
             line: Line {
@@ -608,6 +846,25 @@ impl PyArray {
         PyCalibration {
             cal: self.arr.calibrate(),
         }
+    }
+
+    /// A calibration fitted from measurements with the acquisition's noise (`windows` averaged
+    /// windows of `window` seconds with an `adc_bits` ADC; None = exact).
+    #[pyo3(signature = (*, window=5e-3, adc_bits=Some(12), windows=1, seed=0))]
+    fn calibrate_noisy(
+        &self,
+        py: Python<'_>,
+        window: f64,
+        adc_bits: Option<u32>,
+        windows: usize,
+        seed: u64,
+    ) -> PyResult<PyCalibration> {
+        let opts = ReadOptions::new(0.0, window).with_adc(adc_bits);
+        let arr = &self.arr;
+        let cal = py
+            .detach(|| arr.calibrate_noisy(&opts, windows, seed))
+            .map_err(to_py_err)?;
+        Ok(PyCalibration { cal })
     }
 
     /// A calibration that knows only the nominal values.
@@ -698,7 +955,8 @@ impl PyArray {
     #[pyo3(signature = (contacts, *, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
         steady_state=false, sample_rate=None, drive="schroeder", theta1=0.0, theta2=0.0,
         bounce_duration=None, bounce_toggles=4, before=Vec::new(), emi=Vec::new(),
-        amp_noise=3e-9, temperature=300.0, full_scale=None, min_settle_taus=2.0))]
+        amp_noise=3e-9, temperature=300.0, full_scale=None, min_settle_taus=2.0,
+        temperature_offset=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn simulate(
         &self,
@@ -721,6 +979,7 @@ impl PyArray {
         temperature: f64,
         full_scale: Option<f64>,
         min_settle_taus: f64,
+        temperature_offset: f64,
     ) -> PyResult<PyReading> {
         let mut opts = ReadOptions::new(settle, window).with_adc(adc_bits);
         opts.steady_state = steady_state;
@@ -744,6 +1003,7 @@ impl PyArray {
         opts.noise.temperature = temperature;
         opts.full_scale = full_scale;
         opts.min_settle_taus = min_settle_taus;
+        opts.temperature_offset = temperature_offset;
         let touches = touches_from(contacts);
         let arr = &self.arr;
         let reading = py
@@ -751,6 +1011,116 @@ impl PyArray {
             .map_err(to_py_err)?;
         Ok(PyReading { reading })
     }
+}
+
+/// A continuous simulated signal (GIL released): `frames` windows from t = 0 with the contacts
+/// of `timeline` [(t, [(label, position, force)])]; returns a dict with samples, sample_rate,
+/// t0, tones, drive, adc_bits, full_scale.
+#[pyfunction]
+#[pyo3(name = "tactile_stream", signature = (array, timeline, *, frames, window=5e-3,
+    adc_bits=Some(12), seed=0, sample_rate=None, amp_noise=3e-9, temperature=300.0,
+    full_scale=None, before=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+fn stream<'py>(
+    py: Python<'py>,
+    array: &PyArray,
+    timeline: Vec<(f64, Vec<PyTouch>)>,
+    frames: usize,
+    window: f64,
+    adc_bits: Option<u32>,
+    seed: u64,
+    sample_rate: Option<f64>,
+    amp_noise: f64,
+    temperature: f64,
+    full_scale: Option<f64>,
+    before: Vec<(usize, f64, Option<f64>)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut opts = ReadOptions::new(0.0, window).with_adc(adc_bits);
+    opts.sample_rate = sample_rate;
+    opts.noise.amp_voltage_density = amp_noise;
+    opts.noise.temperature = temperature;
+    opts.full_scale = full_scale;
+    opts.before = touches_from(before);
+    let timeline: Vec<(f64, Vec<Touch>)> = timeline
+        .into_iter()
+        .map(|(t, c)| (t, touches_from(c)))
+        .collect();
+    let arr = &array.arr;
+    let (record, drive) = py
+        .detach(|| arr.stream(&timeline, frames, &opts, seed))
+        .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("samples", record.samples.into_pyarray(py))?;
+    d.set_item("sample_rate", record.sample_rate)?;
+    d.set_item("t0", record.t0)?;
+    d.set_item("tones", PyArray1::from_vec(py, drive.tones))?;
+    d.set_item(
+        "drive",
+        PyArray1::from_vec(py, drive.phasors.into_iter().map(c64).collect()),
+    )?;
+    d.set_item("adc_bits", record.bits)?;
+    d.set_item("full_scale", record.full_scale)?;
+    d.set_item("clipped", record.clipped)?;
+    Ok(d)
+}
+
+/// Decodes a continuous signal frame by frame (GIL released); returns one dict per frame with
+/// index, start, end, contacts, residual_rms, appeared, left.
+#[pyfunction]
+#[pyo3(name = "tactile_decode_stream", signature = (calibration, samples, *, sample_rate, t0,
+    tones, drive, window, hop, refine=true))]
+#[allow(clippy::too_many_arguments)]
+fn decode_stream<'py>(
+    py: Python<'py>,
+    calibration: &PyCalibration,
+    samples: Vec<f64>,
+    sample_rate: f64,
+    t0: f64,
+    tones: Vec<f64>,
+    drive: Vec<(f64, f64)>,
+    window: f64,
+    hop: f64,
+    refine: bool,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let drive = DriveTones::new(
+        tones,
+        drive.into_iter().map(|(re, im)| C64::new(re, im)).collect(),
+    )
+    .map_err(to_py_err)?;
+    let cal = calibration.cal.clone();
+    let opts = DecoderOptions {
+        refine,
+        ..DecoderOptions::default()
+    };
+    let frames = py
+        .detach(|| {
+            decode_frames(
+                cal,
+                opts,
+                drive,
+                &samples,
+                sample_rate,
+                t0,
+                StreamOptions { window, hop },
+            )
+        })
+        .map_err(to_py_err)?;
+    frames
+        .into_iter()
+        .map(|f| {
+            let d = PyDict::new(py);
+            d.set_item("index", f.index)?;
+            d.set_item("start", f.start)?;
+            d.set_item("end", f.end)?;
+            d.set_item("residual_rms", f.residual_rms)?;
+            d.set_item("appeared", f.appeared)?;
+            d.set_item("left", f.left)?;
+            let contacts: Vec<PyContact> =
+                f.contacts.into_iter().map(|c| PyContact { c }).collect();
+            d.set_item("contacts", contacts)?;
+            Ok(d)
+        })
+        .collect()
 }
 
 /// Monte-Carlo run over random scenarios (GIL released); returns a dict of figures.
@@ -1007,8 +1377,11 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyContact>()?;
     m.add_class::<PyDecoder>()?;
     m.add_class::<PyArray>()?;
+    m.add_class::<PyDriftTracker>()?;
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(cramer_rao, m)?)?;
     m.add_function(wrap_pyfunction!(best_design, m)?)?;
+    m.add_function(wrap_pyfunction!(stream, m)?)?;
+    m.add_function(wrap_pyfunction!(decode_stream, m)?)?;
     Ok(())
 }

@@ -5,17 +5,21 @@
 //! (so the tones follow the calibration, as in multitone resonator readouts), waits `settle`
 //! seconds after the contacts switch at t = 0, then samples one window.
 use crate::calibration::Calibration;
+use crate::capture::DriveTones;
 use crate::circuit::{branch_states, BranchState, ContactModel, Line, Network, Touch, C64};
 use crate::decoding::{Measurement, Reading};
+use crate::drift::Drift;
 use crate::error::{non_negative, positive, Result, TactileError};
 use crate::excitation::{Excitation, Multisine, PhaseRule};
 use crate::geometry::{JointAngles, JointCover};
+use crate::limits;
 use crate::plan::FrequencyPlan;
 use crate::rng::Rng;
 use crate::simulation::{
     lock_in_many, sample_rate_for, simulate, steady_state, Acquisition, Adc, Bounce, EmiTone,
-    NoiseModel, Schedule,
+    NoiseModel, Record, Schedule, SwitchEvent,
 };
+use crate::strips::DoubleEnded;
 use crate::topology::{Topology, TopologyA};
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex};
@@ -39,6 +43,11 @@ pub struct ArraySpec {
     pub cover: Option<JointCover>,
     /// The wiring topology.
     pub topology: Arc<dyn Topology>,
+    /// Temperature coefficients of L and C (docs/tactile-drift.md); zero = no drift.
+    pub drift: Drift,
+    /// Strips read from both ends (docs/tactile-model.md §4): a touch on `near` at x also
+    /// closes `far` at 1 - x.
+    pub double_ended: Vec<DoubleEnded>,
 }
 
 impl Default for ArraySpec {
@@ -53,6 +62,8 @@ impl Default for ArraySpec {
             contact: ContactModel::default(),
             cover: None,
             topology: Arc::new(TopologyA),
+            drift: Drift::default(),
+            double_ended: Vec::new(),
         }
     }
 }
@@ -99,6 +110,8 @@ pub struct ReadOptions {
     pub angles: JointAngles,
     /// Minimum settle in slowest ring-up time constants (the reader refuses shorter settles).
     pub min_settle_taus: f64,
+    /// Temperature of the array above its calibration temperature (K), with the array's drift.
+    pub temperature_offset: f64,
 }
 
 impl ReadOptions {
@@ -119,6 +132,7 @@ impl ReadOptions {
             before: Vec::new(),
             angles: JointAngles::default(),
             min_settle_taus: 2.0,
+            temperature_offset: 0.0,
         }
     }
 
@@ -145,6 +159,8 @@ pub struct SensorArray {
     contact: ContactModel,
     cover: JointCover,
     calibration: Calibration,
+    drift: Drift,
+    double_ended: Vec<DoubleEnded>,
     drives: Arc<Mutex<Vec<DriveKey>>>,
 }
 
@@ -156,6 +172,8 @@ impl SensorArray {
     pub fn new(plan: &FrequencyPlan, spec: ArraySpec) -> Result<Self> {
         non_negative("r0", spec.r0)?;
         positive("rho", spec.rho)?;
+        spec.drift.validate()?;
+        crate::strips::validate(&spec.double_ended, plan.len())?;
         let nominal = Network::new(plan.elements(spec.r0, spec.rho), spec.line)?;
         let truth = if spec.tolerance > 0.0 {
             nominal.with_tolerance(spec.tolerance, &mut Rng::new(spec.seed))?
@@ -189,8 +207,16 @@ impl SensorArray {
             contact: spec.contact,
             cover,
             calibration,
+            drift: spec.drift,
+            double_ended: spec.double_ended,
             drives: Arc::new(Mutex::new(Vec::new())),
         })
+    }
+
+    /// The illustrative design of docs/tactile-model.md §6 (8 elements from 10 kHz in steps of
+    /// x1.3, L = 10 mH) built with `spec`.
+    pub fn reference(spec: ArraySpec) -> Result<Self> {
+        SensorArray::new(&FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3)?, spec)
     }
 
     /// The plan.
@@ -218,6 +244,21 @@ impl SensorArray {
         &self.truth
     }
 
+    /// The temperature coefficients of L and C.
+    pub fn drift(&self) -> Drift {
+        self.drift
+    }
+
+    /// The true network at `temperature_offset` K above the calibration temperature.
+    pub fn truth_at(&self, temperature_offset: f64) -> Result<std::borrow::Cow<'_, Network>> {
+        if temperature_offset == 0.0 {
+            return Ok(std::borrow::Cow::Borrowed(&self.truth));
+        }
+        Ok(std::borrow::Cow::Owned(
+            self.drift.network(&self.truth, temperature_offset)?,
+        ))
+    }
+
     /// The topology.
     pub fn topology(&self) -> &dyn Topology {
         self.topology.as_ref()
@@ -236,6 +277,51 @@ impl SensorArray {
     /// The calibration measured on the true network.
     pub fn calibrate(&self) -> Calibration {
         self.calibration.clone()
+    }
+
+    /// A calibration fitted from noisy measurements (docs/tactile-drift.md §4): the procedure of
+    /// [`Calibration::measure`], each measured gain carrying the lock-in noise of `windows`
+    /// averaged windows of the acquisition `opts` (amplifier and quantisation noise: per real
+    /// component sigma_V = sqrt(2 s^2 / (M windows)) for the per-sample variance s^2 and M samples,
+    /// divided by the tone amplitude to give a gain), and each element fitted over
+    /// [`crate::calibration::CALIBRATION_POINTS`] frequencies. An ideal acquisition (no ADC)
+    /// gives the exact calibration.
+    pub fn calibrate_noisy(
+        &self,
+        opts: &ReadOptions,
+        windows: usize,
+        seed: u64,
+    ) -> Result<Calibration> {
+        if windows == 0 {
+            return Err(TactileError::NotPositive {
+                name: "calibration windows".into(),
+                value: 0.0,
+            });
+        }
+        let rule = match opts.drive {
+            Drive::Multisine(r) => r,
+            _ => PhaseRule::Schroeder,
+        };
+        let ms = self.multisine(opts.window, opts.drive_peak, rule)?;
+        let acq = self.acquisition(opts, &ms.frequencies())?;
+        let exc = Excitation::Multisine(ms.clone());
+        let var = acq.amplifier_variance(self.truth.line.sense_resistance)
+            + acq.quantisation_variance(&self.truth, &exc);
+        let sigma_v = (2.0 * var / (acq.samples() as f64 * windows as f64)).sqrt();
+        let amplitude = ms
+            .amplitudes()
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min);
+        let mut rng = Rng::new(seed);
+        Calibration::measure_noisy(
+            self.topology.as_ref(),
+            &self.truth,
+            &self.contact,
+            self.cover.clone(),
+            100.0,
+            Some((sigma_v / amplitude, &mut rng)),
+        )
     }
 
     /// A calibration that knows only the nominal values.
@@ -266,9 +352,39 @@ impl SensorArray {
         Ok(d)
     }
 
-    /// The switch states of a set of touches.
+    /// The double-ended strips.
+    pub fn double_ended(&self) -> &[DoubleEnded] {
+        &self.double_ended
+    }
+
+    /// The switch states of a set of touches; a touch on the near element of a double-ended
+    /// strip at x also taps its far element at 1 - x (a touch given on a far element is an
+    /// error: touches name the strip by its near element).
     pub fn states(&self, touches: &[Touch]) -> Result<Vec<BranchState>> {
-        branch_states(&self.truth, touches, &self.contact)
+        if self.double_ended.is_empty() {
+            return branch_states(&self.truth, touches, &self.contact);
+        }
+        let mut all = touches.to_vec();
+        for t in touches {
+            for s in &self.double_ended {
+                if t.label == s.far {
+                    return Err(TactileError::Unsupported {
+                        reason: format!(
+                            "element {} is the far end of the double-ended strip read by element {}; give the touch on label {} (position from its x = 0 end)",
+                            s.far, s.near, s.near
+                        ),
+                    });
+                }
+                if t.label == s.near {
+                    all.push(Touch {
+                        label: s.far,
+                        position: 1.0 - t.position,
+                        ..*t
+                    });
+                }
+            }
+        }
+        branch_states(&self.truth, &all, &self.contact)
     }
 
     /// The acquisition of a time-domain reading with `opts` whose tones are `tones` (Hz): the
@@ -299,6 +415,89 @@ impl SensorArray {
         Ok(acq)
     }
 
+    /// A continuous signal of `frames` windows of `opts.window` seconds from t = 0, with the
+    /// contacts changing along `timeline`: entry (t, touches) sets the contacts from time t on
+    /// (times increasing, >= 0); before the first entry the contacts are `opts.before`, in
+    /// steady state. The drive is the reader's multisine for `opts.window`, so every frame of
+    /// that length holds whole cycles of every tone. Returns the record (t0 = 0) and the drive.
+    /// Bounce and broadband drives are not simulated in a stream.
+    pub fn stream(
+        &self,
+        timeline: &[(f64, Vec<Touch>)],
+        frames: usize,
+        opts: &ReadOptions,
+        seed: u64,
+    ) -> Result<(Record, DriveTones)> {
+        positive("window", opts.window)?;
+        positive("drive peak", opts.drive_peak)?;
+        if frames == 0 {
+            return Err(TactileError::NotPositive {
+                name: "frames in the stream".into(),
+                value: 0.0,
+            });
+        }
+        let rule = match opts.drive {
+            Drive::Multisine(r) => r,
+            _ => {
+                return Err(TactileError::Unsupported {
+                    reason: "a stream is simulated with the multisine drive".into(),
+                })
+            }
+        };
+        let ms = self.multisine(opts.window, opts.drive_peak, rule)?;
+        let tones = ms.frequencies();
+        let mut acq = self.acquisition(opts, &tones)?;
+        let duration = frames as f64 * opts.window;
+        acq.settle = 0.0;
+        acq.window = duration;
+        limits::at_most(
+            "samples in one simulated stream",
+            duration * acq.sample_rate,
+            limits::MAX_SAMPLES as f64,
+            "simulate fewer frames",
+        )?;
+        acq.validate()?;
+        let before = self.states(&opts.before)?;
+        let mut prev = before.clone();
+        let mut events = Vec::new();
+        let mut last = 0.0;
+        for (k, (t, touches)) in timeline.iter().enumerate() {
+            non_negative(&format!("time of timeline entry {k}"), *t)?;
+            if *t < last {
+                return Err(TactileError::OutOfRange {
+                    name: format!("time of timeline entry {k} (s; the times must not decrease)"),
+                    value: *t,
+                    min: last,
+                    max: f64::INFINITY,
+                });
+            }
+            last = *t;
+            let st = self.states(touches)?;
+            for (label, (&a, &b)) in st.iter().zip(&prev).enumerate() {
+                if a != b {
+                    events.push(SwitchEvent {
+                        time: *t,
+                        label,
+                        state: a,
+                    });
+                }
+            }
+            prev = st;
+        }
+        let schedule = Schedule { before, events };
+        let mut rng = Rng::new(seed);
+        let truth = self.truth_at(opts.temperature_offset)?;
+        let record = simulate(
+            self.topology.as_ref(),
+            &truth,
+            &Excitation::Multisine(ms.clone()),
+            &schedule,
+            &acq,
+            &mut rng,
+        )?;
+        Ok((record, DriveTones::new(tones, ms.phasors())?))
+    }
+
     /// Reads one sampling period with `touches` closing at t = 0.
     pub fn read(&self, touches: &[Touch], opts: &ReadOptions, seed: u64) -> Result<Reading> {
         non_negative("settle", opts.settle)?;
@@ -321,7 +520,8 @@ impl SensorArray {
                     reason: "a steady-state reading needs the multisine drive".into(),
                 });
             }
-            let v = steady_state(self.topology.as_ref(), &self.truth, &after, &ms)?;
+            let truth = self.truth_at(opts.temperature_offset)?;
+            let v = steady_state(self.topology.as_ref(), &truth, &after, &ms)?;
             return Ok(Reading {
                 tones,
                 drive: ms.phasors(),
@@ -363,9 +563,10 @@ impl SensorArray {
                 }
             }
         };
+        let truth = self.truth_at(opts.temperature_offset)?;
         let record = simulate(
             self.topology.as_ref(),
-            &self.truth,
+            &truth,
             &excitation,
             &schedule,
             &acq,

@@ -15,8 +15,12 @@ use crate::circuit::{BranchState, ContactModel, Element, Network, C64};
 use crate::error::{positive, Result, TactileError};
 use crate::geometry::JointCover;
 use crate::nodal::Component;
+use crate::rng::Rng;
 use crate::topology::Topology;
 use nalgebra::{Matrix2, Vector2};
+
+/// Frequencies per element fit (over f_i (1 +- 5 %)) of a calibration from noisy measurements.
+pub const CALIBRATION_POINTS: usize = 21;
 use std::f64::consts::PI;
 
 /// What the decoder knows.
@@ -70,7 +74,34 @@ impl Calibration {
         cover: JointCover,
         r_ref: f64,
     ) -> Result<Self> {
+        Self::measure_noisy(topology, truth, contact, cover, r_ref, None)
+    }
+
+    /// [`Calibration::measure`] from noisy measurements: every measured gain (ADC volts per drive
+    /// volt) carries independent Gaussian noise of standard deviation `noise.0` in its real and
+    /// imaginary parts, drawn from `noise.1`; and each element is fitted by least squares over
+    /// [`CALIBRATION_POINTS`] frequencies instead of three. `None` is the exact measurement.
+    pub fn measure_noisy(
+        topology: &dyn Topology,
+        truth: &Network,
+        contact: &ContactModel,
+        cover: JointCover,
+        r_ref: f64,
+        mut noise: Option<(f64, &mut Rng)>,
+    ) -> Result<Self> {
         positive("reference resistance", r_ref)?;
+        if let Some((sigma, _)) = &noise {
+            crate::error::non_negative("calibration noise (V per drive volt)", *sigma)?;
+        }
+        let noisy = noise.as_ref().is_some_and(|(s, _)| *s > 0.0);
+        let mut perturb = |g: C64| -> C64 {
+            match noise.as_mut() {
+                Some((sigma, rng)) if *sigma > 0.0 => {
+                    g + C64::new(*sigma * rng.normal(), *sigma * rng.normal())
+                }
+                _ => g,
+            }
+        };
         contact.validate()?;
         if cover.len() != truth.len() {
             return Err(TactileError::LengthMismatch {
@@ -84,10 +115,10 @@ impl Calibration {
         let open = vec![BranchState::Open; n];
         let (a, b) = topology.line_terminals();
         let w_dc = 2.0 * PI * 1.0;
-        let gain_with = |r: f64| -> Result<f64> {
+        let mut gain_with = |r: f64| -> Result<f64> {
             let mut nl = topology.netlist(truth, &open)?;
             nl.components.push(Component::Resistor { a, b, r });
-            Ok((nl.sense_transfer(w_dc)? * rm).re)
+            Ok(perturb(nl.sense_transfer(w_dc)? * rm).re)
         };
         // Two known loads across the line: a 1-ohm low reference and R_ref (an ideal short
         // would make the nodal matrix ill-conditioned).
@@ -95,7 +126,7 @@ impl Calibration {
         let g_s = gain_with(r_low)?;
         let g_r = gain_with(r_ref)?;
         let open_nl = topology.netlist(truth, &open)?;
-        let g_o = open_nl.sense_transfer(w_dc)?.re * rm;
+        let g_o = perturb(open_nl.sense_transfer(w_dc)? * rm).re;
         // Each load sits in parallel with the open line (leakage G): solve
         // g_1 = Z_t/(R_t + R_1'), g_2 = Z_t/(R_t + R_2'), g_o = Z_t/(R_t + 1/G), R' = (1/R + G)^-1,
         // by fixed point on G: R_t = (R_2' g_2 - R_1' g_1)/(g_1 - g_2), Z_t = g_1 (R_t + R_1').
@@ -118,7 +149,7 @@ impl Calibration {
         let mut yo = Vec::new();
         for &f in &nominal_f {
             let w = 2.0 * PI * f;
-            yo.push((w, y_of(open_nl.sense_transfer(w)? * rm)));
+            yo.push((w, y_of(perturb(open_nl.sense_transfer(w)? * rm))));
         }
         let open_conductance = yo.iter().map(|(_, y)| y.re).sum::<f64>() / yo.len() as f64;
         let open_capacitance = yo.iter().map(|(w, y)| y.im * w).sum::<f64>()
@@ -127,39 +158,72 @@ impl Calibration {
         let mut elements = Vec::with_capacity(n);
         for i in 0..n {
             let f0 = nominal_f[i];
-            let fit_at = |x: f64| -> Result<(f64, f64, f64)> {
+            // Fit of R, L, 1/C of the branch alone, Z_b = 1 / (Y_line - Y_open), at the
+            // frequencies f_c * k for k in `fr`; each point weighted by 1/|Z_b|^4 (the variance of
+            // Z_b = 1/Y grows as |Z_b|^4 for a given admittance noise).
+            let mut fit_at = |x: f64, f_c: f64, fr: &[f64]| -> Result<(f64, f64, f64)> {
                 let mut st = open.clone();
                 st[i] = BranchState::Closed {
                     extra: truth.elements[i].rho * x + rc,
                 };
                 let nl = topology.netlist(truth, &st)?;
-                let mut rs = 0.0;
+                let (mut rs, mut wsum) = (0.0, 0.0);
                 let mut ata = Matrix2::<f64>::zeros();
                 let mut atb = Vector2::<f64>::zeros();
-                let fr = [0.95, 1.0, 1.05];
-                for k in fr {
-                    let w = 2.0 * PI * f0 * k;
-                    let y =
-                        y_of(nl.sense_transfer(w)? * rm) - y_of(open_nl.sense_transfer(w)? * rm);
+                for &k in fr {
+                    let w = 2.0 * PI * f_c * k;
+                    let y = y_of(perturb(nl.sense_transfer(w)? * rm))
+                        - y_of(perturb(open_nl.sense_transfer(w)? * rm));
                     let z = C64::new(1.0, 0.0) / y;
-                    rs += z.re;
+                    let weight = if noisy {
+                        1.0 / z.norm_sqr().powi(2)
+                    } else {
+                        1.0
+                    };
+                    rs += weight * z.re;
+                    wsum += weight;
                     let row = Vector2::new(w, -1.0 / w);
-                    ata += row * row.transpose();
-                    atb += row * z.im;
+                    ata += row * row.transpose() * weight;
+                    atb += row * z.im * weight;
                 }
                 let sol = ata.lu().solve(&atb).ok_or_else(|| TactileError::Singular {
                     context: format!("calibration fit of element {i}"),
                 })?;
-                Ok((rs / fr.len() as f64, sol[0], 1.0 / sol[1]))
+                Ok((rs / wsum, sol[0], 1.0 / sol[1]))
             };
-            let (r_0, l, c) = fit_at(0.0)?;
-            let (r_1, _, _) = fit_at(1.0)?;
-            elements.push(Element {
-                inductance: l,
-                capacitance: c,
-                r0: r_0,
-                rho: r_1 - r_0,
-            });
+            let element = if noisy {
+                // Noisy measurements: a wide sweep finds the resonance, then a sweep over
+                // +-2 bandwidths of it fits each end (CALIBRATION_POINTS points each).
+                let sweep = |lo: f64, hi: f64| -> Vec<f64> {
+                    (0..CALIBRATION_POINTS)
+                        .map(|j| lo + (hi - lo) * j as f64 / (CALIBRATION_POINTS - 1) as f64)
+                        .collect()
+                };
+                let (r_w, l_w, c_w) = fit_at(0.0, f0, &sweep(0.95, 1.05))?;
+                let f_r = 1.0 / (2.0 * PI * (l_w * c_w).abs().sqrt());
+                let half = |r: f64| 2.0 * r.abs().max(1e-3) / (2.0 * PI * l_w.abs() * f_r);
+                let h0 = half(r_w);
+                let (r_0, l, c) = fit_at(0.0, f_r, &sweep(1.0 - h0, 1.0 + h0))?;
+                let h1 = half(fit_at(1.0, f_r, &sweep(0.95, 1.05))?.0);
+                let (r_1, _, _) = fit_at(1.0, f_r, &sweep(1.0 - h1, 1.0 + h1))?;
+                Element {
+                    inductance: l,
+                    capacitance: c,
+                    r0: r_0,
+                    rho: r_1 - r_0,
+                }
+            } else {
+                let three = [0.95, 1.0, 1.05];
+                let (r_0, l, c) = fit_at(0.0, f0, &three)?;
+                let (r_1, _, _) = fit_at(1.0, f0, &three)?;
+                Element {
+                    inductance: l,
+                    capacitance: c,
+                    r0: r_0,
+                    rho: r_1 - r_0,
+                }
+            };
+            elements.push(element);
         }
         Ok(Calibration {
             elements,
@@ -170,6 +234,37 @@ impl Calibration {
             contact_excess: (contact.max_resistance() - rc).max(0.0),
             cover,
         })
+    }
+
+    /// Checks a calibration that did not come from [`Calibration::measure`] (e.g. one read from
+    /// a file): every element physical (L, C, rho > 0, R0 >= 0), R_s + R_m >= 0, the
+    /// transimpedance > 0, the open-line conductance and capacitance finite (measured values may
+    /// fall a rounding below zero), the contact excess >= 0, and
+    /// one cover strip per element.
+    pub fn validate(&self) -> Result<()> {
+        if self.elements.is_empty() {
+            return Err(TactileError::Empty {
+                what: "calibrated element list".into(),
+            });
+        }
+        crate::limits::element_count("calibrated elements", self.elements.len())?;
+        for (i, e) in self.elements.iter().enumerate() {
+            e.validate(i)?;
+        }
+        crate::error::non_negative("series resistance R_s + R_m", self.series_resistance)?;
+        positive("transimpedance", self.transimpedance)?;
+        // Measured, so possibly a rounding or noise below zero: finite is what decoding needs.
+        crate::error::finite("open-line conductance", self.open_conductance)?;
+        crate::error::finite("open-line capacitance", self.open_capacitance)?;
+        crate::error::non_negative("contact excess resistance", self.contact_excess)?;
+        if self.cover.len() != self.elements.len() {
+            return Err(TactileError::LengthMismatch {
+                what: "cover strips (one per calibrated element)".into(),
+                expected: self.elements.len(),
+                got: self.cover.len(),
+            });
+        }
+        Ok(())
     }
 
     /// Calibrated resonances (Hz).
@@ -196,7 +291,6 @@ mod tests {
     use super::*;
     use crate::circuit::Line;
     use crate::plan::FrequencyPlan;
-    use crate::rng::Rng;
     use crate::topology::TopologyA;
 
     #[test]

@@ -53,6 +53,23 @@ pub struct Multisine {
 /// Relative distance from an integer that still counts as on the grid.
 const GRID_TOL: f64 = 1e-6;
 
+/// The DFT bin n = f T of tone `index` at `f` Hz in a window of `window` s, or the error that
+/// it is off the grid (f T not within 1e-6 of a positive integer).
+pub(crate) fn grid_bin(index: usize, f: f64, window: f64) -> Result<usize> {
+    let cycles = f * window;
+    let n = cycles.round();
+    if (cycles - n).abs() > GRID_TOL * cycles.max(1.0) || n < 1.0 {
+        return Err(TactileError::OffGridTone {
+            index,
+            frequency: f,
+            window,
+            cycles,
+            nearest: n.max(1.0) / window,
+        });
+    }
+    Ok(n as usize)
+}
+
 impl Multisine {
     /// A multisine on the given frequencies, which must each be n/T for a positive integer n and
     /// distinct. `peak` is the peak drive voltage.
@@ -67,18 +84,7 @@ impl Multisine {
         let mut bins = Vec::with_capacity(frequencies.len());
         for (i, &f) in frequencies.iter().enumerate() {
             positive(&format!("tone {i} frequency"), f)?;
-            let cycles = f * window;
-            let n = cycles.round();
-            if (cycles - n).abs() > GRID_TOL * cycles.max(1.0) || n < 1.0 {
-                return Err(TactileError::OffGridTone {
-                    index: i,
-                    frequency: f,
-                    window,
-                    cycles,
-                    nearest: n.max(1.0) / window,
-                });
-            }
-            bins.push(n as usize);
+            bins.push(grid_bin(i, f, window)?);
         }
         Self::from_bins(bins, window, peak, rule)
     }

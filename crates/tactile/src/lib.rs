@@ -29,9 +29,11 @@
 pub mod array;
 pub mod calibration;
 pub mod capacity;
+pub mod capture;
 pub mod circuit;
 pub mod crb;
 pub mod decoding;
+pub mod drift;
 pub mod error;
 pub mod excitation;
 pub mod geometry;
@@ -42,4 +44,6 @@ pub mod plan;
 pub mod refinement;
 pub mod rng;
 pub mod simulation;
+pub mod streaming;
+pub mod strips;
 pub mod topology;

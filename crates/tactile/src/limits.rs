@@ -8,6 +8,7 @@
 //!   centimetres long is still a lumped circuit (its length is far below a tenth of a wavelength);
 //! - [`MAX_SAMPLES`] ADC samples in one simulated window (8 MiB of samples), i.e. at least
 //!   4 samples per cycle of the highest tone leaves at most [`MAX_SAMPLES`] / 4 cycles of it;
+//! - [`MAX_STREAM_SAMPLES`] samples in one capture or one simulated stream;
 //! - [`MAX_DRIVE_WORK`] evaluations of the multisine when its peak is searched
 //!   (64 points per cycle of the highest tone times the number of tones);
 //! - [`MAX_SIMULATION_WORK`]: states^2 x samples of one time-domain simulation;
@@ -28,6 +29,9 @@ pub const MAX_SAMPLES: usize = 1 << 20;
 pub const MAX_DRIVE_WORK: usize = 1 << 28;
 /// Most states^2 x samples in one time-domain simulation.
 pub const MAX_SIMULATION_WORK: usize = 1 << 32;
+/// Most samples in one capture or one simulated stream (128 MiB of samples, about a minute at
+/// a quarter of a megasample per second).
+pub const MAX_STREAM_SAMPLES: usize = 1 << 24;
 /// Most switch events in one simulated period.
 pub const MAX_SWITCH_EVENTS: usize = 10_000;
 /// Most bounce toggles of one switch.

@@ -485,10 +485,13 @@ pub fn simulate(
     let m_total = acq.samples();
     let nyquist = fs / 2.0;
     if let Excitation::Multisine(ms) = excitation {
-        if (ms.window() - acq.window).abs() > 1e-12 * acq.window {
+        // The multisine repeats every ms.window(): an acquisition of a whole number of its
+        // periods (one window, or a stream of frames) keeps every tone on its DFT grid.
+        let periods = acq.window / ms.window();
+        if (periods - periods.round()).abs() > 1e-9 * periods.max(1.0) || periods.round() < 1.0 {
             return Err(TactileError::ReadingMismatch {
                 reason: format!(
-                    "the multisine grid is for a {} s window but the acquisition window is {} s; build the drive for the acquisition window",
+                    "the multisine grid is for a {} s window but the acquisition window is {} s, not a whole number of such windows; build the drive for the acquisition window",
                     ms.window(),
                     acq.window
                 ),
