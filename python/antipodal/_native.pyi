@@ -254,7 +254,7 @@ class TactileCalibration:
 class TactileReading:
     @staticmethod
     def from_capture(
-        samples: Sequence[float],
+        samples: Union[Sequence[float], npt.NDArray[Any]],
         *,
         sample_rate: float,
         t0: float,
@@ -422,7 +422,7 @@ def tactile_stream(
 ) -> Dict[str, Any]: ...
 def tactile_decode_stream(
     calibration: TactileCalibration,
-    samples: Sequence[float],
+    samples: Union[Sequence[float], npt.NDArray[Any]],
     *,
     sample_rate: float,
     t0: float,

@@ -124,8 +124,8 @@ def write_calibration(
     calibration: Any,
     reading: Any = None,
     *,
-    tones: Optional[Sequence[float]] = None,
-    drive: Optional[Sequence[complex]] = None,
+    tones: Optional[Any] = None,
+    drive: Optional[Any] = None,
     sample_rate: Optional[float] = None,
     t0: Optional[float] = None,
     window: Optional[float] = None,
@@ -167,10 +167,11 @@ def write_calibration(
             raise AntipodalError("reading must be a reading returned by SensorArray.simulate()")
         tones = reading.tones if tones is None else tones
         drive = reading.drive if drive is None else drive
-        if reading.sample_rate is not None:
+        rec = reading.samples
+        if reading.sample_rate is not None and rec is not None:
             sample_rate = reading.sample_rate if sample_rate is None else sample_rate
             t0 = reading.t0 if t0 is None else t0
-            window = len(reading.samples) / reading.sample_rate if window is None else window
+            window = len(rec) / reading.sample_rate if window is None else window
             ring_up = True if ring_up is None else ring_up
         full_scale = reading.full_scale if full_scale is None else full_scale
         adc_bits = reading.adc_bits if adc_bits is None else adc_bits
@@ -256,9 +257,9 @@ def read_calibration(path: PathLike) -> CaptureSetup:
     if not isinstance(els, list) or not els:
         raise AntipodalError("calibration file: 'elements' must be a non-empty list")
     cols: Dict[str, List[float]] = {k: [] for k in ("inductance_h", "capacitance_f", "r0_ohm", "rho_ohm")}
-    for i, e in enumerate(els):
+    for i, el in enumerate(els):
         for k in cols:
-            cols[k].append(_get(e, f"elements[{i}]", k))
+            cols[k].append(_get(el, f"elements[{i}]", k))
     line = _get(doc, "the file", "line", "dict")
     cover_d = dict(_get(doc, "the file", "cover", "dict") or {})
     if "centre" in cover_d:
@@ -318,7 +319,7 @@ def write_capture(
     path: PathLike,
     reading: Any = None,
     *,
-    samples: Optional[Sequence[float]] = None,
+    samples: Optional[Any] = None,
     sample_rate: Optional[float] = None,
     t0: Optional[float] = None,
     full_scale: Optional[float] = None,
