@@ -5,7 +5,9 @@
 //! x = 1), sharing the contact conductor: with contacts at x_1 <= ... <= x_m and zero contact
 //! resistance the near branch sees rho x_1 and the far branch rho (1 - x_m), so
 //!
-//!     x_near = R_near / rho,   x_far = 1 - R_far / rho,   x_far - x_near = the contacts' span,
+//! ```text
+//! x_near = R_near / rho,   x_far = 1 - R_far / rho,   x_far - x_near = the contacts' span,
+//! ```
 //!
 //! and one contact gives x_near = x_far while two give x_far > x_near: the outermost two are
 //! resolved, and contacts between them are hidden (the strip between two grounded taps carries
