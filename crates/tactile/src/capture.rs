@@ -1,9 +1,9 @@
 //! Readings from outside the simulator: a recorded window of ADC samples (a real capture, or one
 //! the simulator wrote to a file) together with the drive that produced it.
 //!
-//! A capture is the sequence of ADC input voltages v[m] sampled at f_s from time t0 on the drive's
+//! A capture is the sequence of ADC input voltages v_m sampled at f_s from time t0 on the drive's
 //! time base, where the drive is u(t) = Re sum_k U_k e^{j w_k t} (docs/tactile-capture.md). With
-//! the tones on the window's DFT grid the lock-in V_k = (2/M) sum_m v[m] e^{-j w_k t_m} of
+//! the tones on the window's DFT grid the lock-in V_k = (2/M) sum_m v_m e^{-j w_k t_m} of
 //! [`crate::simulation::lock_in`] gives the phasor of each tone, and the decoder inverts it
 //! exactly as for a simulated reading, so that a simulated capture written to a file and read
 //! back decodes to the same contacts as the in-memory reading.
