@@ -7,7 +7,9 @@
 
 Real data: ``fit_curve(points)`` fits a curve to contour samples (``contour_from_mask`` gets
 them from an image) and returns a :class:`Fit` whose ``pose`` puts the grasps back on the data
-(``find_grasps(fit.object, pose=fit.pose)``).
+(``find_grasps(fit.object, pose=fit.pose)``); ``fit_superquadric`` and ``fit_spherical_product``
+do the same for 3-D point clouds (``read_points`` reads them, or samples a mesh), and
+``to_mesh`` exports any object as a mesh with its proven error.
 
 Objects can be read from and written to JSON files (:func:`load`, :func:`save`); the
 ``antipodal`` command line tool and :mod:`antipodal.plotting` draw the paper's figures.
@@ -29,9 +31,11 @@ from .errors import (
 )
 from .batch import find_grasps_many, plan_grasps_many, write_grasp_table
 from .feasibility import Gripper, Plan, PlannedGrasp, certify, margin, plan_grasps
-from .fit import Fit, contour_from_mask, fit_curve
-from .formats import FormatError, Pieces, dumps, load, loads, parse, save, to_spec
+from .fit import Fit, FitWarning, contour_from_mask, fit_curve, fit_spherical_product, fit_superquadric
+from .formats import FormatError, Pieces, dumps, load, load_pose, loads, parse, save, to_spec
+from .mesh import Mesh, to_mesh
 from .pose import Pose
+from .readers import load_mesh, read_points, sample_mesh
 from .results import CriticalPoint, Family, GraspResult, TrustResult
 from .solve import find_grasps, multistart, trust
 from .surfaces import SphericalProduct, Superquadric
@@ -43,6 +47,8 @@ __all__ = [
     "CriticalPoint",
     "Family",
     "Fit",
+    "FitWarning",
+    "Mesh",
     "FormatError",
     "GraspResult",
     "ObjectFileError",
@@ -64,14 +70,21 @@ __all__ = [
     "find_grasps",
     "find_grasps_many",
     "fit_curve",
+    "fit_spherical_product",
+    "fit_superquadric",
     "load",
+    "load_mesh",
+    "load_pose",
     "loads",
     "margin",
     "multistart",
     "parse",
     "plan_grasps",
     "plan_grasps_many",
+    "read_points",
+    "sample_mesh",
     "save",
+    "to_mesh",
     "to_spec",
     "trust",
     "write_grasp_table",

@@ -41,6 +41,9 @@ __all__ = [
     "fit_curve_2d",
     "fit_open_curves_2d",
     "contour_from_mask",
+    "fit_superquadric_3d",
+    "fit_spherical_product_3d",
+    "tessellate",
 ]
 
 __version__: str
@@ -581,4 +584,26 @@ def fit_open_curves_2d(
 def contour_from_mask(mask: npt.NDArray[np.float64], pixel_size: float = 1.0) -> tuple[npt.NDArray[np.float64], int]:
     """The outer contour (k, 2) of the largest region above 0.5 (marching squares), as
     (column, row) * pixel_size, and the number of closed loops the mask has."""
+    ...
+
+def fit_superquadric_3d(points: npt.NDArray[np.float64], outlier_ratio: float = 0.1) -> dict[str, Any]:
+    """A superquadric with its pose fitted to (n, 3) points (EM with an outlier model and
+    similarity switching). Returns {object: Superquadric (own frame), rotation (3x3),
+    translation (3), hausdorff, rms, chamfer, diagonal, coverage, inliers: [bool],
+    warnings: [str]}."""
+    ...
+
+def fit_spherical_product_3d(
+    points: npt.NDArray[np.float64],
+    m: int = 6,
+    n: int = 8,
+    axis: Optional[Tuple[float, float, float]] = None,
+) -> dict[str, Any]:
+    """A spherical product with its pose fitted to (n, 3) points of a closed star-shaped surface
+    (radii at fixed polar angles); the dict of fit_superquadric_3d with a SphericalProduct."""
+    ...
+
+def tessellate(obj: Union[BSplineCurve, SphericalProduct, Superquadric], tol: float) -> dict[str, Any]:
+    """A polygon {vertices (k, 2), error_bound} of a closed curve, or a triangle mesh
+    {vertices (k, 3), triangles [[i, j, k]], error_bound} of a surface, within tol (proved)."""
     ...

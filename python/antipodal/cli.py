@@ -1,6 +1,8 @@
 """The ``antipodal`` command line tool (also ``python -m antipodal``).
 
-    antipodal grasps OBJECT.json [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
+    antipodal fit INPUT --model curve|superquadric|spherical-product [--tol T] --out OBJECT.json
+                  [--plot FIT.png] [--export MESH.stl]
+    antipodal grasps OBJECT.json|MESH|CLOUD [--model M] [--mu 0.3] [--kappa 1] [--threads N] [--min-width W]
                      [--max-width W] [--gamma G] [--method multistart|certified] [--json]
                      [--plot OUT.png] [--gripper-width MIN MAX] [--finger-radius R]
                      [--finger-length L] [--rank KEYS] [--exclude PIECE:LO:HI ...] [-v]
@@ -26,10 +28,11 @@ import math
 import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import NoReturn, Optional, cast
+from typing import NoReturn, Optional, Union, cast
 
 import numpy as np
 
@@ -37,10 +40,13 @@ from . import __version__, _log, example_path, find_grasps, load
 from ._optional import MissingDependencyError
 from ._curve import BSplineCurve
 from ._report import format_plan, format_table
-from .errors import SolverError
+from .errors import AntipodalError, SolverError
 from .feasibility import Gripper, plan_grasps, save_plan_figure
-from .fit import contour_from_mask, fit_curve
-from .formats import AnyObject, save, to_spec
+from .fit import Fit, FitWarning, contour_from_mask, fit_curve, fit_spherical_product, fit_superquadric
+from .formats import AnyObject, load_pose, save, to_spec
+from .mesh import to_mesh
+from .pose import Pose
+from .readers import MESH_SUFFIXES, POINT_SUFFIXES, read_points
 from .results import GraspResult
 from .surfaces import SphericalProduct, Superquadric
 
@@ -150,8 +156,12 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
 
-    g = sub.add_parser("grasps", help="find every antipodal grasp of an object file")
-    g.add_argument("object", metavar="OBJECT.json", help="object file (see the README for the format)")
+    g = sub.add_parser("grasps", help="find every antipodal grasp of an object file, a mesh or a point cloud")
+    g.add_argument("object", metavar="OBJECT", help="object file (.json, see the README for the format), or a mesh "
+                   "(.obj/.stl/.ply) or cloud (.ply/.npy/.csv) to fit first with --model")
+    g.add_argument("--model", choices=MODELS, default=None,
+                   help="for a mesh or cloud: the model to fit (default: superquadric for 3-D data, curve for 2-D)")
+    g.add_argument("--points", type=_threads, default=2000, metavar="N", help="meshes: points sampled (default 2000)")
     _solver_options(g)
     _surface_options(g)
     g.add_argument(
@@ -171,9 +181,19 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--rank", default=None, metavar="KEYS", help="plan and rank the grasps by comma-separated keys among margin, min_friction, width, energy, "
         "stability, clearance; a leading '-' reverses one (default margin)")
 
-    f = sub.add_parser("fit", help="fit an object to data: contour points (.npy/.csv) or a mask image (.png)")
-    f.add_argument("input", metavar="INPUT", type=Path, help="(n, 2) points as .npy or .csv, or a mask as .png")
-    f.add_argument("--model", choices=("curve",), default="curve", help="the model to fit (default: curve)")
+    f = sub.add_parser("fit", help="fit an object to data: contour points, a mask image, a mesh or a point cloud")
+    f.add_argument("input", metavar="INPUT", type=Path, help="(n, 2) or (n, 3) points as .npy or .csv, a mask as .png, "
+                   "a mesh as .obj/.stl/.ply (sampled), or a point cloud as .ply")
+    f.add_argument("--model", choices=MODELS, default=None,
+                   help="the model to fit (default: curve for 2-D data, superquadric for 3-D)")
+    f.add_argument("--points", type=_threads, default=2000, metavar="N", help="meshes: points sampled (default 2000)")
+    f.add_argument("--outlier-ratio", type=_nonneg, default=0.1, help="superquadric: prior outlier ratio (default 0.1)")
+    f.add_argument("--m", type=_threads, default=6, help="spherical product: profile segments (default 6)")
+    f.add_argument("--n", type=_threads, default=8, help="spherical product: section control points (default 8)")
+    f.add_argument("--axis", type=float, nargs=3, default=None, metavar=("X", "Y", "Z"),
+                   help="spherical product: the axis of revolution (default: the best of the superquadric's)")
+    f.add_argument("--export", metavar="MESH", type=Path, default=None,
+                   help="also write the fitted object as a mesh (.stl/.obj/.ply) or polygon (.obj/.csv), in the data's frame")
     f.add_argument("--out", metavar="OBJECT.json", type=Path, required=True, help="where to write the object")
     f.add_argument("--tol", type=_positive, default=None, help="Hausdorff error to reach, in data units")
     f.add_argument("--segments", type=_threads, default=None, metavar="N", help="segments (start count with --tol)")
@@ -281,13 +301,44 @@ def _write(what: str, path: Path, write: Callable[[], Path]) -> Path:
         raise OutputError(f"cannot write {what} {path}: {e.strerror or e}") from None
 
 
+def _grasps_input(args: argparse.Namespace) -> tuple[AnyObject, Optional[Pose], Optional[np.ndarray]]:
+    """The object, its pose (a fitted or posed object file) and the data (meshes and clouds)."""
+    path = Path(args.object)
+    if path.suffix.lower() == ".json":
+        if args.model is not None:
+            raise UserError("--model applies to a mesh or point cloud, not to an object file")
+        obj = _load(args.object)
+        try:
+            pose = load_pose(path)
+        except AntipodalError as e:
+            raise UserError(str(e)) from None
+        return obj, pose, None
+    pts, _ = _read_fit_input(path, 1.0, args.points)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FitWarning)
+        fit = _fit(pts, args)
+    out = sys.stderr if args.json else sys.stdout
+    print(_fit_note(fit, path.name, len(pts)), file=out)
+    for w in fit.warnings:
+        print(f"warning: {w}", file=out)
+    obj = fit.object
+    if isinstance(obj, BSplineCurve):
+        # a rigid motion of the control points moves the curve exactly
+        return BSplineCurve(fit.pose.apply(obj.control_points), closed=True), None, pts
+    return obj, fit.pose, pts
+
+
 def _cmd_grasps(args: argparse.Namespace) -> int:
-    obj = _load(args.object)
+    obj, pose, data = _grasps_input(args)
     if args.gripper_width is not None or args.finger_radius is not None or args.rank is not None:
+        if pose is not None:
+            raise UserError("the gripper options work in the object's own frame: run them on an object file without a pose")
         return _run_plan(obj, args)
     t0 = time.perf_counter()
     res = _solve(obj, args)
     elapsed = time.perf_counter() - t0
+    if pose is not None:
+        res = res.in_frame(pose)
     if args.json:
         doc = res.to_dict()  # its object: the file's, with the intervals of --exclude added
         doc["elapsed_s"] = elapsed
@@ -295,7 +346,11 @@ def _cmd_grasps(args: argparse.Namespace) -> int:
     else:
         print(format_table(res, title=str(args.object)))
     if args.plot is not None:
-        if isinstance(obj, (SphericalProduct, Superquadric)):
+        if isinstance(obj, (SphericalProduct, Superquadric)) and pose is not None:
+            from .plotting3d import save_grasps_on_data_figure
+
+            path = _write("the figure", args.plot, lambda: save_grasps_on_data_figure(obj, pose, res, args.plot, data))
+        elif isinstance(obj, (SphericalProduct, Superquadric)):
             from .plotting3d import save_surface_figure
 
             path = _write("the figure", args.plot, lambda: save_surface_figure(obj, res, args.plot))
@@ -343,9 +398,17 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     return 0
 
 
-def _read_fit_input(path: Path, pixel_size: float) -> tuple[np.ndarray, Optional[np.ndarray]]:
-    """(points, mask image or None) from a .npy / .csv point file or a .png mask."""
+MODELS = ("curve", "superquadric", "spherical-product")
+
+
+def _read_fit_input(path: Path, pixel_size: float, count: int = 2000) -> tuple[np.ndarray, Optional[np.ndarray]]:
+    """(points, mask image or None) from a .npy / .csv point file, a .png mask, or a mesh or
+    point cloud (read with trimesh)."""
     suffix = path.suffix.lower()
+    if not path.exists():
+        raise UserError(f"no such file: {path}")
+    if suffix in MESH_SUFFIXES:
+        return read_points(path, count=count), None
     if suffix == ".png":
         from . import _optional
 
@@ -357,20 +420,40 @@ def _read_fit_input(path: Path, pixel_size: float) -> tuple[np.ndarray, Optional
             img = img[..., :3].mean(axis=2)
         mask = img > 0.5 * float(img.max() if img.size else 1.0)
         return contour_from_mask(mask, pixel_size=pixel_size), mask
-    if suffix == ".npy":
-        pts = np.load(path, allow_pickle=False)
-    elif suffix == ".csv":
-        try:
-            pts = np.loadtxt(path, delimiter=",", ndmin=2)
-        except ValueError:
-            pts = np.loadtxt(path, delimiter=",", ndmin=2, skiprows=1)  # a header line
-    else:
-        raise UserError(f"{path}: expected a .npy or .csv point file or a .png mask")
-    return np.asarray(pts, dtype=float), None
+    if suffix in POINT_SUFFIXES:
+        return read_points(path), None
+    raise UserError(f"{path}: expected points ({', '.join(POINT_SUFFIXES)}), a .png mask, or a mesh or cloud "
+                    f"({', '.join(MESH_SUFFIXES)})")
+
+
+def _fit(pts: np.ndarray, args: argparse.Namespace) -> Fit:
+    """The fit the arguments ask for; the model follows the data's dimension by default."""
+    model = args.model or ("curve" if pts.ndim == 2 and pts.shape[1] == 2 else "superquadric")
+    dim = pts.shape[1] if pts.ndim == 2 else 0
+    if (model == "curve") != (dim == 2):
+        raise UserError(f"--model {model} needs {'2' if model == 'curve' else '3'}-D points, the input has {dim} columns")
+    if model == "curve":
+        return fit_curve(pts, segments=getattr(args, "segments", None), tol=getattr(args, "tol", None),
+                         smooth=getattr(args, "smooth", 0.0))
+    if model == "superquadric":
+        return fit_superquadric(pts, outlier_ratio=getattr(args, "outlier_ratio", 0.1))
+    return fit_spherical_product(pts, m=getattr(args, "m", 6), n=getattr(args, "n", 8), axis=getattr(args, "axis", None))
+
+
+def _fit_note(fit: Fit, name: str, count: int) -> str:
+    return (
+        f"fitted to {name} ({count} points): {fit.object!r}, Hausdorff {fit.hausdorff:.6g} "
+        f"({100 * fit.hausdorff_relative:.3g} % of the data's size {fit.size:.6g}), RMS {fit.rms:.6g}, "
+        f"Chamfer {fit.chamfer:.6g} ({100 * fit.chamfer_relative:.3g} %)"
+    )
 
 
 def _cmd_fit(args: argparse.Namespace) -> int:
-    pts, mask = _read_fit_input(args.input, args.pixel_size)
+    pts, mask = _read_fit_input(args.input, args.pixel_size, args.points)
+    if pts.ndim == 2 and pts.shape[1] == 3:
+        return _cmd_fit_3d(pts, args)
+    if args.model not in (None, "curve"):
+        raise UserError(f"--model {args.model} needs 3-D points, {args.input} has 2-D ones")
     t0 = time.perf_counter()
     fit = fit_curve(pts, segments=args.segments, tol=args.tol, smooth=args.smooth)
     elapsed = time.perf_counter() - t0
@@ -390,6 +473,37 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         from .plotting import save_fit_figure
 
         print(f"wrote {save_fit_figure(fit, pts, args.plot, image=mask, pixel_size=args.pixel_size)}")
+    if args.export is not None:
+        m = to_mesh(world)
+        print(f"wrote {m.save(args.export)} (a polygon within {m.error_bound:.3g} of the curve)")
+    return 0
+
+
+def _cmd_fit_3d(pts: np.ndarray, args: argparse.Namespace) -> int:
+    if args.model == "curve":
+        raise UserError(f"--model curve needs 2-D points, {args.input} has 3-D ones")
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FitWarning)  # printed below
+        fit = _fit(pts, args)
+    elapsed = time.perf_counter() - t0
+    note = _fit_note(fit, args.input.name, len(pts))
+    save(fit.object, args.out, description=note, pose=fit.pose)
+    print(f"{note}; {elapsed * 1e3:.1f} ms")
+    for w in fit.warnings:
+        print(f"warning: {w}")
+    if args.tol is not None and fit.hausdorff > args.tol:
+        print(f"warning: the Hausdorff error {fit.hausdorff:.6g} exceeds --tol {args.tol:.6g}")
+    print(f"wrote {args.out} (the object in its own frame, with the pose onto the data)")
+    if args.plot is not None:
+        from .plotting3d import save_fit_figure_3d
+
+        print(f"wrote {_write('the figure', args.plot, lambda: save_fit_figure_3d(fit, pts, args.plot))}")
+    if args.export is not None:
+        surf = cast(Union[SphericalProduct, Superquadric], fit.object)
+        m = to_mesh(surf, tol=None if args.tol is None else 0.1 * args.tol, pose=fit.pose)
+        path = _write("the mesh", args.export, lambda: m.save(args.export))
+        print(f"wrote {path} ({len(m.vertices)} vertices, within {m.error_bound:.3g} of the fitted surface)")
     return 0
 
 

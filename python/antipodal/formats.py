@@ -14,7 +14,10 @@ One object per file, a JSON object whose ``type`` names its kind:
     3-D objects (:class:`antipodal.SphericalProduct`, :class:`antipodal.Superquadric`).
 
 Every object may also carry the informational fields ``description`` (a string) and
-``paper_table_1`` (any JSON value). Any other field, and any other type, is an error naming it.
+``paper_table_1`` (any JSON value), and ``pose``,
+``{"rotation": [[...], ...], "translation": [...]}``: where the object's own frame sits in the
+data's frame (a fitted surface; :func:`load_pose` reads it, and ``antipodal grasps`` reports
+the grasps in that frame). Any other field, and any other type, is an error naming it.
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ __all__ = [
     "load",
     "to_spec",
     "dumps",
+    "load_pose",
+    "pose_of",
     "save",
 ]
 
@@ -105,7 +110,7 @@ AnyObject = Union[Object2D, "Surface3D"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-_INFO_FIELDS = frozenset({"description", "paper_table_1"})
+_INFO_FIELDS = frozenset({"description", "paper_table_1", "pose"})
 _FIELDS: dict[str, tuple[frozenset[str], frozenset[str]]] = {
     # type: (required fields, optional fields), besides "type" and the informational ones
     "bspline_curve": (frozenset({"control_points"}), frozenset({"closed"})),
@@ -247,6 +252,7 @@ def parse(spec: Any, source: str = "") -> AnyObject:
     _check_fields(spec, required, optional | _INFO_FIELDS | {"type"}, where)
     if "description" in spec and not isinstance(spec["description"], str):
         raise FormatError(f"{where}field 'description' must be a string")
+    pose_of(spec, source)  # validated here, read by load_pose
 
     if kind == "bspline_curve":
         points = _points(spec["control_points"], "control_points", 2, where)
@@ -388,7 +394,31 @@ def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
     return spec
 
 
-def dumps(obj: AnyObject, description: str | None = None) -> str:
+def pose_of(spec: Mapping[str, Any], source: str = "") -> Any:
+    """The :class:`~antipodal.Pose` in an object description's ``pose`` field, or None."""
+    from .pose import Pose
+
+    if "pose" not in spec:
+        return None
+    where = f"{source}: " if source else ""
+    p = spec["pose"]
+    if not isinstance(p, Mapping) or set(p) != {"rotation", "translation"}:
+        raise FormatError(f"{where}field 'pose' must be an object with 'rotation' and 'translation'")
+    try:
+        return Pose(p["rotation"], p["translation"])
+    except (TypeError, ValueError) as e:
+        raise FormatError(f"{where}field 'pose': {e}") from None
+
+
+def load_pose(path: PathLike) -> Any:
+    """The pose stored in an object file (None when it has none); see the module docs."""
+    name = os.fspath(path)
+    load(name)  # the same errors as load for a bad file
+    with open(name, encoding="utf-8") as f:
+        return pose_of(json.load(f), name)
+
+
+def dumps(obj: AnyObject, description: str | None = None, pose: Any = None) -> str:
     """The object as a JSON string (the file format).
 
     Parameters
@@ -397,15 +427,20 @@ def dumps(obj: AnyObject, description: str | None = None) -> str:
         The object.
     description : str, optional
         Stored in the ``description`` field.
+    pose : Pose, optional
+        Stored in the ``pose`` field (where the object's frame sits in the data's frame).
 
     Returns
     -------
     str
     """
-    return json.dumps(to_spec(obj, description), indent=1)
+    spec = to_spec(obj, description)
+    if pose is not None:
+        spec["pose"] = pose.to_dict()
+    return json.dumps(spec, indent=1)
 
 
-def save(obj: AnyObject, path: PathLike, description: str | None = None) -> None:
+def save(obj: AnyObject, path: PathLike, description: str | None = None, pose: Any = None) -> None:
     """Writes the object to a file in the format that :func:`load` reads.
 
     Parameters
@@ -416,7 +451,9 @@ def save(obj: AnyObject, path: PathLike, description: str | None = None) -> None
         The file (overwritten).
     description : str, optional
         Stored in the ``description`` field.
+    pose : Pose, optional
+        Stored in the ``pose`` field (:func:`load_pose` reads it back).
     """
-    text = dumps(obj, description)
+    text = dumps(obj, description, pose)
     with open(os.fspath(path), "w", encoding="utf-8") as f:
         f.write(text + "\n")

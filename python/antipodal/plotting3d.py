@@ -1,4 +1,5 @@
-"""The 3-D figure (the paper's Figs. 7-8): a surface with its critical chords.
+"""The 3-D figures: a surface with its critical chords (the paper's Figs. 7-8), a fitted
+surface over its points, and the grasps of a fit drawn on the original data in its frame.
 
 Chords are coloured by kind (as in :mod:`antipodal.plotting`), solid for squeezing, dashed for
 expanding, dotted when neither; contact points are marked and the outward normals drawn.
@@ -20,14 +21,31 @@ from .surfaces import Surface3D
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["draw_surface", "save_surface_figure", "draw_fingers_3d", "save_surface_plan_figure"]
+__all__ = [
+    "draw_fingers_3d",
+    "draw_surface",
+    "save_fit_figure_3d",
+    "save_grasps_on_data_figure",
+    "save_surface_figure",
+    "save_surface_plan_figure",
+]
 
 
 def _pyplot() -> Any:
     return _optional.pyplot()
 
 
-def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True) -> None:
+def _grid(obj: Surface3D, pose: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The surface's parameter grid, mapped by ``pose`` (object frame to data frame) if given."""
+    x, y, z = obj.grid()
+    if pose is None:
+        return x, y, z
+    w = pose.apply(np.stack([x, y, z], axis=-1))
+    return w[..., 0], w[..., 1], w[..., 2]
+
+
+def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True, pose: Any = None,
+                 data: Any = None) -> None:
     """The surface (translucent), every critical chord, its contacts and normals.
 
     Parameters
@@ -37,11 +55,19 @@ def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True
     obj : SphericalProduct or Superquadric
         The object searched.
     res : GraspResult
-        Its result.
+        Its result (in the data's frame when ``pose`` is given: ``res.in_frame(pose)``).
     normals : bool, optional
         Draw the outward normals at the contacts (default True).
+    pose : Pose, optional
+        Draw the surface in the data's frame.
+    data : array_like, shape (k, 3), optional
+        Points drawn as a light scatter (the original data).
     """
-    x, y, z = obj.grid()
+    x, y, z = _grid(obj, pose)
+    if data is not None:
+        d = np.asarray(data, dtype=float)
+        d = d[:: max(1, len(d) // 1500)]
+        ax.scatter(d[:, 0], d[:, 1], d[:, 2], s=1.5, color="#555555", alpha=0.35, depthshade=False, label="data")
     ax.plot_surface(x, y, z, color="#c9d6e3", alpha=0.35, linewidth=0.2, edgecolor="#8fa3b8", shade=True, zorder=1)
     span = float(max(np.ptp(x), np.ptp(y), np.ptp(z)))
     seen: set[str] = set()
@@ -76,6 +102,63 @@ def draw_surface(ax: Any, obj: Surface3D, res: GraspResult, normals: bool = True
     ax.set_ylabel("y")
     ax.set_zlabel("z")
     ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+
+
+def _save(fig: Any, path: Union[str, os.PathLike[str]]) -> Path:
+    fig.tight_layout()
+    out = Path(os.fspath(path))
+    fig.savefig(out, dpi=110)
+    _pyplot().close(fig)
+    return out
+
+
+def save_fit_figure_3d(fit: Any, data: Any, path: Union[str, os.PathLike[str]]) -> Path:
+    """The fitted surface (in the data's frame) over its points, from two viewpoints: inliers
+    grey, outliers (``fit.details["inliers"]`` false) red; the errors in the title."""
+    plt = _pyplot()
+    pts = np.asarray(data, dtype=float)
+    inl = np.asarray(fit.details.get("inliers", np.ones(len(pts), dtype=bool)), dtype=bool)
+    if inl.shape != (len(pts),):
+        inl = np.ones(len(pts), dtype=bool)
+    x, y, z = _grid(fit.object, fit.pose)
+    fig: Figure = plt.figure(figsize=(11, 5.2))
+    step = max(1, len(pts) // 2500)
+    for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        ax.plot_surface(x, y, z, color="#9ecae1", alpha=0.35, linewidth=0.2, edgecolor="#6b8fb0", shade=True)
+        a, b = pts[inl][::step], pts[~inl]
+        ax.scatter(a[:, 0], a[:, 1], a[:, 2], s=2, color="#333333", depthshade=False, label=f"{int(inl.sum())} inliers")
+        if len(b):
+            ax.scatter(b[:, 0], b[:, 1], b[:, 2], s=4, color="#d62728", depthshade=False, label=f"{len(b)} outliers")
+        allp = np.vstack([pts[inl], np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)])
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
+        ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-9)))
+        ax.view_init(elev=elev, azim=azim)
+        if k == 0:
+            ax.legend(loc="upper left", fontsize=8)
+    kind = type(fit.object).__name__
+    fig.suptitle(f"{kind} fit: Chamfer {fit.chamfer:.3g} ({100 * fit.chamfer_relative:.2g} % of size), Hausdorff "
+                 f"{fit.hausdorff:.3g} ({100 * fit.hausdorff_relative:.2g} %), RMS {fit.rms:.3g}; coverage "
+                 f"{100 * fit.details.get('coverage', 1.0):.0f} %", fontsize=10)
+    return _save(fig, path)
+
+
+def save_grasps_on_data_figure(obj: Surface3D, pose: Any, res: GraspResult, path: Union[str, os.PathLike[str]],
+                               data: Any = None) -> Path:
+    """The grasps of a fitted object drawn in the data's (world) frame over the original points:
+    ``res`` in the data's frame (``find_grasps(obj, pose=pose)``), ``data`` (k, 3) or None."""
+    plt = _pyplot()
+    fig: Figure = plt.figure(figsize=(11, 5.2))
+    for k, (elev, azim) in enumerate(((22, -60), (8, 35))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        draw_surface(ax, obj, res, normals=(k == 0), pose=pose, data=data)
+        ax.view_init(elev=elev, azim=azim)
+    fig.suptitle(f"{len(res.critical_points)} critical pairs in the data's frame; Morse sum {res.morse_sum}, "
+                 f"{status_text(res)}; mu = {res.mu:g}", fontsize=10)
+    return _save(fig, path)
 
 
 def save_surface_figure(obj: Surface3D, res: GraspResult, path: Union[str, os.PathLike[str]]) -> Path:

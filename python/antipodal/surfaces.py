@@ -112,6 +112,13 @@ class SphericalProduct:
         obj._s = _native.SphericalProduct.capped(as_points(points, "points"), as_points(section, "section"))
         return obj
 
+    @classmethod
+    def _wrap(cls, native: _native.SphericalProduct) -> SphericalProduct:
+        """Wraps a native surface (already validated), e.g. a fit's."""
+        obj = cls.__new__(cls)
+        obj._s = native
+        return obj
+
     @property
     def native(self) -> _native.SphericalProduct:
         """The wrapped native surface."""
@@ -232,6 +239,13 @@ class Superquadric:
         r = _numbers(radii, "radii", 3)
         e = _numbers(exponents, "exponents", 2)
         self._s = _native.Superquadric((r[0], r[1], r[2]), (e[0], e[1]))
+
+    @classmethod
+    def _wrap(cls, native: _native.Superquadric) -> Superquadric:
+        """Wraps a native superquadric (already validated), e.g. a fit's."""
+        obj = cls.__new__(cls)
+        obj._s = native
+        return obj
 
     @property
     def native(self) -> _native.Superquadric:

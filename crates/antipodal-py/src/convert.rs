@@ -12,24 +12,32 @@ use crate::to_py_err;
 
 /// An `(n, 2)` float array as planar points; `name` names the argument in the error.
 pub(crate) fn points2(points: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>>> {
+    points_d::<2>(points, name)
+}
+
+/// An `(n, D)` float array as points; `name` names the argument in the error.
+pub(crate) fn points_d<const D: usize>(
+    points: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<Vec<SVector<f64, D>>> {
     let arr: numpy::PyReadonlyArrayDyn<'_, f64> = points
         .extract()
-        .map_err(|_| to_py_err(format!("{name} must be an (n, 2) array of floats")))?;
+        .map_err(|_| to_py_err(format!("{name} must be an (n, {D}) array of floats")))?;
     let shape = arr.shape().to_vec();
     if shape.len() != 2 {
         return Err(to_py_err(format!(
-            "{name} must have shape (n, 2), got {shape:?}"
+            "{name} must have shape (n, {D}), got {shape:?}"
         )));
     }
-    if shape[1] != 2 {
+    if shape[1] != D {
         return Err(to_py_err(GraspError::WrongDimension {
-            expected: 2,
+            expected: D,
             got: shape[1],
         }));
     }
     let a = arr.as_array();
     Ok((0..shape[0])
-        .map(|i| Vector2::new(a[[i, 0]], a[[i, 1]]))
+        .map(|i| SVector::from_fn(|c, _| a[[i, c]]))
         .collect())
 }
 

@@ -28,7 +28,8 @@
 //!   certificates and margins, ranking, the 2-D and 3-D pipelines ([`plan_grasps`],
 //!   [`plan_grasps_3d`]).
 //! - [`fit`]: fitting object models to measured data: B-spline curves to contour samples and
-//!   masks, with the [`Pose`] that puts each object on its data.
+//!   masks, superquadrics (robust EM) and spherical products to point clouds, with the [`Pose`]
+//!   that puts each object on its data.
 //! - [`error`]: the one error type, [`GraspError`].
 //!
 //! ```
@@ -55,7 +56,10 @@ pub mod spatial;
 mod util;
 
 pub use error::{GraspError, Result};
-pub use fit::{fit_closed_curve, fit_open_pieces, CurveFit, CurveFitOptions, Pose};
+pub use fit::{
+    fit_closed_curve, fit_open_pieces, fit_spherical_product, fit_superquadric, CurveFit,
+    CurveFitOptions, Pose, SurfaceFit,
+};
 pub use geometry::{BSplineCurve, Curve2, PlanarObject, SphericalProduct, Superquadric, Surface};
 pub use grasp::{GraspSense, Kind};
 pub use planar::{find_grasps, CriticalPoint, FindOptions, GraspResult};

@@ -146,7 +146,7 @@ impl Topo {
 }
 
 /// The uniform cubic basis `b_k(t)`.
-fn basis(t: f64) -> [f64; 4] {
+pub(crate) fn basis(t: f64) -> [f64; 4] {
     let s = 1.0 - t;
     let t2 = t * t;
     let t3 = t2 * t;
@@ -155,6 +155,17 @@ fn basis(t: f64) -> [f64; 4] {
         (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
         (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
         t3 / 6.0,
+    ]
+}
+
+/// The derivatives `b_k'(t)` of the uniform cubic basis.
+pub(crate) fn basis_d1(t: f64) -> [f64; 4] {
+    let s = 1.0 - t;
+    [
+        -0.5 * s * s,
+        (9.0 * t * t - 12.0 * t) / 6.0,
+        (-9.0 * t * t + 6.0 * t + 3.0) / 6.0,
+        0.5 * t * t,
     ]
 }
 
@@ -291,7 +302,7 @@ fn evaluate(
     topo: Topo,
     x: &[Vector2<f64>],
     u: &mut [f64],
-    data: &Grid,
+    data: &Grid<2>,
     global: bool,
 ) -> Eval {
     let per = (2 * x.len()).div_ceil(topo.nseg).max(16);
@@ -355,7 +366,7 @@ fn evaluate(
 /// The distance from `q` to the polyline through the samples, and the closest point (closed or open): to the two
 /// sample segments at the sample nearest `q` (an upper bound of the distance to the polyline,
 /// exact wherever the samples are denser than the polyline's features).
-fn polyline_closest(data: &Grid, q: &Vector2<f64>, closed: bool) -> (f64, Vector2<f64>) {
+fn polyline_closest(data: &Grid<2>, q: &Vector2<f64>, closed: bool) -> (f64, Vector2<f64>) {
     let x = data.points();
     let n = x.len();
     let (j, d) = data.nearest(q);
@@ -407,7 +418,7 @@ fn fit_fixed(
     u0: &[f64],
     topo: Topo,
     lambda: f64,
-    data: &Grid,
+    data: &Grid<2>,
 ) -> Result<Trial> {
     let mut u = u0.to_vec();
     let mut last = f64::INFINITY;
@@ -452,7 +463,7 @@ fn fit_valid(
     u_prev: &[f64],
     topo: Topo,
     smooth: f64,
-    data: &Grid,
+    data: &Grid<2>,
 ) -> Result<(Trial, f64)> {
     let mut lambda = smooth;
     let mut why = None;

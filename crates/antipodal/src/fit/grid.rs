@@ -1,58 +1,64 @@
-//! A uniform grid over planar points for nearest-neighbour queries (fits work on thousands of
-//! samples; a grid keeps every query O(1) on average).
+//! A uniform grid over points in `D` dimensions (planar contours, 3-D clouds) for
+//! nearest-neighbour queries (fits work on thousands of samples; a grid keeps every query O(1)
+//! on average).
 //!
-//! A query searches square rings of cells around its own cell; after ring `r` every point not
+//! A query searches shells of cells (Chebyshev rings) around its own cell; after shell `r` every point not
 //! yet seen is at least `r · cell` away, so the search stops once the k-th best distance is
 //! below that bound: the answer is exact.
 
-use nalgebra::Vector2;
+use nalgebra::SVector;
 
-/// Points bucketed into square cells.
+/// Points bucketed into cubic cells (squares in 2-D).
 #[derive(Debug, Clone)]
-pub struct Grid {
-    min: Vector2<f64>,
+pub struct Grid<const D: usize> {
+    min: SVector<f64, D>,
     cell: f64,
-    nx: usize,
-    ny: usize,
+    dims: [usize; D],
     /// `start[c]..start[c + 1]` indexes `order` for cell `c`.
     start: Vec<u32>,
     order: Vec<u32>,
-    points: Vec<Vector2<f64>>,
+    points: Vec<SVector<f64, D>>,
 }
 
-impl Grid {
+impl<const D: usize> Grid<D> {
     /// Buckets `points` (finite, at least one) into about `4 · len` cells at most.
-    pub fn new(points: &[Vector2<f64>]) -> Self {
-        let mut lo = Vector2::repeat(f64::INFINITY);
-        let mut hi = Vector2::repeat(f64::NEG_INFINITY);
+    pub fn new(points: &[SVector<f64, D>]) -> Self {
+        let mut lo = SVector::<f64, D>::repeat(f64::INFINITY);
+        let mut hi = SVector::<f64, D>::repeat(f64::NEG_INFINITY);
         for p in points {
             lo = lo.inf(p);
             hi = hi.sup(p);
         }
         let n = points.len().max(1) as f64;
         let ext = hi - lo;
-        let span = ext.x.max(ext.y);
-        let cell = (ext.x * ext.y / (4.0 * n))
-            .sqrt()
+        let span = ext.max();
+        // the cell of a box of 4n cells, its flat sides ignored (they would make it vanish)
+        let floor = span * 1e-6;
+        let vol: f64 = ext.iter().map(|e| e.max(floor)).product();
+        let cell = (vol / (4.0 * n))
+            .powf(1.0 / D as f64)
             .max(span / (4.0 * n))
             .max(span * 1e-12)
             .max(f64::MIN_POSITIVE);
-        let nx = ((ext.x / cell) as usize + 1).min(1 << 20);
-        let ny = ((ext.y / cell) as usize + 1).min(1 << 20);
+        let mut dims = [1usize; D];
+        let mut total = 1usize;
+        for k in 0..D {
+            dims[k] = ((ext[k] / cell) as usize + 1).min(1 << 20);
+            total = total.saturating_mul(dims[k]);
+        }
         let mut g = Self {
             min: lo,
             cell,
-            nx,
-            ny,
-            start: vec![0; nx * ny + 1],
+            dims,
+            start: vec![0; total + 1],
             order: vec![0; points.len()],
             points: points.to_vec(),
         };
-        let ids: Vec<usize> = points.iter().map(|p| g.cell_id(p)).collect();
+        let ids: Vec<usize> = points.iter().map(|p| g.cell_id(&g.coords(p))).collect();
         for &c in &ids {
             g.start[c + 1] += 1;
         }
-        for c in 0..nx * ny {
+        for c in 0..total {
             g.start[c + 1] += g.start[c];
         }
         let mut fill = g.start.clone();
@@ -63,27 +69,32 @@ impl Grid {
         g
     }
 
-    fn coords(&self, p: &Vector2<f64>) -> (usize, usize) {
+    fn coords(&self, p: &SVector<f64, D>) -> [usize; D] {
         let q = (p - self.min) / self.cell;
-        let cx = (q.x.max(0.0) as usize).min(self.nx - 1);
-        let cy = (q.y.max(0.0) as usize).min(self.ny - 1);
-        (cx, cy)
+        let mut c = [0usize; D];
+        for k in 0..D {
+            c[k] = (q[k].max(0.0) as usize).min(self.dims[k] - 1);
+        }
+        c
     }
 
-    fn cell_id(&self, p: &Vector2<f64>) -> usize {
-        let (cx, cy) = self.coords(p);
-        cy * self.nx + cx
+    fn cell_id(&self, c: &[usize; D]) -> usize {
+        let mut id = 0;
+        for k in (0..D).rev() {
+            id = id * self.dims[k] + c[k];
+        }
+        id
     }
 
     /// The points held.
-    pub fn points(&self) -> &[Vector2<f64>] {
+    pub fn points(&self) -> &[SVector<f64, D>] {
         &self.points
     }
 
     /// The nearest point to `q` (index, distance), skipping points for which `skip` is true.
     pub fn nearest_where(
         &self,
-        q: &Vector2<f64>,
+        q: &SVector<f64, D>,
         skip: impl Fn(usize) -> bool,
     ) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
@@ -97,13 +108,13 @@ impl Grid {
     }
 
     /// The nearest point to `q` (index, distance).
-    pub fn nearest(&self, q: &Vector2<f64>) -> (usize, f64) {
+    pub fn nearest(&self, q: &SVector<f64, D>) -> (usize, f64) {
         self.nearest_where(q, |_| false)
             .expect("a grid holds at least one point")
     }
 
     /// The `k` nearest points to `q` other than `exclude`, nearest first (index, distance).
-    pub fn k_nearest(&self, q: &Vector2<f64>, k: usize, exclude: usize) -> Vec<(usize, f64)> {
+    pub fn k_nearest(&self, q: &SVector<f64, D>, k: usize, exclude: usize) -> Vec<(usize, f64)> {
         let mut best: Vec<(usize, f64)> = Vec::with_capacity(k + 1);
         self.search(q, |i, d2| {
             if i != exclude && (best.len() < k || d2 < best[best.len() - 1].1) {
@@ -120,31 +131,59 @@ impl Grid {
         best.into_iter().map(|(i, d2)| (i, d2.sqrt())).collect()
     }
 
-    /// Visits the points ring by ring around `q`'s cell; `visit(index, squared distance)` returns
-    /// the current squared search radius (None: unbounded). Stops when no unseen point can be
-    /// closer than that radius.
-    fn search(&self, q: &Vector2<f64>, mut visit: impl FnMut(usize, f64) -> Option<f64>) {
-        let (cx, cy) = self.coords(q);
-        let (cx, cy) = (cx as isize, cy as isize);
-        let rmax = self.nx.max(self.ny) as isize;
+    /// Visits the points shell by shell (the cells at Chebyshev distance `r` from `q`'s cell);
+    /// `visit(index, squared distance)` returns the current squared search radius (None:
+    /// unbounded). Stops when no unseen point can be closer than that radius.
+    fn search(&self, q: &SVector<f64, D>, mut visit: impl FnMut(usize, f64) -> Option<f64>) {
+        let c = self.coords(q);
+        let rmax = self.dims.iter().copied().max().unwrap_or(1) as isize;
         let mut bound: Option<f64> = None;
         for r in 0..=rmax {
-            for y in (cy - r)..=(cy + r) {
-                if y < 0 || y >= self.ny as isize {
-                    continue;
-                }
-                let on_edge_row = y == cy - r || y == cy + r;
-                let step = if on_edge_row { 1 } else { (2 * r).max(1) };
-                let mut x = cx - r;
-                while x <= cx + r {
-                    if x >= 0 && x < self.nx as isize {
-                        let c = y as usize * self.nx + x as usize;
-                        for &i in &self.order[self.start[c] as usize..self.start[c + 1] as usize] {
+            // odometer over the cube [c − r, c + r]^D; the last axis only takes its two ends
+            // unless an earlier coordinate is already on the shell
+            let mut off = [-r; D];
+            'cells: loop {
+                let on_shell = off[..D - 1].iter().any(|o| o.abs() == r);
+                if on_shell || off[D - 1].abs() == r {
+                    let mut cell = [0usize; D];
+                    let mut inside = true;
+                    for k in 0..D {
+                        let x = c[k] as isize + off[k];
+                        if x < 0 || x >= self.dims[k] as isize {
+                            inside = false;
+                            break;
+                        }
+                        cell[k] = x as usize;
+                    }
+                    if inside {
+                        let id = self.cell_id(&cell);
+                        for &i in &self.order[self.start[id] as usize..self.start[id + 1] as usize]
+                        {
                             let d2 = (self.points[i as usize] - q).norm_squared();
                             bound = visit(i as usize, d2);
                         }
                     }
-                    x += step;
+                }
+                // next cell: the last axis jumps from −r to r when not on the shell
+                let mut k = D - 1;
+                loop {
+                    let jump = k == D - 1
+                        && r > 0
+                        && off[k] == -r
+                        && !off[..D - 1].iter().any(|o| o.abs() == r);
+                    if jump {
+                        off[k] = r;
+                        break;
+                    }
+                    if off[k] < r {
+                        off[k] += 1;
+                        break;
+                    }
+                    off[k] = -r;
+                    if k == 0 {
+                        break 'cells;
+                    }
+                    k -= 1;
                 }
             }
             if let Some(b) = bound {
@@ -160,6 +199,7 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
 
     #[test]
     fn nearest_matches_brute_force() {

@@ -17,7 +17,7 @@ pub const JUMP: f64 = 4.0;
 const NEIGHBOURS: usize = 8;
 
 /// The typical sample spacing: the 95th percentile of the nearest-neighbour distances.
-pub fn spacing(grid: &Grid) -> f64 {
+pub fn spacing(grid: &Grid<2>) -> f64 {
     let pts = grid.points();
     let mut nn: Vec<f64> = (0..pts.len())
         .map(|i| {
@@ -44,7 +44,7 @@ fn length(pts: &[Vector2<f64>], t: &[usize]) -> f64 {
 }
 
 /// Whether the samples, in the order given, trace a closed contour (no long jump).
-pub fn is_ordered(grid: &Grid, spacing: f64) -> bool {
+pub fn is_ordered(grid: &Grid<2>, spacing: f64) -> bool {
     let t: Vec<usize> = (0..grid.points().len()).collect();
     longest_step(grid.points(), &t).0 <= JUMP * spacing
 }
@@ -57,7 +57,7 @@ fn angular_tour(pts: &[Vector2<f64>]) -> Vec<usize> {
     t
 }
 
-fn nearest_neighbour_tour(grid: &Grid) -> Vec<usize> {
+fn nearest_neighbour_tour(grid: &Grid<2>) -> Vec<usize> {
     let pts = grid.points();
     let start = (0..pts.len())
         .min_by(|&a, &b| pts[a].x.total_cmp(&pts[b].x).then(a.cmp(&b)))
@@ -117,7 +117,7 @@ fn two_opt(pts: &[Vector2<f64>], t: &mut [usize], nbrs: &[Vec<usize>]) {
 }
 
 /// A tour through all samples along one closed contour, or an error naming the long jump.
-pub fn order_closed(grid: &Grid, spacing: f64) -> Result<Vec<usize>> {
+pub fn order_closed(grid: &Grid<2>, spacing: f64) -> Result<Vec<usize>> {
     let pts = grid.points();
     let nbrs: Vec<Vec<usize>> = (0..pts.len())
         .map(|i| {

@@ -88,3 +88,24 @@ pub fn waist_object() -> Result<SphericalProduct> {
     ];
     SphericalProduct::capped(profile, ellipse(8, 1.0, 0.7))
 }
+
+/// A pear-shaped spherical product (wide below, narrow above; m = 5, n = 8) whose section
+/// alternates radii 1.2 and 0.9: the object of the fit round trips and benchmarks.
+pub fn pear() -> Result<SphericalProduct> {
+    let profile = vec![
+        Vector2::new(0.0, 1.6),
+        Vector2::new(0.6, 1.4),
+        Vector2::new(0.9, 0.6),
+        Vector2::new(1.3, -0.3),
+        Vector2::new(1.1, -1.1),
+        Vector2::new(0.0, -1.3),
+    ];
+    let section = (0..8)
+        .map(|j| {
+            let t = std::f64::consts::FRAC_PI_4 * j as f64;
+            let r = if j % 2 == 0 { 1.2 } else { 0.9 };
+            Vector2::new(r * t.cos(), r * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(profile, section)
+}
