@@ -304,7 +304,7 @@ def _write(what: str, path: Path, write: Callable[[], Path]) -> Path:
 def _grasps_input(args: argparse.Namespace) -> tuple[AnyObject, Optional[Pose], Optional[np.ndarray]]:
     """The object, its pose (a fitted or posed object file) and the data (meshes and clouds)."""
     path = Path(args.object)
-    if path.suffix.lower() == ".json":
+    if path.suffix.lower() not in MESH_SUFFIXES + POINT_SUFFIXES:  # an object file (or not a file)
         if args.model is not None:
             raise UserError("--model applies to a mesh or point cloud, not to an object file")
         obj = _load(args.object)
