@@ -1,10 +1,13 @@
 """Type stubs of the native module ``antipodal._native`` (built from ``crates/antipodal-py``).
 
 The Python package wraps these in friendlier objects; users normally import ``antipodal``.
-Every error raised here is an :class:`AntipodalError`, a subclass of :class:`ValueError`.
+Every error raised here about the input is an :class:`AntipodalError`, a subclass of
+:class:`ValueError`; a solver failure or internal error is a :class:`SolverError` (a
+:class:`RuntimeError`). Long calls take ``progress`` (a callable(done, total)) and stop on
+Ctrl-C with ``KeyboardInterrupt``.
 """
 
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,6 +15,7 @@ import numpy.typing as npt
 __all__ = [
     "__version__",
     "AntipodalError",
+    "SolverError",
     "BSplineCurve",
     "find_grasps_2d",
     "trust_2d",
@@ -46,6 +50,13 @@ __all__ = [
 __version__: str
 
 class AntipodalError(ValueError): ...
+class SolverError(RuntimeError):
+    """A solver that failed on valid input, or an internal error (a Rust panic caught at the
+    boundary). Not an AntipodalError."""
+
+def _panic_for_tests(message: str, controlled_call: bool) -> None:
+    """A testing hook: panics inside native work, to show that it becomes a SolverError."""
+    ...
 
 @final
 class BSplineCurve:
@@ -95,6 +106,8 @@ def find_grasps_2d(
     min_width: Optional[float] = None,
     max_width: Optional[float] = None,
     excluded: Optional[Sequence[tuple[int, float, float]]] = None,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """Every critical point of E on a closed curve (one piece) or on several open pieces.
 
@@ -125,6 +138,7 @@ def multistart_2d(
     starts_per_pair: int = 36,
     seed: int = 0,
     threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> list[dict[str, Any]]:
     """Critical points found by multistart Newton from seeded, stratified starts in every segment
     pair (uncertified: each dict as in find_grasps_2d's critical_points, with certified False).
@@ -345,6 +359,7 @@ def tactile_monte_carlo(
     threads: Optional[int] = None,
     amp_noise: float = 3e-9,
     bound: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]: ...
 def tactile_limits() -> Dict[str, Any]: ...
 def tactile_best_design(
@@ -430,6 +445,8 @@ def find_grasps_3d(
     starts_per_pair: int = 4,
     method: str = "multistart",
     max_boxes: Optional[int] = None,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """Every critical pair of E on a 3-D object: parallel multistart with the Morse check, or
     (method='certified', spherical products) Bernstein subdivision with Krawczyk, proved complete.
@@ -476,6 +493,8 @@ def plan_grasps_2d(
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """find_grasps_2d, then every critical point checked, certified and ranked.
 
@@ -506,6 +525,8 @@ def plan_grasps_3d(
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """find_grasps_3d, then every critical pair tessellated-checked (proven mesh error bound),
     certified for soft fingers (mu, gamma) and ranked.

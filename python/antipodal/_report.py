@@ -145,6 +145,8 @@ def format_table(res: GraspResult, title: str = "") -> str:
     else:
         how = "symmetry reduction" if p.get("method") == "reduction" else "subdivision"
         status = f"certified: {f'yes (proved by {how})' if res.certified else 'NO'}   "
+        if p.get("stopped"):
+            status = f"certified: NO ({p.get('reason') or p['stopped']})   "
         boxes = (
             f"boxes: {p.get('boxes_examined', 0)} examined, {p.get('unresolved_boxes', 0)} unresolved, "
             f"{p.get('singular_boxes', 0)} singular   "

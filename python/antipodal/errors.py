@@ -20,16 +20,21 @@ An unknown or missing keyword argument of a public function is an :class:`Argume
 naming it: a ``TypeError`` as for any Python function, and an :class:`AntipodalError` too.
 
 :class:`SolverError` is deliberately not an :class:`AntipodalError`: the input was valid and a
-numerical solver (the conic program of a force-closure certificate) did not reach an answer.
-Retrying with other options, or reporting it, is the remedy; correcting the input is not.
+numerical solver (the conic program of a force-closure certificate) did not reach an answer,
+or the native module hit an internal error (a Rust panic, caught at the boundary: no panic
+reaches Python as pyo3's ``PanicException``, which is a ``BaseException``). Retrying with other
+options, or reporting it, is the remedy; correcting the input is not. Both classes are defined
+by the native module (``antipodal._native``), so they pickle and cross process boundaries
+(Dask workers) unchanged.
+
+A search given a ``time_limit`` that runs out is not an error: it returns its incomplete
+result (``certified`` False, ``proof['stopped'] == 'time_limit'``). Ctrl-C during a long
+native call raises ``KeyboardInterrupt`` once the workers have stopped.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
-
-from ._native import AntipodalError
+from ._native import AntipodalError, SolverError
 
 __all__ = [
     "AntipodalError",
@@ -38,7 +43,6 @@ __all__ = [
     "ObjectFileError",
     "ObjectFileNotFoundError",
     "SolverError",
-    "solver_errors",
 ]
 
 
@@ -57,24 +61,3 @@ class ObjectFileError(OSError, AntipodalError):
 
 class ObjectFileNotFoundError(FileNotFoundError, ObjectFileError):
     """An object file that does not exist."""
-
-
-class SolverError(RuntimeError):
-    """A solver failed on valid input (for instance the conic solver of a force-closure
-    certificate did not converge). Never raised for bad input."""
-
-
-#: How the native module words a solver failure (its ``SolverFailed`` error).
-_SOLVER_FAILED = "the conic solver failed"
-
-
-@contextmanager
-def solver_errors() -> Iterator[None]:
-    """Re-raises a solver failure reported by the native module as :class:`SolverError`; every
-    other native error (an :class:`AntipodalError` about the input) passes unchanged."""
-    try:
-        yield
-    except AntipodalError as e:
-        if str(e).startswith(_SOLVER_FAILED):
-            raise SolverError(str(e)) from e
-        raise

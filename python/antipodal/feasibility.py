@@ -28,7 +28,8 @@ from . import _native
 from ._checks import checked_call, positive
 from ._curve import BSplineCurve
 from ._report import format_plan
-from .errors import AntipodalError, ArgumentTypeError, solver_errors
+from . import _progress
+from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .pose import Pose
 from .results import CriticalPoint, GraspResult
@@ -452,7 +453,6 @@ class Plan:
 
 
 @checked_call
-@solver_errors()
 def plan_grasps(
     obj: Union[Object2D, Sequence[BSplineCurve], Surface3D],
     mu: float = 0.3,
@@ -466,6 +466,8 @@ def plan_grasps(
     feasible_first: bool = True,
     gamma: float = 0.1,
     pose: Optional[Pose] = None,
+    time_limit: Optional[float] = None,
+    progress: _progress.Progress = None,
 ) -> Plan:
     """Every critical point of E with the gripper's fingers placed, force closure certified
     (clarabel), the wrench margin computed, and the grasps ranked (see the module docs).
@@ -500,6 +502,12 @@ def plan_grasps(
         ``approach`` and ``origin`` are then given in the data's frame, and the plan comes back
         in it (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`);
         widths, margins and gripper sizes are unchanged by a rigid motion.
+    time_limit : float, optional
+        Seconds for the search, as for :func:`antipodal.find_grasps` (an incomplete result is
+        planned as it is, and says so).
+    progress : callable or bool, optional
+        A callable(done, total), or True for a tqdm bar; Ctrl-C interrupts the search
+        (``KeyboardInterrupt``).
 
     Returns
     -------
@@ -545,6 +553,8 @@ def plan_grasps(
             origin=org_obj,
             feasible_first=feasible_first,
             gamma=gamma,
+            time_limit=time_limit,
+            progress=progress,
         )
         return dataclasses.replace(plan.in_frame(p), gripper=g0)
     mu_f = positive(mu, "mu")
@@ -564,8 +574,9 @@ def plan_grasps(
         org = [float(v) for v in o]
     if g.approach is not None and len(g.approach) != dim:
         raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+    control = {"time_limit": _progress.time_limit(time_limit), "progress": _progress.callback(progress, "plan_grasps")}
     if dim == 3:
-        return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma)  # type: ignore[arg-type]
+        return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma, control)  # type: ignore[arg-type]
     pieces = _pieces(obj)  # type: ignore[arg-type]
     d = _native.plan_grasps_2d(
         [p.native for p in pieces],
@@ -577,6 +588,7 @@ def plan_grasps(
         origin=org,
         feasible_first=bool(feasible_first),
         gripper=g.native_kwargs(),
+        **control,
     )
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
     spec = to_spec(pieces[0] if single else pieces)
@@ -606,6 +618,7 @@ def _plan_3d(
     org: Optional[list[float]],
     feasible_first: bool,
     gamma: float,
+    control: dict[str, Any],
 ) -> Plan:
     gm = _num(gamma, "gamma")
     d = _native.plan_grasps_3d(
@@ -619,6 +632,7 @@ def _plan_3d(
         origin=org,
         feasible_first=bool(feasible_first),
         gripper=g.native_kwargs(),
+        **control,
     )
     res = GraspResult.from_native(d["result"], mu, kappa, surface_spec(obj))
     grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]
@@ -637,7 +651,6 @@ def _plan_3d(
 
 
 @checked_call
-@solver_errors()
 def certify(
     points: Any, normals: Any, mu: float, gamma: Optional[float] = None, torque_scale: float = 1.0
 ) -> dict[str, Any]:
@@ -682,7 +695,6 @@ def certify(
 
 
 @checked_call
-@solver_errors()
 def margin(
     points: Any,
     normals: Any,

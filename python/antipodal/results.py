@@ -507,12 +507,22 @@ def _proof(d: Mapping[str, Any]) -> dict[str, Any]:
         method = "multistart" if d.get("method") == "multistart" else "subdivision"
         p = {"method": method, "boxes_examined": d.get("boxes_examined", 0),
              "unresolved_boxes": d.get("unresolved_boxes", 0), "singular_boxes": 0}
+    stopped = p.get("stopped")
     return {
         "method": str(p["method"]),
         "boxes_examined": int(p["boxes_examined"]),
         "unresolved_boxes": int(p["unresolved_boxes"]),
         "singular_boxes": int(p["singular_boxes"]),
+        "stopped": None if stopped is None else str(stopped),
+        "reason": None if stopped is None else _STOP_REASONS.get(str(stopped), str(stopped)),
     }
+
+
+#: What ``proof['reason']`` says for each value of ``proof['stopped']``.
+_STOP_REASONS = {
+    "time_limit": "the time limit was reached before the search finished; the result is incomplete",
+    "cancelled": "the search was cancelled before it finished; the result is incomplete",
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -565,8 +575,9 @@ class GraspResult:
         The Morse identity held with nothing degenerate and every family's term proved: what a
         multistart can check (consistent, not proved: pairs can be missing in cancelling couples).
     proof : dict
-        The search's record {method, boxes_examined, unresolved_boxes, singular_boxes}, the same
-        in 2-D and 3-D.
+        The search's record {method, boxes_examined, unresolved_boxes, singular_boxes, stopped,
+        reason}, the same in 2-D and 3-D (``stopped``: None, or 'time_limit' when the search ran
+        out of its ``time_limit``, ``reason`` then saying so).
     starts, rounds : int or None
         3-D multistart: the Newton starts run and the rounds of starts (1 + extra rounds added
         when the Morse check failed); None for a subdivision.

@@ -6,7 +6,7 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, Optional, Union
 
-from . import _checks, _log, _native
+from . import _checks, _log, _native, _progress
 from ._checks import SolverMethod, checked_call, positive
 from ._curve import BSplineCurve
 from .errors import AntipodalError, ArgumentTypeError
@@ -93,6 +93,8 @@ def find_grasps(
     seed: int = 0,
     max_boxes: Optional[int] = None,
     starts_per_pair: Optional[int] = None,
+    time_limit: Optional[float] = None,
+    progress: _progress.Progress = None,
 ) -> GraspResult:
     """Every antipodal grasp of an object: every critical point of the grasping energy, certified.
 
@@ -136,6 +138,15 @@ def find_grasps(
         3-D certified: the most subdivision boxes per patch pair (None: the solver's default).
     starts_per_pair : int, optional
         3-D multistart: Newton starts per patch pair (None: the solver's default, 4).
+    time_limit : float, optional
+        Seconds of wall-clock time; when they run out the search stops and returns an honest
+        incomplete result: ``certified`` False, the boxes it did not finish counted in
+        ``proof['unresolved_boxes']``, ``proof['stopped'] == 'time_limit'`` and
+        ``proof['reason']`` saying so.
+    progress : callable or bool, optional
+        A callable(done, total) called about every 50 ms, or True for a tqdm bar. Ctrl-C
+        interrupts the call: the workers stop at their next box and ``KeyboardInterrupt`` is
+        raised.
 
     Returns
     -------
@@ -186,6 +197,8 @@ def find_grasps(
             seed=seed,
             max_boxes=max_boxes,
             starts_per_pair=starts_per_pair,
+            time_limit=time_limit,
+            progress=progress,
         )
         return res.in_frame(p)
     if isinstance(obj, (SphericalProduct, Superquadric)):
@@ -202,6 +215,8 @@ def find_grasps(
             seed=seed,
             max_boxes=max_boxes,
             starts_per_pair=4 if starts_per_pair is None else starts_per_pair,
+            time_limit=time_limit,
+            progress=progress,
         )
     # Like method and gamma, checked but without effect on a curve (a batch passes the same
     # options to 2-D and 3-D objects): the 2-D subdivision has no starts and no box budget.
@@ -229,6 +244,8 @@ def find_grasps(
         min_width=lo,
         max_width=hi,
         excluded=intervals,
+        time_limit=_progress.time_limit(time_limit),
+        progress=_progress.callback(progress, "find_grasps"),
     )
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
     spec = to_spec(pieces[0] if single else Pieces(pieces, intervals or []))
@@ -307,6 +324,7 @@ def multistart(
     starts_per_pair: int = 36,
     seed: int = 0,
     threads: Optional[int] = None,
+    progress: _progress.Progress = None,
 ) -> list[CriticalPoint]:
     """Critical points of E by parallel multistart Newton: the uncertified alternative to
     :func:`find_grasps` on a curve.
@@ -326,6 +344,9 @@ def multistart(
         the number of threads.
     threads : int, optional
         Worker threads (None: all cores).
+    progress : callable or bool, optional
+        A callable(done, total) over the starts, or True for a tqdm bar; Ctrl-C interrupts the
+        call (``KeyboardInterrupt``).
 
     Returns
     -------
@@ -348,6 +369,7 @@ def multistart(
         starts_per_pair=starts,
         seed=seed_i,
         threads=_threads(threads),
+        progress=_progress.callback(progress, "multistart"),
     )
     points = [CriticalPoint.from_dict(d) for d in found]
     _log.logger.info("2-D multistart (%d starts per segment pair, seed %d): %d critical points, not certified",

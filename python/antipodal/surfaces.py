@@ -17,7 +17,7 @@ from typing import Any, Optional, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import _checks, _native
+from . import _checks, _native, _progress
 from ._checks import checked_call, positive
 from ._curve import as_params, as_points, is_scalar, shaped
 from .errors import AntipodalError, ArgumentTypeError
@@ -352,6 +352,8 @@ def find_grasps_3d(
     method: SolverMethod = "multistart",
     max_boxes: Optional[int] = None,
     starts_per_pair: int = 4,
+    time_limit: Optional[float] = None,
+    progress: _progress.Progress = None,
 ) -> GraspResult:
     """Every critical pair of E = kappa/2 |s(w1) - s(w2)|^2 on a 3-D object.
 
@@ -380,6 +382,13 @@ def find_grasps_3d(
         Certified mode: the most subdivision boxes per patch pair (None: the solver's default).
     starts_per_pair : int, optional
         Multistart: Newton starts per patch pair in the first round (default 4).
+    time_limit : float, optional
+        Seconds: when they run out the search returns what it found, neither certified nor
+        Morse-consistent, with ``proof['stopped'] == 'time_limit'`` and the boxes it did not
+        finish in ``proof['unresolved_boxes']``.
+    progress : callable or bool, optional
+        A callable(done, total) or True for a tqdm bar. Ctrl-C interrupts the call
+        (``KeyboardInterrupt``).
 
     Returns
     -------
@@ -415,7 +424,9 @@ def find_grasps_3d(
     s = _checks.seed(seed)
     mu_f, kappa_f = positive(mu, "mu"), positive(kappa, "kappa")
     native = _native.find_grasps_3d(
-        obj.native, mu_f, kappa_f, g, threads=t, seed=s, starts_per_pair=starts, method=method, max_boxes=boxes
+        obj.native, mu_f, kappa_f, g, threads=t, seed=s, starts_per_pair=starts, method=method, max_boxes=boxes,
+        time_limit=_progress.time_limit(time_limit),
+        progress=_progress.callback(progress, f"find_grasps ({method})"),
     )
     res = GraspResult.from_native(native, mu_f, kappa_f, surface_spec(obj))
     _log.report(res)

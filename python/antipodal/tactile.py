@@ -27,7 +27,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _native
+from . import _native, _progress
 from .errors import AntipodalError
 
 __all__ = [
@@ -126,6 +126,7 @@ _MONTE_CARLO_KW: Dict[str, Any] = {
     "threads": lambda v: None if v is None else _integer("threads", v, 1),
     "amp_noise": lambda v: _real("amp_noise", v),
     "bound": bool,
+    "progress": lambda v: _progress.callback(v, "monte_carlo"),
 }
 
 # Keyword arguments of SensorArray.simulate beyond its explicit ones, with their converters.
@@ -910,8 +911,10 @@ def monte_carlo(
     seed : int, optional
         Seed of the scenarios (default 0).
     **kwargs
-        calibration, min_contacts, steady_state, shared_strips, threads, amp_noise, and
-        bound=True to also compute each scenario's Cramér–Rao bound.
+        calibration, min_contacts, steady_state, shared_strips, threads, amp_noise,
+        bound=True to also compute each scenario's Cramér–Rao bound, and progress= a
+        callable(done, total) over the scenarios or True for a tqdm bar. Ctrl-C stops the run
+        at its next scenario (``KeyboardInterrupt``).
 
     Returns
     -------

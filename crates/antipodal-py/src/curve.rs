@@ -11,6 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::control::{controlled, detach, time_limit as time_limit_of};
 use crate::convert::{params, points2, rows, to_dict, to_py};
 use crate::to_py_err;
 
@@ -58,15 +59,14 @@ impl PyBSplineCurve {
     #[pyo3(signature = (control_points, closed = true))]
     fn new(py: Python<'_>, control_points: &Bound<'_, PyAny>, closed: bool) -> PyResult<Self> {
         let pts = points2(control_points, "control points")?;
-        let obj = py
-            .detach(|| {
-                if closed {
-                    PlanarObject::closed(pts)
-                } else {
-                    Curve2::new(pts, false).and_then(open_object)
-                }
-            })
-            .map_err(to_py_err)?;
+        let obj = detach(py, || {
+            if closed {
+                PlanarObject::closed(pts)
+            } else {
+                Curve2::new(pts, false).and_then(open_object)
+            }
+        })?
+        .map_err(to_py_err)?;
         Ok(Self { obj })
     }
 
@@ -228,9 +228,7 @@ impl PyBSplineCurve {
         mu: f64,
         depth: u32,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let boxes = py
-            .detach(|| region_map(&self.obj, mu, depth))
-            .map_err(to_py_err)?;
+        let boxes = detach(py, || region_map(&self.obj, mu, depth))?.map_err(to_py_err)?;
         let state = |r: Region| match r {
             Region::Inside => 1.0,
             Region::Outside => 0.0,
@@ -295,7 +293,8 @@ pub(crate) fn object_from_pieces(pieces: &[PyRef<'_, PyBSplineCurve>]) -> PyResu
 
 /// Critical points by multistart Newton, uncertified (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (pieces, mu, kappa = 1.0, starts_per_pair = 36, seed = 0, threads = None))]
+#[pyo3(signature = (pieces, mu, kappa = 1.0, starts_per_pair = 36, seed = 0, threads = None, progress = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn multistart_2d<'py>(
     py: Python<'py>,
     pieces: Vec<PyRef<'py, PyBSplineCurve>>,
@@ -304,6 +303,7 @@ pub fn multistart_2d<'py>(
     starts_per_pair: usize,
     seed: u64,
     threads: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let obj = object_from_pieces(&pieces)?;
     let find = FindOptions {
@@ -316,15 +316,20 @@ pub fn multistart_2d<'py>(
         seed,
         ..Default::default()
     };
-    let pts = py
-        .detach(|| multistart(&obj, &find, &o))
-        .map_err(to_py_err)?;
+    let pts = controlled(py, progress.as_ref(), |ctl| {
+        let find = FindOptions {
+            control: ctl.clone(),
+            ..find.clone()
+        };
+        multistart(&obj, &find, &o)
+    })?
+    .map_err(to_py_err)?;
     Ok(to_py(py, &pts)?.cast_into::<PyList>()?)
 }
 
 /// Every critical point of E (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (pieces, mu, kappa = 1.0, threads = None, min_width = None, max_width = None, excluded = None))]
+#[pyo3(signature = (pieces, mu, kappa = 1.0, threads = None, min_width = None, max_width = None, excluded = None, time_limit = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn find_grasps_2d<'py>(
     py: Python<'py>,
@@ -335,6 +340,8 @@ pub fn find_grasps_2d<'py>(
     min_width: Option<f64>,
     max_width: Option<f64>,
     excluded: Option<Vec<(usize, f64, f64)>>,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obj = object_from_pieces(&pieces)?;
     let opts = FindOptions {
@@ -348,12 +355,18 @@ pub fn find_grasps_2d<'py>(
             .into_iter()
             .map(|(piece, lo, hi)| Excluded { piece, lo, hi })
             .collect(),
+        time_limit: time_limit_of(time_limit)?,
         ..FindOptions::new(mu)
     };
     let t0 = std::time::Instant::now();
-    let res = py
-        .detach(|| planar::find_grasps(&obj, &opts))
-        .map_err(to_py_err)?;
+    let res = controlled(py, progress.as_ref(), |ctl| {
+        let opts = FindOptions {
+            control: ctl.clone(),
+            ..opts.clone()
+        };
+        planar::find_grasps(&obj, &opts)
+    })?
+    .map_err(to_py_err)?;
     result_dict(py, &res, t0.elapsed().as_secs_f64())
 }
 
@@ -379,7 +392,7 @@ pub fn trust_2d<'py>(
     };
     let obj = curve.obj.clone();
     let t0 = std::time::Instant::now();
-    let r = py.detach(|| trust(&obj, &o)).map_err(to_py_err)?;
+    let r = detach(py, || trust(&obj, &o))?.map_err(to_py_err)?;
     let d = to_dict(py, &r)?;
     d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
     Ok(d)

@@ -10,6 +10,7 @@ use nalgebra::{SVector, Vector2, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::control::{controlled, detach, time_limit as time_limit_of};
 use crate::convert::{arr, to_dict, to_py};
 use crate::curve::{object_from_pieces, result_dict, PyBSplineCurve};
 use crate::to_py_err;
@@ -138,7 +139,7 @@ pub(crate) fn plan_dict<'py, C, const D: usize>(
 /// Finds every critical point, checks the fingers, certifies and ranks (see `_native.pyi`).
 #[pyfunction]
 #[pyo3(signature = (pieces, mu, *, gripper, kappa = 1.0, threads = None, rank = "margin",
-    torque_scale = None, origin = None, feasible_first = true))]
+    torque_scale = None, origin = None, feasible_first = true, time_limit = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_grasps_2d<'py>(
     py: Python<'py>,
@@ -151,6 +152,8 @@ pub fn plan_grasps_2d<'py>(
     torque_scale: Option<f64>,
     origin: Option<[f64; 2]>,
     feasible_first: bool,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obj = object_from_pieces(&pieces)?;
     let grip = gripper.gripper()?;
@@ -158,16 +161,20 @@ pub fn plan_grasps_2d<'py>(
     let find = FindOptions {
         kappa,
         threads,
+        time_limit: time_limit_of(time_limit)?,
         ..FindOptions::new(mu)
     };
     let t0 = std::time::Instant::now();
-    let (res, planned, ctx) = py
-        .detach(|| -> antipodal::Result<_> {
-            let res = planar::find_grasps(&obj, &find)?;
-            let (planned, ctx) = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
-            Ok((res, planned, ctx))
-        })
-        .map_err(to_py_err)?;
+    let (res, planned, ctx) = controlled(py, progress.as_ref(), |ctl| -> antipodal::Result<_> {
+        let find = FindOptions {
+            control: ctl.clone(),
+            ..find.clone()
+        };
+        let res = planar::find_grasps(&obj, &find)?;
+        let (planned, ctx) = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
+        Ok((res, planned, ctx))
+    })?
+    .map_err(to_py_err)?;
     let elapsed = t0.elapsed().as_secs_f64();
     plan_dict(
         py,
@@ -205,9 +212,7 @@ pub fn certify_2d<'py>(
     torque_scale: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = contacts2(points, normals);
-    let r = py
-        .detach(|| planning::certify_2d(&c, mu, torque_scale))
-        .map_err(to_py_err)?;
+    let r = detach(py, || planning::certify_2d(&c, mu, torque_scale))?.map_err(to_py_err)?;
     to_dict(py, &r)
 }
 
@@ -223,9 +228,10 @@ pub fn certify_soft_3d<'py>(
     torque_scale: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = contacts3(points, normals);
-    let r = py
-        .detach(|| planning::certify_soft_3d(&c, mu, gamma, torque_scale))
-        .map_err(to_py_err)?;
+    let r = detach(py, || {
+        planning::certify_soft_3d(&c, mu, gamma, torque_scale)
+    })?
+    .map_err(to_py_err)?;
     to_dict(py, &r)
 }
 
@@ -241,8 +247,10 @@ pub fn margin_2d(
     origin: [f64; 2],
 ) -> PyResult<f64> {
     let c = contacts2(points, normals);
-    py.detach(|| planning::margin_2d(&c, mu, torque_scale, &Vector2::from(origin)))
-        .map_err(to_py_err)
+    detach(py, || {
+        planning::margin_2d(&c, mu, torque_scale, &Vector2::from(origin))
+    })?
+    .map_err(to_py_err)
 }
 
 /// Cross-polytope soft-finger margin (see `_native.pyi`).
@@ -258,8 +266,10 @@ pub fn margin_soft_3d(
     origin: [f64; 3],
 ) -> PyResult<f64> {
     let c = contacts3(points, normals);
-    py.detach(|| planning::margin_soft_3d(&c, mu, gamma, torque_scale, &Vector3::from(origin)))
-        .map_err(to_py_err)
+    detach(py, || {
+        planning::margin_soft_3d(&c, mu, gamma, torque_scale, &Vector3::from(origin))
+    })?
+    .map_err(to_py_err)
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

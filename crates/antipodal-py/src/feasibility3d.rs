@@ -7,6 +7,7 @@ use antipodal::GraspError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::control::{controlled, time_limit as time_limit_of};
 use crate::feasibility::{plan_dict, rank_options, GripperSpec};
 use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
@@ -15,7 +16,7 @@ use crate::to_py_err;
 #[pyfunction]
 #[pyo3(signature = (obj, mu, *, gripper, gamma = 0.1, kappa = 1.0, threads = None, seed = 0,
     starts_per_pair = 4, rank = "margin", torque_scale = None, origin = None,
-    feasible_first = true))]
+    feasible_first = true, time_limit = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_grasps_3d<'py>(
     py: Python<'py>,
@@ -31,6 +32,8 @@ pub fn plan_grasps_3d<'py>(
     torque_scale: Option<f64>,
     origin: Option<[f64; 3]>,
     feasible_first: bool,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let grip = gripper.gripper()?;
     let opts = rank_options(rank, feasible_first, torque_scale, origin)?;
@@ -40,17 +43,22 @@ pub fn plan_grasps_3d<'py>(
         threads,
         seed,
         starts_per_pair,
+        time_limit: time_limit_of(time_limit)?,
         ..FindOptions3::new(mu)
     };
     let t0 = std::time::Instant::now();
     macro_rules! run {
         ($surf:expr) => {{
             let surf = $surf;
-            py.detach(|| -> antipodal::Result<_> {
+            controlled(py, progress.as_ref(), |ctl| -> antipodal::Result<_> {
+                let find = FindOptions3 {
+                    control: ctl.clone(),
+                    ..find.clone()
+                };
                 let res = find_grasps_3d(&surf, &find)?;
                 let (planned, ctx) = plan_result_3d(&surf, &res, mu, gamma, &grip, &opts, threads)?;
                 Ok((res, planned, ctx))
-            })
+            })?
         }};
     }
     let (res, planned, ctx) = if let Ok(s) = obj.cast::<PySphericalProduct>() {

@@ -5,6 +5,7 @@ use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::control::detach;
 use crate::convert::{points2, rows};
 use crate::curve::PyBSplineCurve;
 use crate::to_py_err;
@@ -66,9 +67,7 @@ pub fn fit_curve_2d<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = points2(points, "points")?;
     let opts = options(segments, tol, smooth, ordered);
-    let f = py
-        .detach(|| fit::fit_closed_curve(&pts, &opts))
-        .map_err(to_py_err)?;
+    let f = detach(py, || fit::fit_closed_curve(&pts, &opts))?.map_err(to_py_err)?;
     fit_dict(py, f)
 }
 
@@ -88,9 +87,7 @@ pub fn fit_open_curves_2d<'py>(
         .map(|(k, a)| points2(a, &format!("arc {k}")))
         .collect::<PyResult<Vec<_>>>()?;
     let opts = options(segments, tol, smooth, None);
-    let f = py
-        .detach(|| fit::fit_open_pieces(&pieces, &opts))
-        .map_err(to_py_err)?;
+    let f = detach(py, || fit::fit_open_pieces(&pieces, &opts))?.map_err(to_py_err)?;
     fit_dict(py, f)
 }
 
@@ -104,9 +101,10 @@ pub fn contour_from_mask<'py>(
 ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, usize)> {
     let shape = mask.shape().to_vec();
     let values: Vec<f64> = mask.as_array().iter().copied().collect();
-    let c = py
-        .detach(|| fit::contour_from_mask(&values, shape[0], shape[1], pixel_size))
-        .map_err(to_py_err)?;
+    let c = detach(py, || {
+        fit::contour_from_mask(&values, shape[0], shape[1], pixel_size)
+    })?
+    .map_err(to_py_err)?;
     Ok((rows(py, &c.points), c.loops))
 }
 

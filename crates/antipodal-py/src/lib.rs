@@ -2,6 +2,8 @@
 //! converts its arguments, calls the Rust crates with the GIL released, and converts the result.
 use pyo3::prelude::*;
 
+mod batch;
+mod control;
 mod convert;
 mod curve;
 mod feasibility;
@@ -18,8 +20,25 @@ pyo3::create_exception!(
     pyo3::exceptions::PyValueError
 );
 
-/// Converts any Rust error into an `AntipodalError` carrying its message.
-pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {
+// A solver that failed on valid input (the conic solver of a certificate did not converge, or an
+// internal error: a panic caught at the boundary). A `RuntimeError`, deliberately not an
+// `AntipodalError`: the input was fine, correcting it is not the remedy.
+pyo3::create_exception!(
+    antipodal._native,
+    SolverError,
+    pyo3::exceptions::PyRuntimeError
+);
+
+/// Converts a Rust error into the Python exception of its class: a solver failure
+/// (`GraspError::SolverFailed`) into `SolverError`, everything else into an `AntipodalError`
+/// carrying its message.
+pub(crate) fn to_py_err<E: std::fmt::Display + 'static>(e: E) -> PyErr {
+    let any: &dyn std::any::Any = &e;
+    if let Some(antipodal::GraspError::SolverFailed(_) | antipodal::GraspError::Internal(_)) =
+        any.downcast_ref()
+    {
+        return SolverError::new_err(e.to_string());
+    }
     AntipodalError::new_err(e.to_string())
 }
 
@@ -27,7 +46,10 @@ pub(crate) fn to_py_err<E: std::fmt::Display>(e: E) -> PyErr {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("AntipodalError", m.py().get_type::<AntipodalError>())?;
+    m.add("SolverError", m.py().get_type::<SolverError>())?;
+    m.add_function(wrap_pyfunction!(control::_panic_for_tests, m)?)?;
     curve::register(m)?;
+    batch::register(m)?;
     tactile::register(m)?;
     surface::register(m)?;
     feasibility::register(m)?;

@@ -10,6 +10,7 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::control::{controlled, detach, time_limit as time_limit_of};
 use crate::convert::{arr, params, points2, rows, to_dict};
 use crate::to_py_err;
 
@@ -43,9 +44,7 @@ impl PySphericalProduct {
         section: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let (p, s) = (points2(profile, "profile")?, points2(section, "section")?);
-        let surf = py
-            .detach(|| SphericalProduct::new(p, s))
-            .map_err(to_py_err)?;
+        let surf = detach(py, || SphericalProduct::new(p, s))?.map_err(to_py_err)?;
         Ok(Self { surf })
     }
 
@@ -56,9 +55,7 @@ impl PySphericalProduct {
         section: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let (p, s) = (points2(points, "points")?, points2(section, "section")?);
-        let surf = py
-            .detach(|| SphericalProduct::capped(p, s))
-            .map_err(to_py_err)?;
+        let surf = detach(py, || SphericalProduct::capped(p, s))?.map_err(to_py_err)?;
         Ok(Self { surf })
     }
 
@@ -192,9 +189,49 @@ pub(crate) fn result_dict<'py>(
     Ok(d)
 }
 
+/// The options of a 3-D search from the keyword arguments of the bindings.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn options3(
+    mu: f64,
+    kappa: f64,
+    gamma: f64,
+    threads: Option<usize>,
+    seed: u64,
+    starts_per_pair: usize,
+    method: &str,
+    max_boxes: Option<usize>,
+    time_limit: Option<f64>,
+) -> PyResult<FindOptions3> {
+    let method = match method {
+        "multistart" => Method::Multistart,
+        "certified" => Method::Certified,
+        other => {
+            return Err(to_py_err(GraspError::InvalidOption {
+                name: "method",
+                reason: format!("must be 'multistart' or 'certified', got {other:?}"),
+            }))
+        }
+    };
+    let defaults = FindOptions3::new(mu);
+    Ok(FindOptions3 {
+        kappa,
+        gamma,
+        threads,
+        seed,
+        starts_per_pair,
+        method,
+        subdivision: SubdivisionOptions {
+            max_boxes: max_boxes.unwrap_or(defaults.subdivision.max_boxes),
+            ..defaults.subdivision
+        },
+        time_limit: time_limit_of(time_limit)?,
+        ..defaults
+    })
+}
+
 /// Every critical pair of E on a 3-D object (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4, method = "multistart", max_boxes = None))]
+#[pyo3(signature = (obj, mu, kappa = 1.0, gamma = 0.1, threads = None, seed = 0, starts_per_pair = 4, method = "multistart", max_boxes = None, time_limit = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn find_grasps_3d<'py>(
     py: Python<'py>,
@@ -207,38 +244,37 @@ pub fn find_grasps_3d<'py>(
     starts_per_pair: usize,
     method: &str,
     max_boxes: Option<usize>,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let method = match method {
-        "multistart" => Method::Multistart,
-        "certified" => Method::Certified,
-        other => {
-            return Err(to_py_err(GraspError::InvalidOption {
-                name: "method",
-                reason: format!("must be 'multistart' or 'certified', got {other:?}"),
-            }))
-        }
-    };
-    let defaults = FindOptions3::new(mu);
-    let opts = FindOptions3 {
+    let opts = options3(
+        mu,
         kappa,
         gamma,
         threads,
         seed,
         starts_per_pair,
         method,
-        subdivision: SubdivisionOptions {
-            max_boxes: max_boxes.unwrap_or(defaults.subdivision.max_boxes),
-            ..defaults.subdivision
-        },
-        ..defaults
-    };
+        max_boxes,
+        time_limit,
+    )?;
     let t0 = std::time::Instant::now();
+    macro_rules! run {
+        ($surf:expr) => {{
+            let surf = $surf;
+            controlled(py, progress.as_ref(), |ctl| {
+                let opts = FindOptions3 {
+                    control: ctl.clone(),
+                    ..opts.clone()
+                };
+                spatial::find_grasps_3d(surf, &opts)
+            })?
+        }};
+    }
     let res = if let Ok(s) = obj.cast::<PySphericalProduct>() {
-        let surf = s.get().surf.clone();
-        py.detach(|| spatial::find_grasps_3d(&surf, &opts))
+        run!(&s.get().surf)
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
-        let surf = s.get().surf.clone();
-        py.detach(|| spatial::find_grasps_3d(&surf, &opts))
+        run!(&s.get().surf)
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "find_grasps_3d needs a SphericalProduct or a Superquadric".into(),
@@ -274,10 +310,10 @@ pub fn trust_3d<'py>(
     let t0 = std::time::Instant::now();
     let r = if let Ok(s) = obj.cast::<PySphericalProduct>() {
         let surf = s.get().surf.clone();
-        py.detach(|| spatial::trust_3d(&surf, &o))
+        detach(py, || spatial::trust_3d(&surf, &o))?
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
         let surf = s.get().surf.clone();
-        py.detach(|| spatial::trust_3d(&surf, &o))
+        detach(py, || spatial::trust_3d(&surf, &o))?
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "trust_3d needs a SphericalProduct or a Superquadric".into(),

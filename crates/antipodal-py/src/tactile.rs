@@ -15,7 +15,21 @@ use tactile::montecarlo::{self, ScenarioSpec};
 use tactile::plan::{DesignSpec, FrequencyPlan};
 use tactile::simulation::{Bounce, EmiTone};
 
+use crate::control::{controlled, detach};
 use crate::to_py_err;
+
+/// The Monte Carlo's [`montecarlo::Monitor`] from a call's [`antipodal::Control`]: stop when it
+/// is cancelled, count scenarios in its progress counters.
+struct Watch<'a>(&'a antipodal::Control);
+
+impl montecarlo::Monitor for Watch<'_> {
+    fn stop(&self) -> bool {
+        self.0.is_cancelled()
+    }
+    fn done(&self, _total: usize) {
+        self.0.advance(1);
+    }
+}
 
 fn c64(v: tactile::circuit::C64) -> Complex64 {
     Complex64::new(v.re, v.im)
@@ -484,7 +498,7 @@ impl PyDecoder {
     /// Decodes a reading into contacts (GIL released).
     fn decode(&self, py: Python<'_>, reading: &PyReading) -> PyResult<Vec<PyContact>> {
         let r = &reading.reading;
-        let d = py.detach(|| self.dec.decode(r)).map_err(to_py_err)?;
+        let d = detach(py, || self.dec.decode(r))?.map_err(to_py_err)?;
         Ok(d.contacts.into_iter().map(|c| PyContact { c }).collect())
     }
 
@@ -495,7 +509,7 @@ impl PyDecoder {
         reading: &PyReading,
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = &reading.reading;
-        let d = py.detach(|| self.dec.decode(r)).map_err(to_py_err)?;
+        let d = detach(py, || self.dec.decode(r))?.map_err(to_py_err)?;
         let out = PyDict::new(py);
         out.set_item(
             "admittances",
@@ -593,9 +607,7 @@ impl PyArray {
             ..ArraySpec::default()
         };
         let p = plan.plan.clone();
-        let arr = py
-            .detach(|| SensorArray::new(&p, spec))
-            .map_err(to_py_err)?;
+        let arr = detach(py, || SensorArray::new(&p, spec))?.map_err(to_py_err)?;
         Ok(PyArray { arr })
     }
 
@@ -672,24 +684,23 @@ impl PyArray {
     ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
         let touches = touches_from(contacts);
         let arr = &self.arr;
-        let h = py
-            .detach(|| -> tactile::error::Result<Vec<Complex64>> {
-                let st = branch_states(arr.truth(), &touches, arr.contact())?;
-                let nl = arr.topology().netlist(arr.truth(), &st)?;
-                frequencies
-                    .iter()
-                    .map(|&f| {
-                        if !(f.is_finite() && f > 0.0) {
-                            return Err(tactile::error::TactileError::NotPositive {
-                                name: "frequency".into(),
-                                value: f,
-                            });
-                        }
-                        nl.sense_transfer(2.0 * PI * f).map(c64)
-                    })
-                    .collect()
-            })
-            .map_err(to_py_err)?;
+        let h = detach(py, || -> tactile::error::Result<Vec<Complex64>> {
+            let st = branch_states(arr.truth(), &touches, arr.contact())?;
+            let nl = arr.topology().netlist(arr.truth(), &st)?;
+            frequencies
+                .iter()
+                .map(|&f| {
+                    if !(f.is_finite() && f > 0.0) {
+                        return Err(tactile::error::TactileError::NotPositive {
+                            name: "frequency".into(),
+                            value: f,
+                        });
+                    }
+                    nl.sense_transfer(2.0 * PI * f).map(c64)
+                })
+                .collect()
+        })?
+        .map_err(to_py_err)?;
         Ok(h.into_pyarray(py))
     }
 
@@ -746,9 +757,7 @@ impl PyArray {
         opts.min_settle_taus = min_settle_taus;
         let touches = touches_from(contacts);
         let arr = &self.arr;
-        let reading = py
-            .detach(|| arr.read(&touches, &opts, seed))
-            .map_err(to_py_err)?;
+        let reading = detach(py, || arr.read(&touches, &opts, seed))?.map_err(to_py_err)?;
         Ok(PyReading { reading })
     }
 }
@@ -757,7 +766,7 @@ impl PyArray {
 #[pyfunction]
 #[pyo3(name = "tactile_monte_carlo", signature = (array, *, calibration=None, scenarios=1000,
     max_contacts=4, min_contacts=1, settle=2e-3, window=5e-3, adc_bits=Some(12), seed=0,
-    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9, bound=false))]
+    steady_state=false, shared_strips=false, threads=None, amp_noise=3e-9, bound=false, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo<'py>(
     py: Python<'py>,
@@ -775,6 +784,7 @@ fn monte_carlo<'py>(
     threads: Option<usize>,
     amp_noise: f64,
     bound: bool,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let cal = match calibration {
         Some(c) => c.cal.clone(),
@@ -787,21 +797,26 @@ fn monte_carlo<'py>(
     spec.min_contacts = min_contacts;
     spec.shared_strips = shared_strips;
     let arr = &array.arr;
-    let s = py
-        .detach(|| {
-            let go = || {
-                if bound {
-                    montecarlo::run_with_bound(arr, &cal, &read, &spec)
-                } else {
-                    montecarlo::run(arr, &cal, &read, &spec)
-                }
-            };
-            match threads {
-                Some(t) => montecarlo::thread_pool(t)?.install(go),
-                None => go(),
-            }
-        })
-        .map_err(to_py_err)?;
+    let s = controlled(py, progress.as_ref(), |ctl| {
+        let watch = Watch(ctl);
+        ctl.begin(spec.scenarios as u64);
+        let go = || {
+            montecarlo::run_monitored(
+                arr,
+                &cal,
+                &read,
+                &spec,
+                bound,
+                DecoderOptions::default(),
+                &watch,
+            )
+        };
+        match threads {
+            Some(t) => montecarlo::thread_pool(t)?.install(go),
+            None => go(),
+        }
+    })?
+    .map_err(to_py_err)?;
     let d = stats_dict(py, &s)?;
     if bound {
         d.set_item("bound_rms", s.bound_rms)?;
@@ -885,7 +900,7 @@ fn best_design<'py>(
     spec.scenarios = scenarios;
     spec.verify_scenarios = verify_scenarios;
     spec.seed = seed;
-    let d = py.detach(|| best_capacity(&spec)).map_err(to_py_err)?;
+    let d = detach(py, || best_capacity(&spec))?.map_err(to_py_err)?;
     let report = PyDict::new(py);
     let b = &d.best;
     report.set_item("n", b.n)?;
@@ -951,9 +966,7 @@ fn cramer_rao<'py>(
     opts.min_settle_taus = min_settle_taus;
     let touches = touches_from(contacts);
     let arr = &array.arr;
-    let b = py
-        .detach(|| tactile::crb::cramer_rao(arr, &touches, &opts))
-        .map_err(to_py_err)?;
+    let b = detach(py, || tactile::crb::cramer_rao(arr, &touches, &opts))?.map_err(to_py_err)?;
     let d = PyDict::new(py);
     d.set_item("labels", b.labels.clone())?;
     d.set_item("resistance_sd", PyArray1::from_slice(py, &b.resistance_sd))?;

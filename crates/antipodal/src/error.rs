@@ -191,6 +191,14 @@ pub enum GraspError {
     /// A fit could not meet what was asked of it (a tolerance, or a valid object).
     #[error("fit: {0}")]
     FitFailed(String),
+    /// The call was cancelled through its [`crate::Control`] before it finished (a search that
+    /// has a proof record returns its partial result instead, with `proof.stopped` set).
+    #[error("the search was cancelled before it finished")]
+    Cancelled,
+    /// A bug: a panic caught at a boundary (a batch slot, the Python bindings), never the
+    /// caller's fault.
+    #[error("internal error (a bug: please report it with the input that caused it): {0}")]
+    Internal(String),
 }
 
 /// Result alias of the core crate.

@@ -29,7 +29,10 @@
 //!   [`plan_grasps_3d`]).
 //! - [`fit`]: fitting object models to measured data: B-spline curves to contour samples and
 //!   masks, with the [`Pose`] that puts each object on its data.
-//! - [`error`]: the one error type, [`GraspError`].
+//! - [`batch`]: many objects at once ([`batch::find_grasps_many`]), in parallel across objects,
+//!   each object's failure in its own slot.
+//! - [`error`]: the one error type, [`GraspError`]; [`Control`]: cancellation, time limits and
+//!   progress of a long call.
 //!
 //! ```
 //! use antipodal::{find_grasps, FindOptions, PlanarObject};
@@ -44,6 +47,7 @@
 // Index loops mirror the sums of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod batch;
 pub mod error;
 pub mod fit;
 pub mod geometry;
@@ -61,3 +65,4 @@ pub use grasp::{GraspSense, Kind};
 pub use planar::{find_grasps, CriticalPoint, FindOptions, GraspResult};
 pub use planning::{plan_grasps, plan_grasps_3d, Gripper, PlannedGrasp, RankOptions};
 pub use spatial::{find_grasps_3d, CriticalPoint3, FindOptions3, GraspResult3, Method};
+pub use util::control::{Control, Stop};

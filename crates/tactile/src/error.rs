@@ -139,6 +139,10 @@ pub enum TactileError {
     /// An option combination that is not supported.
     #[error("unsupported: {reason}")]
     Unsupported { reason: String },
+
+    /// A long run was stopped by its [`crate::montecarlo::Monitor`] before it finished.
+    #[error("the run was cancelled before it finished")]
+    Cancelled,
 }
 
 /// Result type of the crate.

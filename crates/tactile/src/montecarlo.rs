@@ -189,6 +189,33 @@ pub fn run_with_bound_opts(
     run_scenarios(array, cal, read, spec, true, decoder)
 }
 
+/// Watches a long run: asked before each scenario whether to stop, told after each one. The
+/// unit `()` watches nothing.
+pub trait Monitor: Sync {
+    /// Whether to stop now: the run then ends with [`TactileError::Cancelled`].
+    fn stop(&self) -> bool {
+        false
+    }
+    /// One more scenario of `total` is done.
+    fn done(&self, _total: usize) {}
+}
+
+impl Monitor for () {}
+
+/// As [`run`] (or [`run_with_bound_opts`] when `with_bound`), watched by `monitor` scenario by
+/// scenario (cancellation, progress).
+pub fn run_monitored(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+    with_bound: bool,
+    decoder: DecoderOptions,
+    monitor: &dyn Monitor,
+) -> Result<Stats> {
+    run_watched(array, cal, read, spec, with_bound, decoder, monitor)
+}
+
 fn run_scenarios(
     array: &SensorArray,
     cal: &Calibration,
@@ -196,6 +223,18 @@ fn run_scenarios(
     spec: &ScenarioSpec,
     with_bound: bool,
     options: DecoderOptions,
+) -> Result<Stats> {
+    run_watched(array, cal, read, spec, with_bound, options, &())
+}
+
+fn run_watched(
+    array: &SensorArray,
+    cal: &Calibration,
+    read: &ReadOptions,
+    spec: &ScenarioSpec,
+    with_bound: bool,
+    options: DecoderOptions,
+    monitor: &dyn Monitor,
 ) -> Result<Stats> {
     let n = array.len();
     spec.validate(n)?;
@@ -205,6 +244,9 @@ fn run_scenarios(
     let results: Vec<Result<One>> = (0..spec.scenarios as u64)
         .into_par_iter()
         .map(|i| {
+            if monitor.stop() {
+                return Err(TactileError::Cancelled);
+            }
             let touches = draw_touches(spec, n, i);
             let reading = array.read(&touches, read, derive_seed(spec.seed, 2 * i + 1))?;
             let t = Instant::now();
@@ -243,6 +285,7 @@ fn run_scenarios(
                     }
                 }
             }
+            monitor.done(spec.scenarios);
             Ok(One {
                 bound_sq,
                 touched,

@@ -109,6 +109,10 @@ pub struct Proof {
     /// 3-D: left unproved (the result is then not certified). 2-D: handed to the family tracer,
     /// which lists the families it proves and counts the boxes it cannot explain as unresolved.
     pub singular_boxes: usize,
+    /// Set when the search ended before its work was done (its time limit ran out, or it was
+    /// cancelled): the work it skipped is counted in `unresolved_boxes` (a multistart: its
+    /// starts were cut short), so the result is not certified (nor, in 3-D, Morse-consistent).
+    pub stopped: Option<crate::util::control::Stop>,
 }
 
 impl Proof {
@@ -119,6 +123,7 @@ impl Proof {
             boxes_examined: 0,
             unresolved_boxes: 0,
             singular_boxes: 0,
+            stopped: None,
         }
     }
 
@@ -130,6 +135,7 @@ impl Proof {
             boxes_examined: 0,
             unresolved_boxes: usize::from(!resolved),
             singular_boxes: 0,
+            stopped: None,
         }
     }
 

@@ -326,11 +326,23 @@ impl System2 {
         exclude: impl Fn(&Box2) -> bool,
         singular: impl Fn(&Box2) -> bool,
     ) -> Subdivision {
+        self.solve_until(opts, || false, exclude, singular)
+    }
+
+    /// As [`System2::solve`], asking `stop()` before each box: once it says so, the box and
+    /// every box still queued are reported unresolved (the answer stays honest, incomplete).
+    pub fn solve_until(
+        &self,
+        opts: &SubdivisionOptions,
+        stop: impl Fn() -> bool,
+        exclude: impl Fn(&Box2) -> bool,
+        singular: impl Fn(&Box2) -> bool,
+    ) -> Subdivision {
         let mut out = Subdivision::default();
         let mut stack = vec![Box2::UNIT];
         while let Some(b) = stack.pop() {
             out.boxes += 1;
-            if out.boxes > opts.max_boxes {
+            if out.boxes > opts.max_boxes || stop() {
                 out.unresolved.push(b);
                 out.unresolved.append(&mut stack);
                 break;

@@ -315,6 +315,17 @@ impl<const K: usize> SystemN<K> {
         opts: &SubdivisionOptions,
         exclude: impl Fn(&BoxN<K>) -> bool,
     ) -> SubdivisionN<K> {
+        self.solve_until(opts, || false, exclude)
+    }
+
+    /// As [`SystemN::solve`], asking `stop()` before each box: once it says so, the box and
+    /// every box still queued are reported unresolved (the answer stays honest, incomplete).
+    pub fn solve_until(
+        &self,
+        opts: &SubdivisionOptions,
+        stop: impl Fn() -> bool,
+        exclude: impl Fn(&BoxN<K>) -> bool,
+    ) -> SubdivisionN<K> {
         let mut out = SubdivisionN {
             roots: Vec::new(),
             singular: Vec::new(),
@@ -326,7 +337,7 @@ impl<const K: usize> SystemN<K> {
         let mut stack = vec![(BoxN::<K>::unit(), self.bern.clone())];
         while let Some((b, polys)) = stack.pop() {
             out.boxes += 1;
-            if out.boxes > opts.max_boxes {
+            if out.boxes > opts.max_boxes || stop() {
                 out.unresolved.push(b);
                 out.unresolved.extend(stack.drain(..).map(|e| e.0));
                 break;

@@ -18,6 +18,7 @@ use crate::geometry::planar::PlanarObject;
 use crate::grasp::critical::{self, parity, CriticalPointLike, Kind, Proof, ProofMethod};
 use crate::grasp::force_closure::GraspSense;
 use crate::numeric::subdivision::SubdivisionOptions;
+use crate::util::control::Control;
 
 pub(crate) mod contact_space;
 pub(crate) mod families;
@@ -82,6 +83,12 @@ pub struct FindOptions {
     pub excluded: Vec<Excluded>,
     /// Tuning of the subdivision.
     pub subdivision: SubdivisionOptions,
+    /// Wall-clock budget of the search: when it runs out the search stops and returns what it
+    /// found, uncertified, with the boxes it did not finish counted as unresolved and
+    /// [`Proof::stopped`] set. `None`: no limit.
+    pub time_limit: Option<std::time::Duration>,
+    /// Cancellation and progress of the call ([`Control`]); inert by default.
+    pub control: Control,
 }
 
 impl FindOptions {
@@ -95,12 +102,15 @@ impl FindOptions {
             max_width: None,
             excluded: Vec::new(),
             subdivision: SubdivisionOptions::default(),
+            time_limit: None,
+            control: Control::default(),
         }
     }
 
     fn validate(&self, obj: &PlanarObject) -> Result<()> {
         check_mu(self.mu)?;
         check_kappa(self.kappa)?;
+        crate::util::control::check_time_limit(self.time_limit)?;
         if self.threads == Some(0) {
             return Err(GraspError::InvalidOption {
                 name: "threads",
@@ -345,6 +355,7 @@ pub(crate) fn assemble(
             boxes_examined: boxes,
             unresolved_boxes: unresolved,
             singular_boxes: singular,
+            stopped: None,
         },
         morse_consistent,
         global_max,

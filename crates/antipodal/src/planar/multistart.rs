@@ -16,6 +16,7 @@ use crate::planar::{
     CriticalPoint, FindOptions, COINCIDENT, MULTISTART_DIAGONAL, MULTISTART_GRADIENT,
     MULTISTART_STEP,
 };
+use crate::util::control::Run;
 use crate::util::rng::Rng;
 use crate::util::threads::with_threads;
 
@@ -49,10 +50,19 @@ pub fn multistart(
     crate::error::check_mu(find.mu)?;
     crate::error::check_kappa(find.kappa)?;
     crate::util::check_starts(o.starts_per_pair, o.max_iter)?;
+    if find.time_limit.is_some() {
+        return Err(crate::error::GraspError::InvalidOption {
+            name: "time_limit",
+            reason: "the 2-D multistart returns bare points without a proof record, so it \
+                     cannot report a search cut short: use find_grasps (the certified search)"
+                .into(),
+        });
+    }
     let cells = pairs(obj);
     let k = (o.starts_per_pair as f64).sqrt().ceil() as usize;
     let scale = obj.scale();
     let kappa = find.kappa;
+    let run = Run::new(&find.control, None, (cells.len() * k * k) as u64);
     let (found, _) = with_threads(find.threads, || {
         cells
             .par_iter()
@@ -63,6 +73,10 @@ pub fn multistart(
                 let mut out = Vec::new();
                 for a in 0..k {
                     for b in 0..k {
+                        if run.should_stop() {
+                            return out;
+                        }
+                        run.control().advance(1);
                         let mut x = Vector2::new(
                             i as f64 + (a as f64 + rnd()) / k as f64,
                             j as f64 + (b as f64 + rnd()) / k as f64,
@@ -111,6 +125,9 @@ pub fn multistart(
             })
             .collect::<Vec<_>>()
     })?;
+    if run.stopped().is_some() {
+        return Err(crate::error::GraspError::Cancelled);
+    }
     let mut merged = ConfigSet::new(obj);
     for r in found.into_iter().flatten() {
         merged.insert(r);

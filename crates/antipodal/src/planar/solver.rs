@@ -31,6 +31,7 @@ use crate::planar::families::{is_singular_box, trace_families, SingularBox};
 use crate::planar::pair_system::{gradient_system, same_segment_system};
 use crate::planar::parallel_edges::parallel_edge_families;
 use crate::planar::{assemble, CriticalPoint, FindOptions, GraspResult, COINCIDENT};
+use crate::util::control::Run;
 use crate::util::threads::with_threads;
 
 /// Everything one pair's subdivision produced, in global parameters.
@@ -42,7 +43,7 @@ struct PairOutput {
     boxes: usize,
 }
 
-fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOutput {
+fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions, run: &Run) -> PairOutput {
     let c1 = obj.piece(p.k1);
     let c2 = obj.piece(p.k2);
     let same_seg = p.k1 == p.k2 && p.i == p.j;
@@ -61,7 +62,7 @@ fn solve_pair(obj: &PlanarObject, p: Pair, opts: &SubdivisionOptions) -> PairOut
         }
     };
     let singular = |b: &Box2| is_singular_box(&sys, b);
-    let sub = sys.solve(opts, exclude, singular);
+    let sub = sys.solve_until(opts, || run.should_stop(), exclude, singular);
     let mut out = PairOutput {
         unresolved: sub.unresolved.len(),
         boxes: sub.boxes,
@@ -100,10 +101,15 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         .filter(|p| !proved.cells.covers(p.k1, p.i, p.k2, p.j))
         .collect();
     let sub = opts.subdivision;
+    let run = Run::new(&opts.control, opts.time_limit, pairs.len() as u64);
     let (outputs, threads) = with_threads(opts.threads, || {
         pairs
             .par_iter()
-            .map(|&p| solve_pair(obj, p, &sub))
+            .map(|&p| {
+                let out = solve_pair(obj, p, &sub, &run);
+                run.control().advance(1);
+                out
+            })
             .collect::<Vec<PairOutput>>()
     })?;
 
@@ -149,7 +155,9 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
     }
     let mut families = proved.families;
     families.extend(traced.families);
-    Ok(assemble(
+    let mut res = assemble(
         obj, points, families, unresolved, boxes, n_singular, threads,
-    ))
+    );
+    res.proof.stopped = run.stopped();
+    Ok(res)
 }

@@ -21,6 +21,7 @@ use crate::grasp::critical::{self, CriticalPointLike, Kind, Proof};
 use crate::grasp::force_closure::GraspSense;
 use crate::grasp::local_index::IndexMethod;
 use crate::numeric::subdivision::SubdivisionOptions;
+use crate::util::control::Control;
 
 pub(crate) mod certified;
 pub(crate) mod classify;
@@ -163,6 +164,12 @@ pub struct FindOptions3 {
     pub method: Method,
     /// Tuning of the certified subdivision (per patch pair).
     pub subdivision: SubdivisionOptions,
+    /// Wall-clock budget: when it runs out the search returns what it found, neither certified
+    /// nor Morse-consistent, with [`Proof::stopped`] set (unfinished boxes of the certified mode
+    /// counted as unresolved). `None`: no limit.
+    pub time_limit: Option<std::time::Duration>,
+    /// Cancellation and progress of the call ([`Control`]); inert by default.
+    pub control: Control,
 }
 
 /// The 3-D solver to run.
@@ -203,6 +210,8 @@ impl FindOptions3 {
                 max_boxes: 20_000,
                 ..SubdivisionOptions::default()
             },
+            time_limit: None,
+            control: Control::default(),
         }
     }
 
@@ -210,6 +219,7 @@ impl FindOptions3 {
         check_mu(self.mu)?;
         check_kappa(self.kappa)?;
         check_gamma(self.gamma)?;
+        crate::util::control::check_time_limit(self.time_limit)?;
         let sub = &self.subdivision;
         if !(sub.min_width > 0.0 && sub.min_width.is_finite() && sub.singular_width >= 0.0)
             || sub.max_boxes == 0
@@ -438,7 +448,9 @@ pub(crate) fn assemble(
     });
     let morse = critical::morse_sum(&points);
     let morse_sum_families: i64 = families.iter().filter_map(|f| f.morse_term).sum();
+    // a search cut short (time limit, cancelled) claims nothing of completeness
     let morse_consistent = morse + morse_sum_families == 1
+        && proof.stopped.is_none()
         && families.iter().all(|f| f.morse_term.is_some())
         && points
             .iter()

@@ -37,6 +37,7 @@ use crate::spatial::{
     assemble, split_families, CriticalPoint3, FindOptions3, GraspResult3, Method, Searchable,
     DIAGONAL, NEWTON_GRADIENT, NEWTON_STEP,
 };
+use crate::util::control::Run;
 use crate::util::rng::Rng;
 use crate::util::threads::with_threads;
 
@@ -155,6 +156,7 @@ fn multistart_round<S: Surface + ?Sized>(
     o: &FindOptions3,
     starts: usize,
     round: usize,
+    run: &Run,
 ) -> Vec<Vec<[Loc; 2]>> {
     let np = s.n_patches();
     let pairs: Vec<(usize, usize)> = (0..np).flat_map(|p| (p..np).map(move |q| (p, q))).collect();
@@ -167,6 +169,10 @@ fn multistart_round<S: Surface + ?Sized>(
             let mut rnd = || rng.uniform();
             let mut out = Vec::new();
             for _ in 0..starts {
+                if run.should_stop() {
+                    break;
+                }
+                run.control().advance(1);
                 let l = [
                     s.patch_point(p, rnd(), rnd()),
                     s.patch_point(q, rnd(), rnd()),
@@ -244,8 +250,11 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
     let mut classified: Vec<CriticalPoint3> = Vec::new();
     let complete = s.closed_form_complete();
     let mut rejected;
+    let run = Run::new(&o.control, o.time_limit, 0);
     loop {
-        let (found, _) = with_threads(o.threads, || multistart_round(s, o, per_pair, rounds))?;
+        run.control().add_total((per_pair * npairs) as u64);
+        let (found, _) =
+            with_threads(o.threads, || multistart_round(s, o, per_pair, rounds, &run))?;
         starts += per_pair * npairs;
         rounds += 1;
         for l in found.into_iter().flatten() {
@@ -291,7 +300,7 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
         let ok = sum == 1 && families.is_empty() && points.iter().all(|c| c.local_degree.is_some());
         // a genuine non-isolated set (hundreds of converged points) will not go away
         let genuine = families.iter().map(|f| f.count).sum::<usize>() > 100;
-        if ok || rounds > o.max_rounds || genuine {
+        if ok || rounds > o.max_rounds || genuine || run.stopped().is_some() {
             break;
         }
         per_pair *= 2;
@@ -311,14 +320,11 @@ pub fn find_grasps_3d<S: Searchable + ?Sized>(s: &S, o: &FindOptions3) -> Result
     } else {
         String::new()
     };
-    let mut r = assemble(
-        points,
-        families,
-        Proof::multistart(),
-        how,
-        Method::Multistart,
-        threads,
-    );
+    let proof = Proof {
+        stopped: run.stopped(),
+        ..Proof::multistart()
+    };
+    let mut r = assemble(points, families, proof, how, Method::Multistart, threads);
     (r.starts, r.rounds) = (starts, rounds);
     Ok(r)
 }

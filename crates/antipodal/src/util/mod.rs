@@ -1,6 +1,7 @@
 //! Plumbing shared by the solvers: thread pools, the one seeded random stream and the work
 //! budgets every solver checks before it starts.
 
+pub(crate) mod control;
 pub(crate) mod rng;
 pub(crate) mod threads;
 #[cfg(feature = "serde")]

@@ -44,6 +44,7 @@ use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
     NEWTON_GRADIENT,
 };
+use crate::util::control::Run;
 use crate::util::threads::with_threads;
 
 /// A spherical product has both: polynomial patches for the certified search, and blown-up pole
@@ -170,6 +171,7 @@ fn solve_patches(
     p: usize,
     q: usize,
     opts: &SubdivisionOptions,
+    run: &Run,
 ) -> JobOutput {
     let n = sp.n();
     let (a, b) = ((p / n, p % n), (q / n, q % n));
@@ -192,7 +194,7 @@ fn solve_patches(
             || (adjacent && chord_regular(sp, &lo, &hi))
     };
     let sys = SystemN::new(patch_pair_system(sp, a, b).to_vec());
-    let sub = sys.solve(opts, exclude);
+    let sub = sys.solve_until(opts, || run.should_stop(), exclude);
     let mut out = JobOutput::of(&sub);
     out.roots = unit_roots(&sub).map(|x| to_global(&x)).collect();
     out
@@ -206,10 +208,11 @@ fn solve_pole_pair(
     base: usize,
     j: [usize; 2],
     opts: &SubdivisionOptions,
+    run: &Run,
 ) -> JobOutput {
     let c = pole_pair_reach(sp.m());
     let sys = SystemN::new(pole_pair_system(sp, c, base, j[0], j[1]).to_vec());
-    let sub = sys.solve(opts, |_| false);
+    let sub = sys.solve_until(opts, || run.should_stop(), |_| false);
     let mut out = JobOutput::of(&sub);
     let tol = EDGE_ROOT;
     for x in unit_roots(&sub) {
@@ -233,11 +236,18 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         }))
         .collect();
     let opts = &o.subdivision;
+    let run = Run::new(&o.control, o.time_limit, jobs.len() as u64);
     let (outputs, threads) = with_threads(o.threads, || {
         jobs.par_iter()
-            .map(|&job| match job {
-                Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts),
-                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts),
+            .map(|&job| {
+                let out = match job {
+                    Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts, &run),
+                    Job::PolePair { base, j1, j2 } => {
+                        solve_pole_pair(sp, base, [j1, j2], opts, &run)
+                    }
+                };
+                run.control().advance(1);
+                out
             })
             .collect::<Vec<JobOutput>>()
     })?;
@@ -303,6 +313,7 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         boxes_examined: boxes,
         unresolved_boxes: unresolved,
         singular_boxes: singular,
+        stopped: run.stopped(),
     };
     Ok(assemble(
         points,
