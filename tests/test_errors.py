@@ -112,23 +112,15 @@ def test_an_unreadable_object_file(tmp_path: Path) -> None:
     assert info.value.filename == str(tmp_path)
 
 
-def test_solver_failures_become_solver_errors() -> None:
-    with pytest.raises(ap.SolverError, match="did not converge") as info:
-        with errors.solver_errors():
-            raise ap.AntipodalError("the conic solver failed: clarabel status MaxIterations: did not converge")
-    assert isinstance(info.value.__cause__, ap.AntipodalError)
-    with pytest.raises(ap.AntipodalError, match="mu must be"):  # input problems pass unchanged
-        with errors.solver_errors():
-            raise ap.AntipodalError("mu must be > 0")
-    with pytest.raises(KeyError):  # and anything else too
-        with errors.solver_errors():
-            raise KeyError("x")
+def test_solver_errors_are_the_native_class() -> None:
+    # raised by the native module itself (a conic-solver failure or a caught panic), not
+    # translated from a message in Python
+    from antipodal import _native
 
-
-def test_the_planner_and_certificates_translate_solver_failures() -> None:
-    # the functions that run the conic solver carry the translation, input errors unchanged
-    for f in (ap.plan_grasps, ap.certify, ap.margin):
-        assert getattr(f, "__wrapped__", None) is not None, f.__name__
+    assert ap.SolverError is _native.SolverError and errors.SolverError is _native.SolverError
+    assert not hasattr(errors, "solver_errors")
+    with pytest.raises(ap.SolverError, match="internal error"):
+        _native._panic_for_tests("a bug", False)
     with pytest.raises(ap.AntipodalError, match="mu"):
         ap.certify(np.array([[1.0, 0], [-1, 0]]), np.array([[1.0, 0], [-1, 0]]), mu=-1)
 

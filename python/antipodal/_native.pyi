@@ -16,6 +16,7 @@ __all__ = [
     "__version__",
     "AntipodalError",
     "SolverError",
+    "find_grasps_many",
     "BSplineCurve",
     "find_grasps_2d",
     "trust_2d",
@@ -434,6 +435,28 @@ class Superquadric:
     def exponents(self) -> tuple[float, float]: ...
     def evaluate(self, eta: npt.ArrayLike, omega: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
     def normal(self, eta: npt.ArrayLike, omega: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
+
+def find_grasps_many(
+    objects: Sequence[Any],
+    mu: float,
+    kappa: float = 1.0,
+    gamma: float = 0.1,
+    method: str = "multistart",
+    seed: int = 0,
+    starts_per_pair: int = 4,
+    max_boxes: Optional[int] = None,
+    min_width: Optional[float] = None,
+    max_width: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> list[Any]:
+    """find_grasps_2d / find_grasps_3d on every object (a BSplineCurve, a list of open pieces,
+    a SphericalProduct or a Superquadric), in parallel across objects on one pool of
+    ``threads`` workers (each object's search nested on it). In the order of ``objects``: each
+    slot the result dict, or the exception (AntipodalError, SolverError) of that object.
+    ``progress(done, total)`` counts objects."""
+    ...
 
 def find_grasps_3d(
     obj: Union[SphericalProduct, Superquadric],

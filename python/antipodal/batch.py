@@ -193,6 +193,10 @@ def _run(
         return []
     if client is not None:
         return _run_dask(items, plan, client, counter, options)
+    if not plan:
+        native = _run_native(items, counter, options)
+        if native is not None:
+            return native
     parallel, per = _workers(options.pop("threads", None), len(items))
     options["threads"] = per
 
@@ -218,6 +222,90 @@ def _log_failures(items: Sequence[Any], results: list[Any]) -> list[Any]:
     failed = sum(isinstance(r, BaseException) for r in results)
     logger.info("batch: %d solved, %d failed", len(results) - failed, failed)
     return results
+
+
+#: The options the native batch takes; any other (``pose``, ``excluded``) runs the batch on
+#: the Python thread pool instead, with the same results.
+_NATIVE_OPTIONS = frozenset({"mu", "kappa", "threads", "gamma", "method", "min_width", "max_width", "time_limit"})
+
+
+def _native_item(item: Any, widths: bool) -> tuple[Any, dict[str, Any]]:
+    """The native object of a batch item and its file-format description, or the input error
+    :func:`antipodal.find_grasps` would raise for it."""
+    from .solve import _pieces
+    from .formats import to_spec
+    from .surfaces import SphericalProduct, Superquadric, surface_spec
+
+    obj = _materialise(item)
+    if isinstance(obj, (SphericalProduct, Superquadric)):
+        if widths:
+            raise AntipodalError("find_grasps: width and excluded-interval filters are 2-D only")
+        return obj.native, surface_spec(obj)
+    pieces = _pieces(obj)  # type: ignore[arg-type]
+    single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
+    return [p.native for p in pieces], to_spec(pieces[0] if single else pieces)
+
+
+def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) -> Optional[list[Any]]:
+    """The batch on the native module's pool (rayon across objects, each object's search nested
+    on the same pool, the GIL released throughout, Ctrl-C honoured), or None when an option
+    needs the Python path. Options are checked here as :func:`antipodal.find_grasps` checks
+    them; an invalid one also falls back, so that each slot reports it exactly as there."""
+    from . import _checks, _native, _progress
+    from .solve import _width
+
+    if not set(options) <= _NATIVE_OPTIONS:
+        return None
+    _checks.threads(options.get("threads"))  # an error of the whole call, as on the Python path
+    try:
+        method = _checks.method(options.get("method", "multistart"))
+        gamma = _checks.non_negative(options.get("gamma", 0.1), "gamma")
+        mu = _checks.positive(options.get("mu", 0.3), "mu")
+        kappa = _checks.positive(options.get("kappa", 1.0), "kappa")
+        lo, hi = _width(options.get("min_width"), "min_width"), _width(options.get("max_width"), "max_width")
+        limit = _progress.time_limit(options.get("time_limit"))
+    except AntipodalError:
+        return None
+    if lo is not None and hi is not None and lo > hi:
+        return None
+    slots: list[Any] = [None] * len(items)
+    natives, specs, where = [], [], []
+    for k, item in enumerate(items):
+        try:
+            native, spec = _native_item(item, lo is not None or hi is not None)
+        except AntipodalError as e:
+            slots[k] = e
+            counter.step()
+            continue
+        except ValueError as e:
+            slots[k] = AntipodalError(str(e))
+            counter.step()
+            continue
+        natives.append(native)
+        specs.append(spec)
+        where.append(k)
+    reported = 0
+
+    def progress(done: int, total: int) -> None:
+        nonlocal reported
+        while reported < done:  # once per object, as the Python path reports
+            reported += 1
+            counter.step()
+
+    answers = _native.find_grasps_many(
+        natives,
+        mu,
+        kappa,
+        gamma,
+        method,
+        min_width=lo,
+        max_width=hi,
+        time_limit=limit,
+        progress=progress if counter.callback is not None else None,
+    )
+    for k, spec, a in zip(where, specs, answers):
+        slots[k] = a if isinstance(a, BaseException) else GraspResult.from_native(a, mu, kappa, spec)
+    return slots
 
 
 def _run_dask(items: list[Any], plan: bool, client: Any, counter: _Counter, options: dict[str, Any]) -> list[Any]:

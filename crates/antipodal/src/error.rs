@@ -15,6 +15,17 @@ pub enum GraspError {
         /// The offending value.
         value: f64,
     },
+    /// A coordinate is too large for the solvers' arithmetic (see
+    /// [`crate::geometry::MAX_COORDINATE`]).
+    #[error("control point {index} has a coordinate of magnitude {value:e}, above the {max:e} the solvers can square without overflow: rescale the object")]
+    CoordinateTooLarge {
+        /// Index of the offending control point.
+        index: usize,
+        /// The offending value.
+        value: f64,
+        /// The bound.
+        max: f64,
+    },
     /// Fewer control points than the curve type needs.
     #[error("a {kind} uniform cubic B-spline needs at least {needed} control points, got {got}")]
     TooFewPoints {
@@ -156,8 +167,9 @@ pub enum GraspError {
         /// The winding number of the section about the axis.
         winding: i64,
     },
-    /// A superquadric radius that is not finite and > 0.
-    #[error("superquadric: radius a{} must be finite and > 0, got {value}", .index + 1)]
+    /// A superquadric radius that is not finite, > 0 and at most
+    /// [`crate::geometry::MAX_COORDINATE`].
+    #[error("superquadric: radius a{} must be finite, > 0 and at most 1e60, got {value}", .index + 1)]
     InvalidRadius {
         /// 0, 1 or 2.
         index: usize,

@@ -130,6 +130,14 @@ pub struct CurveBounds<const D: usize> {
     pub d2: Aabb<D>,
 }
 
+/// The largest coordinate a control point may have. The solvers form products of up to four
+/// coordinates (the 3-D energy `|s(w1) − s(w2)|²` of a spherical product, whose points are
+/// products of profile and section coordinates, and its derivatives): `1e60` keeps them far
+/// from overflow (`1e240`), so that an object near `1e300` is refused with an error naming the
+/// coordinate instead of failing later as `|p'| = inf`. Rescale such an object (the grasps of
+/// `s·p` are those of `p`, widths times `s`).
+pub const MAX_COORDINATE: f64 = 1e60;
+
 /// A uniform cubic B-spline curve in `D` dimensions, closed or open.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BSplineCurve<const D: usize> {
@@ -149,6 +157,13 @@ impl<const D: usize> BSplineCurve<D> {
                 return Err(GraspError::NonFinite {
                     index: i,
                     value: *v,
+                });
+            }
+            if let Some(v) = p.iter().find(|v| v.abs() > MAX_COORDINATE) {
+                return Err(GraspError::CoordinateTooLarge {
+                    index: i,
+                    value: *v,
+                    max: MAX_COORDINATE,
                 });
             }
         }

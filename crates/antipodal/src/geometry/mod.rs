@@ -12,6 +12,7 @@ pub(crate) mod surface;
 
 pub use bspline::{
     locate_parameter, wrap_parameter, Aabb, BSplineCurve, CurveBounds, Segment, Vector,
+    MAX_COORDINATE,
 };
 pub use mesh::tessellation::{Polygon, Tessellate, TriangleMesh};
 pub use planar::{Curve2, PlanarObject};

@@ -71,7 +71,7 @@ impl Superquadric {
     /// (`e1 = e2 = 1` is the ellipsoid).
     pub fn new(radii: [f64; 3], exponents: [f64; 2]) -> Result<Self> {
         for (index, &value) in radii.iter().enumerate() {
-            if !(value.is_finite() && value > 0.0) {
+            if !(value.is_finite() && value > 0.0 && value <= crate::geometry::MAX_COORDINATE) {
                 return Err(GraspError::InvalidRadius { index, value });
             }
         }
