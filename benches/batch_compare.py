@@ -1,6 +1,8 @@
 """Throughput of a batch of generated objects: a Python loop over ``find_grasps`` (the
-baseline), ``find_grasps_many`` on this machine, and ``find_grasps_many`` on a Dask LocalCluster
-with worker processes, all in one run; the three must give identical results.
+baseline), ``find_grasps_many`` on this machine (the native batch: rayon across objects), the
+same call on the Python thread pool (what an option only the Python path takes, here
+``pose=None``, selects), and ``find_grasps_many`` on a Dask LocalCluster with worker processes,
+all in one run; all must give identical results.
 
     python benches/batch_compare.py [--objects 1000] [--workers 2] [--seed 0]
 
@@ -96,6 +98,10 @@ def main() -> None:
     many = ap.find_grasps_many(objs)
     t_many = time.perf_counter() - t0
 
+    t0 = time.perf_counter()
+    pooled = ap.find_grasps_many(objs, pose=None)  # the Python thread pool over find_grasps
+    t_pool = time.perf_counter() - t0
+
     from dask.distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
@@ -108,10 +114,17 @@ def main() -> None:
     invalid = sum(isinstance(r, BaseException) for r in base)
     agree_many = all(same(a, b) for a, b in zip(base, many))
     agree_dask = all(same(a, b) for a, b in zip(base, dask))
-    print(f"invalid objects: {invalid}; identical results: many {agree_many}, dask {agree_dask}")
+    agree_pool = all(same(a, b) for a, b in zip(base, pooled))
+    kinds = {"2-D": 0, "3-D": 0}
+    for spec in objs:
+        kinds["2-D" if spec.get("type", "").startswith("bspline") else "3-D"] += 1
+    print(f"{kinds['2-D']} 2-D and {kinds['3-D']} 3-D documents, {invalid} invalid; identical results: "
+          f"native batch {agree_many}, thread pool {agree_pool}, dask {agree_dask}")
     print(f"| path | time | objects/s | speed-up vs loop |")
     print(f"|---|---|---|---|")
-    for name, t in (("Python loop over find_grasps (baseline)", t_loop), ("find_grasps_many, this machine", t_many),
+    for name, t in (("Python loop over find_grasps (baseline)", t_loop),
+                    ("find_grasps_many, this machine (native batch, rayon across objects)", t_many),
+                    ("find_grasps_many, this machine (Python thread pool, pose=None)", t_pool),
                     (f"find_grasps_many, Dask LocalCluster ({args.workers} worker processes)", t_dask)):
         print(f"| {name} | {t:.2f} s | {len(objs) / t:.0f} | {t_loop / t:.2f}x |")
 

@@ -191,3 +191,37 @@ def test_solver_error_is_the_native_class() -> None:
 
     e = pickle.loads(pickle.dumps(ap.SolverError("x")))
     assert type(e) is ap.SolverError and str(e) == "x"
+
+
+# --- the native batch --------------------------------------------------------------------------
+
+
+def test_the_local_batch_runs_on_the_native_batch(monkeypatch: pytest.MonkeyPatch) -> None:
+    calls: list[int] = []
+    real = _native.find_grasps_many
+
+    def counting(objects: list, *args: object, **kwargs: object) -> list:
+        calls.append(len(objects))
+        return real(objects, *args, **kwargs)
+
+    monkeypatch.setattr(_native, "find_grasps_many", counting)
+    objs = [example(), star(12, 3), {"type": "superquadric", "radii": [-1, 1, 1], "exponents": [1, 1]}, waist()]
+    seen: list[tuple[int, int]] = []
+    many = ap.find_grasps_many(objs, mu=0.4, progress=lambda d, t: seen.append((d, t)))
+    assert calls == [3]  # the invalid document fails in Python, in its own slot
+    assert sorted(seen) == [(k, 4) for k in range(1, 5)]
+    assert isinstance(many[2], ap.AntipodalError)
+    fallback = ap.find_grasps_many(objs, mu=0.4, pose=None)  # an option only the Python path takes
+    assert calls == [3]
+    for k in (0, 1, 3):
+        alone = ap.find_grasps(objs[k], 0.4)
+        for r in (many[k], fallback[k]):
+            assert r.certified == alone.certified and r.morse_consistent == alone.morse_consistent
+            assert [c.kind for c in r.critical_points] == [c.kind for c in alone.critical_points]
+            assert np.allclose([c.params for c in r.critical_points], [c.params for c in alone.critical_points], rtol=0, atol=1e-12)
+    assert str(fallback[2]) == str(many[2])
+
+
+def test_a_native_batch_with_a_time_limit_reports_each_object_incomplete() -> None:
+    many = ap.find_grasps_many([star(64, k) for k in range(3)], time_limit=1e-9)
+    assert all(not r.certified and r.proof["stopped"] == "time_limit" for r in many)

@@ -426,7 +426,7 @@ class SphericalProduct:
 
 @final
 class Superquadric:
-    """Barr's superquadric: radii (a1, a2, a3) > 0, exponents (e1, e2) in (0, 2)."""
+    """Barr's superquadric: radii (a1, a2, a3) in (0, 1e60], exponents (e1, e2) in [0.05, 2)."""
 
     def __new__(cls, radii: tuple[float, float, float], exponents: tuple[float, float]) -> Superquadric: ...
     @property

@@ -18,17 +18,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import reprlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _native
-from ._checks import checked_call, positive
+from . import _native, _progress
+from ._checks import checked_call, finite, positive
 from ._curve import BSplineCurve
 from ._report import format_plan
-from . import _progress
 from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .pose import Pose
@@ -50,10 +50,12 @@ __all__ = [
 
 
 def _num(value: Any, name: str, *, lo: float = 0.0, strict: bool = False, allow_inf: bool = False) -> float:
+    if isinstance(value, complex):
+        raise AntipodalError(f"{name} must be a real number, got {value!r}")
     try:
         v = float(value)
-    except (TypeError, ValueError):
-        raise AntipodalError(f"{name} must be a number, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{name} must be a number, got {reprlib.repr(value)}") from None
     if math.isnan(v) or (math.isinf(v) and not allow_inf) or v < lo or (strict and v <= lo):
         raise AntipodalError(f"{name} must be {'>' if strict else '>='} {lo:g} and finite, got {v}")
     return v
@@ -681,17 +683,30 @@ def certify(
     SolverError
         When the conic solver fails.
     """
-    p = np.asarray(points, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    p, n = _contacts(points, normals)
+    mu_f, ts = finite(mu, "mu"), finite(torque_scale, "torque_scale")
     if p.shape == (2, 2):
         if gamma is not None:
             raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
-        return dict(_native.certify_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale)))
+        return dict(_native.certify_2d(p.tolist(), n.tolist(), mu_f, ts))
     if gamma is None:
         raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
-    return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale)))
+    return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), mu_f, finite(gamma, "gamma"), ts))
+
+
+def _array(value: Any, name: str) -> np.ndarray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{name} must be an array of numbers, got {reprlib.repr(value)}") from None
+
+
+def _contacts(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Two contacts' points and normals as float arrays of one shape, (2, 2) or (2, 3)."""
+    p, n = _array(points, "points"), _array(normals, "normals")
+    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
+        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    return p, n
 
 
 @checked_call
@@ -729,22 +744,20 @@ def margin(
     AntipodalError
         For shapes that disagree, or ``gamma`` given in 2-D / missing in 3-D.
     """
-    p = np.asarray(points, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    p, n = _contacts(points, normals)
+    mu_f, ts = finite(mu, "mu"), finite(torque_scale, "torque_scale")
     dim = p.shape[1]
-    o = np.zeros(dim) if origin is None else np.asarray(origin, dtype=float)
+    o = np.zeros(dim) if origin is None else _array(origin, "origin")
     if o.shape != (dim,):
         raise AntipodalError(f"origin must have {dim} coordinates, got {o.shape}")
     if dim == 2:
         if gamma is not None:
             raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
-        return float(_native.margin_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale), o.tolist()))
+        return float(_native.margin_2d(p.tolist(), n.tolist(), mu_f, ts, o.tolist()))
     if gamma is None:
         raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
     return float(
-        _native.margin_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale), o.tolist())
+        _native.margin_soft_3d(p.tolist(), n.tolist(), mu_f, finite(gamma, "gamma"), ts, o.tolist())
     )
 
 

@@ -23,6 +23,7 @@ import json
 import math
 import operator
 import os
+import reprlib
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Union
 
@@ -118,14 +119,25 @@ _PIECE_FIELDS = frozenset({"control_points", "closed", "description", "excluded"
 KNOWN_TYPES: tuple[str, ...] = tuple(_FIELDS)
 
 
+
+def _short(value: Any) -> str:
+    """A bounded repr for an error message: nesting and length are cut (a document nested 1 000
+    deep, or a huge integer, must not turn into a RecursionError or a megabyte message)."""
+    return _REPR.repr(value)
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict, _REPR.maxstring, _REPR.maxother = 3, 6, 6, 40, 40
+_REPR.maxlong = 40
+
 def _check_fields(spec: Mapping[str, Any], required: frozenset[str], optional: frozenset[str], where: str) -> None:
     for key in spec:
         if not isinstance(key, str) or key not in required | optional:
             known = ", ".join(sorted(required | optional))
-            raise FormatError(f"{where}unknown field {key!r} (known fields: {known})")
+            raise FormatError(f"{where}unknown field {_short(key)} (known fields: {known})")
     missing = sorted(required - set(spec))
     if missing:
-        raise FormatError(f"{where}missing field {missing[0]!r}")
+        raise FormatError(f"{where}missing field {_short(missing[0])}")
 
 
 def _float(c: Any) -> float:
@@ -150,10 +162,10 @@ def _points(value: Any, field: str, width: int, where: str) -> np.ndarray:
             and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in row)
         )
         if not ok:
-            raise FormatError(f"{where}field {field!r}: point {k} must be a list of {width} numbers, got {row!r}")
+            raise FormatError(f"{where}field {field!r}: point {k} must be a list of {width} numbers, got {_short(row)}")
         coords = [_float(c) for c in row]
         if not all(math.isfinite(c) for c in coords):
-            raise FormatError(f"{where}field {field!r}: point {k} has a non-finite coordinate (or one too large for a float): {row!r}")
+            raise FormatError(f"{where}field {field!r}: point {k} has a non-finite coordinate (or one too large for a float): {_short(row)}")
         rows.append(coords)
     return np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
 
@@ -166,17 +178,17 @@ def _numbers(value: Any, field: str, count: int, where: str) -> list[float]:
         and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value)
     )
     if not ok:
-        raise FormatError(f"{where}field {field!r} must be a list of {count} numbers, got {value!r}")
+        raise FormatError(f"{where}field {field!r} must be a list of {count} numbers, got {_short(value)}")
     out = [_float(c) for c in value]
     if not all(math.isfinite(c) and c > 0 for c in out):
-        raise FormatError(f"{where}field {field!r} must hold finite positive numbers, got {out!r}")
+        raise FormatError(f"{where}field {field!r} must hold finite positive numbers, got {_short(out)}")
     return out
 
 
 def _closed(spec: Mapping[str, Any], default: bool, where: str) -> bool:
     closed = spec.get("closed", default)
     if not isinstance(closed, bool):
-        raise FormatError(f"{where}field 'closed' must be true or false, got {closed!r}")
+        raise FormatError(f"{where}field 'closed' must be true or false, got {_short(closed)}")
     return closed
 
 
@@ -242,7 +254,7 @@ def parse(spec: Any, source: str = "") -> AnyObject:
     if kind is None:
         raise FormatError(f"{where}missing field 'type' (one of: {', '.join(KNOWN_TYPES)})")
     if not isinstance(kind, str) or kind not in _FIELDS:
-        raise FormatError(f"{where}unknown type {kind!r} in field 'type' (one of: {', '.join(KNOWN_TYPES)})")
+        raise FormatError(f"{where}unknown type {_short(kind)} in field 'type' (one of: {', '.join(KNOWN_TYPES)})")
     required, optional = _FIELDS[kind]
     _check_fields(spec, required, optional | _INFO_FIELDS | {"type"}, where)
     if "description" in spec and not isinstance(spec["description"], str):

@@ -211,14 +211,14 @@ class Superquadric:
     Parameters
     ----------
     radii : sequence of 3 floats, optional
-        a1, a2, a3 > 0 (default (1, 1, 1)).
+        a1, a2, a3 > 0, at most 1e60 (default (1, 1, 1)).
     exponents : sequence of 2 floats, optional
-        e1, e2 in (0, 2) (default (1, 1), an ellipsoid).
+        e1, e2 in [0.05, 2) (default (1, 1), an ellipsoid).
 
     Raises
     ------
     AntipodalError
-        When a radius is not > 0 or an exponent is outside (0, 2).
+        When a radius is not > 0 or an exponent is outside [0.05, 2) (smaller ones raise coordinates to powers beyond a float).
 
     Notes
     -----

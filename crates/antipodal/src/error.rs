@@ -176,8 +176,9 @@ pub enum GraspError {
         /// The value given.
         value: f64,
     },
-    /// A superquadric exponent outside (0, 2) (the surface is then not smooth and convex).
-    #[error("superquadric: exponent e{} must be in (0, 2), got {value}", .index + 1)]
+    /// A superquadric exponent outside `[MIN_EXPONENT, 2)` (at 2 and beyond the surface is not
+    /// smooth and convex; below `MIN_EXPONENT` its powers `|x|^(2/e)` leave the range of a float).
+    #[error("superquadric: exponent e{} must be in [0.05, 2), got {value}", .index + 1)]
     InvalidExponent {
         /// 0 or 1.
         index: usize,

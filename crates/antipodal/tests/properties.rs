@@ -22,6 +22,14 @@ use antipodal::{find_grasps, FindOptions, GraspError, GraspResult, Kind, PlanarO
 use nalgebra::{Rotation2, Vector2};
 use proptest::prelude::*;
 
+/// `PROPTEST_CASES` if set, else `default`.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 /// Every kind of float a caller can pass.
 fn any_float() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -74,7 +82,7 @@ fn check_3d(r: &GraspResult3) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(48), ..ProptestConfig::default() })]
 
     #[test]
     fn closed_curves_from_any_numbers(pts in points(10), mu in any_float(), kappa in any_float()) {
@@ -305,6 +313,9 @@ fn huge_coordinates_are_a_clear_error_and_large_ones_work() {
     }
     let err = Superquadric::new([1e300, 1.0, 1.0], [1.0, 1.0]).unwrap_err();
     assert!(matches!(err, GraspError::InvalidRadius { .. }), "{err}");
+    // found by the fuzzing: exponents of 1e-300 passed the (0, 2) check and gave infinite points
+    let err = Superquadric::new([0.527, 0.839, 2.682], [1e-300, 1e-300]).unwrap_err();
+    assert!(matches!(err, GraspError::InvalidExponent { .. }), "{err}");
     let err = SphericalProduct::new(
         vec![
             Vector2::new(0.0, 1e300),

@@ -66,8 +66,14 @@ fn others(axis: usize) -> [usize; 2] {
     }
 }
 
+/// The smallest exponent accepted: `0.05` (`q = 2/e = 40`, a nearly box-like surface whose
+/// powers the evaluation still takes through logarithms); an exponent like `1e-300` would raise
+/// coordinates to the power `2e300` and leave the range of a float.
+pub const MIN_EXPONENT: f64 = 0.05;
+
 impl Superquadric {
-    /// A superquadric with radii `a1, a2, a3 > 0` and exponents `e1, e2 ∈ (0, 2)`
+    /// A superquadric with radii `a1, a2, a3 > 0` (at most [`crate::geometry::MAX_COORDINATE`])
+    /// and exponents `e1, e2 ∈ [MIN_EXPONENT, 2)`
     /// (`e1 = e2 = 1` is the ellipsoid).
     pub fn new(radii: [f64; 3], exponents: [f64; 2]) -> Result<Self> {
         for (index, &value) in radii.iter().enumerate() {
@@ -76,7 +82,7 @@ impl Superquadric {
             }
         }
         for (index, &value) in exponents.iter().enumerate() {
-            if !(value.is_finite() && value > 0.0 && value < 2.0) {
+            if !(value.is_finite() && (MIN_EXPONENT..2.0).contains(&value)) {
                 return Err(GraspError::InvalidExponent { index, value });
             }
         }
