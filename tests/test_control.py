@@ -225,3 +225,15 @@ def test_the_local_batch_runs_on_the_native_batch(monkeypatch: pytest.MonkeyPatc
 def test_a_native_batch_with_a_time_limit_reports_each_object_incomplete() -> None:
     many = ap.find_grasps_many([star(64, k) for k in range(3)], time_limit=1e-9)
     assert all(not r.certified and r.proof["stopped"] == "time_limit" for r in many)
+
+
+def test_the_cli_time_limit(tmp_path: Path) -> None:
+    path = tmp_path / "star.json"
+    ap.save(star(64), path)
+    r = subprocess.run([sys.executable, "-m", "antipodal", "grasps", str(path), "--time-limit", "1e-9"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "time limit" in r.stdout
+    bad = subprocess.run([sys.executable, "-m", "antipodal", "grasps", str(path), "--time-limit", "-1"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr

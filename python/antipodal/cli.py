@@ -224,6 +224,8 @@ def _solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--threads", type=_threads, default=None, help="worker threads (default: all cores)")
     p.add_argument("--min-width", type=_nonneg, default=None, metavar="W", help="smallest gripper opening")
     p.add_argument("--max-width", type=_nonneg, default=None, metavar="W", help="largest gripper opening")
+    p.add_argument("--time-limit", type=_positive, default=None, metavar="SECONDS",
+                   help="stop the search after SECONDS and print what it found, marked incomplete (not certified)")
 
 
 def _surface_options(p: argparse.ArgumentParser) -> None:
@@ -260,6 +262,7 @@ def _solve(obj: AnyObject, args: argparse.Namespace) -> GraspResult:
         excluded=exclude,
         gamma=getattr(args, "gamma", 0.1),
         method=getattr(args, "method", None) or "multistart",
+        time_limit=getattr(args, "time_limit", None),
     )
 
 
@@ -328,7 +331,8 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     length = 4.0 * r if args.finger_length is None else float(args.finger_length)
     gripper = Gripper(min_opening=lo, max_opening=hi, radius=r, finger_length=length)
     plan = plan_grasps(obj, mu=args.mu, gripper=gripper, rank=args.rank or "margin", kappa=args.kappa,
-                       threads=args.threads, gamma=getattr(args, "gamma", 0.1))
+                       threads=args.threads, gamma=getattr(args, "gamma", 0.1),
+                       time_limit=getattr(args, "time_limit", None))
     if args.json:
         doc = plan.to_dict()
         doc["object"] = to_spec(obj)

@@ -140,22 +140,25 @@ proptest! {
 }
 
 /// What must not change under a motion of the object: per point its kind, sense, force
-/// closure and width (scaled by `s`), as a sorted list.
-fn signature_2d(r: &GraspResult, s: f64) -> Vec<(Kind, String, bool, i64)> {
-    let mut v: Vec<_> = r
-        .critical_points
-        .iter()
-        .map(|c| {
-            (
-                c.kind,
-                format!("{:?}", c.grasp),
-                c.force_closure,
-                (c.width / s * 1e6).round() as i64,
-            )
+/// closure and width (divided by the scale `s`, to `digits` decimals), as a sorted list.
+fn signature(
+    points: impl Iterator<Item = (Kind, Option<antipodal::GraspSense>, bool, f64)>,
+    s: f64,
+    digits: i32,
+) -> Vec<(Kind, String, bool, i64)> {
+    let mut v: Vec<_> = points
+        .map(|(kind, grasp, fc, width)| {
+            let w = (width / s * 10f64.powi(digits)).round() as i64;
+            (kind, format!("{grasp:?}"), fc, w)
         })
         .collect();
     v.sort();
     v
+}
+
+fn signature_2d(r: &GraspResult, s: f64) -> Vec<(Kind, String, bool, i64)> {
+    let pts = r.critical_points.iter();
+    signature(pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)), s, 6)
 }
 
 fn solve_2d(pts: Vec<Vector2<f64>>) -> GraspResult {
@@ -200,20 +203,8 @@ proptest! {
 }
 
 fn signature_3d(r: &GraspResult3, s: f64) -> Vec<(Kind, String, bool, i64)> {
-    let mut v: Vec<_> = r
-        .critical_points
-        .iter()
-        .map(|c| {
-            (
-                c.kind,
-                format!("{:?}", c.grasp),
-                c.force_closure,
-                (c.width / s * 1e5).round() as i64,
-            )
-        })
-        .collect();
-    v.sort();
-    v
+    let pts = r.critical_points.iter();
+    signature(pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)), s, 5)
 }
 
 fn certified(sp: &SphericalProduct) -> GraspResult3 {

@@ -164,7 +164,7 @@ pub fn run(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, false, DecoderOptions::default())
+    run_monitored(array, cal, read, spec, false, DecoderOptions::default(), &())
 }
 
 /// As [`run`], also computing each scenario's Cramér–Rao bound ([`Stats::bound_rms`],
@@ -175,7 +175,7 @@ pub fn run_with_bound(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, true, DecoderOptions::default())
+    run_monitored(array, cal, read, spec, true, DecoderOptions::default(), &())
 }
 
 /// As [`run_with_bound`] with the decoder's options.
@@ -186,7 +186,7 @@ pub fn run_with_bound_opts(
     spec: &ScenarioSpec,
     decoder: DecoderOptions,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, true, decoder)
+    run_monitored(array, cal, read, spec, true, decoder, &())
 }
 
 /// Watches a long run: asked before each scenario whether to stop, told after each one. The
@@ -213,32 +213,9 @@ pub fn run_monitored(
     decoder: DecoderOptions,
     monitor: &dyn Monitor,
 ) -> Result<Stats> {
-    run_watched(array, cal, read, spec, with_bound, decoder, monitor)
-}
-
-fn run_scenarios(
-    array: &SensorArray,
-    cal: &Calibration,
-    read: &ReadOptions,
-    spec: &ScenarioSpec,
-    with_bound: bool,
-    options: DecoderOptions,
-) -> Result<Stats> {
-    run_watched(array, cal, read, spec, with_bound, options, &())
-}
-
-fn run_watched(
-    array: &SensorArray,
-    cal: &Calibration,
-    read: &ReadOptions,
-    spec: &ScenarioSpec,
-    with_bound: bool,
-    options: DecoderOptions,
-    monitor: &dyn Monitor,
-) -> Result<Stats> {
     let n = array.len();
     spec.validate(n)?;
-    let decoder = Decoder::with_options(cal.clone(), options);
+    let decoder = Decoder::with_options(cal.clone(), decoder);
     let contact = *array.contact();
     let rc_cal = contact.resistance(contact.force_ref).unwrap_or(0.0);
     let results: Vec<Result<One>> = (0..spec.scenarios as u64)
