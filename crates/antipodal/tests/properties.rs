@@ -158,7 +158,11 @@ fn signature(
 
 fn signature_2d(r: &GraspResult, s: f64) -> Vec<(Kind, String, bool, i64)> {
     let pts = r.critical_points.iter();
-    signature(pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)), s, 6)
+    signature(
+        pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)),
+        s,
+        6,
+    )
 }
 
 fn solve_2d(pts: Vec<Vector2<f64>>) -> GraspResult {
@@ -204,7 +208,11 @@ proptest! {
 
 fn signature_3d(r: &GraspResult3, s: f64) -> Vec<(Kind, String, bool, i64)> {
     let pts = r.critical_points.iter();
-    signature(pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)), s, 5)
+    signature(
+        pts.map(|c| (c.kind, c.grasp, c.force_closure, c.width)),
+        s,
+        5,
+    )
 }
 
 fn certified(sp: &SphericalProduct) -> GraspResult3 {

@@ -164,7 +164,15 @@ pub fn run(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
-    run_monitored(array, cal, read, spec, false, DecoderOptions::default(), &())
+    run_monitored(
+        array,
+        cal,
+        read,
+        spec,
+        false,
+        DecoderOptions::default(),
+        &(),
+    )
 }
 
 /// As [`run`], also computing each scenario's Cramér–Rao bound ([`Stats::bound_rms`],
