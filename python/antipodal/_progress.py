@@ -26,7 +26,7 @@ class _Bar:
     """A tqdm bar fed with ``(done, total)``; closed when the work is complete."""
 
     def __init__(self, desc: str) -> None:
-        from tqdm.auto import tqdm
+        from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
         self._bar = tqdm(total=0, desc=desc, unit="job", leave=False)
 

@@ -269,7 +269,9 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
     if lo is not None and hi is not None and lo > hi:
         return None
     slots: list[Any] = [None] * len(items)
-    natives, specs, where = [], [], []
+    natives: list[Any] = []
+    specs: list[dict[str, Any]] = []
+    where: list[int] = []
     for k, item in enumerate(items):
         try:
             native, spec = _native_item(item, lo is not None or hi is not None)

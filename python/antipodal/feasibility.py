@@ -576,7 +576,10 @@ def plan_grasps(
         org = [float(v) for v in o]
     if g.approach is not None and len(g.approach) != dim:
         raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
-    control = {"time_limit": _progress.time_limit(time_limit), "progress": _progress.callback(progress, "plan_grasps")}
+    control: dict[str, Any] = {
+        "time_limit": _progress.time_limit(time_limit),
+        "progress": _progress.callback(progress, "plan_grasps"),
+    }
     if dim == 3:
         return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma, control)  # type: ignore[arg-type]
     pieces = _pieces(obj)  # type: ignore[arg-type]
