@@ -117,12 +117,30 @@ def solve_any(obj: Any) -> None:
 
 @given(json_values)
 @example({"type": "bspline_curve", "control_points": [[10**400, 0.0]] * 4})
-@example({"type": "bspline_curve", "control_points": nested(1000)})
 @example({"type": "superquadric", "radii": [1e300, 1, 1], "exponents": [1, 1]})
 def test_arbitrary_json_values(doc: Any) -> None:
     obj = only_input_errors(lambda: ap.parse(doc))
     if obj is not None:
         solve_any(obj)
+
+
+def test_a_document_nested_1000_deep() -> None:
+    # found by the fuzzing: the error message's repr of the row recursed without bound (kept as a
+    # plain test: hypothesis cannot print an example this deep)
+    for doc in (
+        {"type": "bspline_curve", "control_points": nested(1000)},
+        {"type": "bspline_curve", "closed": nested(1000), "control_points": [[0, 0]]},
+        {"type": "superquadric", "radii": nested(1000), "exponents": [1, 1]},
+    ):
+        with pytest.raises(ap.FormatError):
+            ap.parse(doc)
+
+
+def test_the_cli_on_a_document_nested_1000_deep(tmp_path: Path) -> None:
+    path = tmp_path / "deep.json"
+    path.write_text('{"type": "bspline_curve", "control_points": ' + "[" * 1000 + "1.0" + "]" * 1000 + "}")
+    r = subprocess.run([sys.executable, "-m", "antipodal", "grasps", str(path)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
 
 
 @given(near_documents)
@@ -194,6 +212,9 @@ def test_spherical_products_from_any_numbers(profile: list[Any], section: list[A
 
 
 @given(anything, anything, anything, anything)
+@example(0.0, 1.0, 1.0, 5e-324)  # found by the fuzzing: a panic in the SVD of the wrench matrix
+@example(0.0, 1.0, 1.0, 1.1754943508222875e-38)  # found: the conic solver short of an answer
+@example(0.0, 10**400, None, None)  # found: OverflowError from the gripper's float()
 def test_gripper_and_planning_options(opening: Any, finger: Any, mu: Any, torque_scale: Any) -> None:
     def plan() -> Any:
         g = ap.Gripper(max_opening=opening, radius=finger)
@@ -208,6 +229,7 @@ def test_gripper_and_planning_options(opening: Any, finger: Any, mu: Any, torque
 
 
 @given(st.lists(st.lists(numbers, max_size=3), max_size=3), st.lists(st.lists(numbers, max_size=3), max_size=3), anything)
+@example([], [[], [0.0]], None)  # found by the fuzzing: numpy's ValueError for a ragged array
 def test_certificates_from_any_numbers(points: Any, normals: Any, mu: Any) -> None:
     def run() -> Any:
         return ap.certify(points, normals, mu=mu)
@@ -244,8 +266,7 @@ CLI_OPTIONS = st.lists(
 
 @settings(max_examples=max(3, EXAMPLES // 5))
 @given(doc=st.one_of(json_values, near_documents), options=CLI_OPTIONS)
-@example({"type": "bspline_curve", "control_points": nested(1000)}, [])
-@example({"type": "bspline_curve", "control_points": [[10**400, 0]] * 4}, ["--json"])
+@example(doc={"type": "bspline_curve", "control_points": [[10**400, 0]] * 4}, options=["--json"])
 def test_the_cli_never_prints_a_traceback(doc: Any, options: list[str], tmp_path_factory: pytest.TempPathFactory) -> None:
     path = tmp_path_factory.mktemp("cli") / "obj.json"
     path.write_text(json.dumps(doc))

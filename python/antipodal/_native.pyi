@@ -16,6 +16,7 @@ __all__ = [
     "__version__",
     "AntipodalError",
     "SolverError",
+    "_panic_for_tests",
     "find_grasps_many",
     "BSplineCurve",
     "find_grasps_2d",

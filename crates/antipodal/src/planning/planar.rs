@@ -95,7 +95,7 @@ impl PlanContext {
         let poly = obj.tessellate(0.25 * tolerance)?;
         let torque_scale = rank.torque_scale.unwrap_or(obj.scale());
         let origin = rank.origin.unwrap_or_else(|| area_centroid(obj));
-        check_torque_reference(torque_scale, &origin)?;
+        check_torque_reference(torque_scale, &origin, obj.scale())?;
         Ok(Self {
             obstacle: Obstacle2::new(&poly)?,
             tolerance,

@@ -174,11 +174,18 @@ pub struct PlanSummary<const D: usize> {
     pub origin: SVector<f64, D>,
 }
 
-/// Checks the margin's torque scale `ℓ` (finite and > 0) and reference `o` (finite), the
-/// user's or the object's default, before any grasp is planned.
+/// The torque scale `ℓ` of a planner must lie within this factor of the object's size either
+/// way: torques divided by a far smaller `ℓ` (the fuzzing found `5e-324`) overflow the
+/// wrench matrix, a far larger one makes them vanish to rounding.
+pub(crate) const TORQUE_SCALE_RANGE: f64 = 1e6;
+
+/// Checks the margin's torque scale `ℓ` (finite, > 0 and within [`TORQUE_SCALE_RANGE`] of the
+/// object's size `scale`) and reference `o` (finite), the user's or the object's default, before
+/// any grasp is planned.
 pub(crate) fn check_torque_reference<const D: usize>(
     torque_scale: f64,
     origin: &SVector<f64, D>,
+    scale: f64,
 ) -> Result<()> {
     // the origin first: a default torque scale is measured from it
     if !origin.iter().all(|v| v.is_finite()) {
@@ -187,10 +194,14 @@ pub(crate) fn check_torque_reference<const D: usize>(
             reason: "the torque reference point has a non-finite coordinate".into(),
         });
     }
-    if !(torque_scale.is_finite() && torque_scale > 0.0) {
+    let (lo, hi) = (scale / TORQUE_SCALE_RANGE, scale * TORQUE_SCALE_RANGE);
+    if !(torque_scale.is_finite() && torque_scale >= lo && torque_scale <= hi) {
         return Err(GraspError::InvalidOption {
             name: "torque_scale",
-            reason: format!("must be finite and > 0, got {torque_scale}"),
+            reason: format!(
+                "must be finite and within 1e6 of the object's size {scale:.3e} either way \
+                 ([{lo:.3e}, {hi:.3e}]), got {torque_scale}"
+            ),
         });
     }
     Ok(())

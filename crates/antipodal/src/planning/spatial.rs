@@ -130,7 +130,7 @@ impl PlanContext3 {
             .map(|v| (v - origin).norm())
             .fold(0.0, f64::max);
         let torque_scale = opts.torque_scale.unwrap_or(radius);
-        check_torque_reference(torque_scale, &origin)?;
+        check_torque_reference(torque_scale, &origin, obj.scale())?;
         Ok(Self {
             obstacle: Obstacle3::new(&mesh)?,
             tolerance,
