@@ -28,7 +28,14 @@ def test_ellipsoid_axis_pairs() -> None:
     res = ap.find_grasps(ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), mu=0.3)
     # a multistart is never certified (no proof); its Morse check is its own field
     assert res.morse_consistent and not res.certified and res.morse_sum == 1
-    assert res.proof == {"method": "multistart", "boxes_examined": 0, "unresolved_boxes": 0, "singular_boxes": 0}
+    assert res.proof == {
+        "method": "multistart",
+        "boxes_examined": 0,
+        "unresolved_boxes": 0,
+        "singular_boxes": 0,
+        "stopped": None,
+        "reason": None,
+    }
     assert sorted(c.index for c in res.critical_points) == [2, 3, 4]
     assert sorted(round(c.width, 9) for c in res.critical_points) == [2.0, 4.0, 6.0]
     for c in res.critical_points:
