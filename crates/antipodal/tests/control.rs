@@ -53,8 +53,9 @@ fn a_cancelled_2d_search_stops_at_once() {
     let r = find_grasps(&star(), &o).unwrap();
     assert!(!r.certified && r.critical_points.is_empty());
     assert_eq!(r.proof.stopped, Some(Stop::Cancelled));
-    // every pair was skipped before its first box
-    assert_eq!(r.unresolved_boxes, r.boxes_examined);
+    // every pair was skipped before its first box, each counted as one unresolved box
+    assert_eq!(r.boxes_examined, 0);
+    assert!(r.unresolved_boxes > 0);
 }
 
 #[test]

@@ -544,7 +544,7 @@ mod tests {
         let e = Superquadric::new([3.0, 2.0, 1.0], [1.0, 0.0]).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "superquadric: exponent e2 must be in (0, 2), got 0"
+            "superquadric: exponent e2 must be in [0.05, 2), got 0"
         );
     }
 }

@@ -106,7 +106,16 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         pairs
             .par_iter()
             .map(|&p| {
-                let out = solve_pair(obj, p, &sub, &run);
+                // a pair skipped once the search is stopped is one unresolved box, without the
+                // cost of building its system (a large curve has a million pairs)
+                let out = if run.should_stop() {
+                    PairOutput {
+                        unresolved: 1,
+                        ..Default::default()
+                    }
+                } else {
+                    solve_pair(obj, p, &sub, &run)
+                };
                 run.control().advance(1);
                 out
             })

@@ -241,6 +241,11 @@ pub fn find_grasps_certified(sp: &SphericalProduct, o: &FindOptions3) -> Result<
         jobs.par_iter()
             .map(|&job| {
                 let out = match job {
+                    // skipped once the search is stopped: one unresolved box
+                    _ if run.should_stop() => JobOutput {
+                        unresolved: 1,
+                        ..Default::default()
+                    },
                     Job::Patches(p, q) => solve_patches(sp, &charts, p, q, opts, &run),
                     Job::PolePair { base, j1, j2 } => {
                         solve_pole_pair(sp, base, [j1, j2], opts, &run)
