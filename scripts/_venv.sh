@@ -12,7 +12,7 @@ fi
 . .venv/bin/activate
 echo "==> installing Python tools into .venv"
 python -m pip install --quiet --disable-pip-version-check \
-    "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "matplotlib>=3.7" "pytest>=7" "jsonschema>=4" "mypy>=1.18" "dask[distributed]>=2024.1" "pyarrow>=14" "pandas>=2" "scikit-image>=0.21" "plotly>=5.18" "trimesh>=4" "pybullet>=3.2.5"
+    "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "matplotlib>=3.7" "pytest>=7" "jsonschema>=4" "mypy>=1.18" "dask[distributed]>=2024.1" "pyarrow>=14" "pandas>=2" "scikit-image>=0.21" "plotly>=5.18" "trimesh>=4" "pybullet>=3.2.5" "tqdm>=4.60" "hypothesis>=6.80"
 # the HTML report's test loads it in a real headless browser: Debian's chromium (we are root in CI)
 if ! command -v chromium >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
     echo "==> installing chromium (apt-get)"

@@ -1,10 +1,13 @@
 """Type stubs of the native module ``antipodal._native`` (built from ``crates/antipodal-py``).
 
 The Python package wraps these in friendlier objects; users normally import ``antipodal``.
-Every error raised here is an :class:`AntipodalError`, a subclass of :class:`ValueError`.
+Every error raised here about the input is an :class:`AntipodalError`, a subclass of
+:class:`ValueError`; a solver failure or internal error is a :class:`SolverError` (a
+:class:`RuntimeError`). Long calls take ``progress`` (a callable(done, total)) and stop on
+Ctrl-C with ``KeyboardInterrupt``.
 """
 
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,6 +15,9 @@ import numpy.typing as npt
 __all__ = [
     "__version__",
     "AntipodalError",
+    "SolverError",
+    "_panic_for_tests",
+    "find_grasps_many",
     "BSplineCurve",
     "find_grasps_2d",
     "trust_2d",
@@ -52,6 +58,13 @@ __all__ = [
 __version__: str
 
 class AntipodalError(ValueError): ...
+class SolverError(RuntimeError):
+    """A solver that failed on valid input, or an internal error (a Rust panic caught at the
+    boundary). Not an AntipodalError."""
+
+def _panic_for_tests(message: str, controlled_call: bool) -> None:
+    """A testing hook: panics inside native work, to show that it becomes a SolverError."""
+    ...
 
 @final
 class BSplineCurve:
@@ -101,6 +114,8 @@ def find_grasps_2d(
     min_width: Optional[float] = None,
     max_width: Optional[float] = None,
     excluded: Optional[Sequence[tuple[int, float, float]]] = None,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """Every critical point of E on a closed curve (one piece) or on several open pieces.
 
@@ -131,6 +146,7 @@ def multistart_2d(
     starts_per_pair: int = 36,
     seed: int = 0,
     threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> list[dict[str, Any]]:
     """Critical points found by multistart Newton from seeded, stratified starts in every segment
     pair (uncertified: each dict as in find_grasps_2d's critical_points, with certified False).
@@ -407,6 +423,7 @@ def tactile_monte_carlo(
     threads: Optional[int] = None,
     amp_noise: float = 3e-9,
     bound: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]: ...
 def tactile_limits() -> Dict[str, Any]: ...
 def tactile_stream(
@@ -498,7 +515,7 @@ class SphericalProduct:
 
 @final
 class Superquadric:
-    """Barr's superquadric: radii (a1, a2, a3) > 0, exponents (e1, e2) in (0, 2)."""
+    """Barr's superquadric: radii (a1, a2, a3) in (0, 1e60], exponents (e1, e2) in [0.05, 2)."""
 
     def __new__(cls, radii: tuple[float, float, float], exponents: tuple[float, float]) -> Superquadric: ...
     @property
@@ -507,6 +524,28 @@ class Superquadric:
     def exponents(self) -> tuple[float, float]: ...
     def evaluate(self, eta: npt.ArrayLike, omega: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
     def normal(self, eta: npt.ArrayLike, omega: npt.ArrayLike) -> npt.NDArray[np.float64]: ...  # (k, 3)
+
+def find_grasps_many(
+    objects: Sequence[Any],
+    mu: float,
+    kappa: float = 1.0,
+    gamma: float = 0.1,
+    method: str = "multistart",
+    seed: int = 0,
+    starts_per_pair: int = 4,
+    max_boxes: Optional[int] = None,
+    min_width: Optional[float] = None,
+    max_width: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> list[Any]:
+    """find_grasps_2d / find_grasps_3d on every object (a BSplineCurve, a list of open pieces,
+    a SphericalProduct or a Superquadric), in parallel across objects on one pool of
+    ``threads`` workers (each object's search nested on it). In the order of ``objects``: each
+    slot the result dict, or the exception (AntipodalError, SolverError) of that object.
+    ``progress(done, total)`` counts objects."""
+    ...
 
 def find_grasps_3d(
     obj: Union[SphericalProduct, Superquadric],
@@ -518,6 +557,8 @@ def find_grasps_3d(
     starts_per_pair: int = 4,
     method: str = "auto",
     max_boxes: Optional[int] = None,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """Every critical pair of E on a 3-D object: parallel multistart with the Morse check, or
     (method='certified', spherical products) Bernstein subdivision with Krawczyk, proved complete.
@@ -564,6 +605,8 @@ def plan_grasps_2d(
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """find_grasps_2d, then every critical point checked, certified and ranked.
 
@@ -594,6 +637,8 @@ def plan_grasps_3d(
     torque_scale: Optional[float] = None,
     origin: Optional[Sequence[float]] = None,
     feasible_first: bool = True,
+    time_limit: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> dict[str, Any]:
     """find_grasps_3d, then every critical pair tessellated-checked (proven mesh error bound),
     certified for soft fingers (mu, gamma) and ranked.

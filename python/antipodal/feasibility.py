@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import reprlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,11 +27,11 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from . import _native
-from ._checks import checked_call, positive
+from . import _native, _progress
+from ._checks import checked_call, finite, positive
 from ._curve import BSplineCurve
 from ._report import format_plan
-from .errors import AntipodalError, ArgumentTypeError, solver_errors
+from .errors import AntipodalError, ArgumentTypeError
 from .formats import Object2D, to_spec
 from .pose import Pose
 from .results import CriticalPoint, GraspResult
@@ -51,10 +52,12 @@ __all__ = [
 
 
 def _num(value: Any, name: str, *, lo: float = 0.0, strict: bool = False, allow_inf: bool = False) -> float:
+    if isinstance(value, complex):
+        raise AntipodalError(f"{name} must be a real number, got {value!r}")
     try:
         v = float(value)
-    except (TypeError, ValueError):
-        raise AntipodalError(f"{name} must be a number, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{name} must be a number, got {reprlib.repr(value)}") from None
     if math.isnan(v) or (math.isinf(v) and not allow_inf) or v < lo or (strict and v <= lo):
         raise AntipodalError(f"{name} must be {'>' if strict else '>='} {lo:g} and finite, got {v}")
     return v
@@ -478,7 +481,6 @@ class Plan:
 
 
 @checked_call
-@solver_errors()
 def plan_grasps(
     obj: Union[Object2D, Sequence[BSplineCurve], Surface3D],
     mu: float = 0.3,
@@ -492,6 +494,8 @@ def plan_grasps(
     feasible_first: bool = True,
     gamma: float = 0.1,
     pose: Optional[Pose] = None,
+    time_limit: Optional[float] = None,
+    progress: _progress.Progress = None,
 ) -> Plan:
     """Every critical point of E with the gripper's fingers placed, force closure certified
     (clarabel), the wrench margin computed, and the grasps ranked (see the module docs).
@@ -526,6 +530,12 @@ def plan_grasps(
         ``approach`` and ``origin`` are then given in the data's frame, and the plan comes back
         in it (contacts, normals, finger placements and approach axes; :meth:`Plan.in_frame`);
         widths, margins and gripper sizes are unchanged by a rigid motion.
+    time_limit : float, optional
+        Seconds for the search, as for :func:`antipodal.find_grasps` (an incomplete result is
+        planned as it is, and says so).
+    progress : callable or bool, optional
+        A callable(done, total), or True for a tqdm bar; Ctrl-C interrupts the search
+        (``KeyboardInterrupt``).
 
     Returns
     -------
@@ -571,6 +581,8 @@ def plan_grasps(
             origin=org_obj,
             feasible_first=feasible_first,
             gamma=gamma,
+            time_limit=time_limit,
+            progress=progress,
         )
         return dataclasses.replace(plan.in_frame(p), gripper=g0)
     mu_f = positive(mu, "mu")
@@ -590,8 +602,12 @@ def plan_grasps(
         org = [float(v) for v in o]
     if g.approach is not None and len(g.approach) != dim:
         raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+    control: dict[str, Any] = {
+        "time_limit": _progress.time_limit(time_limit),
+        "progress": _progress.callback(progress, "plan_grasps"),
+    }
     if dim == 3:
-        return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma)  # type: ignore[arg-type]
+        return _plan_3d(obj, mu_f, kappa_f, g, rank, threads, ts, org, feasible_first, gamma, control)  # type: ignore[arg-type]
     pieces = _pieces(obj)  # type: ignore[arg-type]
     d = _native.plan_grasps_2d(
         [p.native for p in pieces],
@@ -603,6 +619,7 @@ def plan_grasps(
         origin=org,
         feasible_first=bool(feasible_first),
         gripper=g.native_kwargs(),
+        **control,
     )
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
     spec = to_spec(pieces[0] if single else pieces)
@@ -632,6 +649,7 @@ def _plan_3d(
     org: Optional[list[float]],
     feasible_first: bool,
     gamma: float,
+    control: dict[str, Any],
 ) -> Plan:
     gm = _num(gamma, "gamma")
     d = _native.plan_grasps_3d(
@@ -645,6 +663,7 @@ def _plan_3d(
         origin=org,
         feasible_first=bool(feasible_first),
         gripper=g.native_kwargs(),
+        **control,
     )
     res = GraspResult.from_native(d["result"], mu, kappa, surface_spec(obj))
     grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]
@@ -663,7 +682,6 @@ def _plan_3d(
 
 
 @checked_call
-@solver_errors()
 def certify(
     points: Any, normals: Any, mu: float, gamma: Optional[float] = None, torque_scale: float = 1.0
 ) -> dict[str, Any]:
@@ -694,21 +712,33 @@ def certify(
     SolverError
         When the conic solver fails.
     """
-    p = np.asarray(points, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    p, n = _contacts(points, normals)
+    mu_f, ts = finite(mu, "mu"), finite(torque_scale, "torque_scale")
     if p.shape == (2, 2):
         if gamma is not None:
             raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
-        return dict(_native.certify_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale)))
+        return dict(_native.certify_2d(p.tolist(), n.tolist(), mu_f, ts))
     if gamma is None:
         raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
-    return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale)))
+    return dict(_native.certify_soft_3d(p.tolist(), n.tolist(), mu_f, finite(gamma, "gamma"), ts))
+
+
+def _array(value: Any, name: str) -> np.ndarray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise AntipodalError(f"{name} must be an array of numbers, got {reprlib.repr(value)}") from None
+
+
+def _contacts(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Two contacts' points and normals as float arrays of one shape, (2, 2) or (2, 3)."""
+    p, n = _array(points, "points"), _array(normals, "normals")
+    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
+        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    return p, n
 
 
 @checked_call
-@solver_errors()
 def margin(
     points: Any,
     normals: Any,
@@ -743,22 +773,20 @@ def margin(
     AntipodalError
         For shapes that disagree, or ``gamma`` given in 2-D / missing in 3-D.
     """
-    p = np.asarray(points, dtype=float)
-    n = np.asarray(normals, dtype=float)
-    if p.shape != n.shape or p.shape not in ((2, 2), (2, 3)):
-        raise AntipodalError(f"points and normals must both be (2, 2) or (2, 3) arrays, got {p.shape} and {n.shape}")
+    p, n = _contacts(points, normals)
+    mu_f, ts = finite(mu, "mu"), finite(torque_scale, "torque_scale")
     dim = p.shape[1]
-    o = np.zeros(dim) if origin is None else np.asarray(origin, dtype=float)
+    o = np.zeros(dim) if origin is None else _array(origin, "origin")
     if o.shape != (dim,):
         raise AntipodalError(f"origin must have {dim} coordinates, got {o.shape}")
     if dim == 2:
         if gamma is not None:
             raise AntipodalError("gamma (torsional friction) applies to 3-D soft fingers only")
-        return float(_native.margin_2d(p.tolist(), n.tolist(), float(mu), float(torque_scale), o.tolist()))
+        return float(_native.margin_2d(p.tolist(), n.tolist(), mu_f, ts, o.tolist()))
     if gamma is None:
         raise AntipodalError("3-D contacts need gamma, the torsional friction coefficient (a length)")
     return float(
-        _native.margin_soft_3d(p.tolist(), n.tolist(), float(mu), float(gamma), float(torque_scale), o.tolist())
+        _native.margin_soft_3d(p.tolist(), n.tolist(), mu_f, finite(gamma, "gamma"), ts, o.tolist())
     )
 
 

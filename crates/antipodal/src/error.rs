@@ -15,6 +15,17 @@ pub enum GraspError {
         /// The offending value.
         value: f64,
     },
+    /// A coordinate is too large for the solvers' arithmetic (see
+    /// [`crate::geometry::MAX_COORDINATE`]).
+    #[error("control point {index} has a coordinate of magnitude {value:e}, above the {max:e} the solvers can square without overflow: rescale the object")]
+    CoordinateTooLarge {
+        /// Index of the offending control point.
+        index: usize,
+        /// The offending value.
+        value: f64,
+        /// The bound.
+        max: f64,
+    },
     /// Fewer control points than the curve type needs.
     #[error("a {kind} uniform cubic B-spline needs at least {needed} control points, got {got}")]
     TooFewPoints {
@@ -156,16 +167,18 @@ pub enum GraspError {
         /// The winding number of the section about the axis.
         winding: i64,
     },
-    /// A superquadric radius that is not finite and > 0.
-    #[error("superquadric: radius a{} must be finite and > 0, got {value}", .index + 1)]
+    /// A superquadric radius that is not finite, > 0 and at most
+    /// [`crate::geometry::MAX_COORDINATE`].
+    #[error("superquadric: radius a{} must be finite, > 0 and at most 1e60, got {value}", .index + 1)]
     InvalidRadius {
         /// 0, 1 or 2.
         index: usize,
         /// The value given.
         value: f64,
     },
-    /// A superquadric exponent outside (0, 2) (the surface is then not smooth and convex).
-    #[error("superquadric: exponent e{} must be in (0, 2), got {value}", .index + 1)]
+    /// A superquadric exponent outside `[MIN_EXPONENT, 2)` (at 2 and beyond the surface is not
+    /// smooth and convex; below `MIN_EXPONENT` its powers `|x|^(2/e)` leave the range of a float).
+    #[error("superquadric: exponent e{} must be in [0.05, 2), got {value}", .index + 1)]
     InvalidExponent {
         /// 0 or 1.
         index: usize,
@@ -191,6 +204,14 @@ pub enum GraspError {
     /// A fit could not meet what was asked of it (a tolerance, or a valid object).
     #[error("fit: {0}")]
     FitFailed(String),
+    /// The call was cancelled through its [`crate::Control`] before it finished (a search that
+    /// has a proof record returns its partial result instead, with `proof.stopped` set).
+    #[error("the search was cancelled before it finished")]
+    Cancelled,
+    /// A bug: a panic caught at a boundary (a batch slot, the Python bindings), never the
+    /// caller's fault.
+    #[error("internal error (a bug: please report it with the input that caused it): {0}")]
+    Internal(String),
 }
 
 /// Result alias of the core crate.

@@ -164,7 +164,15 @@ pub fn run(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, false, DecoderOptions::default())
+    run_monitored(
+        array,
+        cal,
+        read,
+        spec,
+        false,
+        DecoderOptions::default(),
+        &(),
+    )
 }
 
 /// As [`run`], also computing each scenario's Cramér–Rao bound ([`Stats::bound_rms`],
@@ -175,7 +183,7 @@ pub fn run_with_bound(
     read: &ReadOptions,
     spec: &ScenarioSpec,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, true, DecoderOptions::default())
+    run_monitored(array, cal, read, spec, true, DecoderOptions::default(), &())
 }
 
 /// As [`run_with_bound`] with the decoder's options.
@@ -186,25 +194,44 @@ pub fn run_with_bound_opts(
     spec: &ScenarioSpec,
     decoder: DecoderOptions,
 ) -> Result<Stats> {
-    run_scenarios(array, cal, read, spec, true, decoder)
+    run_monitored(array, cal, read, spec, true, decoder, &())
 }
 
-fn run_scenarios(
+/// Watches a long run: asked before each scenario whether to stop, told after each one. The
+/// unit `()` watches nothing.
+pub trait Monitor: Sync {
+    /// Whether to stop now: the run then ends with [`TactileError::Cancelled`].
+    fn stop(&self) -> bool {
+        false
+    }
+    /// One more scenario of `total` is done.
+    fn done(&self, _total: usize) {}
+}
+
+impl Monitor for () {}
+
+/// As [`run`] (or [`run_with_bound_opts`] when `with_bound`), watched by `monitor` scenario by
+/// scenario (cancellation, progress).
+pub fn run_monitored(
     array: &SensorArray,
     cal: &Calibration,
     read: &ReadOptions,
     spec: &ScenarioSpec,
     with_bound: bool,
-    options: DecoderOptions,
+    decoder: DecoderOptions,
+    monitor: &dyn Monitor,
 ) -> Result<Stats> {
     let n = array.len();
     spec.validate(n)?;
-    let decoder = Decoder::with_options(cal.clone(), options);
+    let decoder = Decoder::with_options(cal.clone(), decoder);
     let contact = *array.contact();
     let rc_cal = contact.resistance(contact.force_ref).unwrap_or(0.0);
     let results: Vec<Result<One>> = (0..spec.scenarios as u64)
         .into_par_iter()
         .map(|i| {
+            if monitor.stop() {
+                return Err(TactileError::Cancelled);
+            }
             let touches = draw_touches(spec, n, i);
             let reading = array.read(&touches, read, derive_seed(spec.seed, 2 * i + 1))?;
             let t = Instant::now();
@@ -243,6 +270,7 @@ fn run_scenarios(
                     }
                 }
             }
+            monitor.done(spec.scenarios);
             Ok(One {
                 bound_sq,
                 touched,

@@ -66,17 +66,23 @@ fn others(axis: usize) -> [usize; 2] {
     }
 }
 
+/// The smallest exponent accepted: `0.05` (`q = 2/e = 40`, a nearly box-like surface whose
+/// powers the evaluation still takes through logarithms); an exponent like `1e-300` would raise
+/// coordinates to the power `2e300` and leave the range of a float.
+pub const MIN_EXPONENT: f64 = 0.05;
+
 impl Superquadric {
-    /// A superquadric with radii `a1, a2, a3 > 0` and exponents `e1, e2 ∈ (0, 2)`
+    /// A superquadric with radii `a1, a2, a3 > 0` (at most [`crate::geometry::MAX_COORDINATE`])
+    /// and exponents `e1, e2 ∈ [MIN_EXPONENT, 2)`
     /// (`e1 = e2 = 1` is the ellipsoid).
     pub fn new(radii: [f64; 3], exponents: [f64; 2]) -> Result<Self> {
         for (index, &value) in radii.iter().enumerate() {
-            if !(value.is_finite() && value > 0.0) {
+            if !(value.is_finite() && value > 0.0 && value <= crate::geometry::MAX_COORDINATE) {
                 return Err(GraspError::InvalidRadius { index, value });
             }
         }
         for (index, &value) in exponents.iter().enumerate() {
-            if !(value.is_finite() && value > 0.0 && value < 2.0) {
+            if !(value.is_finite() && (MIN_EXPONENT..2.0).contains(&value)) {
                 return Err(GraspError::InvalidExponent { index, value });
             }
         }
@@ -538,7 +544,7 @@ mod tests {
         let e = Superquadric::new([3.0, 2.0, 1.0], [1.0, 0.0]).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "superquadric: exponent e2 must be in (0, 2), got 0"
+            "superquadric: exponent e2 must be in [0.05, 2), got 0"
         );
     }
 }

@@ -113,6 +113,10 @@ pub struct Proof {
     /// bounding-volume test before subdivision, and not subdivided (0 when the search prunes
     /// nothing).
     pub pairs_pruned: usize,
+    /// Set when the search ended before its work was done (its time limit ran out, or it was
+    /// cancelled): the work it skipped is counted in `unresolved_boxes` (a multistart: its
+    /// starts were cut short), so the result is not certified (nor, in 3-D, Morse-consistent).
+    pub stopped: Option<crate::util::control::Stop>,
 }
 
 impl Proof {
@@ -124,6 +128,7 @@ impl Proof {
             unresolved_boxes: 0,
             singular_boxes: 0,
             pairs_pruned: 0,
+            stopped: None,
         }
     }
 
@@ -136,6 +141,7 @@ impl Proof {
             unresolved_boxes: usize::from(!resolved),
             singular_boxes: 0,
             pairs_pruned: 0,
+            stopped: None,
         }
     }
 

@@ -18,6 +18,7 @@ use crate::geometry::planar::PlanarObject;
 use crate::grasp::critical::{self, parity, CriticalPointLike, Kind, Proof, ProofMethod};
 use crate::grasp::force_closure::GraspSense;
 use crate::numeric::subdivision::SubdivisionOptions;
+use crate::util::control::Control;
 
 pub(crate) mod contact_space;
 pub(crate) mod families;
@@ -86,6 +87,12 @@ pub struct FindOptions {
     /// critical points (counted in [`Proof::pairs_pruned`]); `false` subdivides every pair (the
     /// same answer, slower: for comparisons).
     pub prune_pairs: bool,
+    /// Wall-clock budget of the search: when it runs out the search stops and returns what it
+    /// found, uncertified, with the boxes it did not finish counted as unresolved and
+    /// [`Proof::stopped`] set. `None`: no limit.
+    pub time_limit: Option<std::time::Duration>,
+    /// Cancellation and progress of the call ([`Control`]); inert by default.
+    pub control: Control,
 }
 
 impl FindOptions {
@@ -100,12 +107,15 @@ impl FindOptions {
             excluded: Vec::new(),
             subdivision: SubdivisionOptions::default(),
             prune_pairs: true,
+            time_limit: None,
+            control: Control::default(),
         }
     }
 
     fn validate(&self, obj: &PlanarObject) -> Result<()> {
         check_mu(self.mu)?;
         check_kappa(self.kappa)?;
+        crate::util::control::check_time_limit(self.time_limit)?;
         if self.threads == Some(0) {
             return Err(GraspError::InvalidOption {
                 name: "threads",
@@ -351,6 +361,7 @@ pub(crate) fn assemble(
             unresolved_boxes: unresolved,
             singular_boxes: singular,
             pairs_pruned: 0,
+            stopped: None,
         },
         morse_consistent,
         global_max,

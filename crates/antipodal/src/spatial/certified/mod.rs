@@ -48,6 +48,7 @@ use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
     NEWTON_GRADIENT,
 };
+use crate::util::control::Run;
 use crate::util::threads::with_threads;
 
 /// A spherical product has both: polynomial patches for the certified search, and blown-up pole
@@ -214,16 +215,19 @@ impl Split {
     fn solve(
         self,
         opts: &SubdivisionOptions,
+        run: &Run,
         exclude: impl Fn(&BoxN<4>) -> bool,
     ) -> (JobOutput, Vec<[f64; 4]>) {
+        let stop = || run.should_stop();
         match self {
             Split::Whole(f) => {
-                let sub = SystemN::new(f.to_vec()).solve(opts, &exclude);
+                let sub = SystemN::new(f.to_vec()).solve_until(opts, stop, &exclude);
                 (JobOutput::of(&sub), unit_roots(&sub).collect())
             }
             Split::Meridian(diag, off) => {
-                let s3 = SystemN::new(diag.to_vec()).solve(opts, |b| exclude(&lift_box(b)));
-                let s4 = SystemN::new(off.to_vec()).solve(opts, &exclude);
+                let s3 =
+                    SystemN::new(diag.to_vec()).solve_until(opts, stop, |b| exclude(&lift_box(b)));
+                let s4 = SystemN::new(off.to_vec()).solve_until(opts, stop, &exclude);
                 let (a, b) = (JobOutput::of(&s3), JobOutput::of(&s4));
                 let out = JobOutput {
                     roots: Vec::new(),
@@ -248,6 +252,7 @@ fn solve_patches(
     (p, q): (usize, usize),
     opts: &SubdivisionOptions,
     tuning: &Tuning,
+    run: &Run,
 ) -> JobOutput {
     let n = sp.n();
     let (a, b) = ((p / n, p % n), (q / n, q % n));
@@ -275,7 +280,7 @@ fn solve_patches(
     } else {
         Split::Whole(patch_pair_system(sp, a, b))
     };
-    let (mut out, roots) = split.solve(opts, exclude);
+    let (mut out, roots) = split.solve(opts, run, exclude);
     out.roots = roots.iter().map(to_global).collect();
     out
 }
@@ -289,6 +294,7 @@ fn solve_pole_pair(
     j: [usize; 2],
     opts: &SubdivisionOptions,
     tuning: &Tuning,
+    run: &Run,
 ) -> JobOutput {
     let c = pole_pair_reach(sp.m());
     let split = if tuning.meridian_split && j[0] == j[1] {
@@ -297,7 +303,7 @@ fn solve_pole_pair(
     } else {
         Split::Whole(pole_pair_system(sp, c, base, j[0], j[1]))
     };
-    let (mut out, roots) = split.solve(opts, |_| false);
+    let (mut out, roots) = split.solve(opts, run, |_| false);
     let tol = EDGE_ROOT;
     for x in roots {
         if x[0] <= tol {
@@ -360,11 +366,23 @@ pub(crate) fn find_grasps_tuned(
         }))
         .collect();
     let opts = &o.subdivision;
+    let run = Run::new(&o.control, o.time_limit, jobs.len() as u64);
     let (outputs, threads) = with_threads(o.threads, || {
         jobs.par_iter()
-            .map(|&job| match job {
-                Job::Patches(p, q) => solve_patches(sp, &charts, (p, q), opts, tuning),
-                Job::PolePair { base, j1, j2 } => solve_pole_pair(sp, base, [j1, j2], opts, tuning),
+            .map(|&job| {
+                let out = match job {
+                    // skipped once the search is stopped: one unresolved box
+                    _ if run.should_stop() => JobOutput {
+                        unresolved: 1,
+                        ..Default::default()
+                    },
+                    Job::Patches(p, q) => solve_patches(sp, &charts, (p, q), opts, tuning, &run),
+                    Job::PolePair { base, j1, j2 } => {
+                        solve_pole_pair(sp, base, [j1, j2], opts, tuning, &run)
+                    }
+                };
+                run.control().advance(1);
+                out
             })
             .collect::<Vec<JobOutput>>()
     })?;
@@ -432,6 +450,7 @@ pub(crate) fn find_grasps_tuned(
         unresolved_boxes: unresolved,
         singular_boxes: singular,
         pairs_pruned: pruned,
+        stopped: run.stopped(),
     };
     Ok(assemble(
         points,
