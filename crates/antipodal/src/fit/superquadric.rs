@@ -13,7 +13,7 @@
 //! **E-step.** The posterior of being an inlier,
 //! `z_i = φ(d_i) / (φ(d_i) + c)`, `φ(d) = exp(−d² / 2σ²)`, `c = w₀ (2πσ²)^{3/2} / ((1 − w₀) V)`.
 //!
-//! **M-step.** Levenberg–Marquardt ([`super::lm`]) on `Σ z_i d_i²` over the exponents
+//! **M-step.** Levenberg–Marquardt (`lm.rs`) on `Σ z_i d_i²` over the exponents
 //! `(e1, e2) ∈ [E_MIN, E_MAX]`, the radii, the rotation (updated as `R exp([δω]×)`) and the
 //! translation, with the analytic Jacobian (computed through logarithms, so large powers
 //! `2/e` neither overflow nor underflow); then `σ² = Σ z_i d_i² / (3 Σ z_i)`.
@@ -25,7 +25,7 @@
 //! refined; the best one replacing the current fit when it lowers the cost.
 //!
 //! The fit runs on the cloud centred on its centroid and scaled by its bounding-box diagonal;
-//! its errors ([`super::cloud`]) are measured over the inliers (`z_i > ½`), in data units, and
+//! its errors (`cloud.rs`) are measured over the inliers (`z_i > ½`), in data units, and
 //! the object's size is the inliers' bounding-box diagonal.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
@@ -72,7 +72,7 @@ pub struct SurfaceFit<O> {
     pub object: O,
     /// Maps object-frame points onto the data (`x = R p + t`).
     pub pose: Pose<3>,
-    /// The errors over the inliers, in data units ([`super::cloud`]).
+    /// The errors over the inliers, in data units (`cloud.rs`).
     pub errors: FitErrors,
     /// Whether each data point was taken as an inlier.
     pub inliers: Vec<bool>,
