@@ -273,7 +273,7 @@ def test_cli_fits_masks_and_point_files(tmp_path: Path) -> None:
         proc = run_cli(["fit", str(tmp_path / name), "--tol", "0.5", "--out", str(tmp_path / "o.json")])
         assert proc.returncode == 0, proc.stderr
     bad = run_cli(["fit", str(tmp_path / "o.json"), "--out", str(tmp_path / "x.json")])
-    assert bad.returncode != 0 and "expected a .npy or .csv" in bad.stderr
+    assert bad.returncode != 0 and "expected points" in bad.stderr
     np.save(tmp_path / "few.npy", xy[:5])
     few = run_cli(["fit", str(tmp_path / "few.npy"), "--out", str(tmp_path / "x.json")])
     assert few.returncode != 0 and "at least 8 points" in few.stderr

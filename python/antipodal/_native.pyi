@@ -530,7 +530,7 @@ def find_grasps_many(
     mu: float,
     kappa: float = 1.0,
     gamma: float = 0.1,
-    method: str = "multistart",
+    method: str = "auto",
     seed: int = 0,
     starts_per_pair: int = 4,
     max_boxes: Optional[int] = None,

@@ -258,7 +258,7 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
         return None
     _checks.threads(options.get("threads"))  # an error of the whole call, as on the Python path
     try:
-        method = _checks.method(options.get("method", "multistart"))
+        method = _checks.method(options.get("method", "auto"))
         gamma = _checks.non_negative(options.get("gamma", 0.1), "gamma")
         mu = _checks.positive(options.get("mu", 0.3), "mu")
         kappa = _checks.positive(options.get("kappa", 1.0), "kappa")
@@ -307,7 +307,7 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
     )
     for k, spec, a in zip(where, specs, answers):
         slots[k] = a if isinstance(a, BaseException) else GraspResult.from_native(a, mu, kappa, spec)
-    return slots
+    return _log_failures(items, slots)
 
 
 def _run_dask(items: list[Any], plan: bool, client: Any, counter: _Counter, options: dict[str, Any]) -> list[Any]:

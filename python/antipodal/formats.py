@@ -407,7 +407,26 @@ def to_spec(obj: AnyObject, description: str | None = None) -> dict[str, Any]:
 
 
 def pose_of(spec: Mapping[str, Any], source: str = "") -> Any:
-    """The :class:`~antipodal.Pose` in an object description's ``pose`` field, or None."""
+    """The :class:`~antipodal.Pose` in an object description's ``pose`` field, or None.
+
+    Parameters
+    ----------
+    spec : Mapping
+        An object description (a parsed object file).
+    source : str, optional
+        Where it came from (a file name), prefixed to error messages.
+
+    Returns
+    -------
+    Pose or None
+        None when ``spec`` has no ``pose`` field.
+
+    Raises
+    ------
+    FormatError
+        A ``pose`` that is not an object with exactly ``rotation`` and ``translation``, or
+        whose values do not make a valid :class:`~antipodal.Pose`.
+    """
     from .pose import Pose
 
     if "pose" not in spec:
@@ -423,7 +442,24 @@ def pose_of(spec: Mapping[str, Any], source: str = "") -> Any:
 
 
 def load_pose(path: PathLike) -> Any:
-    """The pose stored in an object file (None when it has none); see the module docs."""
+    """The pose stored in an object file (None when it has none); see the module docs.
+
+    Parameters
+    ----------
+    path : str or path
+        A JSON object file (docs/object-format.md).
+
+    Returns
+    -------
+    Pose or None
+        The file's ``pose`` field, or None when it has none.
+
+    Raises
+    ------
+    AntipodalError
+        The errors of :func:`load` for a bad file, and a :class:`FormatError` for a bad
+        ``pose`` field (see :func:`pose_of`).
+    """
     name = os.fspath(path)
     load(name)  # the same errors as load for a bad file
     with open(name, encoding="utf-8") as f:

@@ -36,7 +36,14 @@ PathLike = Union[str, "os.PathLike[str]"]
 class Mesh:
     """A triangle mesh (surfaces) or a closed polygon (curves: ``triangles`` is None).
 
-    ``error_bound``: a proven bound on the Hausdorff distance between it and the exact object.
+    Attributes
+    ----------
+    vertices : ndarray, shape (n, 3) or (n, 2)
+        The mesh's vertices, or the polygon's vertices in order.
+    triangles : ndarray of int64, shape (m, 3), or None
+        Indices into ``vertices``, one row per triangle; None for a polygon.
+    error_bound : float
+        A proven bound on the Hausdorff distance between it and the exact object.
     """
 
     vertices: FloatArray
@@ -45,7 +52,23 @@ class Mesh:
 
     def save(self, path: PathLike) -> Path:
         """Writes the mesh as ``.stl`` (binary), ``.obj`` or ``.ply`` (ASCII), a polygon as
-        ``.obj`` (a closed line) or ``.csv`` (its vertices)."""
+        ``.obj`` (a closed line) or ``.csv`` (its vertices).
+
+        Parameters
+        ----------
+        path : str or path
+            The file (overwritten); its suffix (case-insensitive) chooses the format.
+
+        Returns
+        -------
+        Path
+            The file written.
+
+        Raises
+        ------
+        AntipodalError
+            (a ``ValueError``) A suffix that is not one of the above for a mesh or a polygon.
+        """
         p = Path(os.fspath(path))
         suffix = p.suffix.lower()
         v = self.vertices
@@ -86,7 +109,19 @@ class Mesh:
         return p
 
     def to_trimesh(self) -> Any:
-        """The mesh as a ``trimesh.Trimesh`` (needs ``pip install antipodal[mesh]``)."""
+        """The mesh as a ``trimesh.Trimesh`` (needs ``pip install antipodal[mesh]``).
+
+        Returns
+        -------
+        trimesh.Trimesh
+            Built from ``vertices`` and ``triangles`` without processing (no merging or
+            reordering).
+
+        Raises
+        ------
+        AntipodalError
+            (a ``ValueError``) For a polygon (no triangles), or without trimesh installed.
+        """
         if self.triangles is None:
             raise AntipodalError("a polygon has no triangles")
         from .readers import _trimesh
@@ -111,11 +146,29 @@ def to_mesh(obj: Union[BSplineCurve, SphericalProduct, Superquadric], tol: Optio
     proven distance from the exact object is at most ``tol`` (default: 0.1 % of its size),
     in its own frame or, with ``pose``, in the data's frame (a rigid motion keeps the bound).
 
+    Parameters
+    ----------
+    obj : BSplineCurve, SphericalProduct or Superquadric
+        The object (a curve must be closed).
+    tol : float, optional
+        The distance bound to refine to; default 0.1 % of the object's size (its bounding-box
+        diagonal, for a superquadric twice the norm of its radii).
+    pose : Pose, optional
+        Maps the vertices into the data's frame; its dimension must match the object's.
+
+    Returns
+    -------
+    Mesh
+        A triangle mesh for a surface, a polygon (``triangles`` None) for a closed curve, with
+        the proven ``error_bound``.
+
     Raises
     ------
+    ArgumentTypeError
+        (a ``TypeError``) An ``obj`` that is not one of the classes above.
     ValueError
-        A ``tol`` that is not finite and > 0, or an object that cannot be tessellated (an open
-        curve).
+        A ``tol`` that is not finite and > 0, an object that cannot be tessellated (an open
+        curve), or a ``pose`` that is not a Pose of the object's dimension.
     """
     if not isinstance(obj, (BSplineCurve, SphericalProduct, Superquadric)):
         raise ArgumentTypeError(f"to_mesh: expected a BSplineCurve, SphericalProduct or Superquadric, got {type(obj).__name__}")

@@ -149,7 +149,28 @@ def _save(fig: Any, path: Union[str, os.PathLike[str]]) -> Path:
 
 def save_fit_figure_3d(fit: Any, data: Any, path: Union[str, os.PathLike[str]]) -> Path:
     """The fitted surface (in the data's frame) over its points, from two viewpoints: inliers
-    grey, outliers (``fit.details["inliers"]`` false) red; the errors in the title."""
+    grey, outliers (``fit.details["inliers"]`` false) red; the errors in the title.
+
+    Parameters
+    ----------
+    fit : Fit
+        A surface fit (:func:`antipodal.fit_superquadric` or :func:`antipodal.fit_spherical_product`).
+    data : array_like, shape (k, 3)
+        The points it was fitted to; without a ``details["inliers"]`` mask of length k, all
+        are drawn as inliers.
+    path : str or path
+        The image file.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     plt = _pyplot()
     pts = np.asarray(data, dtype=float)
     inl = np.asarray(fit.details.get("inliers", np.ones(len(pts), dtype=bool)), dtype=bool)
@@ -184,7 +205,31 @@ def save_fit_figure_3d(fit: Any, data: Any, path: Union[str, os.PathLike[str]]) 
 def save_grasps_on_data_figure(obj: Surface3D, pose: Any, res: GraspResult, path: Union[str, os.PathLike[str]],
                                data: Any = None) -> Path:
     """The grasps of a fitted object drawn in the data's (world) frame over the original points:
-    ``res`` in the data's frame (``find_grasps(obj, pose=pose)``), ``data`` (k, 3) or None."""
+    ``res`` in the data's frame (``find_grasps(obj, pose=pose)``), ``data`` (k, 3) or None.
+
+    Parameters
+    ----------
+    obj : SphericalProduct or Superquadric
+        The fitted object, in its own frame.
+    pose : Pose
+        Maps the object's frame onto the data's (``fit.pose``).
+    res : GraspResult
+        The grasps, in the data's frame.
+    path : str or path
+        The image file.
+    data : array_like, shape (k, 3), optional
+        The original points, drawn as a light scatter.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    MissingDependencyError
+        (an ``ImportError``) Without matplotlib: ``pip install 'antipodal[plot]'``.
+    """
     plt = _pyplot()
     fig: Figure = plt.figure(figsize=(11, 5.2))
     for k, (elev, azim) in enumerate(((22, -60), (8, 35))):

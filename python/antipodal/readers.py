@@ -43,7 +43,24 @@ def _trimesh() -> Any:
 
 def load_mesh(path: PathLike) -> Any:
     """The mesh (or, for a PLY without faces, the point cloud) in ``path`` as a trimesh object;
-    a scene of several meshes is merged into one."""
+    a scene of several meshes is merged into one.
+
+    Parameters
+    ----------
+    path : str or path
+        A mesh file that trimesh reads (see ``MESH_SUFFIXES``); loaded without processing.
+
+    Returns
+    -------
+    trimesh.Trimesh or trimesh.PointCloud
+        The mesh, the triangle meshes of a scene concatenated, or a PLY's point cloud.
+
+    Raises
+    ------
+    ValueError
+        Without trimesh installed, for a missing file, one trimesh cannot read, or a scene with
+        no triangle mesh.
+    """
     trimesh = _trimesh()
     name = os.fspath(path)
     if not os.path.exists(name):
@@ -61,7 +78,27 @@ def load_mesh(path: PathLike) -> Any:
 
 
 def sample_mesh(mesh: Any, count: int = 2000, seed: int = 0) -> FloatArray:
-    """``count`` points sampled uniformly by area on a trimesh mesh's surface (seeded)."""
+    """``count`` points sampled uniformly by area on a trimesh mesh's surface (seeded).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The mesh (for example from :func:`load_mesh`).
+    count : int, optional
+        How many points (default 2000).
+    seed : int, optional
+        Seeds the generator (default 0): the same mesh, count and seed give the same points.
+
+    Returns
+    -------
+    ndarray, shape (count, 3)
+
+    Raises
+    ------
+    ValueError
+        A ``count`` below 1, a mesh without faces, or one without area (degenerate or
+        non-finite faces).
+    """
     if int(count) < 1:
         raise AntipodalError(f"count must be >= 1, got {count}")
     faces = getattr(mesh, "faces", None)
@@ -106,6 +143,16 @@ def _array_file(path: Path) -> FloatArray:
 def read_points(path: PathLike, count: int = 2000, seed: int = 0) -> FloatArray:
     """The points of a file: a mesh's surface sampled to ``count`` points, a PLY point cloud's
     vertices, or the rows of a ``.npy`` / ``.csv`` / ``.txt`` / ``.xyz`` array.
+
+    Parameters
+    ----------
+    path : str or path
+        The file; its suffix chooses how it is read (``MESH_SUFFIXES`` or ``POINT_SUFFIXES``).
+        A text table may have one header line.
+    count : int, optional
+        How many points to sample on a mesh's surface (default 2000); unused for point files.
+    seed : int, optional
+        Seeds the sampling (default 0).
 
     Returns
     -------
