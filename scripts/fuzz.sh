@@ -16,6 +16,9 @@ export PROPTEST_CASES="${PROPTEST_CASES:-160}"
 export ANTIPODAL_FUZZ_EXAMPLES="${ANTIPODAL_FUZZ_EXAMPLES:-80}"
 export ANTIPODAL_FUZZ_RANDOM=1
 echo "==> fuzz (Rust): proptest, ${PROPTEST_CASES} cases per property, at most ${FUZZ_RUST_S:-75} s"
+# built first, outside the budget (with `-p antipodal` alone the crate's features differ from the
+# workspace build's, so a fresh checkout compiles it here)
+cargo test -q -p antipodal --test properties --no-run
 timeout "${FUZZ_RUST_S:-75}" cargo test -q -p antipodal --test properties -- --skip invariant --skip thread
 echo "==> fuzz (Python): hypothesis, ${ANTIPODAL_FUZZ_EXAMPLES} examples per test, at most ${FUZZ_PY_S:-90} s"
 PYTHON_BIN="${PYTHON:-python}"
