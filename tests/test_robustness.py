@@ -35,6 +35,9 @@ def curve() -> ap.BSplineCurve:
         ({"gamma": -1.0}, "gamma"),
         ({"mu": 1e400}, "mu"),
         ({"mu": 1j}, "mu"),
+        ({"max_width": 10**400}, "max_width must be a finite number"),
+        ({"min_width": -(10**400)}, "min_width must be a finite number"),
+        ({"max_width": float("nan")}, "max_width"),
     ],
 )
 def test_find_grasps_2d_argument_errors(curve: ap.BSplineCurve, kwargs: dict, match: str) -> None:

@@ -99,7 +99,9 @@ def finite(x: Any, name: str) -> float:
         raise AntipodalError(f"{name} must be a real number, got {x!r}")
     try:
         v = float(x)
-    except (TypeError, ValueError, OverflowError):
+    except OverflowError:
+        raise AntipodalError(f"{name} must be a finite number, got an integer too large for a float") from None
+    except (TypeError, ValueError):
         raise AntipodalError(f"{name} must be a number, got {x!r}") from None
     if not math.isfinite(v):
         raise AntipodalError(f"{name} must be finite, got {v}")

@@ -113,7 +113,7 @@ def _portable(item: Any) -> Any:
 
     try:
         return to_spec(item)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return item  # not a library object: the worker reports it in its slot
 
 

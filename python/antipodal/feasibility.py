@@ -123,7 +123,7 @@ class Gripper:
         else:
             try:
                 w, t = self.box
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 raise AntipodalError(f"box must be (width, thickness), got {self.box!r}") from None
             _num(w, "box width", strict=True)
             _num(t, "box thickness", strict=True)

@@ -156,7 +156,7 @@ def _opt_pos(value: Optional[float], name: str) -> Optional[float]:
         return None
     try:
         v = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError(f"{name} must be a number, got {value!r}") from None
     if not (np.isfinite(v) and v > 0):
         raise AntipodalError(f"{name} must be finite and > 0, got {v}")
@@ -168,7 +168,7 @@ def _is_arcs(points: Any) -> bool:
         return False
     try:
         arr = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return True  # ragged: a list of arcs of different lengths
     return arr.ndim == 3
 
@@ -218,7 +218,7 @@ def fit_curve(
     t = _opt_pos(tol, "tol")
     try:
         lam = float(smooth)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError(f"smooth must be a number, got {smooth!r}") from None
     if not (np.isfinite(lam) and lam >= 0):
         raise AntipodalError(f"smooth must be finite and >= 0, got {lam}")
@@ -269,7 +269,7 @@ def _fit_of(d: dict[str, Any], obj: FitObject, segments: int, details: dict[str,
 def _cloud(points: npt.ArrayLike) -> FloatArray:
     try:
         p = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError("points must be an (n, 3) array of numbers") from None
     if p.ndim != 2 or p.shape[1] != 3:
         raise AntipodalError(f"points must have shape (n, 3), got {p.shape}")
@@ -315,7 +315,7 @@ def fit_superquadric(points: npt.ArrayLike, outlier_ratio: float = 0.1) -> Fit:
     pts = _cloud(points)
     try:
         w = float(outlier_ratio)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError(f"outlier_ratio must be a number, got {outlier_ratio!r}") from None
     d = _native.fit_superquadric_3d(pts, outlier_ratio=w)
     return _surface_fit(d, Superquadric._wrap(d["object"]), 0)
@@ -400,7 +400,7 @@ def contour_from_mask(mask: npt.ArrayLike, pixel_size: float = 1.0, *, method: s
     """
     try:
         m = np.asarray(mask, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError("mask must be a 2-D array of numbers or booleans") from None
     if m.ndim != 2 or m.size == 0:
         raise AntipodalError(f"mask must be a non-empty 2-D array, got shape {m.shape}")

@@ -437,7 +437,7 @@ def pose_of(spec: Mapping[str, Any], source: str = "") -> Any:
         raise FormatError(f"{where}field 'pose' must be an object with 'rotation' and 'translation'")
     try:
         return Pose(p["rotation"], p["translation"])
-    except (TypeError, ValueError) as e:
+    except (TypeError, ValueError, OverflowError) as e:
         raise FormatError(f"{where}field 'pose': {e}") from None
 
 

@@ -133,7 +133,7 @@ def _array_file(path: Path) -> FloatArray:
                 raise AntipodalError(f"{path}: not a table of numbers ({e})") from None
     try:
         out = np.asarray(arr, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError(f"{path}: the array is not numeric") from None
     if out.ndim != 2 or out.shape[1] not in (2, 3):
         raise AntipodalError(f"{path}: expected points of shape (n, 2) or (n, 3), got {out.shape}")

@@ -40,13 +40,7 @@ def _pieces(obj: Union[Object2D, Sequence[BSplineCurve]]) -> list[BSplineCurve]:
 def _width(value: Optional[float], name: str) -> Optional[float]:
     if value is None:
         return None
-    try:
-        w = float(value)
-    except (TypeError, ValueError):
-        raise AntipodalError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(w) or w < 0:
-        raise AntipodalError(f"{name} must be finite and >= 0, got {w}")
-    return w
+    return _checks.non_negative(value, name)
 
 
 def _positive_int(value: Optional[int], name: str) -> Optional[int]:

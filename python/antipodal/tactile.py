@@ -183,7 +183,7 @@ def _strip_pairs(value: Any) -> List[Tuple[int, int]]:
     for i, p in enumerate(value):
         try:
             near, far = p
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise AntipodalError(f"double-ended strip {i} ({p!r}) must be a (near, far) pair of labels") from None
         out.append((_integer(f"double-ended strip {i} near label", near), _integer(f"double-ended strip {i} far label", far)))
     return out
@@ -884,7 +884,7 @@ def simulate_stream(
     for i, entry in enumerate(timeline):
         try:
             t, contacts = entry
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise AntipodalError(f"timeline entry {i} must be a (time, contacts) pair") from None
         tl.append((_real(f"time of timeline entry {i}", t), _contacts(contacts)))
     return dict(
@@ -945,7 +945,7 @@ def decode_stream(
         raise AntipodalError("decode_stream needs the calibration returned by SensorArray.calibrate() or read_calibration()")
     try:
         v = np.asarray(samples, dtype=float).ravel()
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError("samples must be a 1-D array of numbers") from None
     return [
         dict(f)

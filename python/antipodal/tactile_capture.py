@@ -285,7 +285,7 @@ def read_calibration(path: PathLike) -> CaptureSetup:
     ph = _get(drive_d, "drive", "phasors_v", "list")
     try:
         drive = [complex(_finite("drive.phasors_v", a), _finite("drive.phasors_v", b)) for a, b in ph]
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise AntipodalError("calibration file: drive.phasors_v must be a list of [re, im] pairs") from None
     if not len(tones) == len(drive) == len(els):
         raise AntipodalError(
