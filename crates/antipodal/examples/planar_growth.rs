@@ -3,10 +3,10 @@
 //! where KIND is `ripple` (a rippled circle of N control points with N / 8 ripples: its
 //! critical points grow linearly with N), `star5` (a smooth five-lobed star, whatever N) or
 //! `rough` (a random star whose radius jumps at every control point: its critical points grow
-//! like N²). Prints the time to build (validate) the curve and to solve it, with the counts;
+//! like N²), or `example1` (the paper's Example 1, whatever N). Prints the time to build (validate) the curve and to solve it, with the counts;
 //! `noprune` subdivides every segment pair (the baseline); `build` stops after validating.
 
-use antipodal::geometry::examples::{lobed_star, random_star, ripple_star};
+use antipodal::geometry::examples::{lobed_star, paper_example1, random_star, ripple_star};
 use antipodal::geometry::PlanarObject;
 use antipodal::planar::{find_grasps, FindOptions};
 
@@ -20,7 +20,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "ripple" => ripple_star(n),
         "star5" => lobed_star(n, 5, 0.3),
         "rough" => random_star(n, 7),
-        _ => return Err(format!("unknown curve {kind}: ripple, star5 or rough").into()),
+        "example1" => paper_example1(),
+        _ => return Err(format!("unknown curve {kind}: ripple, star5, rough or example1").into()),
     };
     let t = std::time::Instant::now();
     let obj = PlanarObject::closed(pts)?;

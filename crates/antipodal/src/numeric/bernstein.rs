@@ -8,6 +8,19 @@
 //!   steps, so every box of a subdivision is bounded without accumulating rounding;
 //! - **derivative**: `∂f/∂s = p Σ (c_{i+1,j} - c_{ij}) B_i^{p-1}(s) B_j^q(t)`, so its range is bounded
 //!   by the differences of the coefficients.
+//!
+//! **Rounding.** [`Power2`] and [`Poly2`] carry `err`, a bound on the absolute error of every
+//! coefficient against the exact polynomial (for the grasp systems, the one the segments' stored
+//! power coefficients define; [`crate::planar::pair_system`] sets the bound of the assembly):
+//! [`Power2::to_bernstein`] and [`Poly2::restrict`] grow it by the conversion and de Casteljau
+//! bounds of [`crate::numeric::rounding`] (the same ones as the `K`-variable polynomials), and
+//! [`Poly2::eval_err`], [`Poly2::ds_err`], [`Poly2::dt_err`] bound the rounding of a value and of
+//! the derivative enclosures. The solver restricts every box from the unit square's coefficients,
+//! so the bound of a box is that of at most two restrictions, whatever its depth.
+
+use crate::numeric::rounding::{
+    diff_bound, eval_bound, max_abs, restrict_bound, to_bernstein_bound,
+};
 
 /// Largest degree per variable handled (the grasp systems have degree ≤ 5).
 pub const MAX_DEG: usize = 5;
@@ -107,6 +120,8 @@ pub struct Poly2 {
     pub q: usize,
     /// Coefficients `c[i][j]`, `i ≤ p`, `j ≤ q`.
     pub c: [[f64; N]; N],
+    /// Bound on the absolute rounding error of every coefficient (module docs).
+    pub err: f64,
 }
 
 /// A polynomial in the power basis `Σ a[k][l] s^k t^l`, the form the grasp systems are assembled in.
@@ -118,6 +133,9 @@ pub struct Power2 {
     pub q: usize,
     /// Coefficients `a[k][l]` of `s^k t^l`.
     pub a: [[f64; N]; N],
+    /// Bound on the absolute rounding error of every coefficient against the exact polynomial
+    /// (0 for coefficients that are exact by definition).
+    pub err: f64,
 }
 
 impl Power2 {
@@ -128,11 +146,21 @@ impl Power2 {
             p,
             q,
             a: [[0.0; N]; N],
+            err: 0.0,
         }
     }
 
-    /// Converts to Bernstein form on the unit square.
+    /// The largest coefficient magnitude.
+    fn max_abs(&self) -> f64 {
+        self.a[..=self.p]
+            .iter()
+            .fold(0.0f64, |m, row| m.max(max_abs(&row[..=self.q])))
+    }
+
+    /// Converts to Bernstein form on the unit square, with the conversion's rounding bound
+    /// ([`crate::numeric::rounding::to_bernstein_bound`] along `t`, then along `s`).
     pub fn to_bernstein(self) -> Poly2 {
+        let err = to_bernstein_bound(self.err, self.max_abs(), self.q);
         let mut tmp = [[0.0; N]; N];
         // convert along t for each power of s
         for k in 0..=self.p {
@@ -140,6 +168,10 @@ impl Power2 {
             power_to_bernstein1(&self.a[k][..=self.q], &mut out);
             tmp[k][..=self.q].copy_from_slice(&out[..=self.q]);
         }
+        let mag = tmp[..=self.p]
+            .iter()
+            .fold(0.0f64, |m, row| m.max(max_abs(&row[..=self.q])));
+        let err = to_bernstein_bound(err, mag, self.p);
         let mut c = [[0.0; N]; N];
         for j in 0..=self.q {
             let col: Vec<f64> = (0..=self.p).map(|k| tmp[k][j]).collect();
@@ -153,6 +185,7 @@ impl Power2 {
             p: self.p,
             q: self.q,
             c,
+            err,
         }
     }
 
@@ -181,9 +214,15 @@ impl Poly2 {
         eval1(&col[..=self.p], s)
     }
 
-    /// The polynomial restricted to the box `[s0, s1] × [t0, t1]`, re-parameterised to the unit square.
+    /// The polynomial restricted to the box `[s0, s1] × [t0, t1]`, re-parameterised to the unit
+    /// square; its `err` grows by the bounds of the splits along `t`, then along `s`
+    /// ([`crate::numeric::rounding::restrict_bound`], the rounded split parameters included, so
+    /// the coefficients enclose those of the exact box).
     pub fn restrict(&self, s0: f64, s1: f64, t0: f64, t1: f64) -> Poly2 {
         let mut out = *self;
+        let (e, m) = restrict_bound(self.err, self.max_abs(), t0, t1, self.q);
+        let (e, _) = restrict_bound(e, m, s0, s1, self.p);
+        out.err = e;
         for i in 0..=self.p {
             let row = out.c[i];
             restrict1(&row[..=self.q], t0, t1, &mut out.c[i][..=self.q]);
@@ -219,6 +258,28 @@ impl Poly2 {
     pub fn scale(&self) -> f64 {
         let (lo, hi) = self.bounds();
         lo.abs().max(hi.abs())
+    }
+
+    fn max_abs(&self) -> f64 {
+        self.c[..=self.p]
+            .iter()
+            .fold(0.0f64, |m, row| m.max(max_abs(&row[..=self.q])))
+    }
+
+    /// A bound on the rounding error of [`Poly2::eval`] at a point of the unit square (de
+    /// Casteljau along both variables, the coefficients' own `err` included).
+    pub fn eval_err(&self) -> f64 {
+        eval_bound(self.err, self.max_abs(), self.p + self.q)
+    }
+
+    /// A bound on the rounding error of the differences of [`Poly2::ds_bounds`].
+    pub fn ds_err(&self) -> f64 {
+        diff_bound(self.err, self.max_abs(), self.p)
+    }
+
+    /// A bound on the rounding error of the differences of [`Poly2::dt_bounds`].
+    pub fn dt_err(&self) -> f64 {
+        diff_bound(self.err, self.max_abs(), self.q)
     }
 
     /// Enclosure of `∂f/∂s` on the unit square (in unit-square coordinates).

@@ -34,12 +34,21 @@
 //!   step-by-step restriction adds `8.02 n u max|c|` per restricted variable (of the box's own
 //!   coefficients, which shrink with the box) and extrapolation is paid for by `A^n`.
 //!
-//! The parameters `a / b` of the second split are rounded once: the coefficients then describe
-//! the polynomial on an interval whose ends are off by one ulp of the parent's coordinate, which
-//! the callers' margins absorb (clips are padded by `1e-9` of the box, Krawczyk regions by 5 %).
-//! Every bound is multiplied by `1 + 1e-6` against the rounding of its own evaluation.
+//! The parameters `a / b` (or `(b − a) / (1 − a)`) of the second split are rounded once: the
+//! coefficients then describe the polynomial on an interval whose end is off by that rounding,
+//! which the callers' margins absorb here (clips are padded by `1e-9` of the box, Krawczyk
+//! regions by 5 %); the 2-variable polynomials add the change of the coefficients it can cause
+//! to their bound instead (`2 n δ A^{n−1} max|c|`, [`crate::numeric::rounding`], where the
+//! conversion, split, evaluation and difference bounds shared by both live). Every bound is
+//! multiplied by `1 + 1e-6` against the rounding of its own evaluation.
 
 use crate::numeric::bernstein::{binomial, hull_zero_crossing, restrict1, split1};
+#[cfg(test)]
+use crate::numeric::rounding::NO_ROUNDING_BOUNDS;
+use crate::numeric::rounding::{
+    bound, diff_bound, eval_bound, gamma, max_abs, restrict_bound_splits, split_bound,
+    to_bernstein_bound, U,
+};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -131,42 +140,6 @@ fn power_to_bernstein_cached(a: &[f64], out: &mut [f64]) {
         }
         out[i] = s;
     }
-}
-
-/// The unit roundoff of `f64`.
-const U: f64 = f64::EPSILON * 0.5;
-
-#[cfg(test)]
-thread_local! {
-    /// Test-only switch: when set, every rounding bound is zero (the tests show that the
-    /// enclosures then fail).
-    pub(crate) static NO_ROUNDING_BOUNDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// A computed rounding bound, made safe against the rounding of its own evaluation.
-fn bound(e: f64) -> f64 {
-    #[cfg(test)]
-    if NO_ROUNDING_BOUNDS.with(|c| c.get()) {
-        return 0.0;
-    }
-    e * (1.0 + 1e-6)
-}
-
-/// `γ_m = 1.01 m u`.
-fn gamma(m: usize) -> f64 {
-    1.01 * m as f64 * U
-}
-
-fn max_abs(c: &[f64]) -> f64 {
-    c.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
-/// The rounding bound of a de Casteljau split at `t` of fibres of degree `n`: `(err, max|c|)`
-/// before it, after it.
-fn split_bound(e: f64, m: f64, t: f64, n: usize) -> (f64, f64) {
-    let a = ((1.0 - t).abs() + t.abs()).max(1.0);
-    let an = a.powi(n as i32) * (1.0 + 1e-12);
-    (an * (e + 4.01 * n as f64 * U * m), an * m)
 }
 
 fn horner(a: &[f64], t: f64) -> f64 {
@@ -341,8 +314,7 @@ impl<const K: usize> PowerN<K> {
         let st = strides(&self.deg);
         for k in 0..K {
             let n = self.deg[k] + 1;
-            let d = self.deg[k] as f64;
-            err = bound((d + 1.0) * (err + (d + 3.0) * 1.01 * U * (max_abs(&c) + err)));
+            err = to_bernstein_bound(err, max_abs(&c), self.deg[k]);
             let mut fib = [0.0; MAX_DEG_N + 1];
             let mut out = [0.0; MAX_DEG_N + 1];
             for s in fibre_starts(&self.deg, k) {
@@ -397,30 +369,9 @@ impl<const K: usize> PolyN<K> {
             if n == 1 {
                 continue;
             }
-            // the two splits of restrict1
+            (err, mag) = restrict_bound_splits(err, mag, lo[k], hi[k], n - 1);
             let (a, b) = (lo[k], hi[k]);
-            let (t1, t2) = if a >= 0.0 && b.abs() > 1e-300 {
-                (b, a / b)
-            } else {
-                (
-                    a,
-                    if (1.0 - a).abs() > 1e-300 {
-                        (b - a) / (1.0 - a)
-                    } else {
-                        0.0
-                    },
-                )
-            };
-            // a cut at an end of [0, 1] is one de Casteljau split (the other split of
-            // restrict1, at 0 or 1, is the identity to the bit)
             let one_cut = (a == 0.0 && b > 0.0) || (b == 1.0 && (0.0..1.0).contains(&a));
-            if one_cut {
-                (err, mag) = split_bound(err, mag, if a == 0.0 { b } else { a }, n - 1);
-            } else {
-                (err, mag) = split_bound(err, mag, t1, n - 1);
-                (err, mag) = split_bound(err, mag, t2, n - 1);
-            }
-            err = bound(err);
             let mut fib = [0.0; MAX_DEG_N + 1];
             let mut out = [0.0; MAX_DEG_N + 1];
             let mut other = [0.0; MAX_DEG_N + 1];
@@ -508,15 +459,13 @@ impl<const K: usize> PolyN<K> {
     /// A bound on the rounding error of [`PolyN::eval`] at a point of the unit box (de Casteljau
     /// along every variable, the coefficients' own `err` included).
     pub fn eval_err(&self) -> f64 {
-        let n: usize = self.deg.iter().sum();
-        bound(self.err + 4.01 * n as f64 * U * (max_abs(&self.c) + self.err))
+        eval_bound(self.err, max_abs(&self.c), self.deg.iter().sum())
     }
 
     /// A bound on the rounding error of the coefficient differences of [`PolyN::diff_bounds`]
     /// along variable `k`.
     pub fn diff_err(&self, k: usize) -> f64 {
-        let p = self.deg[k] as f64;
-        bound(p * (2.0 * self.err + 4.02 * U * (max_abs(&self.c) + self.err)))
+        diff_bound(self.err, max_abs(&self.c), self.deg[k])
     }
 
     /// A rigorous enclosure of the range on the unit box: the coefficients' hull widened by

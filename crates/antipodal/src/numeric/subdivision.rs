@@ -10,9 +10,37 @@
 //! `X` holds exactly one root (and `K(X) ∩ X = ∅` proves that it holds none). `f(y)` and `J(X)`
 //! are enclosed with outward-rounded interval arithmetic from the Bernstein coefficients on `X`,
 //! widened by a bound of their own rounding error.
+//!
+//! **What the proof rests on, step by step** (bounds of [`crate::numeric::rounding`],
+//! `u = 2⁻⁵³`, `γ_m = m u / (1 − m u) ≤ 1.01 m u`):
+//! - the system's power coefficients carry the bound of their assembly (`Power2::err`, set by
+//!   [`crate::planar::pair_system`]) and [`System2::new`] converts them with the conversion bound;
+//! - every box, and every Krawczyk region (which may reach 5 % beyond the unit square), is
+//!   restricted from the unit square's coefficients, never from its parent's, so its bound is
+//!   that of one restriction per variable, the extrapolation beyond `[0, 1]` paid by `A^n` and
+//!   the rounded split parameters by their shift term: the coefficients enclose those of the
+//!   exact box;
+//! - **exclusion**: a box is dropped when an equation's coefficients, widened by their bound,
+//!   miss zero (`lo > err` or `hi < −err`, comparisons of floats, exact);
+//! - **clip**: the projected polyhedron of the coefficients widened by `err` bounds the roots
+//!   in box coordinates; the hull crossings `i/n + (k − i)/n · (−v)/(w − v)` lie in `[0, 1]` and
+//!   err by at most `γ_6`, far below the pad [`CLIP_PAD`]; the clipped box is mapped back to the
+//!   parent's coordinates with outward rounding (`s0 + w a` errs by at most
+//!   `γ_3 (|s0| + |s1|)`, subtracted from the lower end and added to the upper one) and kept
+//!   inside the parent, so it contains every root of the parent the clip kept;
+//! - **Krawczyk** (interval Jacobian): `f(y)` is enclosed by the de Casteljau value at the
+//!   centre `±` [`Poly2::eval_err`](crate::numeric::bernstein::Poly2::eval_err), the centre `y`
+//!   of the box by one ulp either side of the rounded midpoint, `J(X)` by the coefficient
+//!   differences `±` their bound, divided by the box's side enclosed by outward rounding;
+//!   `Y` is any finite inverse of the midpoint matrix (the theorem holds for every non-singular
+//!   `Y`, so no threshold on its conditioning is part of the proof), and `K(X)` is evaluated
+//!   with outward-rounded intervals;
+//! - the Krawczyk region contains the clipped box (`s0 − d` rounds to at most `s0` for `d ≥ 0`),
+//!   so a unique or an empty region accounts for every root of the box.
 
 use crate::numeric::bernstein::{Poly2, Power2};
 use crate::numeric::interval::Interval;
+use crate::numeric::rounding;
 
 /// A box `[s0, s1] × [t0, t1]` in the unit square.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,15 +87,28 @@ impl Box2 {
         }
     }
 
+    /// The sub-box with relative ranges `a` of `s` and `b` of `t`, rounded outward and kept
+    /// inside `self`: `lo + fl(fl(hi − lo) x)` errs from `lo + (hi − lo) x`, `x ∈ [0, 1]`, by at
+    /// most `γ_3 (|lo| + |hi|)`, which each end is moved out by.
     fn sub(&self, a: (f64, f64), b: (f64, f64)) -> Box2 {
-        let ws = self.s1 - self.s0;
-        let wt = self.t1 - self.t0;
-        Box2 {
-            s0: self.s0 + ws * a.0,
-            s1: self.s0 + ws * a.1,
-            t0: self.t0 + wt * b.0,
-            t1: self.t0 + wt * b.1,
-        }
+        let side = |lo: f64, hi: f64, r: (f64, f64)| {
+            let w = hi - lo;
+            let e = rounding::bound(rounding::gamma(3) * (lo.abs() + hi.abs()));
+            let l = if r.0 == 0.0 {
+                lo
+            } else {
+                (lo + w * r.0 - e).max(lo)
+            };
+            let h = if r.1 == 1.0 {
+                hi
+            } else {
+                (lo + w * r.1 + e).min(hi)
+            };
+            (l, h.max(l))
+        };
+        let (s0, s1) = side(self.s0, self.s1, a);
+        let (t0, t1) = side(self.t0, self.t1, b);
+        Box2 { s0, s1, t0, t1 }
     }
 }
 
@@ -103,22 +144,14 @@ pub struct CertifiedRoot {
 /// A root on a box's edge, polished to within its conditioning, may land this far (unit box)
 /// outside; the solvers that cut their domain into cells merge it with its twin next door.
 pub(crate) const EDGE_ROOT: f64 = 1e-9;
-/// Half-width, relative to the equation's scale, of the value and derivative enclosures of the
-/// 2-variable Krawczyk test (rounding of a Bernstein evaluation). The K-variable solver uses
-/// the derived rounding bound each polynomial carries instead ([`crate::numeric::bernstein_nd`]).
-pub(crate) const KRAWCZYK_ROUNDING: f64 = 1e-14;
-/// A box is pruned when an equation's Bernstein range misses 0 by more than this (relative):
-/// the 2-variable solver keeps a margin of ten times its enclosure's, which its tests were
-/// tuned with. The K-variable solver prunes at its coefficients' derived rounding bound.
-pub(crate) const PRUNE: f64 = 1e-13;
-/// The midpoint Jacobian is singular when `|det| ≤ SINGULAR_DET · ‖M‖²`.
-pub(crate) const SINGULAR_DET: f64 = 1e-14;
 /// Newton's polishing stops when a step moves less than this (relative to `1 + |x|`).
 pub(crate) const NEWTON_STALL: f64 = 1e-17;
 /// Only equations whose coefficients exceed this (relative) are used to clip a box: smaller
 /// ones are rounding noise.
 pub(crate) const CLIP_NOISE: f64 = 1e-9;
-/// A clip is widened by this (unit box) against rounding.
+/// A clip is widened by this (unit box) against rounding: the rounding of a hull crossing is at
+/// most `γ_6 ≈ 6.7e-16` of the box (module docs); the pad is far larger so that a root on a clip's
+/// edge stays well inside the clipped box.
 pub(crate) const CLIP_PAD: f64 = 1e-9;
 /// The Krawczyk test box is grown by this fraction of its larger side and by
 /// [`KRAWCZYK_GROW_ABS`], so that a box clipped to a sliver against a root on its edge (or
@@ -210,55 +243,65 @@ impl System2 {
         (f, j)
     }
 
-    /// The Krawczyk test on box `x` (which may extend beyond the unit square).
-    pub fn krawczyk(&self, x: &Box2) -> Krawczyk {
-        let ws = x.s1 - x.s0;
-        let wt = x.t1 - x.t0;
-        if ws <= 0.0 || wt <= 0.0 {
-            return Krawczyk::Unknown;
-        }
-        let (ys, yt) = x.center();
+    /// The value at the centre and the interval Jacobian on `x`, enclosed with the derived
+    /// rounding bounds (module docs), from coefficients restricted from the unit square's.
+    fn enclosures(&self, x: &Box2) -> ([Interval; 2], [[Interval; 2]; 2]) {
+        // 1 / side, the side's subtraction and the division rounded outward
+        let inv = |lo: f64, hi: f64| {
+            let w = Interval::point(hi) - Interval::point(lo);
+            Interval::new(1.0 / w.hi, 1.0 / w.lo).inflate(0.0)
+        };
+        let (is, it) = (inv(x.s0, x.s1), inv(x.t0, x.t1));
         let mut fy = [Interval::point(0.0); 2];
         let mut jx = [[Interval::point(0.0); 2]; 2];
         for k in 0..2 {
             let r = self.bern[k].restrict(x.s0, x.s1, x.t0, x.t1);
-            let eps = KRAWCZYK_ROUNDING * self.scale[k];
-            let v = r.eval(0.5, 0.5);
-            fy[k] = Interval::around(v, eps);
+            fy[k] = Interval::around(r.eval(0.5, 0.5), r.eval_err());
             let (a, b) = r.ds_bounds();
-            jx[k][0] = Interval::new(a, b).inflate(eps) * Interval::point(1.0 / ws);
+            jx[k][0] = Interval::new(a, b).inflate(r.ds_err()) * is;
             let (a, b) = r.dt_bounds();
-            jx[k][1] = Interval::new(a, b).inflate(eps) * Interval::point(1.0 / wt);
+            jx[k][1] = Interval::new(a, b).inflate(r.dt_err()) * it;
         }
+        (fy, jx)
+    }
+
+    /// The Krawczyk test on box `x` (which may extend beyond the unit square).
+    pub fn krawczyk(&self, x: &Box2) -> Krawczyk {
+        if x.s1 <= x.s0 || x.t1 <= x.t0 || !(x.s0.is_finite() && x.t0.is_finite()) {
+            return Krawczyk::Unknown;
+        }
+        let (fy, jx) = self.enclosures(x);
         let m = [
             [jx[0][0].mid(), jx[0][1].mid()],
             [jx[1][0].mid(), jx[1][1].mid()],
         ];
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        let norm = m[0][0]
-            .abs()
-            .max(m[0][1].abs())
-            .max(m[1][0].abs())
-            .max(m[1][1].abs());
-        if det.is_nan() || det.abs() <= SINGULAR_DET * norm * norm {
-            return Krawczyk::Unknown;
-        }
         let y = [
             [m[1][1] / det, -m[0][1] / det],
             [-m[1][0] / det, m[0][0] / det],
         ];
+        // any finite Y will do (Krawczyk's theorem holds for every non-singular Y, and a
+        // singular one cannot map X strictly into itself)
+        if det == 0.0 || !y.iter().flatten().all(|v| v.is_finite()) {
+            return Krawczyk::Unknown;
+        }
         let xi = [Interval::new(x.s0, x.s1), Interval::new(x.t0, x.t1)];
-        let yc = [ys, yt];
+        // f was enclosed at the exact centre of x, within one ulp of the rounded one
+        let (ys, yt) = x.center();
+        let yc = [
+            Interval::point(ys).inflate(0.0),
+            Interval::point(yt).inflate(0.0),
+        ];
         let mut k = [Interval::point(0.0); 2];
         for r in 0..2 {
             // y_r − (Y f(y))_r
             let yf = Interval::point(y[r][0]) * fy[0] + Interval::point(y[r][1]) * fy[1];
-            let mut acc = Interval::point(yc[r]) - yf;
+            let mut acc = yc[r] - yf;
             for c in 0..2 {
                 // (I − Y J)_rc
                 let yj = Interval::point(y[r][0]) * jx[0][c] + Interval::point(y[r][1]) * jx[1][c];
                 let e = Interval::point(if r == c { 1.0 } else { 0.0 }) - yj;
-                acc = acc + e * (xi[c] - Interval::point(yc[c]));
+                acc = acc + e * (xi[c] - yc[c]);
             }
             k[r] = acc;
         }
@@ -302,16 +345,7 @@ impl System2 {
     /// Whether the Jacobian enclosure on box `x` contains a singular matrix (its determinant
     /// interval contains zero).
     pub fn maybe_singular(&self, x: &Box2) -> bool {
-        let ws = x.s1 - x.s0;
-        let wt = x.t1 - x.t0;
-        let mut jx = [[Interval::point(0.0); 2]; 2];
-        for k in 0..2 {
-            let r = self.bern[k].restrict(x.s0, x.s1, x.t0, x.t1);
-            let (a, b) = r.ds_bounds();
-            jx[k][0] = Interval::new(a / ws, b / ws);
-            let (a, b) = r.dt_bounds();
-            jx[k][1] = Interval::new(a / wt, b / wt);
-        }
+        let (_, jx) = self.enclosures(x);
         (jx[0][0] * jx[1][1] - jx[0][1] * jx[1][0]).contains_zero()
     }
 
@@ -357,23 +391,21 @@ impl System2 {
             let mut pruned = false;
             let mut cs = (0.0f64, 1.0f64);
             let mut ct = (0.0f64, 1.0f64);
-            for k in 0..2 {
-                let tol = PRUNE * self.scale[k];
-                let (lo, hi) = f[k].bounds();
-                if lo > tol || hi < -tol {
-                    pruned = true;
-                    break;
-                }
-                // Only clip functions whose coefficients are clearly away from rounding noise.
-                if f[k].scale() > CLIP_NOISE * self.scale[k] {
-                    match (f[k].clip_s(tol), f[k].clip_t(tol)) {
-                        (Some(a), Some(c)) => {
-                            cs = (cs.0.max(a.0), cs.1.min(a.1));
-                            ct = (ct.0.max(c.0), ct.1.min(c.1));
-                        }
-                        _ => {
-                            pruned = true;
-                            break;
+            if f.iter().any(sign_excludes) {
+                pruned = true;
+            } else {
+                for (k, fk) in f.iter().enumerate() {
+                    // Only clip functions whose coefficients are clearly away from rounding noise.
+                    if fk.scale() > CLIP_NOISE * self.scale[k] {
+                        match (fk.clip_s(fk.err), fk.clip_t(fk.err)) {
+                            (Some(a), Some(c)) => {
+                                cs = (cs.0.max(a.0), cs.1.min(a.1));
+                                ct = (ct.0.max(c.0), ct.1.min(c.1));
+                            }
+                            _ => {
+                                pruned = true;
+                                break;
+                            }
                         }
                     }
                 }
@@ -438,6 +470,14 @@ impl System2 {
         }
         out
     }
+}
+
+/// Whether the Bernstein coefficients `f` of a box prove that it holds no zero of `f`: they
+/// miss zero by more than their rounding bound (the exact coefficients lie within `err` of
+/// them; `lo > err` is a comparison of floats, exact).
+pub(crate) fn sign_excludes(f: &Poly2) -> bool {
+    let (lo, hi) = f.bounds();
+    lo > f.err || hi < -f.err
 }
 
 /// `(f, ∂f/∂s, ∂f/∂t)` of a power-form polynomial.
@@ -518,6 +558,194 @@ mod tests {
             t1: 0.95,
         };
         assert_eq!(sys.krawczyk(&far), Krawczyk::Empty);
+    }
+
+    use crate::numeric::rounding::without_rounding_bounds;
+
+    /// `f1 = K s + a0` (a root line `s = s*` with `s*` not a float), `f2 = t − 0.5`, and the
+    /// largest float `lo` with `f1(lo) ≤ 0` exactly (so `[lo, 1] × [0, 1]` holds the root
+    /// `(s*, 0.5)`, within an ulp of its edge). `None` if the root is not inside `(0, 1)`.
+    fn edge_case(k: usize) -> Option<(System2, f64)> {
+        let kk = 1.0 + 0.0137 * k as f64;
+        let a0 = -kk * (0.05 + 0.000_913 * k as f64);
+        let mut f1 = Power2::zero(1, 0);
+        f1.a[0][0] = a0;
+        f1.a[1][0] = kk;
+        let mut f2 = Power2::zero(0, 1);
+        f2.a[0][0] = -0.5;
+        f2.a[0][1] = 1.0;
+        let mut lo = -a0 / kk;
+        // the sign of a correctly rounded fma is the sign of the exact value
+        while kk.mul_add(lo, a0) > 0.0 {
+            lo = lo.next_down();
+        }
+        while kk.mul_add(lo.next_up(), a0) <= 0.0 {
+            lo = lo.next_up();
+        }
+        (lo > 0.0 && lo < 1.0).then(|| (System2::new([f1, f2]), lo))
+    }
+
+    /// A box whose edge is within an ulp of a root: the exclusion test never drops it with the
+    /// derived bounds, and without them rounding drops some (a false exclusion).
+    #[test]
+    fn sign_exclusion_is_sound_only_with_the_rounding_bounds() {
+        let holds_root = |sys: &System2, lo: f64| {
+            let b = sys.bern[0].restrict(lo, 1.0, 0.0, 1.0);
+            !sign_excludes(&b)
+        };
+        let (mut cases, mut false_without) = (0, 0);
+        for k in 0..800 {
+            let Some((sys, lo)) = edge_case(k) else {
+                continue;
+            };
+            cases += 1;
+            assert!(
+                holds_root(&sys, lo),
+                "case {k}: a box holding a root was excluded"
+            );
+            let sys0 = without_rounding_bounds(|| {
+                let (f1, f2) = (sys.power[0], sys.power[1]);
+                System2::new([f1, f2])
+            });
+            if !without_rounding_bounds(|| holds_root(&sys0, lo)) {
+                false_without += 1;
+            }
+        }
+        assert!(cases > 700, "{cases}");
+        assert!(
+            false_without > 0,
+            "rounding never mattered: the test proves nothing"
+        );
+    }
+
+    /// `f1 = (s − r) (1 + 100 (s − r)²)`, `f2 = (t − r2) (1 + 100 (t − r2)²)` with dyadic
+    /// `r`, `r2` of few bits: every power coefficient is exact, so the one root is `(r, r2)`
+    /// exactly, while the Bernstein coefficients (of size 100) are rounded.
+    fn cubic_root_system(r: f64, r2: f64) -> System2 {
+        let cubic = |r: f64| {
+            [
+                -(100.0 * r * r * r + r),
+                300.0 * r * r + 1.0,
+                -300.0 * r,
+                100.0,
+            ]
+        };
+        let (a, b) = (cubic(r), cubic(r2));
+        let mut f1 = Power2::zero(3, 0);
+        let mut f2 = Power2::zero(0, 3);
+        for k in 0..4 {
+            f1.a[k][0] = a[k];
+            f2.a[0][k] = b[k];
+        }
+        System2::new([f1, f2])
+    }
+
+    /// The Krawczyk test on boxes of side `1e-9` whose lower-left corner (or lower edge) lies
+    /// within a few ulps of the root, inside or outside: never `Empty` with the root inside,
+    /// never `Unique` with it outside. With the bounds removed, the rounding of the centre's
+    /// value (about `100 u`, a thousand ulps of the root) makes it claim `Empty` for boxes
+    /// holding the root.
+    #[test]
+    fn krawczyk_with_a_root_within_ulps_of_a_corner_or_an_edge() {
+        let (mut inside, mut wrong_without) = (0, 0);
+        for m in 5..60 {
+            let r = m as f64 / 64.0;
+            let r2 = (69 - m) as f64 / 64.0;
+            let sys = cubic_root_system(r, r2);
+            let sys0 = without_rounding_bounds(|| cubic_root_system(r, r2));
+            for ulps in -3i32..=3 {
+                let step = |x: f64| {
+                    (0..ulps.abs())
+                        .fold(x, |x, _| if ulps > 0 { x.next_down() } else { x.next_up() })
+                };
+                // the lower-left corner `ulps` below the root (above it when negative), the
+                // upper-right corner as far above it, and the lower and upper edges likewise
+                // with the root in the middle of the other side
+                let (s0, t0) = (step(r), step(r2));
+                let (s1, t1) = (2.0 * r - s0, 2.0 * r2 - t0);
+                let w = 1e-9;
+                for b in [
+                    Box2 {
+                        s0,
+                        s1: s0 + w,
+                        t0,
+                        t1: t0 + w,
+                    },
+                    Box2 {
+                        s0: s1 - w,
+                        s1,
+                        t0: t1 - w,
+                        t1,
+                    },
+                    Box2 {
+                        s0,
+                        s1: s0 + w,
+                        t0: r2 - 0.5 * w,
+                        t1: r2 + 0.5 * w,
+                    },
+                    Box2 {
+                        s0: r - 0.5 * w,
+                        s1: r + 0.5 * w,
+                        t0: t1 - w,
+                        t1,
+                    },
+                ] {
+                    let root_in = b.s0 <= r && r <= b.s1 && b.t0 <= r2 && r2 <= b.t1;
+                    let kr = sys.krawczyk(&b);
+                    if root_in {
+                        inside += 1;
+                        assert_ne!(kr, Krawczyk::Empty, "r = {r}, {ulps} ulps, {b:?}");
+                        if without_rounding_bounds(|| sys0.krawczyk(&b)) == Krawczyk::Empty {
+                            wrong_without += 1;
+                        }
+                    } else {
+                        assert!(!matches!(kr, Krawczyk::Unique(_)), "r = {r}, {ulps} ulps");
+                    }
+                }
+            }
+        }
+        assert!(inside > 800, "{inside}");
+        assert!(
+            wrong_without > 0,
+            "rounding never mattered: the test proves nothing"
+        );
+    }
+
+    /// A root exactly on the corner of four subdivision boxes (dyadic) and one on a box edge:
+    /// both found and certified, once each after merging.
+    #[test]
+    fn roots_on_box_corners_and_edges_are_certified() {
+        // f1 = (s − 1/2) + 0.3 (t − 1/4)², f2 = (t − 1/4) − 0.2 (s − 1/2)²: a root at the corner
+        // (1/2, 1/4) of the boxes of the second and third bisections
+        let mut f1 = Power2::zero(1, 2);
+        f1.a[0][0] = -0.5 + 0.3 * 0.0625;
+        f1.a[1][0] = 1.0;
+        f1.a[0][1] = -0.3 * 0.5;
+        f1.a[0][2] = 0.3;
+        let mut f2 = Power2::zero(2, 1);
+        f2.a[0][0] = -0.25 - 0.2 * 0.25;
+        f2.a[0][1] = 1.0;
+        f2.a[1][0] = 0.2;
+        f2.a[2][0] = -0.2;
+        let corner = System2::new([f1, f2]);
+        // f1 = s − 1/2 (an edge of the first bisection), f2 = t − 1/3 − 0.1 s²
+        let mut g1 = Power2::zero(1, 0);
+        g1.a[0][0] = -0.5;
+        g1.a[1][0] = 1.0;
+        let mut g2 = Power2::zero(2, 1);
+        g2.a[0][0] = -1.0 / 3.0;
+        g2.a[0][1] = 1.0;
+        g2.a[2][0] = -0.1;
+        let edge = System2::new([g1, g2]);
+        for (sys, want) in [(corner, (0.5, 0.25)), (edge, (0.5, 1.0 / 3.0 + 0.025))] {
+            let out = sys.solve(&SubdivisionOptions::default(), |_| false, |_| false);
+            assert!(out.unresolved.is_empty() && out.singular.is_empty());
+            let mut roots: Vec<(f64, f64)> = out.roots.iter().map(|r| (r.s, r.t)).collect();
+            roots.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            roots.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9);
+            assert_eq!(roots.len(), 1, "{roots:?}");
+            assert!((roots[0].0 - want.0).abs() < 1e-14 && (roots[0].1 - want.1).abs() < 1e-14);
+        }
     }
 
     #[test]
