@@ -31,7 +31,9 @@
 //! - **Krawczyk** (interval Jacobian): `f(y)` is enclosed by the de Casteljau value at the
 //!   centre `±` [`Poly2::eval_err`](crate::numeric::bernstein::Poly2::eval_err), the centre `y`
 //!   of the box by one ulp either side of the rounded midpoint, `J(X)` by the coefficient
-//!   differences `±` their bound, divided by the box's side enclosed by outward rounding;
+//!   differences `±` their bound, divided by the box's side enclosed by outward rounding, each
+//!   intersected with the power form's interval Horner enclosure (tight on small boxes, where
+//!   the Bernstein coefficients' absolute rounding divided by the side would dominate);
 //!   `Y` is any finite inverse of the midpoint matrix (the theorem holds for every non-singular
 //!   `Y`, so no threshold on its conditioning is part of the proof), and `K(X)` is evaluated
 //!   with outward-rounded intervals;
@@ -254,13 +256,33 @@ impl System2 {
         let (is, it) = (inv(x.s0, x.s1), inv(x.t0, x.t1));
         let mut fy = [Interval::point(0.0); 2];
         let mut jx = [[Interval::point(0.0); 2]; 2];
+        let (xs, xt) = (Interval::new(x.s0, x.s1), Interval::new(x.t0, x.t1));
+        // the exact centre, within one ulp of the rounded one
+        let (ys, yt) = x.center();
+        let yc = [
+            Interval::point(ys).inflate(0.0),
+            Interval::point(yt).inflate(0.0),
+        ];
+        // both enclosures hold the same exact set, so their intersection does too; the
+        // Bernstein one is tight on large boxes, the interval Horner one on small boxes (where
+        // the Bernstein coefficients' absolute rounding, divided by the side, dominates)
+        let both = |a: Interval, b: Interval| a.intersect(&b).unwrap_or(a);
         for k in 0..2 {
             let r = self.bern[k].restrict(x.s0, x.s1, x.t0, x.t1);
-            fy[k] = Interval::around(r.eval(0.5, 0.5), r.eval_err());
+            fy[k] = both(
+                Interval::around(r.eval(0.5, 0.5), r.eval_err()),
+                horner_enclosure(&self.power[k], Deriv::None, yc[0], yc[1]),
+            );
             let (a, b) = r.ds_bounds();
-            jx[k][0] = Interval::new(a, b).inflate(r.ds_err()) * is;
+            jx[k][0] = both(
+                Interval::new(a, b).inflate(r.ds_err()) * is,
+                horner_enclosure(&self.power[k], Deriv::S, xs, xt),
+            );
             let (a, b) = r.dt_bounds();
-            jx[k][1] = Interval::new(a, b).inflate(r.dt_err()) * it;
+            jx[k][1] = both(
+                Interval::new(a, b).inflate(r.dt_err()) * it,
+                horner_enclosure(&self.power[k], Deriv::T, xs, xt),
+            );
         }
         (fy, jx)
     }
@@ -478,6 +500,44 @@ impl System2 {
 pub(crate) fn sign_excludes(f: &Poly2) -> bool {
     let (lo, hi) = f.bounds();
     lo > f.err || hi < -f.err
+}
+
+/// Which derivative [`horner_enclosure`] encloses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Deriv {
+    /// The value itself.
+    None,
+    S,
+    T,
+}
+
+/// An enclosure of `p` (or `∂p/∂s`, `∂p/∂t`) over `s × t` by Horner's scheme in outward-rounded
+/// interval arithmetic on the power form: the derivative's coefficients `k a_kl` are widened by
+/// one ulp (their rounding) and by `k · err` (the power coefficients' own bound).
+fn horner_enclosure(p: &Power2, d: Deriv, s: Interval, t: Interval) -> Interval {
+    let (dp, dq) = match d {
+        Deriv::None => (p.p, p.q),
+        Deriv::S => (p.p.saturating_sub(1), p.q),
+        Deriv::T => (p.p, p.q.saturating_sub(1)),
+    };
+    if (d == Deriv::S && p.p == 0) || (d == Deriv::T && p.q == 0) {
+        return Interval::point(0.0);
+    }
+    let mut acc = Interval::point(0.0);
+    for k in (0..=dp).rev() {
+        let mut row = Interval::point(0.0);
+        for l in (0..=dq).rev() {
+            let (m, a) = match d {
+                Deriv::None => (1.0, p.a[k][l]),
+                Deriv::S => ((k + 1) as f64, p.a[k + 1][l]),
+                Deriv::T => ((l + 1) as f64, p.a[k][l + 1]),
+            };
+            let c = Interval::point(m * a).inflate(m * p.err);
+            row = row * t + c;
+        }
+        acc = acc * s + row;
+    }
+    acc
 }
 
 /// `(f, ∂f/∂s, ∂f/∂t)` of a power-form polynomial.
