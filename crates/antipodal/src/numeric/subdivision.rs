@@ -146,6 +146,10 @@ pub struct CertifiedRoot {
 /// A root on a box's edge, polished to within its conditioning, may land this far (unit box)
 /// outside; the solvers that cut their domain into cells merge it with its twin next door.
 pub(crate) const EDGE_ROOT: f64 = 1e-9;
+/// Boxes narrower than this (unit box) also get the interval Horner enclosures of the Krawczyk
+/// test (a choice of speed only: both enclosures are rigorous, and on wider boxes the Bernstein
+/// one is the tighter).
+pub(crate) const HORNER_WIDTH: f64 = 1e-3;
 /// Newton's polishing stops when a step moves less than this (relative to `1 + |x|`).
 pub(crate) const NEWTON_STALL: f64 = 1e-17;
 /// Only equations whose coefficients exceed this (relative) are used to clip a box: smaller
@@ -266,23 +270,28 @@ impl System2 {
         // both enclosures hold the same exact set, so their intersection does too; the
         // Bernstein one is tight on large boxes, the interval Horner one on small boxes (where
         // the Bernstein coefficients' absolute rounding, divided by the side, dominates)
-        let both = |a: Interval, b: Interval| a.intersect(&b).unwrap_or(a);
+        // (the second is computed only on boxes below HORNER_WIDTH, where it can win)
+        let small = x.max_width() < HORNER_WIDTH;
+        let both = |a: Interval, b: &dyn Fn() -> Interval| {
+            if small {
+                a.intersect(&b()).unwrap_or(a)
+            } else {
+                a
+            }
+        };
         for k in 0..2 {
             let r = self.bern[k].restrict(x.s0, x.s1, x.t0, x.t1);
-            fy[k] = both(
-                Interval::around(r.eval(0.5, 0.5), r.eval_err()),
-                horner_enclosure(&self.power[k], Deriv::None, yc[0], yc[1]),
-            );
+            fy[k] = both(Interval::around(r.eval(0.5, 0.5), r.eval_err()), &|| {
+                horner_enclosure(&self.power[k], Deriv::None, yc[0], yc[1])
+            });
             let (a, b) = r.ds_bounds();
-            jx[k][0] = both(
-                Interval::new(a, b).inflate(r.ds_err()) * is,
-                horner_enclosure(&self.power[k], Deriv::S, xs, xt),
-            );
+            jx[k][0] = both(Interval::new(a, b).inflate(r.ds_err()) * is, &|| {
+                horner_enclosure(&self.power[k], Deriv::S, xs, xt)
+            });
             let (a, b) = r.dt_bounds();
-            jx[k][1] = both(
-                Interval::new(a, b).inflate(r.dt_err()) * it,
-                horner_enclosure(&self.power[k], Deriv::T, xs, xt),
-            );
+            jx[k][1] = both(Interval::new(a, b).inflate(r.dt_err()) * it, &|| {
+                horner_enclosure(&self.power[k], Deriv::T, xs, xt)
+            });
         }
         (fy, jx)
     }
