@@ -1,6 +1,7 @@
 //! The certified 3-D mode on the benchmark objects, against the multistart, with its proof data:
 //! `cargo run --release -p antipodal-benches --bin certified3d_profile -- [threads] [--dump DIR]
 //! [object..]` (objects: `waist`, `can`, `wavy:M:N`; default all of the benchmarks). With
+//! `--certified-only`, the multistart is skipped (for callgrind). With
 //! `--dump`, each object's control points, times and certified force-closure pairs are written
 //! to `DIR/<object>.json` for `benches/sampler3d.py`.
 use antipodal::geometry::SphericalProduct;
@@ -33,6 +34,9 @@ fn main() {
         args.remove(i);
         args.remove(i)
     });
+    let only_certified = args.iter().position(|a| a == "--certified-only").map(|i| {
+        args.remove(i);
+    });
     if args.is_empty() {
         args = ["waist", "can", "wavy:7:12", "wavy:11:20", "wavy:19:30"]
             .map(String::from)
@@ -45,6 +49,7 @@ fn main() {
         for (k, method) in [Method::Multistart, Method::Certified]
             .into_iter()
             .enumerate()
+            .filter(|&(k, _)| k == 1 || only_certified.is_none())
         {
             let o = FindOptions3 {
                 method,
@@ -80,6 +85,11 @@ fn main() {
                 .filter(|c| c.force_closure)
                 .map(|c| c.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect())
                 .collect();
+            let all: Vec<Vec<f64>> = r
+                .critical_points
+                .iter()
+                .map(|c| c.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect())
+                .collect();
             let rec = serde_json::json!({
                 "profile": points(sp.profile().control_points()),
                 "section": points(sp.section().control_points()),
@@ -87,6 +97,8 @@ fn main() {
                 "certified_seconds": seconds[1],
                 "certified": r.certified,
                 "force_closure_pairs": fc,
+                "critical_pairs": all,
+                "morse_sum": r.morse_sum,
             });
             let path = format!("{dir}/{}.json", name.replace(':', "_"));
             std::fs::write(&path, rec.to_string()).expect("write the dump");

@@ -57,31 +57,91 @@ fn size<const K: usize>(deg: &[usize; K]) -> usize {
 }
 
 /// The first flat index of every fibre along variable `k`.
+#[cfg(test)]
 fn fibre_starts<const K: usize>(deg: &[usize; K], k: usize) -> impl Iterator<Item = usize> {
     let st = strides(deg)[k];
     let n = deg[k] + 1;
     (0..size(deg)).filter(move |i| (i / st) % n == 0)
 }
 
-/// Evaluates along the axes from the last one: each axis collapses consecutive blocks.
+/// The coefficient array seen along variable `k`: `(n, inner)`, so that it is a sequence of
+/// blocks of `n` rows of `inner` contiguous coefficients, row `i` holding index `i` of variable
+/// `k` (every fibre along `k` is one column of one block). The kernels below act on whole rows,
+/// so each coefficient goes through exactly the floating-point operations of the univariate
+/// code on its fibre, in the same order (the results are the same to the bit).
+fn rows<const K: usize>(deg: &[usize; K], k: usize) -> (usize, usize) {
+    (deg[k] + 1, strides(deg)[k])
+}
+
+/// A de Casteljau split at `t` of every column of the block `w` (`n` rows of `inner`), in place:
+/// `w` ends holding the part on `[t, 1]`; `left(r, row)` receives row `r` of the part on
+/// `[0, t]`. Each step is `fl(fl(1 − t) w_i + t w_{i+1})`, as [`split1`].
+fn casteljau_rows(
+    w: &mut [f64],
+    n: usize,
+    inner: usize,
+    t: f64,
+    mut left: impl FnMut(usize, &[f64]),
+) {
+    let s = 1.0 - t;
+    left(0, &w[..inner]);
+    for r in 1..n {
+        for i in 0..n - r {
+            let (head, tail) = w.split_at_mut((i + 1) * inner);
+            let row = &mut head[i * inner..];
+            for (x, &y) in row.iter_mut().zip(&tail[..inner]) {
+                *x = s * *x + t * y;
+            }
+        }
+        left(r, &w[..inner]);
+    }
+}
+
+/// Every block of `c` replaced by its part on `[t, 1]` along the rows' variable.
+fn keep_right(c: &mut [f64], n: usize, inner: usize, t: f64) {
+    for blk in c.chunks_exact_mut(n * inner) {
+        casteljau_rows(blk, n, inner, t, |_, _| {});
+    }
+}
+
+/// Every block of `c` replaced by its part on `[0, t]` along the rows' variable.
+fn keep_left(c: &mut [f64], n: usize, inner: usize, t: f64) {
+    let mut w = vec![0.0; n * inner];
+    for blk in c.chunks_exact_mut(n * inner) {
+        w.copy_from_slice(blk);
+        casteljau_rows(&mut w, n, inner, t, |r, row| {
+            blk[r * inner..(r + 1) * inner].copy_from_slice(row)
+        });
+    }
+}
+
+/// Evaluates along the axes from the last one: each axis collapses consecutive blocks (the
+/// first pass reads the coefficients in place).
 fn collapse<const K: usize>(
     deg: &[usize; K],
     coeffs: &[f64],
     x: &[f64; K],
     one: fn(&[f64], f64) -> f64,
 ) -> f64 {
-    // a stack buffer for the systems' sizes (a few hundred coefficients), the heap beyond
-    let mut stack = [0.0; 1024];
+    if K == 0 {
+        return coeffs[0];
+    }
+    let n = deg[K - 1] + 1;
+    let m = coeffs.len() / n;
+    // a small stack buffer for the systems' sizes, the heap beyond
+    let mut stack = [0.0; 128];
     let mut heap = Vec::new();
-    let buf: &mut [f64] = if coeffs.len() <= stack.len() {
-        stack[..coeffs.len()].copy_from_slice(coeffs);
-        &mut stack[..coeffs.len()]
+    let buf: &mut [f64] = if m <= stack.len() {
+        &mut stack[..m]
     } else {
-        heap.extend_from_slice(coeffs);
+        heap.resize(m, 0.0);
         &mut heap
     };
-    let mut len = buf.len();
-    for k in (0..K).rev() {
+    for (b, v) in buf.iter_mut().enumerate() {
+        *v = one(&coeffs[b * n..(b + 1) * n], x[K - 1]);
+    }
+    let mut len = m;
+    for k in (0..K - 1).rev() {
         let n = deg[k] + 1;
         let m = len / n;
         for b in 0..m {
@@ -334,6 +394,62 @@ impl<const K: usize> PowerN<K> {
         collapse(&self.deg, &self.a, x, horner)
     }
 
+    /// Value and gradient at `x` in one pass over the coefficients (the powers of each
+    /// variable tabulated once; runs of the last variable summed first). Not a rigorous
+    /// enclosure: for Newton's method.
+    pub fn eval_grad(&self, x: &[f64; K]) -> (f64, [f64; K]) {
+        let mut grad = [0.0; K];
+        if K == 0 {
+            return (self.a[0], grad);
+        }
+        let mut pw = [[0.0; MAX_DEG_N + 1]; K];
+        let mut dp = [[0.0; MAX_DEG_N + 1]; K];
+        for k in 0..K {
+            let mut p = 1.0;
+            for i in 0..=self.deg[k] {
+                pw[k][i] = p;
+                if i > 0 {
+                    dp[k][i] = i as f64 * pw[k][i - 1];
+                }
+                p *= x[k];
+            }
+        }
+        let last = K - 1;
+        let n = self.deg[last] + 1;
+        let mut val = 0.0;
+        let mut idx = [0usize; K];
+        for run in self.a.chunks_exact(n) {
+            let (mut s, mut ds) = (0.0, 0.0);
+            for (j, &a) in run.iter().enumerate() {
+                s += a * pw[last][j];
+                ds += a * dp[last][j];
+            }
+            let mut w = 1.0;
+            for l in 0..last {
+                w *= pw[l][idx[l]];
+            }
+            val += w * s;
+            grad[last] += w * ds;
+            for l in 0..last {
+                let mut g = dp[l][idx[l]];
+                for (m, row) in pw.iter().enumerate().take(last) {
+                    if m != l {
+                        g *= row[idx[m]];
+                    }
+                }
+                grad[l] += g * s;
+            }
+            for l in (0..last).rev() {
+                idx[l] += 1;
+                if idx[l] <= self.deg[l] {
+                    break;
+                }
+                idx[l] = 0;
+            }
+        }
+        (val, grad)
+    }
+
     /// Bernstein form on the unit box (the univariate conversion along every variable).
     pub fn to_bernstein(&self) -> PolyN<K> {
         let mut c = self.a.clone();
@@ -343,15 +459,20 @@ impl<const K: usize> PowerN<K> {
             let n = self.deg[k] + 1;
             let d = self.deg[k] as f64;
             err = bound((d + 1.0) * (err + (d + 3.0) * 1.01 * U * (max_abs(&c) + err)));
-            let mut fib = [0.0; MAX_DEG_N + 1];
-            let mut out = [0.0; MAX_DEG_N + 1];
-            for s in fibre_starts(&self.deg, k) {
-                for i in 0..n {
-                    fib[i] = c[s + i * st[k]];
-                }
-                power_to_bernstein_cached(&fib[..n], &mut out[..n]);
-                for i in 0..n {
-                    c[s + i * st[k]] = out[i];
+            // c_i = Σ_{l ≤ i} w_il a_l row by row, from the last row (each row needs only the
+            // rows before it), summed in the order of power_to_bernstein_cached
+            let inner = st[k];
+            let w = &bernstein_weights()[n - 1];
+            let mut acc = vec![0.0; inner];
+            for blk in c.chunks_exact_mut(n * inner) {
+                for i in (0..n).rev() {
+                    acc.fill(0.0);
+                    for (l, wl) in w[i].iter().enumerate().take(i + 1) {
+                        for (a, &v) in acc.iter_mut().zip(&blk[l * inner..(l + 1) * inner]) {
+                            *a += wl * v;
+                        }
+                    }
+                    blk[i * inner..(i + 1) * inner].copy_from_slice(&acc);
                 }
             }
         }
@@ -421,23 +542,18 @@ impl<const K: usize> PolyN<K> {
                 (err, mag) = split_bound(err, mag, t2, n - 1);
             }
             err = bound(err);
-            let mut fib = [0.0; MAX_DEG_N + 1];
-            let mut out = [0.0; MAX_DEG_N + 1];
-            let mut other = [0.0; MAX_DEG_N + 1];
-            for s in fibre_starts(&self.deg, k) {
-                for i in 0..n {
-                    fib[i] = c[s + i * st[k]];
-                }
-                if a == 0.0 && one_cut {
-                    split1(&fib[..n], b, &mut out[..n], &mut other[..n]);
-                } else if one_cut {
-                    split1(&fib[..n], a, &mut other[..n], &mut out[..n]);
-                } else {
-                    restrict1(&fib[..n], lo[k], hi[k], &mut out[..n]);
-                }
-                for i in 0..n {
-                    c[s + i * st[k]] = out[i];
-                }
+            // the splits of restrict1 on whole rows (the same operations on every fibre)
+            let inner = st[k];
+            if a == 0.0 && one_cut {
+                keep_left(&mut c, n, inner, b);
+            } else if one_cut {
+                keep_right(&mut c, n, inner, a);
+            } else if a >= 0.0 && b.abs() > 1e-300 {
+                keep_left(&mut c, n, inner, t1);
+                keep_right(&mut c, n, inner, t2);
+            } else {
+                keep_right(&mut c, n, inner, t1);
+                keep_left(&mut c, n, inner, t2);
             }
         }
         PolyN {
@@ -459,18 +575,12 @@ impl<const K: usize> PolyN<K> {
         let (err, _) = split_bound(self.err, max_abs(&self.c), 0.5, n - 1);
         l.err = bound(err);
         r.err = l.err;
-        let st = strides(&self.deg)[k];
-        let mut fib = [0.0; MAX_DEG_N + 1];
-        let (mut lo, mut hi) = ([0.0; MAX_DEG_N + 1], [0.0; MAX_DEG_N + 1]);
-        for s in fibre_starts(&self.deg, k) {
-            for i in 0..n {
-                fib[i] = self.c[s + i * st];
-            }
-            split1(&fib[..n], 0.5, &mut lo[..n], &mut hi[..n]);
-            for i in 0..n {
-                l.c[s + i * st] = lo[i];
-                r.c[s + i * st] = hi[i];
-            }
+        let (n, inner) = rows(&self.deg, k);
+        let bl = n * inner;
+        for (blk, lb) in r.c.chunks_exact_mut(bl).zip(l.c.chunks_exact_mut(bl)) {
+            casteljau_rows(blk, n, inner, 0.5, |i, row| {
+                lb[i * inner..(i + 1) * inner].copy_from_slice(row)
+            });
         }
         (l, r)
     }
@@ -479,20 +589,33 @@ impl<const K: usize> PolyN<K> {
     pub fn clip_all(&self, tol: f64) -> [Option<(f64, f64)>; K] {
         let mut lo = [[f64::INFINITY; MAX_DEG_N + 1]; K];
         let mut hi = [[f64::NEG_INFINITY; MAX_DEG_N + 1]; K];
-        let mut idx = [0usize; K];
-        for &v in &self.c {
-            for k in 0..K {
-                let i = idx[k];
-                lo[k][i] = lo[k][i].min(v);
-                hi[k][i] = hi[k][i].max(v);
-            }
-            // odometer, the last variable fastest (row-major)
-            for k in (0..K).rev() {
-                idx[k] += 1;
-                if idx[k] <= self.deg[k] {
-                    break;
+        if K > 0 {
+            // runs of the last variable: their coefficients go to the last variable's envelopes
+            // one by one, and their hull once to the other variables' (min and max are exact,
+            // so the order does not matter)
+            let n = self.deg[K - 1] + 1;
+            let mut idx = [0usize; K];
+            for run in self.c.chunks_exact(n) {
+                let (mut rlo, mut rhi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for (i, &v) in run.iter().enumerate() {
+                    lo[K - 1][i] = lo[K - 1][i].min(v);
+                    hi[K - 1][i] = hi[K - 1][i].max(v);
+                    rlo = rlo.min(v);
+                    rhi = rhi.max(v);
                 }
-                idx[k] = 0;
+                for k in 0..K - 1 {
+                    let i = idx[k];
+                    lo[k][i] = lo[k][i].min(rlo);
+                    hi[k][i] = hi[k][i].max(rhi);
+                }
+                // odometer over the other variables, row-major
+                for k in (0..K - 1).rev() {
+                    idx[k] += 1;
+                    if idx[k] <= self.deg[k] {
+                        break;
+                    }
+                    idx[k] = 0;
+                }
             }
         }
         std::array::from_fn(|k| {
@@ -547,16 +670,19 @@ impl<const K: usize> PolyN<K> {
         if p == 0 {
             return (0.0, 0.0);
         }
-        let st = strides(&self.deg)[k];
+        let (n, inner) = rows(&self.deg, k);
+        let pf = p as f64;
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
-        for (f, &v) in self.c.iter().enumerate() {
-            if (f / st) % (p + 1) == p {
-                continue;
+        for blk in self.c.chunks_exact(n * inner) {
+            for i in 0..p {
+                let (a, b) = (&blk[i * inner..(i + 1) * inner], &blk[(i + 1) * inner..]);
+                for (&v, &w) in a.iter().zip(b) {
+                    let d = pf * (w - v);
+                    lo = lo.min(d);
+                    hi = hi.max(d);
+                }
             }
-            let d = p as f64 * (self.c[f + st] - v);
-            lo = lo.min(d);
-            hi = hi.max(d);
         }
         (lo, hi)
     }

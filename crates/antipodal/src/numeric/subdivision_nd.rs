@@ -27,6 +27,10 @@ use crate::numeric::subdivision::{
     KRAWCZYK_WIDTH, NEWTON_STALL, REGULAR_CONDITION, REGULAR_RESIDUAL, SINGULAR_FLOOR,
 };
 
+/// Newton's steps below this (relative to `1 + |x|₁`) are followed by one more and the
+/// iteration stops (quadratic convergence: the next error is about the square of the step).
+const NEWTON_TAIL: f64 = 1e-10;
+
 /// A box `Π [lo_k, hi_k]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoxN<const K: usize> {
@@ -123,9 +127,6 @@ pub struct SubdivisionN<const K: usize> {
 pub struct SystemN<const K: usize> {
     bern: Vec<PolyN<K>>,
     power: Vec<PowerN<K>>,
-    /// The Jacobian's power forms, built on first use (most systems of a surface have no root
-    /// and never need them).
-    jac: std::sync::OnceLock<Vec<Vec<PowerN<K>>>>,
     scale: Vec<f64>,
 }
 
@@ -138,25 +139,20 @@ impl<const K: usize> SystemN<K> {
             .iter()
             .map(|b| b.scale().max(f64::MIN_POSITIVE))
             .collect();
-        let jac = std::sync::OnceLock::new();
-        Self {
-            bern,
-            power,
-            jac,
-            scale,
-        }
+        Self { bern, power, scale }
     }
 
-    /// `f(x)` and its Jacobian.
+    /// `f(x)` and its Jacobian (one pass over each function's power coefficients).
     pub fn eval_jac(&self, x: &[f64; K]) -> (SVector<f64, K>, SMatrix<f64, K, K>) {
-        let f = SVector::<f64, K>::from_fn(|r, _| self.power[r].eval(x));
-        let jac = self.jac.get_or_init(|| {
-            self.power
-                .iter()
-                .map(|p| (0..K).map(|k| p.derivative(k)).collect())
-                .collect()
-        });
-        let j = SMatrix::<f64, K, K>::from_fn(|r, c| jac[r][c].eval(x));
+        let mut f = SVector::<f64, K>::zeros();
+        let mut j = SMatrix::<f64, K, K>::zeros();
+        for (r, p) in self.power.iter().enumerate() {
+            let (v, g) = p.eval_grad(x);
+            f[r] = v;
+            for c in 0..K {
+                j[(r, c)] = g[c];
+            }
+        }
         (f, j)
     }
 
@@ -289,6 +285,7 @@ impl<const K: usize> SystemN<K> {
 
     /// Newton's method from `x`, kept inside `region`; the last iterate and its residual.
     pub fn newton(&self, mut x: [f64; K], region: &BoxN<K>) -> ([f64; K], f64) {
+        let mut tail = false;
         for _ in 0..40 {
             let (f, j) = self.eval_jac(&x);
             let Some(step) = j.try_inverse().map(|y| y * f) else {
@@ -300,9 +297,17 @@ impl<const K: usize> SystemN<K> {
                 moved += (nx - x[k]).abs();
                 x[k] = nx;
             }
-            let small = NEWTON_STALL * (1.0 + x.iter().map(|v| v.abs()).sum::<f64>());
-            if moved.is_nan() || moved <= small {
+            let size = 1.0 + x.iter().map(|v| v.abs()).sum::<f64>();
+            if moved.is_nan() || moved <= NEWTON_STALL * size {
                 break;
+            }
+            // a step this small leaves an error about its square: one more step reaches the
+            // rounding floor
+            if moved <= NEWTON_TAIL * size {
+                if tail {
+                    break;
+                }
+                tail = true;
             }
         }
         let (f, _) = self.eval_jac(&x);
