@@ -39,7 +39,9 @@
 //! the callers' margins absorb (clips are padded by `1e-9` of the box, Krawczyk regions by 5 %).
 //! Every bound is multiplied by `1 + 1e-6` against the rounding of its own evaluation.
 
-use crate::numeric::bernstein::{binomial, hull_zero_crossing, restrict1, split1};
+use crate::numeric::bernstein::{binomial, hull_zero_crossing};
+#[cfg(test)]
+use crate::numeric::bernstein::{restrict1, split1};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -75,7 +77,7 @@ fn rows<const K: usize>(deg: &[usize; K], k: usize) -> (usize, usize) {
 
 /// A de Casteljau split at `t` of every column of the block `w` (`n` rows of `inner`), in place:
 /// `w` ends holding the part on `[t, 1]`; `left(r, row)` receives row `r` of the part on
-/// `[0, t]`. Each step is `fl(fl(1 − t) w_i + t w_{i+1})`, as [`split1`].
+/// `[0, t]`. Each step is `fl(fl(1 − t) w_i + t w_{i+1})`, as [`crate::numeric::bernstein::split1`].
 fn casteljau_rows(
     w: &mut [f64],
     n: usize,
@@ -99,6 +101,18 @@ fn casteljau_rows(
 
 /// Every block of `c` replaced by its part on `[t, 1]` along the rows' variable.
 fn keep_right(c: &mut [f64], n: usize, inner: usize, t: f64) {
+    if inner == 1 {
+        // contiguous fibres: the steps of split1 in place (the fibre ends holding the right part)
+        let s = 1.0 - t;
+        for w in c.chunks_exact_mut(n) {
+            for r in 1..n {
+                for i in 0..n - r {
+                    w[i] = s * w[i] + t * w[i + 1];
+                }
+            }
+        }
+        return;
+    }
     for blk in c.chunks_exact_mut(n * inner) {
         casteljau_rows(blk, n, inner, t, |_, _| {});
     }
@@ -106,6 +120,21 @@ fn keep_right(c: &mut [f64], n: usize, inner: usize, t: f64) {
 
 /// Every block of `c` replaced by its part on `[0, t]` along the rows' variable.
 fn keep_left(c: &mut [f64], n: usize, inner: usize, t: f64) {
+    if inner == 1 {
+        // contiguous fibres: the steps of split1 on a copy, the left part written back
+        let s = 1.0 - t;
+        let mut w = [0.0; MAX_DEG_N + 1];
+        for fib in c.chunks_exact_mut(n) {
+            w[..n].copy_from_slice(fib);
+            for r in 1..n {
+                for i in 0..n - r {
+                    w[i] = s * w[i] + t * w[i + 1];
+                }
+                fib[r] = w[0];
+            }
+        }
+        return;
+    }
     let mut w = vec![0.0; n * inner];
     for blk in c.chunks_exact_mut(n * inner) {
         w.copy_from_slice(blk);
@@ -301,13 +330,17 @@ impl<const K: usize> PowerN<K> {
         let st = strides(deg);
         let mut out = Vec::with_capacity(self.a.len());
         let mut idx = [0usize; K];
+        let mut at = 0usize;
         for _ in 0..self.a.len() {
-            out.push((0..K).map(|k| idx[k] * st[k]).sum());
+            out.push(at);
+            // odometer, keeping the flat index in `deg` alongside
             for k in (0..K).rev() {
                 idx[k] += 1;
+                at += st[k];
                 if idx[k] <= self.deg[k] {
                     break;
                 }
+                at -= idx[k] * st[k];
                 idx[k] = 0;
             }
         }
@@ -462,6 +495,15 @@ impl<const K: usize> PowerN<K> {
             // c_i = Σ_{l ≤ i} w_il a_l row by row, from the last row (each row needs only the
             // rows before it), summed in the order of power_to_bernstein_cached
             let inner = st[k];
+            if inner == 1 {
+                // contiguous fibres (the last variable)
+                let mut out = [0.0; MAX_DEG_N + 1];
+                for fib in c.chunks_exact_mut(n) {
+                    power_to_bernstein_cached(fib, &mut out[..n]);
+                    fib.copy_from_slice(&out[..n]);
+                }
+                continue;
+            }
             let w = &bernstein_weights()[n - 1];
             let mut acc = vec![0.0; inner];
             for blk in c.chunks_exact_mut(n * inner) {
@@ -1051,5 +1093,94 @@ mod tests {
         let bad: usize = (0..40).map(|seed| enclosure_check(seed).0).sum();
         NO_ROUNDING_BOUNDS.with(|c| c.set(false));
         assert!(bad > 0);
+    }
+
+    /// The fibre-by-fibre reference of the row kernels: `op` on every fibre along `k`.
+    fn by_fibres<const K: usize>(
+        deg: &[usize; K],
+        c: &[f64],
+        k: usize,
+        mut op: impl FnMut(&[f64], &mut [f64]),
+    ) -> Vec<f64> {
+        let st = strides(deg)[k];
+        let n = deg[k] + 1;
+        let mut out = c.to_vec();
+        let (mut fib, mut res) = ([0.0; MAX_DEG_N + 1], [0.0; MAX_DEG_N + 1]);
+        for s in fibre_starts(deg, k) {
+            for i in 0..n {
+                fib[i] = out[s + i * st];
+            }
+            op(&fib[..n], &mut res[..n]);
+            for i in 0..n {
+                out[s + i * st] = res[i];
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn row_kernels_equal_the_univariate_code_to_the_bit() {
+        use crate::numeric::bernstein::power_to_bernstein1;
+        let mut st = 7u64;
+        let mut p = PowerN::<4>::zero([3, 5, 2, 4]);
+        for a in p.a.iter_mut() {
+            *a = lcg(&mut st) - 0.5;
+        }
+        // power to Bernstein
+        let mut want = p.a.clone();
+        for k in 0..4 {
+            want = by_fibres(&p.deg, &want, k, power_to_bernstein1);
+        }
+        let b = p.to_bernstein();
+        assert_eq!(b.c, want);
+        // restriction: one cut at either end, and both cuts (inside, and reaching below 0)
+        let boxes = [
+            ([0.0, 0.0, 0.25, 0.0], [1.0, 0.6, 1.0, 0.3]),
+            ([0.1, 0.35, 0.2, 0.7], [0.9, 0.4, 0.55, 0.71]),
+            ([-0.05, 0.3, 0.0, 0.9], [0.4, 1.05, 0.5, 1.0]),
+        ];
+        for (lo, hi) in boxes {
+            let mut want = b.c.clone();
+            for k in 0..4 {
+                if lo[k] == 0.0 && hi[k] == 1.0 {
+                    continue;
+                }
+                want = by_fibres(&b.deg, &want, k, |f, o| restrict1(f, lo[k], hi[k], o));
+            }
+            assert_eq!(b.restrict(&lo, &hi).c, want, "{lo:?} {hi:?}");
+        }
+        // bisection
+        for k in 0..4 {
+            let (l, r) = b.bisect(k);
+            let mut other = [0.0; MAX_DEG_N + 1];
+            let wl = by_fibres(&b.deg, &b.c, k, |f, o| {
+                split1(f, 0.5, o, &mut other[..f.len()])
+            });
+            let wr = by_fibres(&b.deg, &b.c, k, |f, o| {
+                split1(f, 0.5, &mut other[..f.len()], o)
+            });
+            assert_eq!((l.c, r.c), (wl, wr));
+        }
+    }
+
+    #[test]
+    fn one_pass_gradient_matches_the_derivatives() {
+        let mut st = 11u64;
+        let mut p = PowerN::<4>::zero([2, 4, 3, 1]);
+        for a in p.a.iter_mut() {
+            *a = lcg(&mut st) - 0.5;
+        }
+        for x in [
+            [0.0, 0.0, 0.0, 0.0],
+            [0.3, 0.8, 0.1, 0.6],
+            [1.0, 0.5, 0.9, 1.0],
+        ] {
+            let (v, g) = p.eval_grad(&x);
+            assert!((v - p.eval(&x)).abs() < 1e-14, "{v}");
+            for k in 0..4 {
+                let want = p.derivative(k).eval(&x);
+                assert!((g[k] - want).abs() < 1e-13, "{k}: {} {want}", g[k]);
+            }
+        }
     }
 }

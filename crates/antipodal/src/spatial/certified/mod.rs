@@ -270,8 +270,9 @@ fn solve_patches(
             return true;
         }
         let (lo, hi) = (to_global(&bx.lo), to_global(&bx.hi));
-        charts.excludes(sp, &lo, &hi)
-            || in_pole_pair_square(reach, m, &lo, &hi)
+        // the cheapest test first (the three are exact tests, their order changes nothing)
+        in_pole_pair_square(reach, m, &lo, &hi)
+            || charts.excludes(sp, &lo, &hi)
             || (adjacent && chord_regular(sp, &lo, &hi))
     };
     let split = if tuning.meridian_split && a.1 == b.1 {
