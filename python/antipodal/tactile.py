@@ -499,6 +499,12 @@ class JointCover:
         return dict(self._native.describe())
 
 
+def _topology_name(value: Any) -> str:
+    if value not in ("A", "C"):
+        raise AntipodalError(f"topology must be 'A' or 'C', got {value!r}")
+    return str(value)
+
+
 class SensorArray:
     """A sensor array built from a plan: the true components drawn within ``tolerance`` (seeded).
 
@@ -521,6 +527,12 @@ class SensorArray:
         and capacitance_tempco (ppm/K, with ``simulate(..., temperature_offset=K)``,
         docs/tactile-drift.md), double_ended [(near, far)] (strips read from both ends,
         docs/tactile-model.md §4; see :meth:`Decoder.decode_strips`).
+    topology : {"A", "C"}, optional
+        How the elements are wired (docs/tactile-model.md §2): "A" (default) series RLC
+        branches in parallel, closed by their contacts; "C" the same branches with the contact
+        shortening a stub of each coil, so that the position also moves the resonance.
+    stub : float, optional
+        Topology C's stub fraction s (the share of L the position sweeps, default 0.02).
 
     Raises
     ------
@@ -537,6 +549,8 @@ class SensorArray:
         sense_resistance: float = 10.0,
         tolerance: float = 0.0,
         seed: int = 0,
+        topology: str = "A",
+        stub: Optional[float] = None,
         **kwargs: Any,
     ):
         if not isinstance(plan, FrequencyPlan):
@@ -557,8 +571,15 @@ class SensorArray:
             seed=_integer("seed", seed),
             cover=None if cover is None else cover._native,
             double_ended=double_ended,
+            topology=_topology_name(topology),
+            stub=None if stub is None else _real("stub", stub),
             **extra,
         )
+
+    @property
+    def topology(self) -> str:
+        """The wiring: "A" or "C"."""
+        return self._native.topology
 
     #: the capacity search's report, for an array returned by ``best_design``
     design: Optional[Dict[str, Any]] = None

@@ -198,6 +198,7 @@ def write_calibration(
             "open_capacitance_f": calibration.open_capacitance,
             "contact_excess_ohm": calibration.contact_excess,
         },
+        "topology": {"name": calibration.topology, "stub": calibration.stub},
         "cover": cover,
         "drive": {"tones_hz": tones_l, "phasors_v": [[u.real, u.imag] for u in drive_l]},
         "acquisition": {
@@ -221,6 +222,16 @@ def _get(doc: Dict[str, Any], where: str, key: str, kind: str = "number") -> Any
     if kind == "number":
         return _finite(f"calibration file: {where}.{key}", v)
     return v
+
+
+def _topology(value: Any) -> Dict[str, Any]:
+    # Files written before topologies B/C carry no 'topology': they are topology A.
+    if value is None:
+        return {"topology": "A"}
+    if not isinstance(value, dict) or not isinstance(value.get("name"), str):
+        raise AntipodalError("calibration file: 'topology' must be {\"name\": \"A\" | \"C\", \"stub\": number or null}")
+    stub = value.get("stub")
+    return {"topology": value["name"], "stub": None if stub is None else _finite("calibration file: topology.stub", stub)}
 
 
 def read_calibration(path: PathLike) -> CaptureSetup:
@@ -279,6 +290,7 @@ def read_calibration(path: PathLike) -> CaptureSetup:
         open_capacitance=_get(line, "line", "open_capacitance_f"),
         contact_excess=_get(line, "line", "contact_excess_ohm"),
         cover=cover,
+        **_topology(doc.get("topology")),
     )
     drive_d = _get(doc, "the file", "drive", "dict")
     tones = [_get({"t": t}, "drive.tones_hz", "t") for t in _get(drive_d, "drive", "tones_hz", "list")]

@@ -18,6 +18,9 @@ use tactile::plan::{DesignSpec, FrequencyPlan};
 use tactile::simulation::{Bounce, EmiTone};
 use tactile::streaming::{decode_stream as decode_frames, StreamOptions};
 use tactile::strips::{resolve as resolve_strips, DoubleEnded, StripContacts};
+use tactile::stub::TopologyC;
+use tactile::topology::{Topology, TopologyA, Wiring};
+use std::sync::Arc;
 
 use crate::control::{controlled, detach};
 use crate::to_py_err;
@@ -285,7 +288,7 @@ impl PyCalibration {
     /// A calibration from its parts (e.g. read from a calibration file), validated.
     #[new]
     #[pyo3(signature = (*, inductances, capacitances, r0, rho, series_resistance, transimpedance,
-        open_conductance, open_capacitance, contact_excess, cover))]
+        open_conductance, open_capacitance, contact_excess, cover, topology="A", stub=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         inductances: Vec<f64>,
@@ -298,7 +301,10 @@ impl PyCalibration {
         open_capacitance: f64,
         contact_excess: f64,
         cover: &PyCover,
+        topology: &str,
+        stub: Option<f64>,
     ) -> PyResult<Self> {
+        let wiring = wiring_of(topology, stub)?.wiring();
         let n = inductances.len();
         for (what, len) in [
             ("capacitances", capacitances.len()),
@@ -326,6 +332,7 @@ impl PyCalibration {
             open_capacitance,
             contact_excess,
             cover: cover.cover.clone(),
+            wiring,
         };
         cal.validate().map_err(to_py_err)?;
         Ok(PyCalibration { cal })
@@ -339,6 +346,19 @@ impl PyCalibration {
     #[getter]
     fn contact_excess(&self) -> f64 {
         self.cal.contact_excess
+    }
+    /// The wiring the calibration belongs to: "A" or "C".
+    #[getter]
+    fn topology(&self) -> &'static str {
+        self.cal.wiring.letter()
+    }
+    /// Topology C's stub fraction, None for A.
+    #[getter]
+    fn stub(&self) -> Option<f64> {
+        match self.cal.wiring {
+            Wiring::A => None,
+            Wiring::C { stub } => Some(stub),
+        }
     }
     /// Calibrated resonances (Hz).
     #[getter]
@@ -767,6 +787,23 @@ fn touches_from(contacts: Vec<PyTouch>) -> Vec<Touch> {
         .collect()
 }
 
+/// The topology named `name` ("A" or "C"); `stub` is C's stub fraction (default 0.02) and must
+/// not be given for A.
+fn wiring_of(name: &str, stub: Option<f64>) -> PyResult<Arc<dyn Topology>> {
+    match (name, stub) {
+        ("A", None) => Ok(Arc::new(TopologyA)),
+        ("A", Some(_)) => Err(to_py_err(
+            "stub is topology C's stub fraction; topology 'A' has none (leave stub unset)",
+        )),
+        ("C", s) => Ok(Arc::new(
+            TopologyC::new(s.unwrap_or(TopologyC::default().stub)).map_err(to_py_err)?,
+        )),
+        (other, _) => Err(to_py_err(format!(
+            "topology '{other}' is unknown; use 'A' (series RLC branches in parallel) or 'C' (the contact shortens a stub of each coil)"
+        ))),
+    }
+}
+
 fn phase_rule(name: &str) -> PyResult<Drive> {
     Ok(match name {
         "schroeder" => Drive::Multisine(PhaseRule::Schroeder),
@@ -789,7 +826,8 @@ impl PyArray {
         parasitic_capacitance=100e-12, leakage_conductance=0.0, coupling=0.0,
         switch_capacitance=0.0, tolerance=0.0, seed=0, contact_resistance=0.0,
         contact_force_resistance=0.0, contact_exponent=1.0, contact_threshold=0.1, cover=None,
-        inductance_tempco=0.0, capacitance_tempco=0.0, double_ended=Vec::new()))]
+        inductance_tempco=0.0, capacitance_tempco=0.0, double_ended=Vec::new(), topology="A",
+        stub=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -812,8 +850,11 @@ impl PyArray {
         inductance_tempco: f64,
         capacitance_tempco: f64,
         double_ended: Vec<(usize, usize)>,
+        topology: &str,
+        stub: Option<f64>,
     ) -> PyResult<Self> {
         let spec = ArraySpec {
+            topology: wiring_of(topology, stub)?,
             double_ended: double_ended
                 .into_iter()
                 .map(|(near, far)| DoubleEnded { near, far })
@@ -851,6 +892,12 @@ impl PyArray {
 
     fn __len__(&self) -> usize {
         self.arr.len()
+    }
+
+    /// The wiring: "A" or "C".
+    #[getter]
+    fn topology(&self) -> &'static str {
+        self.arr.topology().wiring().letter()
     }
 
     /// The calibration measured on the true components.

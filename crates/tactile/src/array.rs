@@ -326,7 +326,10 @@ impl SensorArray {
 
     /// A calibration that knows only the nominal values.
     pub fn nominal_calibration(&self) -> Result<Calibration> {
-        Calibration::nominal(&self.nominal, &self.contact, self.cover.clone())
+        Ok(Calibration {
+            wiring: self.topology.wiring(),
+            ..Calibration::nominal(&self.nominal, &self.contact, self.cover.clone())?
+        })
     }
 
     /// The multisine the reader uses for `window`: tone k on the grid bin nearest element k's

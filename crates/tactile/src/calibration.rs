@@ -16,7 +16,7 @@ use crate::error::{positive, Result, TactileError};
 use crate::geometry::JointCover;
 use crate::nodal::Component;
 use crate::rng::Rng;
-use crate::topology::Topology;
+use crate::topology::{Topology, Wiring};
 use nalgebra::{Matrix2, Vector2};
 
 /// Frequencies per element fit (over f_i (1 +- 5 %)) of a calibration from noisy measurements.
@@ -40,6 +40,8 @@ pub struct Calibration {
     pub contact_excess: f64,
     /// The joint cover (for arm-frame points).
     pub cover: JointCover,
+    /// The wiring the elements were calibrated in (the decoder's branch model).
+    pub wiring: Wiring,
 }
 
 impl Calibration {
@@ -62,6 +64,7 @@ impl Calibration {
             open_capacitance: nominal.line.parasitic_capacitance,
             contact_excess: (contact.max_resistance() - rc).max(0.0),
             cover,
+            wiring: Wiring::A,
         })
     }
 
@@ -145,7 +148,13 @@ impl Calibration {
             let i = g / zt;
             i / (C64::new(1.0, 0.0) - i * rt)
         };
+        let wiring = topology.wiring();
         let nominal_f: Vec<f64> = truth.elements.iter().map(|e| e.resonance()).collect();
+        // The nominal resonance of element i touched at x (topology C moves it with x).
+        let f_at = |i: usize, x: f64| {
+            let e = &truth.elements[i];
+            nominal_f[i] * (e.inductance / wiring.inductance(e, x)).sqrt()
+        };
         let mut yo = Vec::new();
         for &f in &nominal_f {
             let w = 2.0 * PI * f;
@@ -165,6 +174,7 @@ impl Calibration {
                 let mut st = open.clone();
                 st[i] = BranchState::Closed {
                     extra: truth.elements[i].rho * x + rc,
+                    position: x,
                 };
                 let nl = topology.netlist(truth, &st)?;
                 let (mut rs, mut wsum) = (0.0, 0.0);
@@ -199,15 +209,24 @@ impl Calibration {
                         .map(|j| lo + (hi - lo) * j as f64 / (CALIBRATION_POINTS - 1) as f64)
                         .collect()
                 };
-                let (r_w, l_w, c_w) = fit_at(0.0, f0, &sweep(0.95, 1.05))?;
+                let (r_w, l_w, c_w) = fit_at(0.0, f_at(i, 0.0), &sweep(0.95, 1.05))?;
                 let f_r = 1.0 / (2.0 * PI * (l_w * c_w).abs().sqrt());
                 let half = |r: f64| 2.0 * r.abs().max(1e-3) / (2.0 * PI * l_w.abs() * f_r);
                 let h0 = half(r_w);
                 let (r_0, l, c) = fit_at(0.0, f_r, &sweep(1.0 - h0, 1.0 + h0))?;
-                let h1 = half(fit_at(1.0, f_r, &sweep(0.95, 1.05))?.0);
-                let (r_1, _, _) = fit_at(1.0, f_r, &sweep(1.0 - h1, 1.0 + h1))?;
+                // At x = 1 topology A resonates where it did at x = 0; C has moved down its
+                // sub-band, so its resonance is found again.
+                let (r_w1, f_r1) = match wiring {
+                    Wiring::A => (fit_at(1.0, f_r, &sweep(0.95, 1.05))?.0, f_r),
+                    Wiring::C { .. } => {
+                        let (r, l1, c1) = fit_at(1.0, f_at(i, 1.0), &sweep(0.95, 1.05))?;
+                        (r, 1.0 / (2.0 * PI * (l1 * c1).abs().sqrt()))
+                    }
+                };
+                let h1 = half(r_w1);
+                let (r_1, l_1, _) = fit_at(1.0, f_r1, &sweep(1.0 - h1, 1.0 + h1))?;
                 Element {
-                    inductance: l,
+                    inductance: mid_inductance(wiring, l, l_1),
                     capacitance: c,
                     r0: r_0,
                     rho: r_1 - r_0,
@@ -215,9 +234,9 @@ impl Calibration {
             } else {
                 let three = [0.95, 1.0, 1.05];
                 let (r_0, l, c) = fit_at(0.0, f0, &three)?;
-                let (r_1, _, _) = fit_at(1.0, f0, &three)?;
+                let (r_1, l_1, _) = fit_at(1.0, f0, &three)?;
                 Element {
-                    inductance: l,
+                    inductance: mid_inductance(wiring, l, l_1),
                     capacitance: c,
                     r0: r_0,
                     rho: r_1 - r_0,
@@ -233,6 +252,7 @@ impl Calibration {
             open_capacitance,
             contact_excess: (contact.max_resistance() - rc).max(0.0),
             cover,
+            wiring,
         })
     }
 
@@ -283,6 +303,15 @@ impl Calibration {
             .iter()
             .map(|e| 2.0 * e.inductance / (e.r0 + self.series_resistance))
             .fold(0.0, f64::max)
+    }
+}
+
+/// The calibrated L_i of a wiring from the loop inductances fitted at x = 0 and x = 1: A's
+/// does not depend on x (the x = 0 fit is kept), C's is their mean, L_i(1/2).
+fn mid_inductance(wiring: Wiring, l_0: f64, l_1: f64) -> f64 {
+    match wiring {
+        Wiring::A => l_0,
+        Wiring::C { .. } => 0.5 * (l_0 + l_1),
     }
 }
 

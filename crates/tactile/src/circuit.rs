@@ -264,8 +264,15 @@ impl Touch {
 pub enum BranchState {
     /// Open: the branch carries no current (or only through the open-switch capacitance).
     Open,
-    /// Closed: `extra` ohms of strip and contact resistance are added to R0.
-    Closed { extra: f64 },
+    /// Closed: `extra` ohms of strip and contact resistance are added to R0; `position` is the
+    /// contact nearest the strip's feed (x in [0, 1]), which sets how much of the stub the loop
+    /// encloses in topology C (docs/tactile-model.md §2.3; unused by A and B).
+    Closed {
+        /// Strip and contact resistance (ohm).
+        extra: f64,
+        /// Position of the contact nearest the feed.
+        position: f64,
+    },
 }
 
 impl BranchState {
@@ -323,7 +330,10 @@ pub fn branch_states(
         .enumerate()
         .map(
             |(i, tp)| match strip_resistance(network.elements[i].rho, tp) {
-                Some(extra) => BranchState::Closed { extra },
+                Some(extra) => BranchState::Closed {
+                    extra,
+                    position: tp.iter().map(|t| t.0).fold(f64::INFINITY, f64::min),
+                },
                 None => BranchState::Open,
             },
         )
@@ -413,7 +423,7 @@ mod tests {
             &m,
         )
         .unwrap();
-        assert_eq!(s[0], BranchState::Closed { extra: 25.0 + 2.5 });
+        assert_eq!(s[0], BranchState::Closed { extra: 25.0 + 2.5, position: 0.5 });
         assert_eq!(s[1], BranchState::Open);
         assert_eq!(s[2], BranchState::Open);
         assert!(matches!(

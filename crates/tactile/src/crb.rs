@@ -36,6 +36,7 @@
 //! not in the noise model.
 use crate::array::{Drive, ReadOptions, SensorArray};
 use crate::circuit::{BranchState, Touch, C64};
+use crate::topology::Wiring;
 use crate::decoding::Decoder;
 use crate::error::{Result, TactileError};
 use crate::excitation::Excitation;
@@ -126,8 +127,11 @@ fn strip_resistor(
     base: &Netlist,
 ) -> Result<usize> {
     let mut st = states.to_vec();
-    if let BranchState::Closed { extra } = st[label] {
-        st[label] = BranchState::Closed { extra: extra + 1.0 };
+    if let BranchState::Closed { extra, position } = st[label] {
+        st[label] = BranchState::Closed {
+            extra: extra + 1.0,
+            position,
+        };
     }
     let moved = array.topology().netlist(array.truth(), &st)?;
     let changed: Vec<usize> = base
@@ -229,17 +233,42 @@ pub fn cramer_rao(array: &SensorArray, touches: &[Touch], opts: &ReadOptions) ->
         });
     }
     let tone_noise: Vec<f64> = power.iter().map(|p| 4.0 * p / m as f64).collect();
-    // Sensitivities dV_k/dR_i.
+    // Sensitivities dV_k/dR_i to the strip resistance R_i = rho_i x_i.
     let nl = topology.netlist(truth, &states)?;
-    let resistors = labels
-        .iter()
-        .map(|&l| strip_resistor(array, &states, l, &nl))
-        .collect::<Result<Vec<_>>>()?;
     let mut dv = vec![vec![C64::new(0.0, 0.0); tones.len()]; labels.len()];
-    for (k, (&f, &u)) in tones.iter().zip(&drive).enumerate() {
-        let (_, dh) = nl.sense_sensitivities(2.0 * PI * f, &resistors)?;
-        for (a, d) in dh.iter().enumerate() {
-            dv[a][k] = d * u * rm;
+    if topology.wiring() == Wiring::A {
+        // Analytic: the strip resistance is one resistor of the netlist.
+        let resistors = labels
+            .iter()
+            .map(|&l| strip_resistor(array, &states, l, &nl))
+            .collect::<Result<Vec<_>>>()?;
+        for (k, (&f, &u)) in tones.iter().zip(&drive).enumerate() {
+            let (_, dh) = nl.sense_sensitivities(2.0 * PI * f, &resistors)?;
+            for (a, d) in dh.iter().enumerate() {
+                dv[a][k] = d * u * rm;
+            }
+        }
+    } else {
+        // The position moves more than one component (topology C: the strip resistor and the
+        // stub's inductance): a central difference in x of the exact phasor solution,
+        // dV/dR = (dV/dx) / rho.
+        let h = 1e-6;
+        for (a, &l) in labels.iter().enumerate() {
+            let rho = truth.elements[l].rho;
+            let moved = |sign: f64| -> Result<Vec<C64>> {
+                let mut st = states.clone();
+                if let BranchState::Closed { extra, position } = st[l] {
+                    st[l] = BranchState::Closed {
+                        extra: extra + sign * h * rho,
+                        position: position + sign * h,
+                    };
+                }
+                phasors(array, &st, &tones, &drive)
+            };
+            let (up, down) = (moved(1.0)?, moved(-1.0)?);
+            for k in 0..tones.len() {
+                dv[a][k] = (up[k] - down[k]) / (2.0 * h * rho);
+            }
         }
     }
     let p = labels.len();
@@ -273,7 +302,7 @@ pub fn cramer_rao(array: &SensorArray, touches: &[Touch], opts: &ReadOptions) ->
         resistance_sd.push(sd);
         position_sd.push(sd / e.rho);
         let r = match states[l] {
-            BranchState::Closed { extra } => e.r0 + extra + rt,
+            BranchState::Closed { extra, .. } => e.r0 + extra + rt,
             BranchState::Open => e.r0 + rt,
         };
         let tau = 2.0 * e.inductance / r;
@@ -317,7 +346,7 @@ fn detection_bounds(
 ) -> Result<Vec<DetectionBound>> {
     let cal = array.calibrate();
     let decoder = Decoder::new(cal.clone());
-    let levels = decoder.detection_levels(&decoder.reactances(tones));
+    let levels = decoder.detection_levels(tones, &decoder.reactances(tones));
     let base = phasors(array, states, tones, drive)?;
     let weakest = array.contact().max_resistance();
     let zt = cal.transimpedance;
@@ -327,6 +356,7 @@ fn detection_bounds(
         let mut on = states.to_vec();
         on[k] = BranchState::Closed {
             extra: array.truth().elements[k].rho + weakest,
+            position: 1.0,
         };
         let mut off = states.to_vec();
         off[k] = BranchState::Open;

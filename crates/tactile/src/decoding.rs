@@ -225,9 +225,13 @@ impl Decoder {
         Ok(v)
     }
 
-    /// The in-phase conductance levels of the label detection at each element's tone, from the
-    /// reactance table `x_tab[i][k]` of element i at tone k (see [`Decoder::reactances`]).
-    pub fn detection_levels(&self, x_tab: &[Vec<f64>]) -> DetectionLevels {
+    /// The in-phase conductance levels of the label detection at each element's tone (Hz), from
+    /// the reactance table `x_tab[i][k]` of element i at tone k (see [`Decoder::reactances`]).
+    ///
+    /// When the position moves the reactance too (topology C, `X_i(x) = X_i(1/2) + w_k L'_i
+    /// (x - 1/2)`), the weakest is the smallest over the corners x in {0, 1}, excess in
+    /// {0, contact_excess}, and the crosstalk takes the smallest |X| over the strip.
+    pub fn detection_levels(&self, tones: &[f64], x_tab: &[Vec<f64>]) -> DetectionLevels {
         let els = &self.cal.elements;
         let n = els.len();
         let r_max: Vec<f64> = els
@@ -235,17 +239,34 @@ impl Decoder {
             .map(|e| e.r0 + e.rho + self.cal.contact_excess)
             .collect();
         let g = |r: f64, x: f64| r / (r * r + x * x);
+        let slope: Vec<f64> = els
+            .iter()
+            .map(|e| self.cal.wiring.inductance_slope(e))
+            .collect();
         let mut out = DetectionLevels {
             thresholds: Vec::with_capacity(n),
             weakest: Vec::with_capacity(n),
             crosstalk: Vec::with_capacity(n),
         };
         for k in 0..n {
-            let g_min = g(r_max[k], x_tab[k][k]);
+            let w = 2.0 * PI * tones[k];
+            let g_min = if slope[k] == 0.0 {
+                g(r_max[k], x_tab[k][k])
+            } else {
+                let e = &els[k];
+                [0.0, 1.0]
+                    .iter()
+                    .flat_map(|&x| {
+                        let xr = x_tab[k][k] + w * slope[k] * (x - 0.5);
+                        let r = e.r0 + e.rho * x;
+                        [g(r, xr), g(r + self.cal.contact_excess, xr)]
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
             let g_xt: f64 = (0..n)
                 .filter(|&j| j != k)
                 .map(|j| {
-                    let x = x_tab[j][k].abs();
+                    let x = (x_tab[j][k].abs() - 0.5 * w * slope[j]).max(0.0);
                     let r = x.clamp(els[j].r0.max(1e-12), r_max[j]);
                     g(r, x)
                 })
@@ -257,7 +278,8 @@ impl Decoder {
         out
     }
 
-    /// Reactance table X\[i\]\[k\] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz).
+    /// Reactance table X\[i\]\[k\] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz),
+    /// with L_i the calibrated inductance (in topology C the loop's at mid-strip, x = 1/2).
     pub fn reactances(&self, tones: &[f64]) -> Vec<Vec<f64>> {
         self.cal
             .elements
@@ -281,11 +303,22 @@ impl Decoder {
         let n = els.len();
         // Reactance table X[i][k] of element i at tone k.
         let x_tab = self.reactances(&reading.tones);
-        let thresholds = self.detection_levels(&x_tab).thresholds;
+        let thresholds = self.detection_levels(&reading.tones, &x_tab).thresholds;
         let mut set: Vec<usize> = (0..n).filter(|&k| y[k].re > thresholds[k]).collect();
+        // dX_i/dx at tone k is w_k L'_i (zero in topology A).
+        let slope: Vec<f64> = els
+            .iter()
+            .map(|e| self.cal.wiring.inductance_slope(e))
+            .collect();
+        let omegas: Vec<f64> = reading.tones.iter().map(|f| 2.0 * PI * f).collect();
         let model = |i: usize, k: usize, xi: f64| -> C64 {
-            C64::new(1.0, 0.0) / C64::new(els[i].r0 + els[i].rho * xi, x_tab[i][k])
+            C64::new(1.0, 0.0)
+                / C64::new(
+                    els[i].r0 + els[i].rho * xi,
+                    x_tab[i][k] + omegas[k] * slope[i] * (xi - 0.5),
+                )
         };
+        let dz_dx = |i: usize, k: usize| C64::new(els[i].rho, omegas[k] * slope[i]);
         let mut xs = vec![0.0; n];
         let mut iterations = 0;
         let mut residual_rms = 0.0;
@@ -303,7 +336,7 @@ impl Decoder {
                     xs[k] = ((r - els[k].r0) / els[k].rho).clamp(-0.5, 1.5);
                 }
             }
-            let (its, rms) = self.levenberg_marquardt(&set, &y, &mut xs, &model);
+            let (its, rms) = self.levenberg_marquardt(&set, &y, &mut xs, &model, &dz_dx);
             iterations += its;
             residual_rms = rms;
             if pass == self.opts.model_order_passes {
@@ -414,6 +447,7 @@ impl Decoder {
         y: &[C64],
         xs: &mut [f64],
         model: &dyn Fn(usize, usize, f64) -> C64,
+        dz_dx: &dyn Fn(usize, usize) -> C64,
     ) -> (usize, f64) {
         let k_n = y.len();
         let residuals = |xs: &[f64]| -> Vec<C64> {
@@ -428,19 +462,18 @@ impl Decoder {
         if s == 0 {
             return (0, (c / k_n as f64).sqrt());
         }
-        let els = &self.cal.elements;
         let mut lambda = 1e-3;
         let mut its = 0;
         for _ in 0..self.opts.max_iterations {
             its += 1;
-            // J[(2k, j)], J[(2k+1, j)] = Re, Im of d r_k / d x_j = rho_j / Z_j(w_k)^2.
+            // J[(2k, j)], J[(2k+1, j)] = Re, Im of d r_k / d x_j = (dZ_j/dx) / Z_j(w_k)^2.
             let mut jt_j = DMatrix::<f64>::zeros(s, s);
             let mut jt_r = DVector::<f64>::zeros(s);
             let mut jac = vec![C64::new(0.0, 0.0); s * k_n];
             for (a, &i) in set.iter().enumerate() {
                 for k in 0..k_n {
                     let yi = model(i, k, xs[i]);
-                    jac[a * k_n + k] = yi * yi * els[i].rho;
+                    jac[a * k_n + k] = yi * yi * dz_dx(i, k);
                 }
             }
             for a in 0..s {

@@ -46,4 +46,5 @@ pub mod rng;
 pub mod simulation;
 pub mod streaming;
 pub mod strips;
+pub mod stub;
 pub mod topology;

@@ -4,8 +4,9 @@
 //!
 //! Model of the lock-in phasor of tone k (ADC volts) with the strips S closed at positions x_S:
 //! V_k(x) = Z_t U_k Y_k / (1 + R_t Y_k) + T_k(x), Y_k = Y_open(w_k) + sum_{i in S} 1/Z_i(w_k; x_i),
-//! Z_i = R0_i + rho_i x_i + j (w L_i - 1/(w C_i)), with Z_t, R_t, Y_open, L, C, R0, rho from the
-//! calibration. T_k is the lock-in of the ring-up: the contacts closed at t = 0 of the record's
+//! Z_i = R0_i + rho_i x_i + j (w L_i(x_i) - 1/(w C_i)), with Z_t, R_t, Y_open, L, C, R0, rho from
+//! the calibration and L_i(x) from its wiring (constant in topology A, `L_i (1 + s (x - 1/2))` in
+//! C, docs/tactile-model.md §2.3). T_k is the lock-in of the ring-up: the contacts closed at t = 0 of the record's
 //! time base (the reader's convention) from an open line, so the state is
 //! x(t) = x_ss(t) + e^{A t} d0, d0 = x(0+) - x_ss(0), with the state-space model (A, c) of the
 //! calibrated network (docs/tactile-model.md §3), and over the window's M samples t_m = t0 + m h
@@ -15,13 +16,14 @@
 //! The tone errors are (to first order) independent with a common variance for white
 //! amplifier and quantisation noise, so the likelihood is maximised by unweighted least squares
 //! on the complex residuals V̂_k - V_k(x) (docs/tactile-crb.md §1); the Gauss–Newton Jacobian is
-//! the steady-state part, dV_k/dx_i = -Z_t U_k rho_i / ((1 + R_t Y_k)^2 Z_i^2), and T_k, whose
+//! the steady-state part, dV_k/dx_i = -Z_t U_k (rho_i + j w_k L'_i) / ((1 + R_t Y_k)^2 Z_i^2),
+//! and T_k, whose
 //! dependence on x is weak (it is a few per cent of V_k after a settle of a few ring-up times),
 //! is re-evaluated between two Gauss–Newton passes.
 use crate::calibration::Calibration;
 use crate::circuit::{BranchState, Element, Line, Network, C64};
 use crate::error::Result;
-use crate::topology::{StateTag, Topology, TopologyA};
+use crate::topology::StateTag;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
@@ -101,11 +103,13 @@ pub fn ring_up(
         let e = &cal.elements[i];
         states[i] = BranchState::Closed {
             extra: (e.r0 + e.rho * xs[i]).max(0.0),
+            position: xs[i].clamp(0.0, 1.0),
         };
     }
     let omegas: Vec<f64> = tones.iter().map(|f| 2.0 * PI * f).collect();
-    let before = TopologyA.state_space(&net, &vec![BranchState::Open; n_el])?;
-    let after = TopologyA.state_space(&net, &states)?;
+    let topology = cal.wiring.topology();
+    let before = topology.state_space(&net, &vec![BranchState::Open; n_el])?;
+    let after = topology.state_space(&net, &states)?;
     let n = after.a.nrows();
     // x(0+): the open line's steady state carried over (its line voltage), new branches at rest.
     let xb = state_phasors(&before.a, &before.b, &omegas, drive);
@@ -199,10 +203,7 @@ pub fn gauss_newton(
             let mut yi = Vec::with_capacity(s);
             for &i in set {
                 let e = &els[i];
-                let z = C64::new(
-                    e.r0 + e.rho * xs[i],
-                    w * e.inductance - 1.0 / (w * e.capacitance),
-                );
+                let z = C64::new(e.r0 + e.rho * xs[i], cal.wiring.reactance(e, w, xs[i]));
                 let v = one / z;
                 yi.push(v);
                 y += v;
@@ -213,8 +214,9 @@ pub fn gauss_newton(
             if let Some(j) = jac.as_deref_mut() {
                 let g = zt * drive[k] / (den * den);
                 for (a, &i) in set.iter().enumerate() {
-                    // d r_k / d x_i = -dV/dx = g rho_i y_i^2
-                    j[a * omegas.len() + k] = g * els[i].rho * yi[a] * yi[a];
+                    // d r_k / d x_i = -dV/dx = g (dZ_i/dx) y_i^2, dZ_i/dx = rho_i + j w L'_i
+                    let dz = C64::new(els[i].rho, w * cal.wiring.inductance_slope(&els[i]));
+                    j[a * omegas.len() + k] = g * dz * yi[a] * yi[a];
                 }
             }
         }

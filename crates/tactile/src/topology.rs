@@ -1,9 +1,11 @@
 //! How the elements are wired onto the line. The trait gives, for a switch state, the netlist
 //! (for the exact phasor solution) and the state-space model (for the time-domain simulation).
 //! Topology A (docs/tactile-model.md §2) is the reference: series R-L-C branches, each closed by its
-//! contact switch, all in parallel across the line; B (parallel tanks in series, each shorted by
-//! its contact) or C (stub shortened by the contact) can be added by implementing [`Topology`].
-use crate::circuit::{BranchState, Network, BOLTZMANN};
+//! contact switch, all in parallel across the line. Topology C ([`crate::stub`]) wires the same
+//! branches but lets the contact position sweep part of each coil (a stub), so that the position
+//! moves the resonance within the element's sub-band; [`Wiring`] is the decoder's model of
+//! either.
+use crate::circuit::{BranchState, Element, Network, BOLTZMANN};
 use crate::error::{Result, TactileError};
 use crate::nodal::{Component, Netlist};
 use nalgebra::{DMatrix, DVector, RowDVector};
@@ -58,6 +60,60 @@ pub trait Topology: std::fmt::Debug + Send + Sync {
     /// The two netlist nodes between which the elements hang (where a calibration short or
     /// reference resistor is connected).
     fn line_terminals(&self) -> (usize, usize);
+    /// The decoder's model of this wiring (what a calibration records).
+    fn wiring(&self) -> Wiring;
+}
+
+/// The decoder's side of a topology: how a touched element enters the branch admittance
+/// `Y_k = Y_line(w_k) - Y_open(w_k)` that the decoder fits (docs/tactile-model.md §2, §2.3).
+/// In both wirings a touched element adds `1 / Z_i(w; x)` with
+/// `Z_i = R0_i + rho_i x + j (w L_i(x) - 1/(w C_i))`; they differ in `L_i(x)`:
+/// A keeps `L_i`, C encloses a part of a stub, `L_i(x) = L_i (1 + s (x - 1/2))`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Wiring {
+    /// Topology A (docs/tactile-model.md §2).
+    A,
+    /// Topology C with stub fraction `stub` (docs/tactile-model.md §2.3).
+    C {
+        /// Fraction s of the element's inductance that the contact position sweeps.
+        stub: f64,
+    },
+}
+
+impl Wiring {
+    /// One-letter name: "A" or "C".
+    pub fn letter(&self) -> &'static str {
+        match self {
+            Wiring::A => "A",
+            Wiring::C { .. } => "C",
+        }
+    }
+
+    /// The topology that simulates this wiring.
+    pub fn topology(&self) -> std::sync::Arc<dyn Topology> {
+        match *self {
+            Wiring::A => std::sync::Arc::new(TopologyA),
+            Wiring::C { stub } => std::sync::Arc::new(crate::stub::TopologyC { stub }),
+        }
+    }
+
+    /// dL/dx of element `e` (H per strip length): 0 for A, `s L` for C.
+    pub fn inductance_slope(&self, e: &Element) -> f64 {
+        match *self {
+            Wiring::A => 0.0,
+            Wiring::C { stub } => stub * e.inductance,
+        }
+    }
+
+    /// L_i(x) of element `e` touched at `x`.
+    pub fn inductance(&self, e: &Element, x: f64) -> f64 {
+        e.inductance + self.inductance_slope(e) * (x - 0.5)
+    }
+
+    /// The branch reactance w L_i(x) - 1/(w C_i) of `e` touched at `x`.
+    pub fn reactance(&self, e: &Element, omega: f64, x: f64) -> f64 {
+        omega * self.inductance(e, x) - 1.0 / (omega * e.capacitance)
+    }
 }
 
 /// Topology A: series R-L-C branches in parallel across the line, source R_s on the hot side,
@@ -74,7 +130,7 @@ fn check_states(network: &Network, states: &[BranchState]) -> Result<()> {
         });
     }
     for (i, s) in states.iter().enumerate() {
-        if let BranchState::Closed { extra } = s {
+        if let BranchState::Closed { extra, .. } = s {
             crate::error::non_negative(&format!("strip resistance of element {i}"), *extra)?;
         }
     }
@@ -91,7 +147,7 @@ fn active_branches(network: &Network, states: &[BranchState]) -> Vec<(usize, boo
         .filter_map(|(i, s)| {
             let e = &network.elements[i];
             match *s {
-                BranchState::Closed { extra } => Some((i, true, e.r0 + extra)),
+                BranchState::Closed { extra, .. } => Some((i, true, e.r0 + extra)),
                 BranchState::Open if csw > 0.0 => Some((i, false, e.r0)),
                 BranchState::Open => None,
             }
@@ -104,6 +160,10 @@ impl Topology for TopologyA {
         "A: series RLC branches in parallel"
     }
 
+    fn wiring(&self) -> Wiring {
+        Wiring::A
+    }
+
     fn loaded_resistance(&self, network: &Network, label: usize, extra: f64) -> f64 {
         network.elements[label].r0 + extra + network.line.series_resistance()
     }
@@ -112,226 +172,252 @@ impl Topology for TopologyA {
         (2, 3)
     }
 
-    /// Nodes: 1 source +, 2 line hot side (after R_s), 3 line return (top of R_m); per active
-    /// branch 2 -R- p -L- q -C- 3, with an extra node and C_sw for an open switch.
     fn netlist(&self, network: &Network, states: &[BranchState]) -> Result<Netlist> {
-        check_states(network, states)?;
-        let line = &network.line;
-        let mut comps = Vec::new();
-        let mut nodes = 3;
-        // R_s may be zero: then the source drives node 2 directly through a tiny resistor-free
-        // connection, modelled as a 1e-9 ohm resistor.
-        comps.push(Component::Resistor {
-            a: 1,
-            b: 2,
-            r: line.source_resistance.max(1e-9),
-        });
-        comps.push(Component::Resistor {
-            a: 3,
-            b: 0,
-            r: line.sense_resistance,
-        });
-        if line.parasitic_capacitance > 0.0 {
-            comps.push(Component::Capacitor {
-                a: 2,
-                b: 3,
-                c: line.parasitic_capacitance,
-            });
-        }
-        if line.leakage_conductance > 0.0 {
-            comps.push(Component::Conductance {
-                a: 2,
-                b: 3,
-                g: line.leakage_conductance,
-            });
-        }
-        let active = active_branches(network, states);
-        let mut inductor_of = Vec::new();
-        for &(label, closed, r) in &active {
-            let e = &network.elements[label];
-            let p = nodes + 1;
-            let q = nodes + 2;
-            nodes += 2;
-            if r > 0.0 {
-                comps.push(Component::Resistor { a: 2, b: p, r });
-            } else {
-                comps.push(Component::Resistor {
-                    a: 2,
-                    b: p,
-                    r: 1e-9,
-                });
-            }
-            inductor_of.push(label);
-            comps.push(Component::Inductor {
-                a: p,
-                b: q,
-                l: e.inductance,
-            });
-            if closed {
-                comps.push(Component::Capacitor {
-                    a: q,
-                    b: 3,
-                    c: e.capacitance,
-                });
-            } else {
-                let s = nodes + 1;
-                nodes += 1;
-                comps.push(Component::Capacitor {
-                    a: q,
-                    b: s,
-                    c: e.capacitance,
-                });
-                comps.push(Component::Capacitor {
-                    a: s,
-                    b: 3,
-                    c: line.switch_capacitance,
-                });
-            }
-        }
-        for (ii, &li) in inductor_of.iter().enumerate() {
-            for (jj, &lj) in inductor_of.iter().enumerate().skip(ii + 1) {
-                let m = network.mutual(li, lj);
-                if m != 0.0 {
-                    comps.push(Component::Mutual { i: ii, j: jj, m });
-                }
-            }
-        }
-        Ok(Netlist {
-            nodes,
-            components: comps,
-            source: (1, 0),
-            sense: (3, 0, line.sense_resistance),
+        series_branch_netlist(network, states, &|label, _| {
+            network.elements[label].inductance
         })
     }
 
-    /// States: \[V_line if C_p > 0\] then per active branch \[i, v_C, (v_sw if open)\].
-    /// I = (u + e_0 - V)/R_t; C_p dV/dt = I - G V - sum i; L di/dt = V - R i - v_C - v_sw + e_k;
-    /// C dv_C/dt = i; C_sw dv_sw/dt = i. With C_p = 0, V = (u/R_t - sum i)/(1/R_t + G) is
-    /// substituted. Noise inputs: e_0 (Johnson noise of R_s + R_m, in series with the drive), then
-    /// one per active branch (Johnson noise of its resistance).
     fn state_space(&self, network: &Network, states: &[BranchState]) -> Result<StateSpace> {
-        check_states(network, states)?;
-        let line = &network.line;
-        let rt = line.series_resistance();
-        let g = line.leakage_conductance;
-        let cp = line.parasitic_capacitance;
-        let active = active_branches(network, states);
-        let has_v = cp > 0.0;
-        let mut tags = Vec::new();
-        if has_v {
-            tags.push(StateTag::LineVoltage);
-        }
-        let mut idx = Vec::new(); // (i index, vC index, Option<vsw index>)
-        for &(label, closed, _) in &active {
-            let i = tags.len();
-            tags.push(StateTag::Current(label));
-            let v = tags.len();
-            tags.push(StateTag::CapacitorVoltage(label));
-            let s = if closed {
-                None
-            } else {
-                tags.push(StateTag::SwitchVoltage(label));
-                Some(tags.len() - 1)
-            };
-            idx.push((i, v, s));
-        }
-        let n = tags.len();
-        let p = 1 + active.len();
-        let mut a = DMatrix::<f64>::zeros(n, n);
-        let mut b = DVector::<f64>::zeros(n);
-        let mut c = RowDVector::<f64>::zeros(n);
-        let mut nb = DMatrix::<f64>::zeros(n, p);
-        let mut nd = RowDVector::<f64>::zeros(p);
-        let mut psd = vec![4.0 * BOLTZMANN * rt];
-        // Right-hand sides of the loop equations L di/dt = rhs, before multiplying by L^-1.
-        let na = active.len();
-        let mut rhs = DMatrix::<f64>::zeros(na, n);
-        let mut rhs_u = DVector::<f64>::zeros(na);
-        let mut rhs_e = DMatrix::<f64>::zeros(na, p);
-        if has_v {
-            // C_p dV/dt = (u + e0 - V)/Rt - G V - sum i
-            a[(0, 0)] = -(1.0 / rt + g) / cp;
-            b[0] = 1.0 / (rt * cp);
-            nb[(0, 0)] = 1.0 / (rt * cp);
-            for &(i, _, _) in &idx {
-                a[(0, i)] = -1.0 / cp;
-            }
-            for k in 0..na {
-                rhs[(k, 0)] = 1.0;
-            }
-            c[0] = -1.0 / rt;
-        } else {
-            let gt = 1.0 / rt + g;
-            let alpha = (1.0 / rt) / gt;
-            let beta = 1.0 / gt;
-            for k in 0..na {
-                rhs_u[k] = alpha;
-                rhs_e[(k, 0)] = alpha;
-                for &(i, _, _) in &idx {
-                    rhs[(k, i)] -= beta;
-                }
-            }
-            // y = (u + e0 - V)/Rt = (u + e0)(1 - alpha)/Rt + beta/Rt sum i
-            for &(i, _, _) in &idx {
-                c[i] = beta / rt;
-            }
-        }
-        let d = if has_v {
-            1.0 / rt
-        } else {
-            (1.0 - (1.0 / rt) / (1.0 / rt + g)) / rt
-        };
-        nd[0] = d;
-        for (k, (&(label, closed, r), &(i, v, s))) in active.iter().zip(&idx).enumerate() {
-            let e = &network.elements[label];
-            rhs[(k, i)] -= r;
-            rhs[(k, v)] -= 1.0;
-            if let Some(s) = s {
-                rhs[(k, s)] -= 1.0;
-                a[(s, i)] = 1.0 / line.switch_capacitance;
-            }
-            a[(v, i)] = 1.0 / e.capacitance;
-            rhs_e[(k, 1 + k)] = 1.0;
-            psd.push(4.0 * BOLTZMANN * r);
-            let _ = closed;
-        }
-        if na > 0 {
-            let mut lm = DMatrix::<f64>::zeros(na, na);
-            for (k, &(lk, _, _)) in active.iter().enumerate() {
-                lm[(k, k)] = network.elements[lk].inductance;
-                for (j, &(lj, _, _)) in active.iter().enumerate() {
-                    if j != k {
-                        lm[(k, j)] = network.mutual(lk, lj);
-                    }
-                }
-            }
-            let linv = lm.try_inverse().ok_or_else(|| TactileError::Singular {
-                context: "inductance matrix (coupling too strong)".into(),
-            })?;
-            let di = &linv * &rhs;
-            let du = &linv * &rhs_u;
-            let de = &linv * &rhs_e;
-            for (k, &(i, _, _)) in idx.iter().enumerate() {
-                for col in 0..n {
-                    a[(i, col)] += di[(k, col)];
-                }
-                b[i] += du[k];
-                for col in 0..p {
-                    nb[(i, col)] += de[(k, col)];
-                }
-            }
-        }
-        Ok(StateSpace {
-            a,
-            b,
-            c,
-            d,
-            noise_b: nb,
-            noise_d: nd,
-            noise_psd_per_kelvin: psd,
-            tags,
+        series_branch_state_space(network, states, &|label, _| {
+            network.elements[label].inductance
         })
     }
+}
+
+/// The inductance of an active series branch: (label, switch state) -> L (H).
+pub(crate) type InductanceRule<'a> = &'a dyn Fn(usize, &BranchState) -> f64;
+
+/// The netlist of series R-L-C branches in parallel across the line (topologies A and C).
+/// Nodes: 1 source +, 2 line hot side (after R_s), 3 line return (top of R_m); per active
+/// branch 2 -R- p -L- q -C- 3, with an extra node and C_sw for an open switch; `inductance`
+/// gives each active branch's coil.
+pub(crate) fn series_branch_netlist(
+    network: &Network,
+    states: &[BranchState],
+    inductance: InductanceRule<'_>,
+) -> Result<Netlist> {
+    check_states(network, states)?;
+    let line = &network.line;
+    let mut comps = Vec::new();
+    let mut nodes = 3;
+    // R_s may be zero: then the source drives node 2 directly through a tiny resistor-free
+    // connection, modelled as a 1e-9 ohm resistor.
+    comps.push(Component::Resistor {
+        a: 1,
+        b: 2,
+        r: line.source_resistance.max(1e-9),
+    });
+    comps.push(Component::Resistor {
+        a: 3,
+        b: 0,
+        r: line.sense_resistance,
+    });
+    if line.parasitic_capacitance > 0.0 {
+        comps.push(Component::Capacitor {
+            a: 2,
+            b: 3,
+            c: line.parasitic_capacitance,
+        });
+    }
+    if line.leakage_conductance > 0.0 {
+        comps.push(Component::Conductance {
+            a: 2,
+            b: 3,
+            g: line.leakage_conductance,
+        });
+    }
+    let active = active_branches(network, states);
+    let mut inductor_of = Vec::new();
+    for &(label, closed, r) in &active {
+        let e = &network.elements[label];
+        let p = nodes + 1;
+        let q = nodes + 2;
+        nodes += 2;
+        if r > 0.0 {
+            comps.push(Component::Resistor { a: 2, b: p, r });
+        } else {
+            comps.push(Component::Resistor {
+                a: 2,
+                b: p,
+                r: 1e-9,
+            });
+        }
+        inductor_of.push(label);
+        comps.push(Component::Inductor {
+            a: p,
+            b: q,
+            l: inductance(label, &states[label]),
+        });
+        if closed {
+            comps.push(Component::Capacitor {
+                a: q,
+                b: 3,
+                c: e.capacitance,
+            });
+        } else {
+            let s = nodes + 1;
+            nodes += 1;
+            comps.push(Component::Capacitor {
+                a: q,
+                b: s,
+                c: e.capacitance,
+            });
+            comps.push(Component::Capacitor {
+                a: s,
+                b: 3,
+                c: line.switch_capacitance,
+            });
+        }
+    }
+    for (ii, &li) in inductor_of.iter().enumerate() {
+        for (jj, &lj) in inductor_of.iter().enumerate().skip(ii + 1) {
+            let m = network.mutual(li, lj);
+            if m != 0.0 {
+                comps.push(Component::Mutual { i: ii, j: jj, m });
+            }
+        }
+    }
+    Ok(Netlist {
+        nodes,
+        components: comps,
+        source: (1, 0),
+        sense: (3, 0, line.sense_resistance),
+    })
+}
+
+/// The state-space model of series branches in parallel across the line (topologies A and C).
+/// States: \[V_line if C_p > 0\] then per active branch \[i, v_C, (v_sw if open)\].
+/// I = (u + e_0 - V)/R_t; C_p dV/dt = I - G V - sum i; L di/dt = V - R i - v_C - v_sw + e_k;
+/// C dv_C/dt = i; C_sw dv_sw/dt = i. With C_p = 0, V = (u/R_t - sum i)/(1/R_t + G) is
+/// substituted. Noise inputs: e_0 (Johnson noise of R_s + R_m, in series with the drive), then
+/// one per active branch (Johnson noise of its resistance).
+pub(crate) fn series_branch_state_space(
+    network: &Network,
+    states: &[BranchState],
+    inductance: InductanceRule<'_>,
+) -> Result<StateSpace> {
+    check_states(network, states)?;
+    let line = &network.line;
+    let rt = line.series_resistance();
+    let g = line.leakage_conductance;
+    let cp = line.parasitic_capacitance;
+    let active = active_branches(network, states);
+    let has_v = cp > 0.0;
+    let mut tags = Vec::new();
+    if has_v {
+        tags.push(StateTag::LineVoltage);
+    }
+    let mut idx = Vec::new(); // (i index, vC index, Option<vsw index>)
+    for &(label, closed, _) in &active {
+        let i = tags.len();
+        tags.push(StateTag::Current(label));
+        let v = tags.len();
+        tags.push(StateTag::CapacitorVoltage(label));
+        let s = if closed {
+            None
+        } else {
+            tags.push(StateTag::SwitchVoltage(label));
+            Some(tags.len() - 1)
+        };
+        idx.push((i, v, s));
+    }
+    let n = tags.len();
+    let p = 1 + active.len();
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let mut b = DVector::<f64>::zeros(n);
+    let mut c = RowDVector::<f64>::zeros(n);
+    let mut nb = DMatrix::<f64>::zeros(n, p);
+    let mut nd = RowDVector::<f64>::zeros(p);
+    let mut psd = vec![4.0 * BOLTZMANN * rt];
+    // Right-hand sides of the loop equations L di/dt = rhs, before multiplying by L^-1.
+    let na = active.len();
+    let mut rhs = DMatrix::<f64>::zeros(na, n);
+    let mut rhs_u = DVector::<f64>::zeros(na);
+    let mut rhs_e = DMatrix::<f64>::zeros(na, p);
+    if has_v {
+        // C_p dV/dt = (u + e0 - V)/Rt - G V - sum i
+        a[(0, 0)] = -(1.0 / rt + g) / cp;
+        b[0] = 1.0 / (rt * cp);
+        nb[(0, 0)] = 1.0 / (rt * cp);
+        for &(i, _, _) in &idx {
+            a[(0, i)] = -1.0 / cp;
+        }
+        for k in 0..na {
+            rhs[(k, 0)] = 1.0;
+        }
+        c[0] = -1.0 / rt;
+    } else {
+        let gt = 1.0 / rt + g;
+        let alpha = (1.0 / rt) / gt;
+        let beta = 1.0 / gt;
+        for k in 0..na {
+            rhs_u[k] = alpha;
+            rhs_e[(k, 0)] = alpha;
+            for &(i, _, _) in &idx {
+                rhs[(k, i)] -= beta;
+            }
+        }
+        // y = (u + e0 - V)/Rt = (u + e0)(1 - alpha)/Rt + beta/Rt sum i
+        for &(i, _, _) in &idx {
+            c[i] = beta / rt;
+        }
+    }
+    let d = if has_v {
+        1.0 / rt
+    } else {
+        (1.0 - (1.0 / rt) / (1.0 / rt + g)) / rt
+    };
+    nd[0] = d;
+    for (k, (&(label, closed, r), &(i, v, s))) in active.iter().zip(&idx).enumerate() {
+        let e = &network.elements[label];
+        rhs[(k, i)] -= r;
+        rhs[(k, v)] -= 1.0;
+        if let Some(s) = s {
+            rhs[(k, s)] -= 1.0;
+            a[(s, i)] = 1.0 / line.switch_capacitance;
+        }
+        a[(v, i)] = 1.0 / e.capacitance;
+        rhs_e[(k, 1 + k)] = 1.0;
+        psd.push(4.0 * BOLTZMANN * r);
+        let _ = closed;
+    }
+    if na > 0 {
+        let mut lm = DMatrix::<f64>::zeros(na, na);
+        for (k, &(lk, _, _)) in active.iter().enumerate() {
+            lm[(k, k)] = inductance(lk, &states[lk]);
+            for (j, &(lj, _, _)) in active.iter().enumerate() {
+                if j != k {
+                    lm[(k, j)] = network.mutual(lk, lj);
+                }
+            }
+        }
+        let linv = lm.try_inverse().ok_or_else(|| TactileError::Singular {
+            context: "inductance matrix (coupling too strong)".into(),
+        })?;
+        let di = &linv * &rhs;
+        let du = &linv * &rhs_u;
+        let de = &linv * &rhs_e;
+        for (k, &(i, _, _)) in idx.iter().enumerate() {
+            for col in 0..n {
+                a[(i, col)] += di[(k, col)];
+            }
+            b[i] += du[k];
+            for col in 0..p {
+                nb[(i, col)] += de[(k, col)];
+            }
+        }
+    }
+    Ok(StateSpace {
+        a,
+        b,
+        c,
+        d,
+        noise_b: nb,
+        noise_d: nd,
+        noise_psd_per_kelvin: psd,
+        tags,
+    })
 }
 
 #[cfg(test)]
@@ -359,7 +445,7 @@ mod tests {
         let l = &net.line;
         let mut y = C64::new(l.leakage_conductance, w * l.parasitic_capacitance);
         for (e, s) in net.elements.iter().zip(states) {
-            if let BranchState::Closed { extra } = s {
+            if let BranchState::Closed { extra, .. } = s {
                 y += C64::new(1.0, 0.0) / e.impedance(w, e.r0 + extra);
             }
         }
@@ -375,8 +461,14 @@ mod tests {
         };
         let net = two_branch(line);
         let states = [
-            BranchState::Closed { extra: 15.0 },
-            BranchState::Closed { extra: 40.0 },
+            BranchState::Closed {
+                extra: 15.0,
+                position: 0.0,
+            },
+            BranchState::Closed {
+                extra: 40.0,
+                position: 0.0,
+            },
         ];
         let nl = TopologyA.netlist(&net, &states).unwrap();
         for f in [1e3, 9.5e3, 10e3, 11.7e3, 13e3, 20e3, 100e3] {
@@ -386,7 +478,13 @@ mod tests {
             assert!((h - e).norm() <= 1e-12 * e.norm(), "f={f}: {h} vs {e}");
         }
         // One branch open.
-        let states = [BranchState::Open, BranchState::Closed { extra: 0.0 }];
+        let states = [
+            BranchState::Open,
+            BranchState::Closed {
+                extra: 0.0,
+                position: 0.0,
+            },
+        ];
         let nl = TopologyA.netlist(&net, &states).unwrap();
         let w = 2.0 * PI * 13e3;
         let e = hand(&net, &states, w);
@@ -402,8 +500,14 @@ mod tests {
         };
         let net = two_branch(line);
         let states = [
-            BranchState::Closed { extra: 10.0 },
-            BranchState::Closed { extra: 20.0 },
+            BranchState::Closed {
+                extra: 10.0,
+                position: 0.0,
+            },
+            BranchState::Closed {
+                extra: 20.0,
+                position: 0.0,
+            },
         ];
         let nl = TopologyA.netlist(&net, &states).unwrap();
         let w = 2.0 * PI * 11e3;
@@ -434,9 +538,15 @@ mod tests {
             let net =
                 Network::new(vec![element(10e3), element(13e3), element(16.9e3)], line).unwrap();
             let states = [
-                BranchState::Closed { extra: 12.0 },
+                BranchState::Closed {
+                    extra: 12.0,
+                    position: 0.0,
+                },
                 BranchState::Open,
-                BranchState::Closed { extra: 3.0 },
+                BranchState::Closed {
+                    extra: 3.0,
+                    position: 0.0,
+                },
             ];
             let ss = TopologyA.state_space(&net, &states).unwrap();
             let nl = TopologyA.netlist(&net, &states).unwrap();
@@ -470,7 +580,13 @@ mod tests {
         assert!(TopologyA
             .state_space(
                 &net,
-                &[BranchState::Open, BranchState::Closed { extra: -1.0 }]
+                &[
+                    BranchState::Open,
+                    BranchState::Closed {
+                        extra: -1.0,
+                        position: 0.0
+                    }
+                ]
             )
             .is_err());
     }

@@ -1,0 +1,247 @@
+//! Topologies other than A (docs/tactile-model.md §2.2, §2.3): each simulated by the same
+//! simulator against its closed form, decoded on random multi-contact scenarios, its Cramér–Rao
+//! bound checked by Monte Carlo, and two contacts on one strip resolved or flagged.
+use std::f64::consts::PI;
+use std::sync::Arc;
+use tactile::array::{ArraySpec, ReadOptions, SensorArray};
+use tactile::circuit::{branch_states, BranchState, Element, Line, Network, Touch, C64};
+use tactile::crb::cramer_rao;
+use tactile::decoding::{Ambiguity, Decoder};
+use tactile::excitation::{Excitation, Multisine, PhaseRule};
+use tactile::montecarlo::{self, ScenarioSpec};
+use tactile::plan::FrequencyPlan;
+use tactile::rng::Rng;
+use tactile::simulation::{
+    lock_in_many, simulate, steady_state, Acquisition, NoiseModel, Schedule,
+};
+use tactile::stub::TopologyC;
+use tactile::topology::{Topology, Wiring};
+
+fn element(f: f64) -> Element {
+    Element {
+        inductance: 10e-3,
+        capacitance: 1.0 / ((2.0 * PI * f).powi(2) * 10e-3),
+        r0: 5.0,
+        rho: 50.0,
+    }
+}
+
+fn plan8() -> FrequencyPlan {
+    FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap()
+}
+
+fn array(topology: Arc<dyn Topology>, tolerance: f64) -> SensorArray {
+    SensorArray::new(
+        &plan8(),
+        ArraySpec {
+            topology,
+            tolerance,
+            seed: 1,
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap()
+}
+
+/// Topology C, one element, closed form: Z(x) = R0 + rho x + j (w L (1 + s (x - 1/2)) - 1/(w C)),
+/// Y_line = j w C_p + 1/Z, I = 1 / (R_s + R_m + 1/Y_line); the resonance moves to
+/// f / sqrt(1 + s (x - 1/2)).
+#[test]
+fn topology_c_single_element_matches_its_closed_form() {
+    let c = TopologyC::new(0.2).unwrap();
+    let net = Network::new(vec![element(10e3)], Line::default()).unwrap();
+    let e = net.elements[0];
+    for x in [0.0, 0.3, 1.0] {
+        let st = branch_states(&net, &[Touch::new(0, x)], &Default::default()).unwrap();
+        assert_eq!(
+            st[0],
+            BranchState::Closed {
+                extra: 50.0 * x,
+                position: x
+            }
+        );
+        let nl = c.netlist(&net, &st).unwrap();
+        let l = 10e-3 * (1.0 + 0.2 * (x - 0.5));
+        for f in [9e3, 9.7e3, 10e3, 10.4e3, 12e3] {
+            let w = 2.0 * PI * f;
+            let z = C64::new(5.0 + 50.0 * x, w * l - 1.0 / (w * e.capacitance));
+            let y = C64::new(0.0, w * 100e-12) + C64::new(1.0, 0.0) / z;
+            let want = C64::new(1.0, 0.0) / (20.0 + C64::new(1.0, 0.0) / y);
+            let got = nl.sense_transfer(w).unwrap();
+            assert!((got - want).norm() <= 1e-12 * want.norm(), "x={x} f={f}");
+        }
+        // The series resonance of the touched branch: the line current peaks where X = 0.
+        let f_x = 10e3 / (1.0 + 0.2 * (x - 0.5)).sqrt();
+        let w = 2.0 * PI * f_x;
+        assert!((Wiring::C { stub: 0.2 }).reactance(&e, w, x).abs() < 1e-9);
+    }
+    assert!(TopologyC::new(0.0).is_err() && TopologyC::new(1.0).is_err());
+}
+
+/// The same simulator (exact piecewise-linear time domain) agrees with C's steady state.
+#[test]
+fn topology_c_time_domain_matches_its_steady_state() {
+    let c = TopologyC::default();
+    let net = Network::new(plan8().elements(5.0, 50.0), Line::default()).unwrap();
+    let ms = Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
+    let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
+    let states = branch_states(&net, &touches, &Default::default()).unwrap();
+    let exact = steady_state(&c, &net, &states, &ms).unwrap();
+    let acq = Acquisition::ideal(12e-3, 5e-3, 260e3);
+    let sched = Schedule::step(vec![BranchState::Open; 8], &states);
+    let rec = simulate(
+        &c,
+        &net,
+        &Excitation::Multisine(ms.clone()),
+        &sched,
+        &acq,
+        &mut Rng::new(1),
+    )
+    .unwrap();
+    let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
+    for (k, (g, e)) in got.iter().zip(&exact).enumerate() {
+        assert!((g - e).norm() <= 1e-3 * e.norm(), "tone {k}: {g} vs {e}");
+    }
+}
+
+/// Topology C decodes random multi-contact time-domain scenarios (12-bit ADC, +-2 %
+/// tolerances, 2 ms settle, 5 ms window) with precision and recall >= 0.99 and position RMS
+/// <= 0.01.
+#[test]
+fn topology_c_decodes_random_multi_contact_scenarios() {
+    let arr = array(Arc::new(TopologyC::default()), 0.02);
+    let cal = arr.calibrate();
+    assert_eq!(cal.wiring, Wiring::C { stub: 0.02 });
+    let opts = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
+    let s = montecarlo::run(&arr, &cal, &opts, &ScenarioSpec::new(400, 4, 5)).unwrap();
+    eprintln!("topology C: {s:?}");
+    assert!(s.precision >= 0.99 && s.recall >= 0.99, "{s:?}");
+    assert!(s.rmse <= 0.01, "{s:?}");
+    // Noiseless and steady: exact.
+    let s = montecarlo::run(&arr, &cal, &ReadOptions::new(2e-3, 5e-3).steady(), &ScenarioSpec::new(60, 5, 2)).unwrap();
+    assert!(s.precision == 1.0 && s.recall == 1.0 && s.rmse < 1e-6, "{s:?}");
+}
+
+fn one_element(topology: Arc<dyn Topology>) -> (SensorArray, ReadOptions) {
+    let plan = FrequencyPlan::from_frequencies(&[10e3], 10e-3).unwrap();
+    let arr = SensorArray::new(
+        &plan,
+        ArraySpec {
+            topology,
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap();
+    let mut opts = ReadOptions::new(30e-3, 5e-3).with_adc(Some(16));
+    opts.noise = NoiseModel {
+        temperature: 0.0,
+        amp_voltage_density: 1e-5,
+        amp_current_density: 0.0,
+    };
+    (arr, opts)
+}
+
+/// Monte Carlo of the decoder's position estimate for one element against the bound (a 30 ms
+/// settle leaves no ring-up bias): 1500 readings, sample sd / bound within 8 % and the mean
+/// unbiased. `closed_form` is the bound's closed form for one tone.
+fn bound_by_monte_carlo(arr: &SensorArray, opts: &ReadOptions, x: f64, closed_form: f64) {
+    let bound = cramer_rao(arr, &[Touch::new(0, x)], opts).unwrap();
+    assert!(
+        (bound.position_sd[0] / closed_form - 1.0).abs() < 1e-4,
+        "bound {} vs closed form {closed_form}",
+        bound.position_sd[0]
+    );
+    let dec = Decoder::new(arr.calibrate());
+    let n = 1500;
+    let est: Vec<f64> = (0..n)
+        .map(|seed| {
+            let r = arr.read(&[Touch::new(0, x)], opts, seed).unwrap();
+            let d = dec.decode(&r).unwrap();
+            assert_eq!(d.contacts.len(), 1);
+            d.contacts[0].raw_position
+        })
+        .collect();
+    let mean = est.iter().sum::<f64>() / n as f64;
+    let sd = (est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+    let ratio = sd / bound.position_sd[0];
+    eprintln!(
+        "{}: bound {:.4e}, Monte Carlo sd {sd:.4e} (ratio {ratio:.4}), bias {:.2e}",
+        arr.topology().name(),
+        bound.position_sd[0],
+        mean - x
+    );
+    assert!((ratio - 1.0).abs() < 0.08, "ratio {ratio}");
+    assert!((mean - x).abs() < 5.0 * sd / (n as f64).sqrt(), "bias {}", mean - x);
+}
+
+/// The per-sample white power P of `one_element` (amplifier + 16-bit quantisation over the
+/// automatic range) and the number of samples M: E|N|^2 = 4 P / M per tone.
+fn tone_noise(arr: &SensorArray, opts: &ReadOptions) -> f64 {
+    let l = &arr.truth().line;
+    let fs = 4.0 * 10e3;
+    let m = fs * opts.window;
+    let fsv = 1.05 * l.sense_resistance / l.series_resistance();
+    let q = 2.0 * fsv / 2f64.powi(16);
+    let p = opts.noise.amp_voltage_density.powi(2) * fs / 2.0 + q * q / 12.0;
+    2.0 * p / m
+}
+
+/// Topology C: dV/dx = -R_m U (rho + j w s L) / ((1 + R_t Y)^2 Z^2) and sd(x) >= sqrt(2P/M)/|dV/dx|:
+/// the reactive part of the sensitivity makes C's bound tighter than A's at the same noise.
+#[test]
+fn topology_c_bound_reaches_monte_carlo_of_the_decoder() {
+    let (arr, opts) = one_element(Arc::new(TopologyC::default()));
+    let x = 0.4;
+    let t = arr.truth();
+    let e = t.elements[0];
+    let w = 2.0 * PI * 10e3;
+    let l = e.inductance * (1.0 + 0.02 * (x - 0.5));
+    let z = C64::new(e.r0 + e.rho * x, w * l - 1.0 / (w * e.capacitance));
+    let y = C64::new(0.0, w * t.line.parasitic_capacitance) + C64::new(1.0, 0.0) / z;
+    let one = C64::new(1.0, 0.0);
+    let dz = C64::new(e.rho, w * 0.02 * e.inductance);
+    let dvdx = (t.line.sense_resistance * dz / ((one + y * t.line.series_resistance()).powi(2) * z * z)).norm();
+    let cf = tone_noise(&arr, &opts).sqrt() / dvdx;
+    bound_by_monte_carlo(&arr, &opts, x, cf);
+    // Tighter than A's bound for the same element and noise.
+    let (a, _) = one_element(Arc::new(tactile::topology::TopologyA));
+    let ba = cramer_rao(&a, &[Touch::new(0, x)], &opts).unwrap();
+    let bc = cramer_rao(&arr, &[Touch::new(0, x)], &opts).unwrap();
+    assert!(bc.position_sd[0] < ba.position_sd[0]);
+}
+
+/// Two contacts on one strip in topology C: with zero contact resistance the loop closes at the
+/// nearest contact (its resistance and its stub agree), so one contact is read there with the
+/// span beyond it hidden; with contact resistance the two parallel paths lower the resistance
+/// below what the stub's position allows, which the fit reads as x < 0 and flags.
+#[test]
+fn topology_c_two_contacts_on_one_strip_are_flagged() {
+    let opts = ReadOptions::new(2e-3, 5e-3).steady();
+    let arr = array(Arc::new(TopologyC::default()), 0.0);
+    let dec = Decoder::new(arr.calibrate());
+    let d = dec
+        .decode(&arr.read(&[Touch::new(5, 0.4), Touch::new(5, 0.9)], &opts, 0).unwrap())
+        .unwrap();
+    assert_eq!(d.contacts.len(), 1);
+    assert!((d.contacts[0].position - 0.4).abs() < 1e-6, "{:?}", d.contacts[0]);
+    assert_eq!(d.contacts[0].ambiguity, Ambiguity::Single);
+    assert_eq!(d.contacts[0].hidden_from, d.contacts[0].position);
+    let arr = SensorArray::new(
+        &plan8(),
+        ArraySpec {
+            topology: Arc::new(TopologyC::default()),
+            contact: tactile::circuit::ContactModel {
+                r_inf: 5.0,
+                ..Default::default()
+            },
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap();
+    let dec = Decoder::new(arr.calibrate());
+    let d = dec
+        .decode(&arr.read(&[Touch::new(2, 0.0), Touch::new(2, 0.05)], &opts, 0).unwrap())
+        .unwrap();
+    assert_eq!(d.contacts.len(), 1);
+    assert_eq!(d.contacts[0].ambiguity, Ambiguity::SeveralOnStrip, "{:?}", d.contacts[0]);
+}
