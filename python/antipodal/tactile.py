@@ -500,8 +500,8 @@ class JointCover:
 
 
 def _topology_name(value: Any) -> str:
-    if value not in ("A", "C"):
-        raise AntipodalError(f"topology must be 'A' or 'C', got {value!r}")
+    if value not in ("A", "B", "C"):
+        raise AntipodalError(f"topology must be 'A', 'B' or 'C', got {value!r}")
     return str(value)
 
 
@@ -527,12 +527,16 @@ class SensorArray:
         and capacitance_tempco (ppm/K, with ``simulate(..., temperature_offset=K)``,
         docs/tactile-drift.md), double_ended [(near, far)] (strips read from both ends,
         docs/tactile-model.md §4; see :meth:`Decoder.decode_strips`).
-    topology : {"A", "C"}, optional
+    topology : {"A", "B", "C"}, optional
         How the elements are wired (docs/tactile-model.md §2): "A" (default) series RLC
-        branches in parallel, closed by their contacts; "C" the same branches with the contact
-        shortening a stub of each coil, so that the position also moves the resonance.
+        branches in parallel, closed by their contacts; "B" parallel LC tanks in series on the
+        line, each shorted through its strip by its contact (wants a low sqrt(L/C), a few ohm);
+        "C" A's branches with the contact shortening a stub of each coil, so that the position
+        also moves the resonance.
     stub : float, optional
         Topology C's stub fraction s (the share of L the position sweeps, default 0.02).
+    coil_q : float, optional
+        Topology B's coil quality factor (default 40).
 
     Raises
     ------
@@ -551,6 +555,7 @@ class SensorArray:
         seed: int = 0,
         topology: str = "A",
         stub: Optional[float] = None,
+        coil_q: Optional[float] = None,
         **kwargs: Any,
     ):
         if not isinstance(plan, FrequencyPlan):
@@ -573,12 +578,13 @@ class SensorArray:
             double_ended=double_ended,
             topology=_topology_name(topology),
             stub=None if stub is None else _real("stub", stub),
+            coil_q=None if coil_q is None else _real("coil_q", coil_q),
             **extra,
         )
 
     @property
     def topology(self) -> str:
-        """The wiring: "A" or "C"."""
+        """The wiring: "A", "B" or "C"."""
         return self._native.topology
 
     #: the capacity search's report, for an array returned by ``best_design``

@@ -198,7 +198,7 @@ def write_calibration(
             "open_capacitance_f": calibration.open_capacitance,
             "contact_excess_ohm": calibration.contact_excess,
         },
-        "topology": {"name": calibration.topology, "stub": calibration.stub},
+        "topology": {"name": calibration.topology, "stub": calibration.stub, "coil_q": calibration.coil_q},
         "cover": cover,
         "drive": {"tones_hz": tones_l, "phasors_v": [[u.real, u.imag] for u in drive_l]},
         "acquisition": {
@@ -229,9 +229,14 @@ def _topology(value: Any) -> Dict[str, Any]:
     if value is None:
         return {"topology": "A"}
     if not isinstance(value, dict) or not isinstance(value.get("name"), str):
-        raise AntipodalError("calibration file: 'topology' must be {\"name\": \"A\" | \"C\", \"stub\": number or null}")
-    stub = value.get("stub")
-    return {"topology": value["name"], "stub": None if stub is None else _finite("calibration file: topology.stub", stub)}
+        raise AntipodalError(
+            "calibration file: 'topology' must be {\"name\": \"A\" | \"B\" | \"C\", \"stub\": number or null, \"coil_q\": number or null}"
+        )
+    out: Dict[str, Any] = {"topology": value["name"]}
+    for key in ("stub", "coil_q"):
+        if value.get(key) is not None:
+            out[key] = _finite(f"calibration file: topology.{key}", value[key])
+    return out
 
 
 def read_calibration(path: PathLike) -> CaptureSetup:

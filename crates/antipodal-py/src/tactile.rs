@@ -4,6 +4,7 @@ use numpy::{Complex64, IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::f64::consts::PI;
+use std::sync::Arc;
 use tactile::array::{ArraySpec, Drive, ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
 use tactile::capacity::{best_design as best_capacity, CapacitySpec};
@@ -19,8 +20,8 @@ use tactile::simulation::{Bounce, EmiTone};
 use tactile::streaming::{decode_stream as decode_frames, StreamOptions};
 use tactile::strips::{resolve as resolve_strips, DoubleEnded, StripContacts};
 use tactile::stub::TopologyC;
+use tactile::tanks::TopologyB;
 use tactile::topology::{Topology, TopologyA, Wiring};
-use std::sync::Arc;
 
 use crate::control::{controlled, detach};
 use crate::to_py_err;
@@ -288,7 +289,8 @@ impl PyCalibration {
     /// A calibration from its parts (e.g. read from a calibration file), validated.
     #[new]
     #[pyo3(signature = (*, inductances, capacitances, r0, rho, series_resistance, transimpedance,
-        open_conductance, open_capacitance, contact_excess, cover, topology="A", stub=None))]
+        open_conductance, open_capacitance, contact_excess, cover, topology="A", stub=None,
+        coil_q=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         inductances: Vec<f64>,
@@ -303,8 +305,9 @@ impl PyCalibration {
         cover: &PyCover,
         topology: &str,
         stub: Option<f64>,
+        coil_q: Option<f64>,
     ) -> PyResult<Self> {
-        let wiring = wiring_of(topology, stub)?.wiring();
+        let wiring = wiring_of(topology, stub, coil_q)?.wiring();
         let n = inductances.len();
         for (what, len) in [
             ("capacitances", capacitances.len()),
@@ -347,17 +350,25 @@ impl PyCalibration {
     fn contact_excess(&self) -> f64 {
         self.cal.contact_excess
     }
-    /// The wiring the calibration belongs to: "A" or "C".
+    /// The wiring the calibration belongs to: "A", "B" or "C".
     #[getter]
     fn topology(&self) -> &'static str {
         self.cal.wiring.letter()
     }
-    /// Topology C's stub fraction, None for A.
+    /// Topology C's stub fraction, None for A and B.
     #[getter]
     fn stub(&self) -> Option<f64> {
         match self.cal.wiring {
-            Wiring::A => None,
             Wiring::C { stub } => Some(stub),
+            _ => None,
+        }
+    }
+    /// Topology B's coil quality factor, None for A and C.
+    #[getter]
+    fn coil_q(&self) -> Option<f64> {
+        match self.cal.wiring {
+            Wiring::B { coil_q } => Some(coil_q),
+            _ => None,
         }
     }
     /// Calibrated resonances (Hz).
@@ -787,19 +798,29 @@ fn touches_from(contacts: Vec<PyTouch>) -> Vec<Touch> {
         .collect()
 }
 
-/// The topology named `name` ("A" or "C"); `stub` is C's stub fraction (default 0.02) and must
-/// not be given for A.
-fn wiring_of(name: &str, stub: Option<f64>) -> PyResult<Arc<dyn Topology>> {
-    match (name, stub) {
-        ("A", None) => Ok(Arc::new(TopologyA)),
-        ("A", Some(_)) => Err(to_py_err(
-            "stub is topology C's stub fraction; topology 'A' has none (leave stub unset)",
+/// The topology named `name` ("A", "B" or "C"); `stub` is C's stub fraction (default 0.02),
+/// `coil_q` B's coil quality factor (default 40); each only with its topology.
+fn wiring_of(name: &str, stub: Option<f64>, coil_q: Option<f64>) -> PyResult<Arc<dyn Topology>> {
+    if stub.is_some() && name != "C" {
+        return Err(to_py_err(format!(
+            "stub is topology C's stub fraction; topology '{name}' has none (leave stub unset)"
+        )));
+    }
+    if coil_q.is_some() && name != "B" {
+        return Err(to_py_err(format!(
+            "coil_q is topology B's coil quality factor; topology '{name}' has none (leave coil_q unset)"
+        )));
+    }
+    match name {
+        "A" => Ok(Arc::new(TopologyA)),
+        "B" => Ok(Arc::new(
+            TopologyB::new(coil_q.unwrap_or(TopologyB::default().coil_q)).map_err(to_py_err)?,
         )),
-        ("C", s) => Ok(Arc::new(
-            TopologyC::new(s.unwrap_or(TopologyC::default().stub)).map_err(to_py_err)?,
+        "C" => Ok(Arc::new(
+            TopologyC::new(stub.unwrap_or(TopologyC::default().stub)).map_err(to_py_err)?,
         )),
-        (other, _) => Err(to_py_err(format!(
-            "topology '{other}' is unknown; use 'A' (series RLC branches in parallel) or 'C' (the contact shortens a stub of each coil)"
+        other => Err(to_py_err(format!(
+            "topology '{other}' is unknown; use 'A' (series RLC branches in parallel), 'B' (parallel LC tanks in series, each shorted by its contact) or 'C' (the contact shortens a stub of each coil)"
         ))),
     }
 }
@@ -827,7 +848,7 @@ impl PyArray {
         switch_capacitance=0.0, tolerance=0.0, seed=0, contact_resistance=0.0,
         contact_force_resistance=0.0, contact_exponent=1.0, contact_threshold=0.1, cover=None,
         inductance_tempco=0.0, capacitance_tempco=0.0, double_ended=Vec::new(), topology="A",
-        stub=None))]
+        stub=None, coil_q=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -852,9 +873,10 @@ impl PyArray {
         double_ended: Vec<(usize, usize)>,
         topology: &str,
         stub: Option<f64>,
+        coil_q: Option<f64>,
     ) -> PyResult<Self> {
         let spec = ArraySpec {
-            topology: wiring_of(topology, stub)?,
+            topology: wiring_of(topology, stub, coil_q)?,
             double_ended: double_ended
                 .into_iter()
                 .map(|(near, far)| DoubleEnded { near, far })
@@ -894,7 +916,7 @@ impl PyArray {
         self.arr.len()
     }
 
-    /// The wiring: "A" or "C".
+    /// The wiring: "A", "B" or "C".
     #[getter]
     fn topology(&self) -> &'static str {
         self.arr.topology().wiring().letter()

@@ -117,7 +117,7 @@ impl Calibration {
         let rm = truth.line.sense_resistance;
         let open = vec![BranchState::Open; n];
         let (a, b) = topology.line_terminals();
-        let w_dc = 2.0 * PI * 1.0;
+        let w_dc = topology.calibration_omega();
         let mut gain_with = |r: f64| -> Result<f64> {
             let mut nl = topology.netlist(truth, &open)?;
             nl.components.push(Component::Resistor { a, b, r });
@@ -135,7 +135,20 @@ impl Calibration {
         // by fixed point on G: R_t = (R_2' g_2 - R_1' g_1)/(g_1 - g_2), Z_t = g_1 (R_t + R_1').
         let mut g_leak = 0.0;
         let (mut rt, mut zt) = (0.0, 0.0);
-        for _ in 0..50 {
+        let line_iterations = if matches!(topology.wiring(), Wiring::B { .. }) {
+            // Topology B's open line at DC is its coils' losses in series, R_c, far below the
+            // loads, where the fixed point converges too slowly; the three gains solve exactly:
+            // with P = R R_c / (R + R_c), 1/g = (R_t + P) / Z_t, the ratio
+            // q = (1/g_o - 1/g_1) / (1/g_o - 1/g_2) = (R_2 + R_c) / (R_1 + R_c).
+            let q = (1.0 / g_o - 1.0 / g_s) / (1.0 / g_o - 1.0 / g_r);
+            let r_c = (r_ref - q * r_low) / (q - 1.0);
+            zt = (r_c - r_low * r_c / (r_low + r_c)) / (1.0 / g_o - 1.0 / g_s);
+            rt = zt / g_o - r_c;
+            0
+        } else {
+            50
+        };
+        for _ in 0..line_iterations {
             let r1 = 1.0 / (1.0 / r_low + g_leak);
             let r2 = 1.0 / (1.0 / r_ref + g_leak);
             rt = (r2 * g_r - r1 * g_s) / (g_s - g_r);
@@ -149,6 +162,28 @@ impl Calibration {
             i / (C64::new(1.0, 0.0) - i * rt)
         };
         let wiring = topology.wiring();
+        if let Wiring::B { coil_q } = wiring {
+            return calibrate_tanks(TankCalibration {
+                topology,
+                truth,
+                coil_q,
+                rc: contact.resistance(contact.force_ref).unwrap_or(0.0),
+                perturb: &mut perturb,
+                y_of: &y_of,
+            })
+            .map(|(elements, g, c)| Calibration {
+                elements,
+                series_resistance: rt,
+                transimpedance: zt,
+                open_conductance: g,
+                open_capacitance: c,
+                contact_excess: (contact.max_resistance()
+                    - contact.resistance(contact.force_ref).unwrap_or(0.0))
+                .max(0.0),
+                cover,
+                wiring,
+            });
+        }
         let nominal_f: Vec<f64> = truth.elements.iter().map(|e| e.resonance()).collect();
         // The nominal resonance of element i touched at x (topology C moves it with x).
         let f_at = |i: usize, x: f64| {
@@ -217,7 +252,7 @@ impl Calibration {
                 // At x = 1 topology A resonates where it did at x = 0; C has moved down its
                 // sub-band, so its resonance is found again.
                 let (r_w1, f_r1) = match wiring {
-                    Wiring::A => (fit_at(1.0, f_r, &sweep(0.95, 1.05))?.0, f_r),
+                    Wiring::A | Wiring::B { .. } => (fit_at(1.0, f_r, &sweep(0.95, 1.05))?.0, f_r),
                     Wiring::C { .. } => {
                         let (r, l1, c1) = fit_at(1.0, f_at(i, 1.0), &sweep(0.95, 1.05))?;
                         (r, 1.0 / (2.0 * PI * (l1 * c1).abs().sqrt()))
@@ -306,11 +341,76 @@ impl Calibration {
     }
 }
 
+/// What the calibration of topology B measures with.
+struct TankCalibration<'a> {
+    topology: &'a dyn Topology,
+    truth: &'a Network,
+    coil_q: f64,
+    rc: f64,
+    perturb: &'a mut dyn FnMut(C64) -> C64,
+    y_of: &'a dyn Fn(C64) -> C64,
+}
+
+/// Topology B's elements and line shunt (docs/tactile-model.md §2.2): each tank and the shunt
+/// `Y_s = G + j w C_p` are fitted to the line admittances with the element open and closed at
+/// x = 0 and x = 1, at 7 frequencies around its resonance (`crate::tanks::fit_tank`); the
+/// shunt is the mean of the elements' estimates.
+fn calibrate_tanks(m: TankCalibration<'_>) -> Result<(Vec<Element>, f64, f64)> {
+    let TankCalibration {
+        topology,
+        truth,
+        coil_q,
+        rc,
+        perturb,
+        y_of,
+    } = m;
+    let n = truth.len();
+    let rm = truth.line.sense_resistance;
+    let open = vec![BranchState::Open; n];
+    let open_nl = topology.netlist(truth, &open)?;
+    let factors = [0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1];
+    // Measured line admittances: open, and each element closed at x = 0 and x = 1.
+    let mut measured = Vec::with_capacity(n);
+    for i in 0..n {
+        let f0 = truth.elements[i].resonance();
+        let mut pts = Vec::new();
+        for x in [0.0, 1.0] {
+            let mut st = open.clone();
+            st[i] = BranchState::Closed {
+                extra: truth.elements[i].rho * x + rc,
+                position: x,
+            };
+            let nl = topology.netlist(truth, &st)?;
+            for &k in &factors {
+                let w = 2.0 * PI * f0 * k;
+                let closed = y_of(perturb(nl.sense_transfer(w)? * rm));
+                let opened = y_of(perturb(open_nl.sense_transfer(w)? * rm));
+                pts.push((w, x, closed, opened));
+            }
+        }
+        measured.push(pts);
+    }
+    let mut elements = Vec::with_capacity(n);
+    let (mut g, mut c) = (0.0, 0.0);
+    for (i, pts) in measured.iter().enumerate() {
+        let data: Vec<(f64, f64, C64, C64)> = pts.to_vec();
+        let start = Element {
+            r0: truth.elements[i].r0 + rc,
+            ..truth.elements[i]
+        };
+        let (e, gi, ci) = crate::tanks::fit_tank(start, coil_q, &data)?;
+        elements.push(e);
+        g += gi / n as f64;
+        c += ci / n as f64;
+    }
+    Ok((elements, g, c))
+}
+
 /// The calibrated L_i of a wiring from the loop inductances fitted at x = 0 and x = 1: A's
 /// does not depend on x (the x = 0 fit is kept), C's is their mean, L_i(1/2).
 fn mid_inductance(wiring: Wiring, l_0: f64, l_1: f64) -> f64 {
     match wiring {
-        Wiring::A => l_0,
+        Wiring::A | Wiring::B { .. } => l_0,
         Wiring::C { .. } => 0.5 * (l_0 + l_1),
     }
 }

@@ -436,8 +436,8 @@ fn no_design(
             available: s.rmse,
             excess: 100.0 * (s.rmse / spec.rmse - 1.0),
             advice: format!(
-                "even {} element(s) with L = {} H, settle {} s and window {} s reach RMS {:.3e}; raise the ADC bits, lengthen the sampling period or relax the budget",
-                c.n, c.inductance, c.settle, c.window, s.rmse
+                "no design meets rmse {} within {} ADC bits: the best reaches {:.3e} with N = {} (L = {} H, settle {} s, window {} s); raise the ADC bits, lengthen the sampling period or relax the budget",
+                spec.rmse, spec.adc_bits, s.rmse, c.n, c.inductance, c.settle, c.window
             ),
         }
     } else {
@@ -448,8 +448,8 @@ fn no_design(
             available: got,
             excess: 100.0 * (spec.recall - got) / spec.recall.max(1e-12),
             advice: format!(
-                "the best attempt ({} element(s)) detects with recall {:.4} and precision {:.4}; relax the recall budget or raise the ADC bits",
-                c.n, s.recall, s.precision
+                "no design meets recall {} within {} ADC bits: the best attempt (N = {}) detects with recall {:.4} and precision {:.4}; relax the recall budget or raise the ADC bits",
+                spec.recall, spec.adc_bits, c.n, s.recall, s.precision
             ),
         }
     }

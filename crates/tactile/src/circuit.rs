@@ -423,7 +423,13 @@ mod tests {
             &m,
         )
         .unwrap();
-        assert_eq!(s[0], BranchState::Closed { extra: 25.0 + 2.5, position: 0.5 });
+        assert_eq!(
+            s[0],
+            BranchState::Closed {
+                extra: 25.0 + 2.5,
+                position: 0.5
+            }
+        );
         assert_eq!(s[1], BranchState::Open);
         assert_eq!(s[2], BranchState::Open);
         assert!(matches!(

@@ -36,11 +36,11 @@
 //! not in the noise model.
 use crate::array::{Drive, ReadOptions, SensorArray};
 use crate::circuit::{BranchState, Touch, C64};
-use crate::topology::Wiring;
 use crate::decoding::Decoder;
 use crate::error::{Result, TactileError};
 use crate::excitation::Excitation;
 use crate::nodal::{Component, Netlist};
+use crate::topology::Wiring;
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
@@ -236,8 +236,8 @@ pub fn cramer_rao(array: &SensorArray, touches: &[Touch], opts: &ReadOptions) ->
     // Sensitivities dV_k/dR_i to the strip resistance R_i = rho_i x_i.
     let nl = topology.netlist(truth, &states)?;
     let mut dv = vec![vec![C64::new(0.0, 0.0); tones.len()]; labels.len()];
-    if topology.wiring() == Wiring::A {
-        // Analytic: the strip resistance is one resistor of the netlist.
+    if !matches!(topology.wiring(), Wiring::C { .. }) {
+        // Analytic: the strip resistance is one resistor of the netlist (A, B).
         let resistors = labels
             .iter()
             .map(|&l| strip_resistor(array, &states, l, &nl))

@@ -22,6 +22,7 @@ use crate::error::{Result, TactileError};
 use crate::geometry::JointAngles;
 use crate::refinement::{gauss_newton, ring_up, TonePhasors, Window};
 use crate::simulation::{lock_in_many, Record};
+use crate::topology::Wiring;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
@@ -239,6 +240,9 @@ impl Decoder {
             .map(|e| e.r0 + e.rho + self.cal.contact_excess)
             .collect();
         let g = |r: f64, x: f64| r / (r * r + x * x);
+        if matches!(self.cal.wiring, Wiring::B { .. }) {
+            return self.corner_levels(tones);
+        }
         let slope: Vec<f64> = els
             .iter()
             .map(|e| self.cal.wiring.inductance_slope(e))
@@ -278,6 +282,48 @@ impl Decoder {
         out
     }
 
+    /// Detection levels from the wiring's branch model at the corners x in {0, 1/2, 1}, excess
+    /// in {0, contact_excess}: the weakest is the smallest in-phase part of element k's own
+    /// `m_k(w_k)`, the crosstalk the sum over the others of their largest |Re m_j(w_k)|.
+    fn corner_levels(&self, tones: &[f64]) -> DetectionLevels {
+        let els = &self.cal.elements;
+        let n = els.len();
+        let wiring = self.cal.wiring;
+        let corners = |e: &crate::circuit::Element, w: f64| -> Vec<f64> {
+            [0.0, 0.5, 1.0]
+                .iter()
+                .flat_map(|&x| {
+                    [0.0, self.cal.contact_excess].map(|exc| wiring.branch(e, w, x, exc).re)
+                })
+                .collect()
+        };
+        let mut out = DetectionLevels {
+            thresholds: Vec::with_capacity(n),
+            weakest: Vec::with_capacity(n),
+            crosstalk: Vec::with_capacity(n),
+        };
+        for k in 0..n {
+            let w = 2.0 * PI * tones[k];
+            let g_min = corners(&els[k], w)
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            let g_xt: f64 = (0..n)
+                .filter(|&j| j != k)
+                .map(|j| {
+                    corners(&els[j], w)
+                        .into_iter()
+                        .map(f64::abs)
+                        .fold(0.0, f64::max)
+                })
+                .sum();
+            out.thresholds
+                .push((g_xt.max(1e-6 * g_min.abs()) * g_min).max(0.0).sqrt());
+            out.weakest.push(g_min);
+            out.crosstalk.push(g_xt);
+        }
+        out
+    }
+
     /// Reactance table X\[i\]\[k\] = w_k L_i - 1/(w_k C_i) of calibrated element i at tone k (Hz),
     /// with L_i the calibrated inductance (in topology C the loop's at mid-strip, x = 1/2).
     pub fn reactances(&self, tones: &[f64]) -> Vec<Vec<f64>> {
@@ -298,27 +344,28 @@ impl Decoder {
 
     /// Decodes a reading.
     pub fn decode(&self, reading: &Reading) -> Result<Decoded> {
-        let y = self.admittances(reading)?;
+        let raw = self.admittances(reading)?;
         let els = &self.cal.elements;
         let n = els.len();
+        let wiring = self.cal.wiring;
+        let omegas: Vec<f64> = reading.tones.iter().map(|f| 2.0 * PI * f).collect();
+        // The additive observable of each tone and its least-squares weight (docs/tactile-model.md §2).
+        let y: Vec<C64> = raw
+            .iter()
+            .zip(&omegas)
+            .map(|(&v, &w)| wiring.observable(els, w, v))
+            .collect();
+        let w_max = raw.iter().map(|&v| wiring.weight(v)).fold(0.0, f64::max);
+        let weights: Vec<f64> = raw
+            .iter()
+            .map(|&v| wiring.weight(v) / w_max.max(1e-300))
+            .collect();
         // Reactance table X[i][k] of element i at tone k.
         let x_tab = self.reactances(&reading.tones);
         let thresholds = self.detection_levels(&reading.tones, &x_tab).thresholds;
         let mut set: Vec<usize> = (0..n).filter(|&k| y[k].re > thresholds[k]).collect();
-        // dX_i/dx at tone k is w_k L'_i (zero in topology A).
-        let slope: Vec<f64> = els
-            .iter()
-            .map(|e| self.cal.wiring.inductance_slope(e))
-            .collect();
-        let omegas: Vec<f64> = reading.tones.iter().map(|f| 2.0 * PI * f).collect();
-        let model = |i: usize, k: usize, xi: f64| -> C64 {
-            C64::new(1.0, 0.0)
-                / C64::new(
-                    els[i].r0 + els[i].rho * xi,
-                    x_tab[i][k] + omegas[k] * slope[i] * (xi - 0.5),
-                )
-        };
-        let dz_dx = |i: usize, k: usize| C64::new(els[i].rho, omegas[k] * slope[i]);
+        let model = |i: usize, k: usize, xi: f64| wiring.branch(&els[i], omegas[k], xi, 0.0);
+        let jacobian = |i: usize, k: usize, xi: f64| wiring.branch_jacobian(&els[i], omegas[k], xi);
         let mut xs = vec![0.0; n];
         let mut iterations = 0;
         let mut residual_rms = 0.0;
@@ -332,11 +379,13 @@ impl Decoder {
                         .filter(|&&j| j != k)
                         .map(|&j| model(j, k, xs[j]))
                         .sum();
-                    let r = (C64::new(1.0, 0.0) / (y[k] - others)).re;
-                    xs[k] = ((r - els[k].r0) / els[k].rho).clamp(-0.5, 1.5);
+                    xs[k] = wiring
+                        .invert(&els[k], omegas[k], y[k] - others)
+                        .clamp(-0.5, 1.5);
                 }
             }
-            let (its, rms) = self.levenberg_marquardt(&set, &y, &mut xs, &model, &dz_dx);
+            let (its, rms) =
+                self.levenberg_marquardt(&set, (&y, &weights), &mut xs, &model, &jacobian);
             iterations += its;
             residual_rms = rms;
             if pass == self.opts.model_order_passes {
@@ -404,6 +453,11 @@ impl Decoder {
     /// Newton on the tone phasors, with the ring-up modelled for a sampled window (two passes,
     /// the ring-up re-evaluated at the first pass's positions). Returns the steps taken.
     fn refine(&self, reading: &Reading, set: &[usize], xs: &mut [f64]) -> Result<usize> {
+        if matches!(self.cal.wiring, Wiring::B { .. }) {
+            // Topology B's weighted fit of the chain impedance is already the steady-state
+            // maximum-likelihood estimate to first order; the phasor refinement models A and C.
+            return Ok(0);
+        }
         let window = match &reading.measurement {
             Measurement::Phasors(_) => None,
             // Broadband drives are not refined: their phasors are not a steady state.
@@ -439,23 +493,24 @@ impl Decoder {
         Ok(steps)
     }
 
-    /// Levenberg-Marquardt over the positions of `set`, all tones as complex residuals.
-    /// Returns (iterations, residual rms).
+    /// Levenberg-Marquardt over the positions of `set`, all tones as complex residuals, each
+    /// weighted (`data` = observables and weights). Returns (iterations, weighted residual rms).
     fn levenberg_marquardt(
         &self,
         set: &[usize],
-        y: &[C64],
+        data: (&[C64], &[f64]),
         xs: &mut [f64],
         model: &dyn Fn(usize, usize, f64) -> C64,
-        dz_dx: &dyn Fn(usize, usize) -> C64,
+        jacobian: &dyn Fn(usize, usize, f64) -> C64,
     ) -> (usize, f64) {
+        let (y, wt) = data;
         let k_n = y.len();
         let residuals = |xs: &[f64]| -> Vec<C64> {
             (0..k_n)
                 .map(|k| y[k] - set.iter().map(|&i| model(i, k, xs[i])).sum::<C64>())
                 .collect()
         };
-        let cost = |r: &[C64]| r.iter().map(|v| v.norm_sqr()).sum::<f64>();
+        let cost = |r: &[C64]| r.iter().zip(wt).map(|(v, w)| w * v.norm_sqr()).sum::<f64>();
         let mut r = residuals(xs);
         let mut c = cost(&r);
         let s = set.len();
@@ -466,14 +521,13 @@ impl Decoder {
         let mut its = 0;
         for _ in 0..self.opts.max_iterations {
             its += 1;
-            // J[(2k, j)], J[(2k+1, j)] = Re, Im of d r_k / d x_j = (dZ_j/dx) / Z_j(w_k)^2.
+            // J[(2k, j)], J[(2k+1, j)] = Re, Im of d r_k / d x_j = -dm_j(w_k)/dx.
             let mut jt_j = DMatrix::<f64>::zeros(s, s);
             let mut jt_r = DVector::<f64>::zeros(s);
             let mut jac = vec![C64::new(0.0, 0.0); s * k_n];
             for (a, &i) in set.iter().enumerate() {
                 for k in 0..k_n {
-                    let yi = model(i, k, xs[i]);
-                    jac[a * k_n + k] = yi * yi * dz_dx(i, k);
+                    jac[a * k_n + k] = jacobian(i, k, xs[i]);
                 }
             }
             for a in 0..s {
@@ -481,7 +535,7 @@ impl Decoder {
                     let v: f64 = (0..k_n)
                         .map(|k| {
                             let (p, q) = (jac[a * k_n + k], jac[b * k_n + k]);
-                            p.re * q.re + p.im * q.im
+                            wt[k] * (p.re * q.re + p.im * q.im)
                         })
                         .sum();
                     jt_j[(a, b)] = v;
@@ -490,7 +544,7 @@ impl Decoder {
                 jt_r[a] = (0..k_n)
                     .map(|k| {
                         let p = jac[a * k_n + k];
-                        p.re * r[k].re + p.im * r[k].im
+                        wt[k] * (p.re * r[k].re + p.im * r[k].im)
                     })
                     .sum();
             }

@@ -71,7 +71,7 @@ pub enum TactileError {
     },
 
     /// A tone is at or above the Nyquist frequency of the ADC.
-    #[error("tone at {frequency} Hz is not below the Nyquist frequency {nyquist} Hz; raise the sample rate above {needed} Hz")]
+    #[error("tone at {frequency} Hz is not below the Nyquist frequency {nyquist} Hz (sample_rate / 2); raise the sample rate above {needed} Hz")]
     AboveNyquist {
         frequency: f64,
         nyquist: f64,

@@ -47,4 +47,5 @@ pub mod simulation;
 pub mod streaming;
 pub mod strips;
 pub mod stub;
+pub mod tanks;
 pub mod topology;

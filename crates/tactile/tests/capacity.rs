@@ -38,7 +38,14 @@ fn impossible_budgets_name_the_binding_constraint() {
     let e = best_design(&quick(7e-3, 1e-7)).unwrap_err();
     match &e {
         TactileError::ConstraintFails { constraint, .. } => {
-            assert!(constraint.contains("position RMS"), "{e}")
+            assert!(constraint.contains("position RMS"), "{e}");
+            // The message says what was asked, within what, and how close the best came.
+            let m = e.to_string();
+            assert!(
+                m.contains("no design meets rmse 0.0000001 within 12 ADC bits: the best reaches")
+                    && m.contains("with N = "),
+                "{m}"
+            );
         }
         other => panic!("{other}"),
     }

@@ -50,7 +50,10 @@ fn ring_up_of_a_single_branch_follows_tau() {
         let acq = Acquisition::ideal(t_settle, window, fs);
         let sched = Schedule::step(
             vec![BranchState::Open],
-            &[BranchState::Closed { extra: 0.0, position: 0.0 }],
+            &[BranchState::Closed {
+                extra: 0.0,
+                position: 0.0,
+            }],
         );
         let rec = simulate(
             &TopologyA,
@@ -123,12 +126,18 @@ fn switch_event_inside_the_window_gives_a_partial_response() {
     let ms = Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Newman).unwrap();
     let acq = Acquisition::ideal(2e-3, 5e-3, 260e3);
     let mut before = vec![BranchState::Open; 8];
-    before[0] = BranchState::Closed { extra: 10.0, position: 0.0 };
+    before[0] = BranchState::Closed {
+        extra: 10.0,
+        position: 0.0,
+    };
     let mut sched = Schedule::step(before.clone(), &before);
     sched.events.push(SwitchEvent {
         time: 4.5e-3,
         label: 3,
-        state: BranchState::Closed { extra: 20.0, position: 0.0 },
+        state: BranchState::Closed {
+            extra: 20.0,
+            position: 0.0,
+        },
     });
     let rec = simulate(
         &TopologyA,
@@ -141,7 +150,10 @@ fn switch_event_inside_the_window_gives_a_partial_response() {
     .unwrap();
     let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
     let mut after = before.clone();
-    after[3] = BranchState::Closed { extra: 20.0, position: 0.0 };
+    after[3] = BranchState::Closed {
+        extra: 20.0,
+        position: 0.0,
+    };
     let full = steady_state(&TopologyA, &net, &after, &ms).unwrap();
     let none = steady_state(&TopologyA, &net, &before, &ms).unwrap();
     // Tone 3 saw the branch for 2.5 of 5 ms, minus its ring-up: strictly between.
@@ -156,7 +168,13 @@ fn noise_and_quantisation_are_seeded_and_sized() {
     let net = network8(Line::default());
     let ms =
         Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
-    let states = vec![BranchState::Closed { extra: 25.0, position: 0.0 }; 8];
+    let states = vec![
+        BranchState::Closed {
+            extra: 25.0,
+            position: 0.0
+        };
+        8
+    ];
     let mk = |bits: u32, noise: NoiseModel, emi: Vec<EmiTone>, seed: u64| {
         let acq = Acquisition {
             settle: 3e-3,
@@ -250,7 +268,10 @@ fn johnson_noise_has_the_thermal_magnitude() {
     let net = network8(Line::default());
     let ms = Multisine::from_bins(vec![50], 5e-3, 1e-9, PhaseRule::Zero).unwrap();
     let states = vec![
-        BranchState::Closed { extra: 0.0, position: 0.0 },
+        BranchState::Closed {
+            extra: 0.0,
+            position: 0.0,
+        },
         BranchState::Open,
         BranchState::Open,
         BranchState::Open,

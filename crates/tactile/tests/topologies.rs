@@ -15,6 +15,7 @@ use tactile::simulation::{
     lock_in_many, simulate, steady_state, Acquisition, NoiseModel, Schedule,
 };
 use tactile::stub::TopologyC;
+use tactile::tanks::TopologyB;
 use tactile::topology::{Topology, Wiring};
 
 fn element(f: f64) -> Element {
@@ -83,7 +84,8 @@ fn topology_c_single_element_matches_its_closed_form() {
 fn topology_c_time_domain_matches_its_steady_state() {
     let c = TopologyC::default();
     let net = Network::new(plan8().elements(5.0, 50.0), Line::default()).unwrap();
-    let ms = Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
+    let ms =
+        Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
     let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
     let states = branch_states(&net, &touches, &Default::default()).unwrap();
     let exact = steady_state(&c, &net, &states, &ms).unwrap();
@@ -118,8 +120,17 @@ fn topology_c_decodes_random_multi_contact_scenarios() {
     assert!(s.precision >= 0.99 && s.recall >= 0.99, "{s:?}");
     assert!(s.rmse <= 0.01, "{s:?}");
     // Noiseless and steady: exact.
-    let s = montecarlo::run(&arr, &cal, &ReadOptions::new(2e-3, 5e-3).steady(), &ScenarioSpec::new(60, 5, 2)).unwrap();
-    assert!(s.precision == 1.0 && s.recall == 1.0 && s.rmse < 1e-6, "{s:?}");
+    let s = montecarlo::run(
+        &arr,
+        &cal,
+        &ReadOptions::new(2e-3, 5e-3).steady(),
+        &ScenarioSpec::new(60, 5, 2),
+    )
+    .unwrap();
+    assert!(
+        s.precision == 1.0 && s.recall == 1.0 && s.rmse < 1e-6,
+        "{s:?}"
+    );
 }
 
 fn one_element(topology: Arc<dyn Topology>) -> (SensorArray, ReadOptions) {
@@ -171,7 +182,11 @@ fn bound_by_monte_carlo(arr: &SensorArray, opts: &ReadOptions, x: f64, closed_fo
         mean - x
     );
     assert!((ratio - 1.0).abs() < 0.08, "ratio {ratio}");
-    assert!((mean - x).abs() < 5.0 * sd / (n as f64).sqrt(), "bias {}", mean - x);
+    assert!(
+        (mean - x).abs() < 5.0 * sd / (n as f64).sqrt(),
+        "bias {}",
+        mean - x
+    );
 }
 
 /// The per-sample white power P of `one_element` (amplifier + 16-bit quantisation over the
@@ -200,7 +215,9 @@ fn topology_c_bound_reaches_monte_carlo_of_the_decoder() {
     let y = C64::new(0.0, w * t.line.parasitic_capacitance) + C64::new(1.0, 0.0) / z;
     let one = C64::new(1.0, 0.0);
     let dz = C64::new(e.rho, w * 0.02 * e.inductance);
-    let dvdx = (t.line.sense_resistance * dz / ((one + y * t.line.series_resistance()).powi(2) * z * z)).norm();
+    let dvdx = (t.line.sense_resistance * dz
+        / ((one + y * t.line.series_resistance()).powi(2) * z * z))
+        .norm();
     let cf = tone_noise(&arr, &opts).sqrt() / dvdx;
     bound_by_monte_carlo(&arr, &opts, x, cf);
     // Tighter than A's bound for the same element and noise.
@@ -220,10 +237,17 @@ fn topology_c_two_contacts_on_one_strip_are_flagged() {
     let arr = array(Arc::new(TopologyC::default()), 0.0);
     let dec = Decoder::new(arr.calibrate());
     let d = dec
-        .decode(&arr.read(&[Touch::new(5, 0.4), Touch::new(5, 0.9)], &opts, 0).unwrap())
+        .decode(
+            &arr.read(&[Touch::new(5, 0.4), Touch::new(5, 0.9)], &opts, 0)
+                .unwrap(),
+        )
         .unwrap();
     assert_eq!(d.contacts.len(), 1);
-    assert!((d.contacts[0].position - 0.4).abs() < 1e-6, "{:?}", d.contacts[0]);
+    assert!(
+        (d.contacts[0].position - 0.4).abs() < 1e-6,
+        "{:?}",
+        d.contacts[0]
+    );
     assert_eq!(d.contacts[0].ambiguity, Ambiguity::Single);
     assert_eq!(d.contacts[0].hidden_from, d.contacts[0].position);
     let arr = SensorArray::new(
@@ -240,8 +264,223 @@ fn topology_c_two_contacts_on_one_strip_are_flagged() {
     .unwrap();
     let dec = Decoder::new(arr.calibrate());
     let d = dec
-        .decode(&arr.read(&[Touch::new(2, 0.0), Touch::new(2, 0.05)], &opts, 0).unwrap())
+        .decode(
+            &arr.read(&[Touch::new(2, 0.0), Touch::new(2, 0.05)], &opts, 0)
+                .unwrap(),
+        )
         .unwrap();
     assert_eq!(d.contacts.len(), 1);
-    assert_eq!(d.contacts[0].ambiguity, Ambiguity::SeveralOnStrip, "{:?}", d.contacts[0]);
+    assert_eq!(
+        d.contacts[0].ambiguity,
+        Ambiguity::SeveralOnStrip,
+        "{:?}",
+        d.contacts[0]
+    );
+}
+
+/// Topology B's reference plan (docs/tactile-model.md §2.2): 8 tanks from 10 kHz in steps of
+/// x1.3, each with sqrt(L/C) = 5 ohm (L = 80-12 uH).
+fn plan_b() -> FrequencyPlan {
+    let f: Vec<f64> = (0..8).map(|k| 10e3 * 1.3f64.powi(k)).collect();
+    let l: Vec<f64> = f.iter().map(|f| 5.0 / (2.0 * PI * f)).collect();
+    FrequencyPlan::from_parts(&f, &l).unwrap()
+}
+
+fn array_b(tolerance: f64, contact: tactile::circuit::ContactModel) -> SensorArray {
+    SensorArray::new(
+        &plan_b(),
+        ArraySpec {
+            topology: Arc::new(TopologyB::default()),
+            tolerance,
+            seed: 1,
+            contact,
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap()
+}
+
+/// Topology B, closed form: z_i = 1/(j w C + 1/(r + j w L)) untouched, 1/(... + 1/R) touched,
+/// Y_line = j w C_p + 1/sum z_i, I = 1/(R_t + 1/Y_line), r = sqrt(L/C)/Q_coil.
+#[test]
+fn topology_b_matches_its_closed_form() {
+    let b = TopologyB::new(80.0).unwrap();
+    let els: Vec<Element> = plan_b().elements(5.0, 50.0).into_iter().take(2).collect();
+    let net = Network::new(els.clone(), Line::default()).unwrap();
+    let one = C64::new(1.0, 0.0);
+    for (touches, x) in [(vec![], None), (vec![Touch::new(1, 0.3)], Some(0.3))] {
+        let st = branch_states(&net, &touches, &Default::default()).unwrap();
+        let nl = b.netlist(&net, &st).unwrap();
+        for f in [5e3, 10e3, 12e3, 13e3, 14e3, 40e3] {
+            let w = 2.0 * PI * f;
+            let tank = |e: &Element| {
+                let r = (e.inductance / e.capacitance).sqrt() / 80.0;
+                C64::new(0.0, w * e.capacitance) + one / C64::new(r, w * e.inductance)
+            };
+            let z0 = one / tank(&els[0]);
+            let z1 = match x {
+                None => one / tank(&els[1]),
+                Some(x) => one / (tank(&els[1]) + one / (5.0 + 50.0 * x)),
+            };
+            let y = C64::new(0.0, w * 100e-12) + one / (z0 + z1);
+            let want = one / (20.0 + one / y);
+            let got = nl.sense_transfer(w).unwrap();
+            assert!(
+                (got - want).norm() <= 1e-10 * want.norm(),
+                "f={f}: {got} vs {want}"
+            );
+        }
+    }
+    // The same simulator's time domain agrees with B's steady state.
+    let net = Network::new(plan_b().elements(5.0, 50.0), Line::default()).unwrap();
+    let ms =
+        Multisine::nearest_grid(plan_b().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
+    let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
+    let states = branch_states(&net, &touches, &Default::default()).unwrap();
+    let exact = steady_state(&b, &net, &states, &ms).unwrap();
+    let acq = Acquisition::ideal(12e-3, 5e-3, 260e3);
+    let sched = Schedule::step(vec![BranchState::Open; 8], &states);
+    let rec = simulate(
+        &b,
+        &net,
+        &Excitation::Multisine(ms.clone()),
+        &sched,
+        &acq,
+        &mut Rng::new(1),
+    )
+    .unwrap();
+    let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
+    for (k, (g, e)) in got.iter().zip(&exact).enumerate() {
+        assert!((g - e).norm() <= 1e-3 * e.norm(), "tone {k}: {g} vs {e}");
+    }
+    // What B does not model is an error, not ignored.
+    let coupled = Network::new(
+        plan_b().elements(5.0, 50.0),
+        Line {
+            coupling: 0.01,
+            ..Line::default()
+        },
+    )
+    .unwrap();
+    assert!(b.netlist(&coupled, &[BranchState::Open; 8]).is_err());
+    assert!(TopologyB::new(0.5).is_err());
+}
+
+/// Topology B decodes random multi-contact time-domain scenarios (12-bit ADC, +-2 % tolerances,
+/// 2 ms settle, 5 ms window): precision and recall >= 0.99, position RMS <= 0.01; noiseless and
+/// steady, exactly.
+#[test]
+fn topology_b_decodes_random_multi_contact_scenarios() {
+    let arr = array_b(0.02, Default::default());
+    let cal = arr.calibrate();
+    assert_eq!(cal.wiring, Wiring::B { coil_q: 40.0 });
+    for (c, t) in cal.elements.iter().zip(&arr.truth().elements) {
+        assert!(
+            (c.inductance / t.inductance - 1.0).abs() < 1e-6,
+            "{c:?} vs {t:?}"
+        );
+        assert!((c.capacitance / t.capacitance - 1.0).abs() < 1e-6);
+        assert!(
+            (c.r0 - t.r0).abs() < 1e-4 && (c.rho - t.rho).abs() < 1e-4,
+            "{c:?} vs {t:?}"
+        );
+    }
+    assert!(
+        (cal.open_capacitance - 100e-12).abs() < 1e-13,
+        "{}",
+        cal.open_capacitance
+    );
+    let s = montecarlo::run(
+        &arr,
+        &cal,
+        &ReadOptions::new(2e-3, 5e-3).steady(),
+        &ScenarioSpec::new(60, 5, 2),
+    )
+    .unwrap();
+    eprintln!("topology B steady: {s:?}");
+    assert!(
+        s.precision == 1.0 && s.recall == 1.0 && s.rmse < 1e-5,
+        "{s:?}"
+    );
+    let opts = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
+    let s = montecarlo::run(&arr, &cal, &opts, &ScenarioSpec::new(400, 4, 5)).unwrap();
+    eprintln!("topology B: {s:?}");
+    assert!(s.precision >= 0.99 && s.recall >= 0.99, "{s:?}");
+    assert!(s.rmse <= 0.01, "{s:?}");
+}
+
+/// Topology B, one tank at 10 kHz: Y_line = j w C_p + Y_t + 1/R, so dV/dx = -R_m U rho /
+/// (R^2 (1 + R_t Y)^2) and sd(x) >= sqrt(2P/M) / |dV/dx|; the decoder's weighted fit of one tone
+/// reaches it in Monte Carlo.
+#[test]
+fn topology_b_bound_reaches_monte_carlo_of_the_decoder() {
+    let plan = FrequencyPlan::from_parts(&[10e3], &[5.0 / (2.0 * PI * 10e3)]).unwrap();
+    let arr = SensorArray::new(
+        &plan,
+        ArraySpec {
+            topology: Arc::new(TopologyB::default()),
+            ..ArraySpec::default()
+        },
+    )
+    .unwrap();
+    let (_, opts) = one_element(Arc::new(TopologyB::default()));
+    let x = 0.4;
+    let t = arr.truth();
+    let e = t.elements[0];
+    let w = 2.0 * PI * 10e3;
+    let r = e.r0 + e.rho * x;
+    let y = C64::new(0.0, w * t.line.parasitic_capacitance)
+        + tactile::tanks::tank_admittance(&e, 40.0, w)
+        + C64::new(1.0 / r, 0.0);
+    let one = C64::new(1.0, 0.0);
+    let dvdx = (t.line.sense_resistance * e.rho
+        / (r * r)
+        / (one + y * t.line.series_resistance()).powi(2))
+    .norm();
+    bound_by_monte_carlo(&arr, &opts, x, tone_noise(&arr, &opts).sqrt() / dvdx);
+}
+
+/// Two contacts on one strip in topology B: the strip across the tank behaves as A's strip
+/// (with zero contact resistance the nearest contact shorts the rest: one contact there, the
+/// span beyond hidden; with contact resistance the parallel paths read below x = 0: flagged).
+#[test]
+fn topology_b_two_contacts_on_one_strip_are_flagged() {
+    let opts = ReadOptions::new(2e-3, 5e-3).steady();
+    let arr = array_b(0.0, Default::default());
+    let dec = Decoder::new(arr.calibrate());
+    let d = dec
+        .decode(
+            &arr.read(&[Touch::new(5, 0.4), Touch::new(5, 0.9)], &opts, 0)
+                .unwrap(),
+        )
+        .unwrap();
+    assert_eq!(d.contacts.len(), 1);
+    assert!(
+        (d.contacts[0].position - 0.4).abs() < 1e-6,
+        "{:?}",
+        d.contacts[0]
+    );
+    assert_eq!(d.contacts[0].ambiguity, Ambiguity::Single);
+    assert_eq!(d.contacts[0].hidden_from, d.contacts[0].position);
+    let arr = array_b(
+        0.0,
+        tactile::circuit::ContactModel {
+            r_inf: 5.0,
+            ..Default::default()
+        },
+    );
+    let dec = Decoder::new(arr.calibrate());
+    let d = dec
+        .decode(
+            &arr.read(&[Touch::new(2, 0.0), Touch::new(2, 0.05)], &opts, 0)
+                .unwrap(),
+        )
+        .unwrap();
+    assert_eq!(d.contacts.len(), 1);
+    assert_eq!(
+        d.contacts[0].ambiguity,
+        Ambiguity::SeveralOnStrip,
+        "{:?}",
+        d.contacts[0]
+    );
 }
