@@ -13,8 +13,14 @@ fn message<T: std::fmt::Debug>(r: tactile::error::Result<T>) -> String {
 
 #[test]
 fn non_physical_components_name_the_component() {
-    let m = message(FrequencyPlan::from_components(&[1e-2, 1e-2], &[1e-9, -1e-9]));
-    assert!(m.contains("capacitance of element 1 = -0.000000001 must be > 0"), "{m}");
+    let m = message(FrequencyPlan::from_components(
+        &[1e-2, 1e-2],
+        &[1e-9, -1e-9],
+    ));
+    assert!(
+        m.contains("capacitance of element 1 = -0.000000001 must be > 0"),
+        "{m}"
+    );
     let m = message(FrequencyPlan::geometric(8, 10e3, 1.3, 0.0));
     assert!(m.contains("inductance = 0 must be > 0"), "{m}");
     let plan = FrequencyPlan::geometric(4, 10e3, 1.3, 1e-2).unwrap();
@@ -37,9 +43,15 @@ fn non_physical_components_name_the_component() {
     });
     assert!(m.contains("sense_resistance = 0 must be > 0"), "{m}");
     let m = message(TopologyB::new(0.5));
-    assert!(m.contains("coil quality factor of topology B = 0.5 is outside"), "{m}");
+    assert!(
+        m.contains("coil quality factor of topology B = 0.5 is outside"),
+        "{m}"
+    );
     let m = message(TopologyC::new(1.5));
-    assert!(m.contains("stub fraction of topology C = 1.5 is outside"), "{m}");
+    assert!(
+        m.contains("stub fraction of topology C = 1.5 is outside"),
+        "{m}"
+    );
     // Topology B refuses what it does not model instead of ignoring it.
     let mut line = tactile::circuit::Line::default();
     line.coupling = 0.02;
@@ -48,7 +60,10 @@ fn non_physical_components_name_the_component() {
         topology: Arc::new(TopologyB::default()),
         ..ArraySpec::default()
     });
-    assert!(m.contains("topology B does not model mutual inductance"), "{m}");
+    assert!(
+        m.contains("topology B does not model mutual inductance"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -70,7 +85,9 @@ fn acquisition_errors_name_nyquist_and_the_window() {
     .unwrap();
     let m = message(close.read(&[Touch::new(0, 0.5)], &ReadOptions::new(2e-3, 2e-3), 0));
     assert!(
-        m.contains("both fall on DFT bin") && m.contains("0.002 s window") && m.contains("lengthen the window to at least"),
+        m.contains("both fall on DFT bin")
+            && m.contains("0.002 s window")
+            && m.contains("lengthen the window to at least"),
         "{m}"
     );
 }
@@ -82,21 +99,33 @@ fn the_designer_names_the_binding_constraint() {
         ..DesignSpec::illustrative()
     }));
     assert!(
-        m.contains("the selectivity constraint needs a frequency ratio >= ") && m.contains("at most 8 fit"),
+        m.contains("the selectivity constraint needs a frequency ratio >= ")
+            && m.contains("at most 8 fit"),
         "{m}"
     );
     let m = message(FrequencyPlan::design(&DesignSpec {
         settle: 0.5e-3,
         ..DesignSpec::illustrative()
     }));
-    assert!(m.contains("design constraint 'settling' fails") && m.contains("lengthen the settle"), "{m}");
+    assert!(
+        m.contains("design constraint 'settling' fails") && m.contains("lengthen the settle"),
+        "{m}"
+    );
     let m = message(FrequencyPlan::design(&DesignSpec {
         n: Some(12),
-        window: 0.5e-3,
-        f_min: 10e3,
+        window: 0.2e-3,
+        settle: 20e-3,
         ..DesignSpec::illustrative()
     }));
-    assert!(m.contains("the orthogonality constraint"), "{m}");
+    // 1/T = 5 kHz of spacing at 10 kHz: ratio 1.5, above the selectivity's 1.26.
+    assert!(
+        m.contains("the orthogonality constraint needs a frequency ratio >= 1.5"),
+        "{m}"
+    );
     let m = message(FrequencyPlan::geometric(64, 10e3, 1.3, 1e-2));
-    assert!(m.contains("f_min * ratio^(n - 1) (element 63) = ") && m.contains("exceeds the budget of 100000000"), "{m}");
+    assert!(
+        m.contains("f_min * ratio^(n - 1) (element 63) = ")
+            && m.contains("exceeds the budget of 100000000"),
+        "{m}"
+    );
 }
