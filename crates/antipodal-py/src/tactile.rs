@@ -905,7 +905,6 @@ impl PyArray {
                 threshold: contact_threshold,
             },
             cover: cover.map(|c| c.cover.clone()),
-            ..ArraySpec::default()
         };
         let p = plan.plan.clone();
         let arr = detach(py, || SensorArray::new(&p, spec))?.map_err(to_py_err)?;

@@ -342,15 +342,15 @@ pub(crate) fn fit_tank(
             let mut q = p;
             q[j] += h;
             let rq = residuals(&q);
-            for i in 0..m {
-                jac[(i, j)] = (rq[i] - r[i]) / h;
+            for (i, (a, b)) in rq.iter().zip(&r).enumerate() {
+                jac[(i, j)] = (a - b) / h;
             }
         }
         let rv = DVector::from_vec(r.clone());
         // Column scaling keeps the normal equations well conditioned.
         let scale: Vec<f64> = (0..P).map(|j| jac.column(j).norm().max(1e-300)).collect();
-        for j in 0..P {
-            jac.column_mut(j).scale_mut(1.0 / scale[j]);
+        for (j, sc) in scale.iter().enumerate() {
+            jac.column_mut(j).scale_mut(1.0 / sc);
         }
         let jt = jac.transpose();
         let Some(step) = (&jt * &jac)
@@ -364,8 +364,8 @@ pub(crate) fn fit_tank(
         let mut improved = false;
         for _ in 0..12 {
             let mut q = p;
-            for j in 0..P {
-                q[j] += t * step[j];
+            for (qj, sj) in q.iter_mut().zip(step.iter()) {
+                *qj += t * sj;
             }
             let rq = residuals(&q);
             let cq = cost(&rq);

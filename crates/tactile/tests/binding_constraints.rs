@@ -35,8 +35,10 @@ fn non_physical_components_name_the_component() {
         ..ArraySpec::default()
     });
     assert!(m.contains("rho = 0 must be > 0"), "{m}");
-    let mut line = tactile::circuit::Line::default();
-    line.sense_resistance = 0.0;
+    let line = tactile::circuit::Line {
+        sense_resistance: 0.0,
+        ..Default::default()
+    };
     let m = bad(ArraySpec {
         line,
         ..ArraySpec::default()
@@ -53,8 +55,10 @@ fn non_physical_components_name_the_component() {
         "{m}"
     );
     // Topology B refuses what it does not model instead of ignoring it.
-    let mut line = tactile::circuit::Line::default();
-    line.coupling = 0.02;
+    let line = tactile::circuit::Line {
+        coupling: 0.02,
+        ..Default::default()
+    };
     let m = bad(ArraySpec {
         line,
         topology: Arc::new(TopologyB::default()),
