@@ -364,3 +364,31 @@ def test_best_design_beats_the_closed_form_and_names_binding_constraints():
         tt.best_design(7e-3, 0.01, 0.99, f_max=1e12)
     with pytest.raises(ValueError, match="scenarios"):
         tt.best_design(7e-3, 0.01, 0.99, scenarios=-1)
+
+
+def test_rejections_name_the_binding_constraint():
+    # Non-physical components name the component.
+    with pytest.raises(ValueError, match=r"capacitance of element 1 = -1e-09 must be > 0|capacitance of element 1 = -0.000000001 must be > 0"):
+        tt.FrequencyPlan.from_components([1e-2, 1e-2], [1e-9, -1e-9])
+    plan = tt.FrequencyPlan.geometric(n=4, f_min=10e3, ratio=1.3, inductance=1e-2)
+    with pytest.raises(ValueError, match="r0 = -1 must be >= 0"):
+        tt.SensorArray(plan, r0=-1.0)
+    with pytest.raises(ValueError, match="rho = 0 must be > 0"):
+        tt.SensorArray(plan, rho=0.0)
+    # Tones above Nyquist, tones too close for the window.
+    arr = tt.SensorArray(plan)
+    with pytest.raises(ValueError, match=r"Nyquist frequency 50000 Hz \(sample_rate / 2\)"):
+        arr.simulate([(0, 0.5)], sample_rate=100e3)
+    close = tt.SensorArray(tt.FrequencyPlan.geometric(n=4, f_min=10e3, ratio=1.01, inductance=1e-2))
+    with pytest.raises(ValueError, match="both fall on DFT bin .* of the 0.002 s window; lengthen the window"):
+        close.simulate([(0, 0.5)], settle=2e-3, window=2e-3)
+    # The designer: the constraint that limits N, and the settle.
+    with pytest.raises(ValueError, match="the selectivity constraint needs a frequency ratio >= .* at most 8 fit"):
+        tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=10e-3, n=12)
+    with pytest.raises(ValueError, match="design constraint 'settling' fails"):
+        tt.FrequencyPlan.design(f_min=10e3, f_max=63e3, inductance=10e-3, settle=0.5e-3)
+    with pytest.raises(ValueError, match=r"f_min \* ratio\^\(n - 1\) \(element 63\) = .* exceeds the budget"):
+        tt.FrequencyPlan.geometric(n=64, f_min=10e3, ratio=1.3, inductance=1e-2)
+    # A budget no design meets: what was asked, within what, and how close the best came.
+    with pytest.raises(ValueError, match=r"no design meets rmse 1e-07 within 12 ADC bits: the best reaches .* with N = \d+|no design meets rmse 0.0000001 within 12 ADC bits: the best reaches .* with N = \d+"):
+        tt.best_design(7e-3, 1e-7, 0.99, adc_bits=12, inductances=[10e-3], settle_fractions=[2 / 7], scenarios=50)

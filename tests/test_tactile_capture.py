@@ -4,6 +4,7 @@ the tactile-decode CLI (docs/tactile-capture.md)."""
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 import wave
@@ -243,3 +244,47 @@ def test_the_drift_tracker_follows_a_temperature_ramp():
     assert abs(tracker.estimate - 20.0) < 1.0
     with pytest.raises(ValueError, match="gain"):
         tt.DriftTracker(arr.calibrate(), 300.0, 200.0, gain=0.0)
+
+
+@pytest.mark.parametrize("topology", ["B", "C"])
+def test_topologies_b_and_c_decode_and_round_trip_through_the_calibration_file(topology, tmp_path):
+    # B wants a low sqrt(L/C) (docs/tactile-model.md §2.2): 5 ohm per tank; C the reference plan.
+    f = [10e3 * 1.3**k for k in range(8)]
+    if topology == "B":
+        plan = tt.FrequencyPlan.from_components(
+            [5.0 / (2 * math.pi * x) for x in f], [1.0 / (2 * math.pi * x * 5.0) for x in f]
+        )
+        arr = tt.SensorArray(plan, tolerance=0.02, seed=1, topology="B")
+    else:
+        plan = tt.FrequencyPlan.geometric(n=8, f_min=10e3, ratio=1.3, inductance=10e-3)
+        arr = tt.SensorArray(plan, tolerance=0.02, seed=1, topology="C", stub=0.02)
+    assert arr.topology == topology
+    cal = arr.calibrate()
+    assert cal.topology == topology
+    assert (cal.coil_q, cal.stub) == ((40.0, None) if topology == "B" else (None, 0.02))
+    reading = arr.simulate([(1, 0.2), (3, 0.7), (6, 0.45)], settle=2e-3, window=5e-3, adc_bits=12, seed=7)
+    got = tt.Decoder(cal).decode(reading)
+    assert [c.label for c in got] == [1, 3, 6]
+    assert max(abs(c.position - x) for c, x in zip(got, [0.2, 0.7, 0.45])) < 0.01
+    cap_path = tt.write_capture(tmp_path / "cap.wav", reading)
+    cal_path = tt.write_calibration(tmp_path / "cal.json", cal, reading)
+    assert json.loads(cal_path.read_text())["topology"]["name"] == topology
+    assert tt.read_calibration(cal_path).calibration.topology == topology
+    res = tt.decode_capture(cap_path, cal_path)
+    assert _key(res["contacts"]) == _key(got)
+    stats = tt.monte_carlo(arr, scenarios=100, max_contacts=4, seed=3)
+    assert stats["precision"] >= 0.99 and stats["recall"] >= 0.99 and stats["rmse"] <= 0.01
+
+
+def test_bad_topologies_are_value_errors():
+    plan = tt.FrequencyPlan.geometric(n=4, f_min=10e3, ratio=1.3, inductance=10e-3)
+    with pytest.raises(ValueError, match="topology must be 'A', 'B' or 'C'"):
+        tt.SensorArray(plan, topology="D")
+    with pytest.raises(ValueError, match="stub is topology C's stub fraction; topology 'A' has none"):
+        tt.SensorArray(plan, stub=0.1)
+    with pytest.raises(ValueError, match="coil_q is topology B's coil quality factor"):
+        tt.SensorArray(plan, topology="C", coil_q=30.0)
+    with pytest.raises(ValueError, match="stub fraction of topology C = 1.5 is outside"):
+        tt.SensorArray(plan, topology="C", stub=1.5)
+    with pytest.raises(ValueError, match="topology B does not model mutual inductance"):
+        tt.SensorArray(plan, topology="B", coupling=0.01)
