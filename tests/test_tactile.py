@@ -377,8 +377,8 @@ def test_rejections_name_the_binding_constraint():
         tt.SensorArray(plan, rho=0.0)
     # Tones above Nyquist, tones too close for the window.
     arr = tt.SensorArray(plan)
-    with pytest.raises(ValueError, match=r"Nyquist frequency 50000 Hz \(sample_rate / 2\)"):
-        arr.simulate([(0, 0.5)], sample_rate=100e3)
+    with pytest.raises(ValueError, match=r"Nyquist frequency 15000 Hz \(sample_rate / 2\)"):
+        arr.simulate([(0, 0.5)], sample_rate=30e3)
     close = tt.SensorArray(tt.FrequencyPlan.geometric(n=4, f_min=10e3, ratio=1.01, inductance=1e-2))
     with pytest.raises(ValueError, match="both fall on DFT bin .* of the 0.002 s window; lengthen the window"):
         close.simulate([(0, 0.5)], settle=2e-3, window=2e-3)
