@@ -46,4 +46,6 @@ pub mod rng;
 pub mod simulation;
 pub mod streaming;
 pub mod strips;
+pub mod stub;
+pub mod tanks;
 pub mod topology;
