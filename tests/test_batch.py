@@ -85,12 +85,130 @@ def test_batch_argument_errors() -> None:
     assert all(isinstance(r, ap.AntipodalError) and "mu" in str(r) for r in out)
 
 
-def test_plans_in_batch() -> None:
-    g = ap.Gripper(min_opening=0.1, max_opening=5.0, radius=0.02)
-    plans = ap.plan_grasps_many([_star(0), {"type": "bspline_curve", "control_points": [[0, 0]]}], mu=0.3, gripper=g)
-    assert isinstance(plans[0], ap.Plan) and isinstance(plans[1], ap.AntipodalError)
-    direct = ap.plan_grasps(_star(0), mu=0.3, gripper=g)
-    assert [p.feasible for p in plans[0].grasps] == [p.feasible for p in direct.grasps]
+GRIPPER = ap.Gripper(min_opening=0.1, max_opening=5.0, radius=0.02, finger_length=0.2)
+
+
+def _arcs_with_exclusion() -> object:
+    """Two open arcs of an ellipse that carry an excluded interval (``bspline_pieces``)."""
+    t = 2 * np.pi * np.arange(16) / 16
+    points = np.c_[2 * np.cos(t), np.sin(t)]
+    arcs = [np.roll(points, -12, axis=0)[:11], np.roll(points, -4, axis=0)[:11]]
+    pieces = [{"control_points": a.tolist()} for a in arcs]
+    pieces[0]["excluded"] = [[0.0, 1.0], [6.5, 8.0]]
+    return ap.parse({"type": "bspline_pieces", "pieces": pieces})
+
+
+def _alone(obj: object) -> object:
+    return ap.parse(obj) if isinstance(obj, dict) else ap.load(obj) if isinstance(obj, Path) else obj
+
+
+def _same_plan(a: ap.Plan, b: ap.Plan) -> None:
+    _same(a.result, b.result)
+    assert a.result.object == b.result.object
+    assert [g.index for g in a.grasps] == [g.index for g in b.grasps]  # the same rank order
+    for p, q in zip(a.grasps, b.grasps):
+        assert (p.feasible, p.blocked_by, p.force_closure, p.stable) == (q.feasible, q.blocked_by, q.force_closure, q.stable)
+        np.testing.assert_allclose([p.margin, p.clearance, p.stability], [q.margin, q.clearance, q.stability], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(p.fingers[0]["tip_center"], q.fingers[0]["tip_center"], rtol=0, atol=1e-12)
+    assert (a.tolerance, a.error_bound, a.torque_scale, a.origin) == (b.tolerance, b.error_bound, b.torque_scale, b.origin)
+    assert (a.rank, a.gripper, a.extra) == (b.rank, b.gripper, b.extra)
+
+
+def _native_only(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """Makes the Python path fail, and counts the calls of the native plan batch."""
+    from antipodal import _native
+
+    calls: list[int] = []
+    native = _native.plan_grasps_many
+
+    def counted(objects: list[object], *args: object, **kwargs: object) -> list[object]:
+        calls.append(len(objects))
+        return native(objects, *args, **kwargs)  # type: ignore[arg-type]
+
+    def python_path(*args: object, **kwargs: object) -> object:
+        raise AssertionError("the batch took the Python path")
+
+    monkeypatch.setattr(_native, "plan_grasps_many", counted)
+    monkeypatch.setattr(ap.batch, "_solve", python_path)
+    return calls
+
+
+def test_native_plan_batch_equals_planning_one_by_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    objs = _objects()
+    calls = _native_only(monkeypatch)
+    seen: list[tuple[int, int]] = []
+    opts = {"mu": 0.3, "gripper": GRIPPER, "rank": "margin,-width", "gamma": 0.05}
+    many = ap.plan_grasps_many(objs, progress=lambda d, t: seen.append((d, t)), **opts)
+    assert calls == [len(objs) - len(INVALID)]  # one native call, the invalid ones failed before it
+    assert sorted(seen) == [(k, len(objs)) for k in range(1, len(objs) + 1)]
+    for k, (obj, r) in enumerate(zip(objs, many)):
+        if k in INVALID:
+            assert isinstance(r, ap.AntipodalError), (k, r)
+            with pytest.raises(ap.AntipodalError) as e:
+                ap.plan_grasps(_alone(obj), **opts)  # type: ignore[arg-type]
+            assert str(r) == str(e.value)
+            continue
+        assert isinstance(r, ap.Plan), (k, r)
+        assert r.grasps and r.elapsed_s > 0
+        _same_plan(r, ap.plan_grasps(_alone(obj), **opts))  # type: ignore[arg-type]
+
+
+def test_native_plan_batch_puts_dimension_errors_in_their_slots(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An origin or approach direction of one dimension plans the objects of that dimension and
+    fails in the others' slots; an object carrying excluded intervals fails in its slot: each
+    as plan_grasps raises it for that object."""
+    objs: list[object] = [_star(0), ap.Superquadric(radii=(1.5, 1.0, 0.8), exponents=(1, 1)), _arcs_with_exclusion(), _star(1)]
+    _native_only(monkeypatch)
+    for opts in (
+        {"origin": (0.1, 0.0)},
+        {"origin": (0.0, 0.0, 0.1), "torque_scale": 2.0},
+        {"gripper": ap.Gripper(radius=0.02, finger_length=0.3, approach=(0.0, 1.0))},
+        {"feasible_first": False, "rank": "stability"},
+    ):
+        many = ap.plan_grasps_many(objs, mu=0.3, **opts)
+        for k, (obj, r) in enumerate(zip(objs, many)):
+            try:
+                alone = ap.plan_grasps(obj, mu=0.3, **opts)  # type: ignore[arg-type]
+            except ap.AntipodalError as e:
+                assert isinstance(r, ap.AntipodalError) and str(r) == str(e), (opts, k, r)
+            else:
+                assert isinstance(r, ap.Plan), (opts, k, r)
+                _same_plan(r, alone)
+        assert isinstance(many[2], ap.AntipodalError) and "excluded intervals" in str(many[2])
+
+
+def test_plan_batch_paths_agree() -> None:
+    """The native batch, the Python thread pool (which `pose` selects) and the options only the
+    Python path checks (an invalid one fails in every slot) give what plan_grasps gives."""
+    objs = [_star(0), ap.Superquadric(radii=(3, 2, 1), exponents=(1, 1)), {"type": "bspline_curve", "control_points": [[0, 0]]}]
+    native = ap.plan_grasps_many(objs, mu=0.3, gripper=GRIPPER)
+    pooled = ap.plan_grasps_many(objs, mu=0.3, gripper=GRIPPER, pose=None)
+    for a, b in zip(native, pooled):
+        if isinstance(a, ap.Plan):
+            assert isinstance(b, ap.Plan)
+            _same_plan(a, b)
+        else:
+            assert isinstance(b, ap.AntipodalError) and str(a) == str(b)
+    assert isinstance(native[2], ap.AntipodalError)
+    for bad in ({"mu": -1.0}, {"gripper": "big"}, {"rank": "bogus"}, {"torque_scale": 0.0}, {"origin": (0, 0, 0, 0)}):
+        out = ap.plan_grasps_many(objs[:2], **{"mu": 0.3, "gripper": GRIPPER, **bad})  # type: ignore[arg-type]
+        for obj, r in zip(objs[:2], out):
+            with pytest.raises(ValueError) as e:
+                ap.plan_grasps(obj, **{"mu": 0.3, "gripper": GRIPPER, **bad})  # type: ignore[arg-type]
+            assert isinstance(r, ValueError) and str(r) == str(e.value), (bad, r)
+    # gamma is checked on 3-D objects only, as plan_grasps checks it
+    out = ap.plan_grasps_many(objs[:2], mu=0.3, gripper=GRIPPER, gamma=-1.0)
+    assert isinstance(out[0], ap.Plan) and isinstance(out[1], ap.AntipodalError) and "gamma" in str(out[1])
+
+
+def test_find_batch_applies_the_intervals_an_object_carries() -> None:
+    arcs = _arcs_with_exclusion()
+    many = ap.find_grasps_many([arcs, _star(0)], mu=0.3)
+    alone = ap.find_grasps(arcs, mu=0.3)  # type: ignore[arg-type]
+    assert isinstance(many[0], ap.GraspResult)
+    _same(many[0], alone)
+    assert [c.excluded for c in many[0].critical_points] == [c.excluded for c in alone.critical_points]
+    assert any(c.excluded for c in alone.critical_points)
 
 
 def test_objects_results_and_errors_pickle() -> None:
@@ -143,16 +261,22 @@ def test_dask_local_cluster_equals_single_process() -> None:
     distributed = pytest.importorskip("dask.distributed")
     objs = _objects()
     local = ap.find_grasps_many(objs)
+    opts = {"mu": 0.3, "gripper": GRIPPER, "rank": "margin,-width"}
+    local_plans = ap.plan_grasps_many(objs, **opts)  # the native batch
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
             remote = ap.find_grasps_many(objs, client=client)
-    assert len(remote) == len(local)
-    for k, (a, b) in enumerate(zip(local, remote)):
+            remote_plans = ap.plan_grasps_many(objs, client=client, **opts)
+    assert len(remote) == len(local) == len(remote_plans) == len(local_plans)
+    for k, (a, b, pa, pb) in enumerate(zip(local, remote, local_plans, remote_plans)):
         if k in INVALID:
             assert isinstance(b, ap.AntipodalError) and str(a) == str(b)
+            assert isinstance(pb, ap.AntipodalError) and str(pa) == str(pb)
         else:
             assert isinstance(a, ap.GraspResult) and isinstance(b, ap.GraspResult)
             _same(a, b)
+            assert isinstance(pa, ap.Plan) and isinstance(pb, ap.Plan)
+            _same_plan(pa, pb)
 
 
 def test_cli_batch(tmp_path: Path) -> None:

@@ -2,22 +2,13 @@
 //! L = 10 mH, 2 ms settle, 5 ms window, 12-bit ADC, +-2 % tolerances, calibrated).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
-use tactile::array::{ArraySpec, ReadOptions, SensorArray};
+use tactile::array::{ReadOptions, SensorArray};
 use tactile::circuit::Touch;
 use tactile::crb::cramer_rao;
 use tactile::decoding::{Decoder, DecoderOptions};
 use tactile::montecarlo::{self, ScenarioSpec};
 use tactile::simulation::lock_in_many;
 use tactile::streaming::{StreamDecoder, StreamOptions};
-
-fn array() -> SensorArray {
-    SensorArray::reference(ArraySpec {
-        tolerance: 0.02,
-        seed: 1,
-        ..ArraySpec::default()
-    })
-    .unwrap()
-}
 
 fn touches() -> Vec<Touch> {
     vec![
@@ -29,7 +20,7 @@ fn touches() -> Vec<Touch> {
 }
 
 fn bench_decode(c: &mut Criterion) {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let dec = Decoder::new(arr.calibrate());
     let reading = arr
         .read(
@@ -61,7 +52,7 @@ fn bench_decode(c: &mut Criterion) {
 }
 
 fn bench_simulation(c: &mut Criterion) {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let t = touches();
     let steady = ReadOptions::new(2e-3, 5e-3).steady();
     c.bench_function("tactile/steady_state_reading", |b| {
@@ -74,7 +65,7 @@ fn bench_simulation(c: &mut Criterion) {
 }
 
 fn bench_monte_carlo(c: &mut Criterion) {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let cal = arr.calibrate();
     let read = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
     let spec = ScenarioSpec::new(64, 4, 3);
@@ -97,7 +88,7 @@ fn bench_monte_carlo(c: &mut Criterion) {
 /// (decode time / frame length) is printed from a same-run timing of the same call; the lock-in
 /// alone is the baseline.
 fn bench_stream(c: &mut Criterion) {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let window = 5e-3;
     let opts = ReadOptions::new(2e-3, window).with_adc(Some(12));
     let (record, drive) = arr.stream(&[(0.0, touches())], 3, &opts, 7).unwrap();

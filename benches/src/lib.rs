@@ -47,3 +47,28 @@ pub fn fitted_can() -> SphericalProduct {
         "../../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
     ))
 }
+
+/// A batch of `n` objects like the Python batch benchmark's (`benches/batch_compare.py`): three
+/// in four random star-shaped closed curves of 8–23 control points
+/// ([`antipodal::geometry::examples::random_star`]), one in four a superquadric with radii in
+/// 0.5–3 and exponents in 0.3–1.7, all drawn from `seed`.
+pub fn batch_objects(n: usize, seed: u64) -> Vec<antipodal::batch::Object> {
+    use antipodal::batch::Object;
+    use antipodal::geometry::{examples::random_star, PlanarObject, Superquadric};
+    use rand_chacha::rand_core::{Rng as _, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut unit = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    (0..n)
+        .map(|k| {
+            if k % 4 == 3 {
+                let radii = [0.5 + 2.5 * unit(), 0.5 + 2.5 * unit(), 0.5 + 2.5 * unit()];
+                let exponents = [0.3 + 1.4 * unit(), 0.3 + 1.4 * unit()];
+                Object::Superquadric(Superquadric::new(radii, exponents).expect("a superquadric"))
+            } else {
+                let points = 8 + (16.0 * unit()) as usize;
+                let star = random_star(points, seed.wrapping_add(k as u64));
+                Object::Planar(PlanarObject::closed(star).expect("a star-shaped curve"))
+            }
+        })
+        .collect()
+}

@@ -18,6 +18,7 @@ __all__ = [
     "SolverError",
     "_panic_for_tests",
     "find_grasps_many",
+    "plan_grasps_many",
     "BSplineCurve",
     "find_grasps_2d",
     "trust_2d",
@@ -544,6 +545,31 @@ def find_grasps_many(
     a SphericalProduct or a Superquadric), in parallel across objects on one pool of
     ``threads`` workers (each object's search nested on it). In the order of ``objects``: each
     slot the result dict, or the exception (AntipodalError, SolverError) of that object.
+    ``progress(done, total)`` counts objects."""
+    ...
+
+def plan_grasps_many(
+    objects: Sequence[Any],
+    mu: float,
+    *,
+    gripper: Mapping[str, Any],
+    kappa: float = 1.0,
+    gamma: float = 0.1,
+    rank: str = "margin",
+    torque_scale: Optional[float] = None,
+    origin: Optional[Sequence[float]] = None,
+    feasible_first: bool = True,
+    time_limit: Optional[float] = None,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> list[Any]:
+    """plan_grasps_2d / plan_grasps_3d on every object (as for find_grasps_many), in parallel
+    across objects on one pool of ``threads`` workers (each object's search and planning nested
+    on it). The 3-D searches use plan_grasps_3d's defaults (method 'auto', seed 0, 4 starts per
+    pair). ``origin``: a 2-D point (the planar objects' torque reference) or a 3-D one (the 3-D
+    objects'); the objects of the other dimension take their centroid. In the order of
+    ``objects``: each slot the dict of plan_grasps_2d / plan_grasps_3d (its elapsed_s that
+    object's), or the exception (AntipodalError, SolverError) of that object.
     ``progress(done, total)`` counts objects."""
     ...
 

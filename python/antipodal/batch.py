@@ -193,10 +193,9 @@ def _run(
         return []
     if client is not None:
         return _run_dask(items, plan, client, counter, options)
-    if not plan:
-        native = _run_native(items, counter, options)
-        if native is not None:
-            return native
+    native = _run_native(items, plan, counter, options)
+    if native is not None:
+        return native
     parallel, per = _workers(options.pop("threads", None), len(items))
     options["threads"] = per
 
@@ -224,49 +223,145 @@ def _log_failures(items: Sequence[Any], results: list[Any]) -> list[Any]:
     return results
 
 
-#: The options the native batch takes; any other (``pose``, ``excluded``) runs the batch on
-#: the Python thread pool instead, with the same results.
+#: The options the native batches take (``find_grasps_many`` / ``plan_grasps_many``); any
+#: other (``pose``, ``excluded``, ``seed``, ...) runs the batch on the Python thread pool
+#: instead, with the same results.
 _NATIVE_OPTIONS = frozenset({"mu", "kappa", "threads", "gamma", "method", "min_width", "max_width", "time_limit"})
+_NATIVE_PLAN_OPTIONS = frozenset(
+    {"mu", "kappa", "threads", "gamma", "gripper", "rank", "torque_scale", "origin", "feasible_first", "time_limit"}
+)
 
 
-def _native_item(item: Any, widths: bool) -> tuple[Any, dict[str, Any]]:
-    """The native object of a batch item and its file-format description, or the input error
-    :func:`antipodal.find_grasps` would raise for it."""
+def _native_item(obj: Any, widths: bool) -> tuple[Any, dict[str, Any]]:
+    """The native object of a library object and its file-format description, or the input
+    error :func:`antipodal.find_grasps` would raise for it."""
     from .solve import _pieces
     from .formats import to_spec
     from .surfaces import SphericalProduct, Superquadric, surface_spec
 
-    obj = _materialise(item)
     if isinstance(obj, (SphericalProduct, Superquadric)):
         if widths:
             raise AntipodalError("find_grasps: width and excluded-interval filters are 2-D only")
         return obj.native, surface_spec(obj)
-    pieces = _pieces(obj)  # type: ignore[arg-type]
+    pieces = _pieces(obj)
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
     return [p.native for p in pieces], to_spec(pieces[0] if single else pieces)
 
 
-def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) -> Optional[list[Any]]:
-    """The batch on the native module's pool (rayon across objects, each object's search nested
-    on the same pool, the GIL released throughout, Ctrl-C honoured), or None when an option
-    needs the Python path. Options are checked here as :func:`antipodal.find_grasps` checks
-    them; an invalid one also falls back, so that each slot reports it exactly as there."""
+class _NativeBatch:
+    """One native batch call: ``prepare(obj)`` gives an object's native form and description
+    (or None: that object takes the Python path; or raises its input error), ``run(natives,
+    progress)`` calls the native module, ``build(answer, spec)`` makes a slot's result."""
+
+    def __init__(
+        self,
+        prepare: Callable[[Any], Optional[tuple[Any, dict[str, Any]]]],
+        run: Callable[[list[Any], Optional[Callable[[int, int], None]]], list[Any]],
+        build: Callable[[Any, dict[str, Any]], Any],
+    ) -> None:
+        self.prepare, self.run, self.build = prepare, run, build
+
+
+def _native_find(options: dict[str, Any]) -> Optional[_NativeBatch]:
+    """The native search batch, the options checked as :func:`antipodal.find_grasps` checks
+    them (an invalid one raises: the Python path then reports it in every slot, exactly as
+    there)."""
     from . import _checks, _native, _progress
     from .solve import _width
 
-    if not set(options) <= _NATIVE_OPTIONS:
+    method = _checks.method(options.get("method", "auto"))
+    gamma = _checks.non_negative(options.get("gamma", 0.1), "gamma")
+    mu = _checks.positive(options.get("mu", 0.3), "mu")
+    kappa = _checks.positive(options.get("kappa", 1.0), "kappa")
+    lo, hi = _width(options.get("min_width"), "min_width"), _width(options.get("max_width"), "max_width")
+    limit = _progress.time_limit(options.get("time_limit"))
+    if lo is not None and hi is not None and lo > hi:
+        return None
+
+    def prepare(obj: Any) -> Optional[tuple[Any, dict[str, Any]]]:
+        if getattr(obj, "excluded", None):
+            return None  # intervals the object carries: find_grasps applies them
+        return _native_item(obj, lo is not None or hi is not None)
+
+    def run(natives: list[Any], progress: Optional[Callable[[int, int], None]]) -> list[Any]:
+        return _native.find_grasps_many(
+            natives, mu, kappa, gamma, method, min_width=lo, max_width=hi, time_limit=limit, progress=progress
+        )
+
+    return _NativeBatch(prepare, run, lambda a, spec: GraspResult.from_native(a, mu, kappa, spec))
+
+
+def _native_plan(options: dict[str, Any]) -> Optional[_NativeBatch]:
+    """The native planning batch, the options checked as :func:`antipodal.plan_grasps` checks
+    them (an invalid one raises: the Python path then reports it in its slots); the checks
+    that depend on the object's dimension (``origin``, the gripper's ``approach``) and its
+    excluded intervals fail in the object's slot, as there."""
+    from . import _checks, _native, _progress
+    from .feasibility import Gripper, _check_approach, _check_plannable, _dimension, _num, _origin, _plan_of
+
+    mu = _checks.positive(options.get("mu", 0.3), "mu")
+    kappa = _checks.positive(options.get("kappa", 1.0), "kappa")
+    g = options.get("gripper")
+    g = Gripper() if g is None else g
+    rank = options.get("rank", "margin")
+    if not isinstance(g, Gripper) or not isinstance(rank, str):
+        return None
+    ts = options.get("torque_scale")
+    ts = None if ts is None else _checks.positive(ts, "torque_scale")
+    gamma = _num(options.get("gamma", 0.1), "gamma")  # plan_grasps checks it on 3-D objects only
+    origin = options.get("origin")
+    org = None
+    if origin is not None:  # a 2-D or 3-D point; objects of the other dimension fail in their slots
+        org = _origin(origin, 3 if np.shape(origin) == (3,) else 2)
+    feasible_first = bool(options.get("feasible_first", True))
+    limit = _progress.time_limit(options.get("time_limit"))
+
+    def prepare(obj: Any) -> tuple[Any, dict[str, Any]]:
+        _check_plannable(obj)
+        dim = _dimension(obj)
+        _origin(origin, dim)
+        _check_approach(g, dim)
+        return _native_item(obj, False)
+
+    def run(natives: list[Any], progress: Optional[Callable[[int, int], None]]) -> list[Any]:
+        return _native.plan_grasps_many(
+            natives,
+            mu,
+            gripper=g.native_kwargs(),
+            kappa=kappa,
+            gamma=gamma,
+            rank=rank,
+            torque_scale=ts,
+            origin=org,
+            feasible_first=feasible_first,
+            time_limit=limit,
+            progress=progress,
+        )
+
+    def build(d: Any, spec: dict[str, Any]) -> Any:
+        return _plan_of(d, mu, kappa, spec, g, rank, gamma if "triangles" in d else None)
+
+    return _NativeBatch(prepare, run, build)
+
+
+def _run_native(items: list[Any], plan: bool, counter: _Counter, options: dict[str, Any]) -> Optional[list[Any]]:
+    """The batch on the native module's pool (rayon across objects, each object's search nested
+    on the same pool, the GIL released throughout, Ctrl-C honoured), or None when an option
+    needs the Python path (or is invalid: the Python path reports it in every slot, exactly as
+    the single-object call raises it). An object that needs the Python path on its own (a
+    search of one that carries excluded intervals) is solved there, in its slot."""
+    from . import _checks
+
+    if not set(options) <= (_NATIVE_PLAN_OPTIONS if plan else _NATIVE_OPTIONS):
         return None
     _checks.threads(options.get("threads"))  # an error of the whole call, as on the Python path
     try:
-        method = _checks.method(options.get("method", "auto"))
-        gamma = _checks.non_negative(options.get("gamma", 0.1), "gamma")
-        mu = _checks.positive(options.get("mu", 0.3), "mu")
-        kappa = _checks.positive(options.get("kappa", 1.0), "kappa")
-        lo, hi = _width(options.get("min_width"), "min_width"), _width(options.get("max_width"), "max_width")
-        limit = _progress.time_limit(options.get("time_limit"))
-    except AntipodalError:
+        batch = _native_plan(options) if plan else _native_find(options)
+        if batch is not None:
+            batch.run([], None)  # the native module's own checks of the options (``rank``, ...)
+    except (ValueError, TypeError):  # AntipodalError, or numpy's for an odd origin
         return None
-    if lo is not None and hi is not None and lo > hi:
+    if batch is None:
         return None
     slots: list[Any] = [None] * len(items)
     natives: list[Any] = []
@@ -274,7 +369,7 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
     where: list[int] = []
     for k, item in enumerate(items):
         try:
-            native, spec = _native_item(item, lo is not None or hi is not None)
+            prepared = batch.prepare(_materialise(item))
         except AntipodalError as e:
             slots[k] = e
             counter.step()
@@ -283,8 +378,12 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
             slots[k] = AntipodalError(str(e))
             counter.step()
             continue
-        natives.append(native)
-        specs.append(spec)
+        if prepared is None:
+            slots[k] = _solve(item, plan, options)
+            counter.step()
+            continue
+        natives.append(prepared[0])
+        specs.append(prepared[1])
         where.append(k)
     reported = 0
 
@@ -294,19 +393,9 @@ def _run_native(items: list[Any], counter: _Counter, options: dict[str, Any]) ->
             reported += 1
             counter.step()
 
-    answers = _native.find_grasps_many(
-        natives,
-        mu,
-        kappa,
-        gamma,
-        method,
-        min_width=lo,
-        max_width=hi,
-        time_limit=limit,
-        progress=progress if counter.callback is not None else None,
-    )
+    answers = batch.run(natives, progress if counter.callback is not None else None)
     for k, spec, a in zip(where, specs, answers):
-        slots[k] = a if isinstance(a, BaseException) else GraspResult.from_native(a, mu, kappa, spec)
+        slots[k] = a if isinstance(a, BaseException) else batch.build(a, spec)
     return _log_failures(items, slots)
 
 

@@ -552,13 +552,9 @@ def plan_grasps(
     SolverError
         When the conic solver of a certificate fails on valid input.
     """
-    if getattr(obj, "excluded", None):
-        raise AntipodalError(
-            "plan_grasps: the object carries excluded intervals, which grasp planning does not apply yet; "
-            "pass list(obj) to plan without them, or use find_grasps"
-        )
+    _check_plannable(obj)
     if pose is not None:
-        dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
+        dim = _dimension(obj)
         p = _pose(pose, dim)
         g0 = Gripper() if gripper is None else gripper
         g_obj = g0
@@ -593,15 +589,9 @@ def plan_grasps(
     if not isinstance(rank, str):
         raise ArgumentTypeError(f"rank must be a string such as 'margin' or 'stability,-width', got {rank!r}")
     ts = None if torque_scale is None else positive(torque_scale, "torque_scale")
-    dim = 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
-    org = None
-    if origin is not None:
-        o = np.asarray(origin, dtype=float)
-        if o.shape != (dim,) or not np.all(np.isfinite(o)):
-            raise AntipodalError(f"origin must be a finite {dim}-D point, got {origin!r}")
-        org = [float(v) for v in o]
-    if g.approach is not None and len(g.approach) != dim:
-        raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+    dim = _dimension(obj)
+    org = _origin(origin, dim)
+    _check_approach(g, dim)
     control: dict[str, Any] = {
         "time_limit": _progress.time_limit(time_limit),
         "progress": _progress.callback(progress, "plan_grasps"),
@@ -622,8 +612,51 @@ def plan_grasps(
         **control,
     )
     single = isinstance(obj, BSplineCurve) or (len(pieces) == 1 and pieces[0].closed)
-    spec = to_spec(pieces[0] if single else pieces)
-    res = GraspResult.from_native(d["result"], mu_f, kappa_f, spec)
+    return _plan_of(d, mu_f, kappa_f, to_spec(pieces[0] if single else pieces), g, rank, None)
+
+
+def _dimension(obj: Any) -> int:
+    """3 for a surface, 2 for anything else (a curve, a list of pieces)."""
+    return 3 if isinstance(obj, (SphericalProduct, Superquadric)) else 2
+
+
+def _check_plannable(obj: Any) -> None:
+    """Refuses an object carrying excluded intervals, which the planner does not apply."""
+    if getattr(obj, "excluded", None):
+        raise AntipodalError(
+            "plan_grasps: the object carries excluded intervals, which grasp planning does not apply yet; "
+            "pass list(obj) to plan without them, or use find_grasps"
+        )
+
+
+def _origin(origin: Any, dim: int) -> Optional[list[float]]:
+    """The torque reference as a finite point of the object's dimension (None stays None)."""
+    if origin is None:
+        return None
+    o = np.asarray(origin, dtype=float)
+    if o.shape != (dim,) or not np.all(np.isfinite(o)):
+        raise AntipodalError(f"origin must be a finite {dim}-D point, got {origin!r}")
+    return [float(v) for v in o]
+
+
+def _check_approach(g: Gripper, dim: int) -> None:
+    """The gripper's approach direction, when given, has the object's dimension."""
+    if g.approach is not None and len(g.approach) != dim:
+        raise AntipodalError(f"the gripper's approach direction has {len(g.approach)} coordinates, the object {dim}")
+
+
+def _plan_of(
+    d: Mapping[str, Any],
+    mu: float,
+    kappa: float,
+    spec: dict[str, Any],
+    g: Gripper,
+    rank: str,
+    gamma: Optional[float],
+) -> Plan:
+    """A :class:`Plan` from the native planner's dict (``plan_grasps_2d`` / ``plan_grasps_3d``
+    or a slot of ``plan_grasps_many``); ``gamma`` is given for a 3-D object, None in 2-D."""
+    res = GraspResult.from_native(d["result"], mu, kappa, spec)
     grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]
     return Plan(
         result=res,
@@ -633,8 +666,9 @@ def plan_grasps(
         tolerance=float(d["tolerance"]),
         error_bound=float(d["error_bound"]),
         torque_scale=float(d["torque_scale"]),
-        origin=(float(d["origin"][0]), float(d["origin"][1])),
+        origin=tuple(float(v) for v in d["origin"]),
         elapsed_s=float(d["elapsed_s"]),
+        extra={} if gamma is None else {"gamma": gamma, "triangles": int(d["triangles"])},
     )
 
 
@@ -665,20 +699,7 @@ def _plan_3d(
         gripper=g.native_kwargs(),
         **control,
     )
-    res = GraspResult.from_native(d["result"], mu, kappa, surface_spec(obj))
-    grasps = [PlannedGrasp.from_native(p, res.critical_points[int(p["index"])]) for p in d["planned"]]
-    return Plan(
-        result=res,
-        grasps=grasps,
-        gripper=g,
-        rank=rank,
-        tolerance=float(d["tolerance"]),
-        error_bound=float(d["error_bound"]),
-        torque_scale=float(d["torque_scale"]),
-        origin=tuple(float(v) for v in d["origin"]),
-        elapsed_s=float(d["elapsed_s"]),
-        extra={"gamma": gm, "triangles": int(d["triangles"])},
-    )
+    return _plan_of(d, mu, kappa, surface_spec(obj), g, rank, gm)
 
 
 @checked_call

@@ -87,3 +87,14 @@ pub(crate) fn to_dict<'py, T: Serialize + ?Sized>(
 ) -> PyResult<Bound<'py, PyDict>> {
     Ok(to_py(py, v)?.cast_into::<PyDict>()?)
 }
+
+/// A search result (2-D or 3-D) as a dict, its serde form, with the elapsed time (`elapsed_s`).
+pub(crate) fn result_dict<'py, T: Serialize + ?Sized>(
+    py: Python<'py>,
+    r: &T,
+    elapsed: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = to_dict(py, r)?;
+    d.set_item("elapsed_s", elapsed)?;
+    Ok(d)
+}

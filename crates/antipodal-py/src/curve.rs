@@ -1,6 +1,6 @@
 //! Bindings of the 2-D core: `BSplineCurve`, `find_grasps_2d`, `trust_2d`.
 use antipodal::geometry::{Curve2, PlanarObject};
-use antipodal::planar::{self, Excluded, FindOptions, GraspResult};
+use antipodal::planar::{self, Excluded, FindOptions};
 use antipodal::planar::{multistart, MultistartOptions};
 use antipodal::planar::{region_map, Region};
 use antipodal::planar::{trust, TrustOptions};
@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::control::{controlled, detach, time_limit as time_limit_of};
-use crate::convert::{params, points2, rows, to_dict, to_py};
+use crate::convert::{params, points2, result_dict, rows, to_dict, to_py};
 use crate::to_py_err;
 
 /// A uniform cubic B-spline curve in the plane (see `_native.pyi`).
@@ -259,17 +259,6 @@ impl PyBSplineCurve {
 /// An open curve on its own: one piece of an object (orientation from its closing chord).
 fn open_object(c: Curve2) -> antipodal::Result<PlanarObject> {
     PlanarObject::from_pieces(vec![c])
-}
-
-/// A 2-D search result as a dict (its serde form) with the elapsed time.
-pub(crate) fn result_dict<'py>(
-    py: Python<'py>,
-    r: &GraspResult,
-    elapsed: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = to_dict(py, r)?;
-    d.set_item("elapsed_s", elapsed)?;
-    Ok(d)
 }
 
 /// The planar object made of the given curves: one closed curve, or several open pieces.

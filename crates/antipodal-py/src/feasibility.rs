@@ -1,18 +1,19 @@
 //! Bindings of the feasibility layer: `plan_grasps_2d`, `certify_2d`, `certify_soft_3d`,
 //! `margin_2d`, `margin_soft_3d`. Conversions only; the GIL is released during every solve.
-use antipodal::planar::{self, FindOptions};
+use antipodal::planar::{CriticalPoint, FindOptions};
 use antipodal::planning::{self, Contact2, Contact3};
 use antipodal::planning::{
-    plan_result, Approach, Fingertip, Gripper, PlanSummary, PlannedGrasp, RankOptions,
+    plan_object, Approach, Fingertip, Gripper, Plan, PlannedGrasp, RankOptions,
 };
-use antipodal::GraspError;
+use antipodal::{CriticalPoint3, GraspError};
 use nalgebra::{SVector, Vector2, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use serde::Serialize;
 
 use crate::control::{controlled, detach, time_limit as time_limit_of};
-use crate::convert::{arr, to_dict, to_py};
-use crate::curve::{object_from_pieces, result_dict, PyBSplineCurve};
+use crate::convert::{arr, result_dict, to_dict, to_py};
+use crate::curve::{object_from_pieces, PyBSplineCurve};
 use crate::to_py_err;
 
 /// The Python `Gripper`, as the dict of its `native_kwargs()`, extracted once (missing keys
@@ -99,21 +100,42 @@ pub(crate) fn rank_options<const D: usize>(
     Ok(opts)
 }
 
-/// The dict of `plan_grasps_2d` / `plan_grasps_3d`: the search result, each plan (its serde
-/// form with the placed fingers, from the critical point's contacts), and the context.
-pub(crate) fn plan_dict<'py, C, const D: usize>(
+/// A critical point's two contacts (points and outward normals), where the fingers go.
+pub(crate) trait Contacts<const D: usize> {
+    /// `(points, normals)`.
+    fn contacts(&self) -> ([SVector<f64, D>; 2], [SVector<f64, D>; 2]);
+}
+
+impl Contacts<2> for CriticalPoint {
+    fn contacts(&self) -> ([Vector2<f64>; 2], [Vector2<f64>; 2]) {
+        (self.points, self.normals)
+    }
+}
+
+impl Contacts<3> for CriticalPoint3 {
+    fn contacts(&self) -> ([Vector3<f64>; 2], [Vector3<f64>; 2]) {
+        (self.points, self.normals)
+    }
+}
+
+/// The dict of `plan_grasps_2d` / `plan_grasps_3d` (and of each slot of `plan_grasps_many`):
+/// the search result, each plan (its serde form with the placed fingers, from the critical
+/// point's contacts), the context's summary, and the elapsed time.
+pub(crate) fn plan_dict<'py, R, C, const D: usize>(
     py: Python<'py>,
-    result: Bound<'py, PyDict>,
-    planned: &[PlannedGrasp<C>],
-    contacts: impl Fn(&C) -> ([SVector<f64, D>; 2], [SVector<f64, D>; 2]),
+    plan: &Plan<R, C, D>,
     grip: &Gripper,
-    n: &PlanSummary<D>,
     elapsed: f64,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyDict>>
+where
+    R: Serialize,
+    C: Contacts<D>,
+    PlannedGrasp<C>: Serialize,
+{
     let list = PyList::empty(py);
-    for g in planned {
+    for g in &plan.grasps {
         let d = to_dict(py, g)?;
-        let (points, normals) = contacts(&g.critical);
+        let (points, normals) = g.critical.contacts();
         let fingers = [0, 1]
             .map(|k| grip.place(&points[k], &normals[k]))
             .into_iter()
@@ -122,8 +144,9 @@ pub(crate) fn plan_dict<'py, C, const D: usize>(
         d.set_item("fingers", to_py(py, &fingers)?)?;
         list.append(d)?;
     }
+    let n = &plan.summary;
     let d = PyDict::new(py);
-    d.set_item("result", result)?;
+    d.set_item("result", result_dict(py, &plan.result, elapsed)?)?;
     d.set_item("planned", list)?;
     d.set_item("tolerance", n.tolerance)?;
     d.set_item("error_bound", n.error_bound)?;
@@ -165,26 +188,15 @@ pub fn plan_grasps_2d<'py>(
         ..FindOptions::new(mu)
     };
     let t0 = std::time::Instant::now();
-    let (res, planned, ctx) = controlled(py, progress.as_ref(), |ctl| -> antipodal::Result<_> {
+    let plan = controlled(py, progress.as_ref(), |ctl| {
         let find = FindOptions {
             control: ctl.clone(),
             ..find.clone()
         };
-        let res = planar::find_grasps(&obj, &find)?;
-        let (planned, ctx) = plan_result(&obj, &res, mu, &grip, &opts, threads)?;
-        Ok((res, planned, ctx))
+        plan_object(&obj, &find, &grip, &opts)
     })?
     .map_err(to_py_err)?;
-    let elapsed = t0.elapsed().as_secs_f64();
-    plan_dict(
-        py,
-        result_dict(py, &res, elapsed)?,
-        &planned,
-        |c| (c.points, c.normals),
-        &grip,
-        &ctx.summary(),
-        elapsed,
-    )
+    plan_dict(py, &plan, &grip, t0.elapsed().as_secs_f64())
 }
 
 fn contacts2(points: [[f64; 2]; 2], normals: [[f64; 2]; 2]) -> [Contact2; 2] {

@@ -1,15 +1,15 @@
 //! Bindings of the 3-D planner: `plan_grasps_3d` (find, fingers, interference, soft-finger
 //! certificate and margin, ranking) on a spherical product or superquadric. Conversions only;
 //! the GIL is released during the solve.
-use antipodal::planning::plan_result_3d;
-use antipodal::spatial::{find_grasps_3d, FindOptions3};
-use antipodal::GraspError;
+use antipodal::planning::plan_object_3d;
+use antipodal::spatial::FindOptions3;
+use antipodal::{Control, GraspError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::control::{controlled, time_limit as time_limit_of};
 use crate::feasibility::{plan_dict, rank_options, GripperSpec};
-use crate::surface::{result_dict, PySphericalProduct, PySuperquadric};
+use crate::surface::{PySphericalProduct, PySuperquadric};
 use crate::to_py_err;
 
 /// Plans every critical pair of a 3-D object (see `_native.pyi`).
@@ -47,40 +47,27 @@ pub fn plan_grasps_3d<'py>(
         ..FindOptions3::new(mu)
     };
     let t0 = std::time::Instant::now();
-    macro_rules! run {
-        ($surf:expr) => {{
-            let surf = $surf;
-            controlled(py, progress.as_ref(), |ctl| -> antipodal::Result<_> {
-                let find = FindOptions3 {
-                    control: ctl.clone(),
-                    ..find.clone()
-                };
-                let res = find_grasps_3d(&surf, &find)?;
-                let (planned, ctx) = plan_result_3d(&surf, &res, mu, gamma, &grip, &opts, threads)?;
-                Ok((res, planned, ctx))
-            })?
-        }};
-    }
-    let (res, planned, ctx) = if let Ok(s) = obj.cast::<PySphericalProduct>() {
-        run!(s.get().surf.clone())
+    let find = |ctl: &Control| FindOptions3 {
+        control: ctl.clone(),
+        ..find.clone()
+    };
+    let plan = if let Ok(s) = obj.cast::<PySphericalProduct>() {
+        let s = s.get().surf.clone();
+        controlled(py, progress.as_ref(), |ctl| {
+            plan_object_3d(&s, &find(ctl), &grip, &opts)
+        })?
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
-        run!(s.get().surf.clone())
+        let s = s.get().surf.clone();
+        controlled(py, progress.as_ref(), |ctl| {
+            plan_object_3d(&s, &find(ctl), &grip, &opts)
+        })?
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "plan_grasps_3d needs a SphericalProduct or a Superquadric".into(),
         )));
     }
     .map_err(to_py_err)?;
-    let elapsed = t0.elapsed().as_secs_f64();
-    plan_dict(
-        py,
-        result_dict(py, &res, elapsed)?,
-        &planned,
-        |c| (c.points, c.normals),
-        &grip,
-        &ctx.summary(),
-        elapsed,
-    )
+    plan_dict(py, &plan, &grip, t0.elapsed().as_secs_f64())
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

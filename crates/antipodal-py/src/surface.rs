@@ -4,14 +4,14 @@ use antipodal::geometry::Superquadric;
 use antipodal::geometry::{Pole, Surface};
 use antipodal::grasp::TrustOptions;
 use antipodal::numeric::SubdivisionOptions;
-use antipodal::spatial::{self, FindOptions3, GraspResult3, Method};
+use antipodal::spatial::{self, FindOptions3, Method};
 use antipodal::GraspError;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::control::{controlled, detach, time_limit as time_limit_of};
-use crate::convert::{arr, params, points2, rows, to_dict};
+use crate::convert::{arr, params, points2, result_dict, rows, to_dict};
 use crate::to_py_err;
 
 fn pairs(u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, f64)>> {
@@ -176,17 +176,6 @@ impl PySuperquadric {
             r[0], r[1], r[2], e[0], e[1]
         )
     }
-}
-
-/// A 3-D search result as a dict (its serde form) with the elapsed time.
-pub(crate) fn result_dict<'py>(
-    py: Python<'py>,
-    r: &GraspResult3,
-    elapsed: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = to_dict(py, r)?;
-    d.set_item("elapsed_s", elapsed)?;
-    Ok(d)
 }
 
 /// The options of a 3-D search from the keyword arguments of the bindings.

@@ -1,5 +1,5 @@
-//! Many objects at once: a grasp search over a batch of 2-D and 3-D objects, in parallel across
-//! objects (rayon), each object's failure in its own slot.
+//! Many objects at once: a grasp search, or the whole planning pipeline, over a batch of 2-D
+//! and 3-D objects, in parallel across objects (rayon), each object's failure in its own slot.
 //!
 //! [`map_many`] is the engine: it runs a function on every item on one pool (the batch's
 //! `threads`, or rayon's global pool), collects the answers in item order, turns a panic on one
@@ -7,10 +7,16 @@
 //! [`Control`] is cancelled (the items not started report [`GraspError::Cancelled`]). Each
 //! object's own search runs nested on the same pool (rayon's work stealing balances one large
 //! object against many small ones), so the batch never starts more threads than its pool has.
-//! The solvers are deterministic for any thread count, hence so is every slot: a batch gives
-//! each object the result [`find_grasps`] / [`find_grasps_3d`] give it alone (except the
-//! `threads` it reports). Memory: the inputs and the answers; at most one search per worker is
-//! in flight.
+//! [`find_grasps_many`] searches every object ([`find_one`]); [`plan_grasps_many`] plans every
+//! object ([`plan_one`]: the search, then the gripper checks, certificates and ranking of
+//! [`plan_object`] / [`plan_object_3d`]).
+//!
+//! The solvers and the planners are deterministic for any thread count, hence so is every
+//! slot: a batch gives each object the result [`find_grasps`] / [`find_grasps_3d`] (or the
+//! plan [`plan_object`] / [`plan_object_3d`]) give it alone, except the `threads` a result
+//! reports. Memory: the inputs and the answers; at most one object per worker is in flight,
+//! and a plan keeps only the [`PlanSummary`](crate::planning::PlanSummary) of its context (the
+//! tessellation it was checked against is dropped as soon as the object is planned).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -19,9 +25,10 @@ use rayon::prelude::*;
 use crate::error::{GraspError, Result};
 use crate::geometry::{PlanarObject, SphericalProduct, Superquadric};
 use crate::planar::{find_grasps, FindOptions, GraspResult};
+use crate::planning::{plan_object, plan_object_3d, Gripper, Plan2, Plan3, RankOptions};
 use crate::spatial::{find_grasps_3d, FindOptions3, GraspResult3};
 use crate::util::control::{Control, Run};
-use crate::util::threads::with_threads;
+use crate::util::threads::{check_threads, with_threads};
 
 /// The most items one batch call takes (their answers are all held until the call returns).
 pub const MAX_OBJECTS: usize = 10_000_000;
@@ -67,6 +74,61 @@ impl BatchOptions {
             spatial: FindOptions3::new(mu),
             threads: None,
             control: Control::default(),
+        }
+    }
+
+    /// One object's 2-D search: the batch's options on the current pool, under `control`.
+    fn planar_for(&self, control: &Control) -> FindOptions {
+        FindOptions {
+            threads: None,
+            control: control.clone(),
+            ..self.planar.clone()
+        }
+    }
+
+    /// One object's 3-D search, likewise.
+    fn spatial_for(&self, control: &Control) -> FindOptions3 {
+        FindOptions3 {
+            threads: None,
+            control: control.clone(),
+            ..self.spatial.clone()
+        }
+    }
+}
+
+/// One object's plan ([`plan_grasps_many`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanAnswer {
+    /// Of a planar object.
+    Planar(Plan2),
+    /// Of a 3-D object.
+    Spatial(Plan3),
+}
+
+/// Options of [`plan_grasps_many`]: the searches of [`BatchOptions`] (its `threads` and
+/// `control` are the batch's), one gripper, and the ranking of each dimension (the margin's
+/// torque reference is a point of the object's space, so 2-D and 3-D objects rank with their
+/// own options; the keys and filters are usually the same).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanBatchOptions {
+    /// The searches, the batch's pool and its control.
+    pub search: BatchOptions,
+    /// The gripper, the same for every object.
+    pub gripper: Gripper,
+    /// Ranking of the planar objects' grasps.
+    pub planar_rank: RankOptions<2>,
+    /// Ranking of the 3-D objects' grasps.
+    pub spatial_rank: RankOptions<3>,
+}
+
+impl PlanBatchOptions {
+    /// Friction `mu`, the gripper, default searches and ranking (by margin, feasible first).
+    pub fn new(mu: f64, gripper: Gripper) -> Self {
+        Self {
+            search: BatchOptions::new(mu),
+            gripper,
+            planar_rank: RankOptions::default(),
+            spatial_rank: RankOptions::default(),
         }
     }
 }
@@ -122,9 +184,10 @@ pub fn map_many<T: Sync, R: Send>(
 }
 
 /// [`find_grasps`] or [`find_grasps_3d`] on every object, in parallel (see the module notes):
-/// one answer or error per object, in order.
+/// one answer or error per object, in order. An error of the whole call only for bad batch
+/// options (`threads`, too many objects).
 pub fn find_grasps_many(objects: &[Object], o: &BatchOptions) -> Result<Vec<Result<Answer>>> {
-    crate::util::threads::check_threads(o.threads)?;
+    check_threads(o.threads)?;
     map_many(objects, o.threads, &o.control, |obj, ctl| {
         find_one(obj, o, ctl)
     })
@@ -133,20 +196,46 @@ pub fn find_grasps_many(objects: &[Object], o: &BatchOptions) -> Result<Vec<Resu
 /// One object's search with a batch's options, on the current pool, cancelled through
 /// `control` (the options' own `threads` and controls are not used).
 pub fn find_one(obj: &Object, o: &BatchOptions, control: &Control) -> Result<Answer> {
-    let planar = || FindOptions {
-        threads: None,
-        control: control.clone(),
-        ..o.planar.clone()
-    };
-    let spatial = || FindOptions3 {
-        threads: None,
-        control: control.clone(),
-        ..o.spatial.clone()
-    };
     match obj {
-        Object::Planar(p) => find_grasps(p, &planar()).map(Answer::Planar),
-        Object::SphericalProduct(s) => find_grasps_3d(s, &spatial()).map(Answer::Spatial),
-        Object::Superquadric(s) => find_grasps_3d(s, &spatial()).map(Answer::Spatial),
+        Object::Planar(p) => find_grasps(p, &o.planar_for(control)).map(Answer::Planar),
+        Object::SphericalProduct(s) => {
+            find_grasps_3d(s, &o.spatial_for(control)).map(Answer::Spatial)
+        }
+        Object::Superquadric(s) => find_grasps_3d(s, &o.spatial_for(control)).map(Answer::Spatial),
+    }
+}
+
+/// [`plan_object`] or [`plan_object_3d`] on every object, in parallel (see the module notes):
+/// one plan or error per object, in order. Each object's search has the batch's time limit (a
+/// search cut short is planned as it is, and says so); cancelling the batch's control stops
+/// the searches in flight (their slots are [`GraspError::Cancelled`]) and starts no other. An
+/// error of the whole call only for bad batch options (`threads`, too many objects, the
+/// gripper).
+pub fn plan_grasps_many(
+    objects: &[Object],
+    o: &PlanBatchOptions,
+) -> Result<Vec<Result<PlanAnswer>>> {
+    check_threads(o.search.threads)?;
+    o.gripper.validate()?;
+    map_many(objects, o.search.threads, &o.search.control, |obj, ctl| {
+        plan_one(obj, o, ctl)
+    })
+}
+
+/// One object's plan with a batch's options, on the current pool, cancelled through
+/// `control` (the options' own `threads` and controls are not used).
+pub fn plan_one(obj: &Object, o: &PlanBatchOptions, control: &Control) -> Result<PlanAnswer> {
+    let (g, s) = (&o.gripper, &o.search);
+    match obj {
+        Object::Planar(p) => {
+            plan_object(p, &s.planar_for(control), g, &o.planar_rank).map(PlanAnswer::Planar)
+        }
+        Object::SphericalProduct(x) => {
+            plan_object_3d(x, &s.spatial_for(control), g, &o.spatial_rank).map(PlanAnswer::Spatial)
+        }
+        Object::Superquadric(x) => {
+            plan_object_3d(x, &s.spatial_for(control), g, &o.spatial_rank).map(PlanAnswer::Spatial)
+        }
     }
 }
 

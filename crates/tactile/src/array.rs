@@ -68,6 +68,19 @@ impl Default for ArraySpec {
     }
 }
 
+impl ArraySpec {
+    /// The defaults with ±2 % component tolerances drawn with seed 1: the as-built spec of the
+    /// docs/tactile-model.md §6 example ([`SensorArray::example`]), shared by the tests and
+    /// benchmarks.
+    pub fn example() -> Self {
+        ArraySpec {
+            tolerance: 0.02,
+            seed: 1,
+            ..ArraySpec::default()
+        }
+    }
+}
+
 /// The drive of a reading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Drive {
@@ -217,6 +230,12 @@ impl SensorArray {
     /// x1.3, L = 10 mH) built with `spec`.
     pub fn reference(spec: ArraySpec) -> Result<Self> {
         SensorArray::new(&FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3)?, spec)
+    }
+
+    /// The reference design ([`SensorArray::reference`]) as built with
+    /// [`ArraySpec::example`]: the array of the docs' examples, tests and benchmarks.
+    pub fn example() -> Result<Self> {
+        SensorArray::reference(ArraySpec::example())
     }
 
     /// The plan.

@@ -73,11 +73,7 @@ impl CapacitySpec {
             inductances: vec![5e-3, 10e-3, 20e-3],
             settle_fractions: vec![0.2, 0.3, 0.4],
             phase_rules: vec![PhaseRule::Schroeder],
-            array: ArraySpec {
-                tolerance: 0.02,
-                seed: 1,
-                ..ArraySpec::default()
-            },
+            array: ArraySpec::example(),
             max_contacts: 4,
             scenarios: 300,
             verify_scenarios: 2000,

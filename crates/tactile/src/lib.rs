@@ -18,7 +18,7 @@
 //! use tactile::plan::FrequencyPlan;
 //!
 //! let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
-//! let arr = SensorArray::new(&plan, ArraySpec { tolerance: 0.02, seed: 1, ..ArraySpec::default() }).unwrap();
+//! let arr = SensorArray::new(&plan, ArraySpec::example()).unwrap(); // ±2 % tolerances, seed 1
 //! let reading = arr
 //!     .read(&[Touch::new(2, 0.3), Touch::new(5, 0.8)], &ReadOptions::new(2e-3, 5e-3).with_adc(Some(12)), 7)
 //!     .unwrap();

@@ -1,19 +1,10 @@
 //! Calibration from noisy measurements (docs/tactile-drift.md §4): the error it leaves in the
 //! components and in the decoded positions.
-use tactile::array::{ArraySpec, ReadOptions, SensorArray};
+use tactile::array::{ReadOptions, SensorArray};
 use tactile::calibration::Calibration;
 use tactile::circuit::Touch;
 use tactile::decoding::Decoder;
 use tactile::rng::Rng;
-
-fn array() -> SensorArray {
-    SensorArray::reference(ArraySpec {
-        tolerance: 0.02,
-        seed: 1,
-        ..ArraySpec::default()
-    })
-    .unwrap()
-}
 
 /// Largest relative error of L and C and largest error of R0 and rho (ohm) against `exact`.
 fn component_errors(cal: &Calibration, exact: &Calibration) -> (f64, f64) {
@@ -61,7 +52,7 @@ fn position_error(arr: &SensorArray, cal: &Calibration) -> f64 {
 /// one window: 0.005; 12-bit from one window: 5e-4).
 #[test]
 fn a_calibration_from_noisy_measurements_leaves_a_small_predictable_error() {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let exact = arr.calibrate();
     let ideal = arr
         .calibrate_noisy(&ReadOptions::new(2e-3, 5e-3), 1, 0)

@@ -98,15 +98,7 @@ fn monte_carlo_of_an_unbiased_estimator_reaches_the_bound() {
 #[test]
 fn reference_design_bound_and_detection() {
     let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
-    let arr = SensorArray::new(
-        &plan,
-        ArraySpec {
-            tolerance: 0.02,
-            seed: 1,
-            ..ArraySpec::default()
-        },
-    )
-    .unwrap();
+    let arr = SensorArray::new(&plan, ArraySpec::example()).unwrap();
     let opts = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
     let touches = [Touch::new(2, 0.3), Touch::new(5, 0.8)];
     let b = cramer_rao(&arr, &touches, &opts).unwrap();

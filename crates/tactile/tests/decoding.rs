@@ -117,15 +117,7 @@ fn designed_plan_meets_its_budget() {
 /// calibration is what makes the budget.
 #[test]
 fn nominal_values_alone_do_not_meet_the_budget() {
-    let arr = SensorArray::new(
-        &plan8(),
-        ArraySpec {
-            tolerance: 0.02,
-            seed: 1,
-            ..ArraySpec::default()
-        },
-    )
-    .unwrap();
+    let arr = SensorArray::new(&plan8(), ArraySpec::example()).unwrap();
     let read = ReadOptions::new(2e-3, 5e-3).steady();
     let spec = ScenarioSpec::new(100, 4, 5);
     let cal = montecarlo::run(&arr, &arr.calibrate(), &read, &spec).unwrap();

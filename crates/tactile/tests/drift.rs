@@ -13,10 +13,8 @@ const DRIFT: Drift = Drift {
 
 fn array() -> SensorArray {
     SensorArray::reference(ArraySpec {
-        tolerance: 0.02,
-        seed: 1,
         drift: DRIFT,
-        ..ArraySpec::default()
+        ..ArraySpec::example()
     })
     .unwrap()
 }

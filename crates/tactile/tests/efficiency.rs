@@ -12,11 +12,7 @@ fn position_rms_is_within_1_25_of_the_bound_on_the_grid() {
     let mut worst: f64 = 0.0;
     for n in [4usize, 8] {
         let plan = FrequencyPlan::geometric(n, 10e3, 1.3, 10e-3).unwrap();
-        let spec = ArraySpec {
-            tolerance: 0.02,
-            seed: 1,
-            ..ArraySpec::default()
-        };
+        let spec = ArraySpec::example();
         let arr = SensorArray::new(&plan, spec).unwrap();
         let cal = arr.calibrate();
         for bits in [10u32, 12, 14] {

@@ -1,18 +1,9 @@
 //! Streaming decoding of a continuous simulated signal with contacts appearing and leaving.
-use tactile::array::{ArraySpec, ReadOptions, SensorArray};
+use tactile::array::{ReadOptions, SensorArray};
 use tactile::circuit::Touch;
 use tactile::decoding::DecoderOptions;
 use tactile::error::TactileError;
 use tactile::streaming::{decode_stream, StreamDecoder, StreamOptions};
-
-fn array() -> SensorArray {
-    SensorArray::reference(ArraySpec {
-        tolerance: 0.02,
-        seed: 1,
-        ..ArraySpec::default()
-    })
-    .unwrap()
-}
 
 /// The contacts in force at time t along a timeline.
 fn truth_at(timeline: &[(f64, Vec<Touch>)], t: f64) -> Vec<Touch> {
@@ -32,7 +23,7 @@ fn truth_at(timeline: &[(f64, Vec<Touch>)], t: f64) -> Vec<Touch> {
 /// seen by hop + window after it; blocks of any size give the same frames.
 #[test]
 fn contacts_appearing_and_leaving_are_tracked_within_the_latency_bound() {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let timeline = vec![
         (0.0, vec![Touch::new(2, 0.3)]),
         (12.3e-3, vec![Touch::new(2, 0.3), Touch::new(5, 0.8)]),
@@ -132,7 +123,7 @@ fn contacts_appearing_and_leaving_are_tracked_within_the_latency_bound() {
 
 #[test]
 fn bad_stream_parameters_are_errors() {
-    let arr = array();
+    let arr = SensorArray::example().unwrap();
     let opts = ReadOptions::new(2e-3, 5e-3);
     let (record, drive) = arr
         .stream(&[(0.0, vec![Touch::new(1, 0.5)])], 2, &opts, 0)

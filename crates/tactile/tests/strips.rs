@@ -13,11 +13,9 @@ const STRIPS: [DoubleEnded; 2] = [
 
 fn array(contact: ContactModel) -> SensorArray {
     SensorArray::reference(ArraySpec {
-        tolerance: 0.02,
-        seed: 1,
         contact,
         double_ended: STRIPS.to_vec(),
-        ..ArraySpec::default()
+        ..ArraySpec::example()
     })
     .unwrap()
 }

@@ -14,10 +14,13 @@ pub use collision::{
     check_grasp_2d, check_grasp_3d, Blocker, FingerClearance, Interference, Obstacle2, Obstacle3,
 };
 pub use gripper::{Approach, FingerPose, Fingertip, Gripper};
-pub use planar::{area_centroid, plan_grasps, plan_one, plan_result, PlanContext};
-pub use ranking::{rank, Criterion, PlanSummary, PlannedGrasp, RankKey, RankOptions};
+pub use planar::{
+    area_centroid, plan_grasps, plan_object, plan_one, plan_result, Plan2, PlanContext,
+};
+pub use ranking::{rank, Criterion, Plan, PlanSummary, PlannedGrasp, RankKey, RankOptions};
 pub use spatial::{
-    contacts_of, plan_grasps_3d, plan_one_3d, plan_result_3d, PlanContext3, VolumeCentroid,
+    contacts_of, plan_grasps_3d, plan_object_3d, plan_one_3d, plan_result_3d, Plan3, PlanContext3,
+    VolumeCentroid,
 };
 pub use wrench::{
     certify_2d, certify_soft_3d, grasp_matrix_2d, grasp_matrix_soft_3d, margin_2d, margin_soft_3d,

@@ -21,7 +21,7 @@ use crate::planar::{CriticalPoint, FindOptions, GraspResult};
 use crate::planning::collision::{check_grasp_2d, Obstacle2};
 use crate::planning::gripper::Gripper;
 use crate::planning::ranking::{
-    check_torque_reference, plan_and_rank, PlanSummary, PlannedGrasp, RankOptions,
+    check_torque_reference, plan_and_rank, Plan, PlanSummary, PlannedGrasp, RankOptions,
 };
 use crate::planning::wrench::{certify_2d, margin_2d, Contact2};
 
@@ -169,16 +169,40 @@ pub fn plan_result(
     Ok((planned, ctx))
 }
 
-/// The pipeline: find every critical point ([`find_grasps`]), check, certify and rank them.
+/// A planar object's [`Plan`]: its search result, planned grasps and context summary.
+pub type Plan2 = Plan<GraspResult, CriticalPoint, 2>;
+
+/// The pipeline, keeping the search's result and the context's summary: find every critical
+/// point ([`find_grasps`], on `find.threads` and under `find.control`), then check, certify
+/// and rank them ([`plan_result`]). A search cut short by its time limit is planned as it is
+/// (its result says it is incomplete); one cancelled through `find.control` is
+/// [`GraspError::Cancelled`], without planning: the caller asked it to stop.
+pub fn plan_object(
+    obj: &PlanarObject,
+    find: &FindOptions,
+    gripper: &Gripper,
+    opts: &RankOptions,
+) -> Result<Plan2> {
+    gripper.validate()?;
+    let result = find_grasps(obj, find)?;
+    find.control.stop_if_cancelled()?;
+    let (grasps, ctx) = plan_result(obj, &result, find.mu, gripper, opts, find.threads)?;
+    Ok(Plan {
+        result,
+        grasps,
+        summary: ctx.summary(),
+    })
+}
+
+/// The pipeline: find every critical point ([`find_grasps`]), check, certify and rank them
+/// ([`plan_object`] without the result).
 pub fn plan_grasps(
     obj: &PlanarObject,
     find: &FindOptions,
     gripper: &Gripper,
     opts: &RankOptions,
 ) -> Result<Vec<PlannedGrasp>> {
-    gripper.validate()?;
-    let res = find_grasps(obj, find)?;
-    Ok(plan_result(obj, &res, find.mu, gripper, opts, find.threads)?.0)
+    Ok(plan_object(obj, find, gripper, opts)?.grasps)
 }
 
 #[cfg(test)]

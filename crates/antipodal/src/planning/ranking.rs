@@ -174,6 +174,19 @@ pub struct PlanSummary<const D: usize> {
     pub origin: SVector<f64, D>,
 }
 
+/// One object planned: the search's result `R`, its critical points `C` planned and ranked, and
+/// the [`PlanSummary`] of the context they were planned in (the context itself, with its
+/// tessellation, is dropped once the grasps are planned, so that a batch holds no meshes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan<R, C, const D: usize> {
+    /// The search's result.
+    pub result: R,
+    /// Every critical point of `result`, planned, in rank order.
+    pub grasps: Vec<PlannedGrasp<C>>,
+    /// Tolerance, error bound, triangles, torque scale and reference.
+    pub summary: PlanSummary<D>,
+}
+
 /// The torque scale `ℓ` of a planner must lie within this factor of the object's size either
 /// way: torques divided by a far smaller `ℓ` (the fuzzing found `5e-324`) overflow the
 /// wrench matrix, a far larger one makes them vanish to rounding.

@@ -35,7 +35,7 @@ use crate::grasp::critical::stability_margin;
 use crate::planning::collision::{check_grasp_3d, Obstacle3};
 use crate::planning::gripper::Gripper;
 use crate::planning::ranking::{
-    check_torque_reference, plan_and_rank, PlanSummary, PlannedGrasp, RankOptions,
+    check_torque_reference, plan_and_rank, Plan, PlanSummary, PlannedGrasp, RankOptions,
 };
 use crate::planning::wrench::{certify_soft_3d, margin_soft_3d, Contact3};
 use crate::spatial::solver::find_grasps_3d;
@@ -211,8 +211,44 @@ where
     Ok((planned, ctx))
 }
 
+/// A 3-D object's [`Plan`]: its search result, planned grasps and context summary.
+pub type Plan3 = Plan<GraspResult3, CriticalPoint3, 3>;
+
+/// The pipeline on a 3-D object, keeping the search's result and the context's summary: find
+/// every critical pair ([`find_grasps_3d`], on `find.threads` and under `find.control`), then
+/// check, certify and rank them ([`plan_result_3d`]). As in 2-D
+/// ([`crate::planning::plan_object`]), a search cut short by its time limit is planned as it
+/// is, a cancelled one is [`crate::GraspError::Cancelled`].
+pub fn plan_object_3d<S>(
+    obj: &S,
+    find: &FindOptions3,
+    gripper: &Gripper,
+    opts: &RankOptions<3>,
+) -> Result<Plan3>
+where
+    S: Searchable + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
+{
+    gripper.validate()?;
+    let result = find_grasps_3d(obj, find)?;
+    find.control.stop_if_cancelled()?;
+    let (grasps, ctx) = plan_result_3d(
+        obj,
+        &result,
+        find.mu,
+        find.gamma,
+        gripper,
+        opts,
+        find.threads,
+    )?;
+    Ok(Plan {
+        result,
+        grasps,
+        summary: ctx.summary(),
+    })
+}
+
 /// The pipeline on a 3-D object: find every critical pair ([`find_grasps_3d`]), check, certify
-/// and rank them.
+/// and rank them ([`plan_object_3d`] without the result).
 pub fn plan_grasps_3d<S>(
     obj: &S,
     find: &FindOptions3,
@@ -222,7 +258,5 @@ pub fn plan_grasps_3d<S>(
 where
     S: Searchable + Tessellate<Output = TriangleMesh> + VolumeCentroid + ?Sized,
 {
-    gripper.validate()?;
-    let res = find_grasps_3d(obj, find)?;
-    Ok(plan_result_3d(obj, &res, find.mu, find.gamma, gripper, opts, find.threads)?.0)
+    Ok(plan_object_3d(obj, find, gripper, opts)?.grasps)
 }

@@ -79,6 +79,15 @@ impl Control {
             .is_some_and(|c| c.load(Ordering::Relaxed))
     }
 
+    /// [`GraspError::Cancelled`] once [`Control::cancel`] was called: for a pipeline's check
+    /// between its stages (a planner's, between the search and the planning).
+    pub fn stop_if_cancelled(&self) -> Result<()> {
+        if self.is_cancelled() {
+            return Err(GraspError::Cancelled);
+        }
+        Ok(())
+    }
+
     /// `(done, total)` units of work of the running call (pairs, patch-pair jobs, starts,
     /// scenarios or objects). `total` may grow while the call runs (a multistart adds rounds).
     pub fn progress(&self) -> (u64, u64) {
