@@ -139,7 +139,8 @@ def test_native_plan_batch_equals_planning_one_by_one(monkeypatch: pytest.Monkey
     seen: list[tuple[int, int]] = []
     opts = {"mu": 0.3, "gripper": GRIPPER, "rank": "margin,-width", "gamma": 0.05}
     many = ap.plan_grasps_many(objs, progress=lambda d, t: seen.append((d, t)), **opts)
-    assert calls == [len(objs) - len(INVALID)]  # one native call, the invalid ones failed before it
+    # the options checked by an empty call, then one call with the objects (the invalid ones failed before it)
+    assert calls == [0, len(objs) - len(INVALID)]
     assert sorted(seen) == [(k, len(objs)) for k in range(1, len(objs) + 1)]
     for k, (obj, r) in enumerate(zip(objs, many)):
         if k in INVALID:

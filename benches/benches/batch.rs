@@ -18,24 +18,14 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 
 const MU: f64 = 0.3;
 
-/// The baseline: `find_grasps` / `find_grasps_3d` on every object in turn ([`find_one`]: the
-/// batch's options on the global pool), each object's search on all threads.
-fn find_loop(objects: &[Object], o: &BatchOptions) -> usize {
+/// The baselines: `f` on every object in turn, one object at a time on the global pool (so
+/// each object's own search runs on all threads); the number of objects solved.
+fn one_by_one<R>(
+    objects: &[Object],
+    f: impl Fn(&Object, &Control) -> antipodal::Result<R>,
+) -> usize {
     let ctl = Control::default();
-    objects
-        .iter()
-        .filter_map(|obj| find_one(obj, o, &ctl).ok())
-        .count()
-}
-
-/// The baseline of the planned batch: `plan_object` / `plan_object_3d` on every object in
-/// turn ([`plan_one`]), each on all threads.
-fn plan_loop(objects: &[Object], o: &PlanBatchOptions) -> usize {
-    let ctl = Control::default();
-    objects
-        .iter()
-        .filter_map(|obj| plan_one(obj, o, &ctl).ok())
-        .count()
+    objects.iter().filter_map(|obj| f(obj, &ctl).ok()).count()
 }
 
 fn bench(c: &mut Criterion) {
@@ -46,7 +36,7 @@ fn bench(c: &mut Criterion) {
         let objects = batch_objects(n, 11);
         g.throughput(Throughput::Elements(n as u64));
         g.bench_with_input(BenchmarkId::new("find_loop", n), &objects, |b, objs| {
-            b.iter(|| black_box(find_loop(objs, &find)))
+            b.iter(|| black_box(one_by_one(objs, |x, c| find_one(x, &find, c))))
         });
         g.bench_with_input(
             BenchmarkId::new("find_grasps_many", n),
@@ -58,7 +48,7 @@ fn bench(c: &mut Criterion) {
     let o = PlanBatchOptions::new(MU, Gripper::round(0.0, 10.0, 0.02, 0.2));
     g.throughput(Throughput::Elements(64));
     g.bench_function("plan_loop/64", |b| {
-        b.iter(|| black_box(plan_loop(&objects, &o)))
+        b.iter(|| black_box(one_by_one(&objects, |x, c| plan_one(x, &o, c))))
     });
     g.bench_function("plan_grasps_many/64", |b| {
         b.iter(|| black_box(plan_grasps_many(&objects, &o).unwrap()))

@@ -35,8 +35,27 @@ fn objects() -> Vec<Object> {
 /// The slot of `objects()` that fails: a torque scale of 1 is a million times its size.
 const TINY: usize = 3;
 
+/// A round-tipped gripper; its tolerated penetration of 0.01 keeps the tessellations coarse.
 fn gripper() -> Gripper {
-    Gripper::round(0.0, 4.0, 0.05, 0.2)
+    Gripper {
+        tolerance: Some(0.01),
+        ..Gripper::round(0.0, 4.0, 0.05, 0.2)
+    }
+}
+
+/// Asserts that `a` and `b` have the same debug form (every number to the last digit; unlike
+/// `==`, a NaN stability equals a NaN), showing where they first differ otherwise.
+fn assert_same<T: std::fmt::Debug>(a: &T, b: &T, what: &str) {
+    let (x, y) = (format!("{a:?}"), format!("{b:?}"));
+    if x != y {
+        let at = x.bytes().zip(y.bytes()).take_while(|(p, q)| p == q).count();
+        let lo = at.saturating_sub(300);
+        panic!(
+            "{what} differ at byte {at}:\n  {}\nvs\n  {}",
+            &x[lo..(at + 200).min(x.len())],
+            &y[lo..(at + 200).min(y.len())]
+        );
+    }
 }
 
 fn options(threads: Option<usize>) -> PlanBatchOptions {
@@ -92,7 +111,7 @@ fn a_planned_batch_equals_planning_one_by_one_in_order_with_failures_in_their_sl
                 ),
                 "{slot:?}"
             );
-            assert_eq!(slot, single);
+            assert_same(&slot, &single, "the failed slot");
             continue;
         }
         let (slot, single) = (
@@ -110,7 +129,7 @@ fn a_planned_batch_equals_planning_one_by_one_in_order_with_failures_in_their_sl
             PlanAnswer::Spatial(p) => p.grasps.len(),
         };
         assert!(grasps > 0, "slot {k} planned nothing");
-        assert_eq!(slot, single, "slot {k}");
+        assert_same(&slot, &single, &format!("slot {k}"));
     }
 }
 
@@ -127,15 +146,15 @@ fn a_planned_batch_is_the_same_on_1_2_and_4_threads() {
                 .collect()
         })
         .collect();
-    assert_eq!(runs[0], runs[1]);
-    assert_eq!(runs[0], runs[2]);
+    assert_same(&runs[0], &runs[1], "1 and 2 threads");
+    assert_same(&runs[0], &runs[2], "1 and 4 threads");
     // the rayon global pool too
     let global: Vec<_> = plan_grasps_many(&objs, &options(None))
         .unwrap()
         .into_iter()
         .map(|r| r.map(without_threads))
         .collect();
-    assert_eq!(runs[0], global);
+    assert_same(&runs[0], &global, "1 thread and the global pool");
 }
 
 #[test]
