@@ -176,7 +176,7 @@ pub type Plan2 = Plan<GraspResult, CriticalPoint, 2>;
 /// point ([`find_grasps`], on `find.threads` and under `find.control`), then check, certify
 /// and rank them ([`plan_result`]). A search cut short by its time limit is planned as it is
 /// (its result says it is incomplete); one cancelled through `find.control` is
-/// [`GraspError::Cancelled`], without planning: the caller asked it to stop.
+/// [`crate::GraspError::Cancelled`], without planning: the caller asked it to stop.
 pub fn plan_object(
     obj: &PlanarObject,
     find: &FindOptions,
