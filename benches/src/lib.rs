@@ -47,3 +47,81 @@ pub fn fitted_can() -> SphericalProduct {
         "../../crates/antipodal/tests/fixtures/regressions/fitted_can_spherical_product.json"
     ))
 }
+
+/// The inputs of the fit benchmarks (`benches/fit.rs` and the `fit_profile` binary): a
+/// 2 000-point contour, superquadric and spherical-product clouds.
+pub mod fit_inputs {
+    use antipodal::geometry::examples;
+    use antipodal::{PlanarObject, Superquadric};
+    use nalgebra::{Rotation3, Vector2, Vector3};
+
+    /// A deterministic pseudo-random number in [−0.5, 0.5).
+    pub fn jitter(k: f64) -> f64 {
+        ((k * 12.9898).sin() * 43758.5453).rem_euclid(1.0) - 0.5
+    }
+
+    /// The benchmarks' pose.
+    pub fn posed(p: Vector3<f64>) -> Vector3<f64> {
+        Rotation3::from_euler_angles(0.4, -0.9, 2.1) * p + Vector3::new(3.0, -1.0, 0.5)
+    }
+
+    /// `n` points of a superquadric (Barr's parameters jittered), moved 0.5 % of its size along the
+    /// normal, posed; the last `outliers` of them replaced by uniform points in its box.
+    pub fn superquadric_cloud(n: usize, outliers: usize) -> Vec<Vector3<f64>> {
+        let sq = Superquadric::new([2.0, 1.2, 0.8], [0.5, 1.4]).unwrap();
+        (0..n)
+            .map(|k| {
+                let kf = k as f64;
+                if k >= n - outliers {
+                    return posed(
+                        Vector3::new(jitter(kf), jitter(kf + 0.3), jitter(kf + 0.7)) * 5.0,
+                    );
+                }
+                let eta = std::f64::consts::PI * jitter(kf + 0.1);
+                let omega = 2.0 * std::f64::consts::PI * jitter(kf + 0.2);
+                let x = sq.eval(eta, omega);
+                posed(x + sq.normal_at_point(&x) * (0.02 * jitter(kf + 0.5)))
+            })
+            .collect()
+    }
+
+    /// `n` points of the pear spherical product, moved up to 1 % along the normal, posed.
+    pub fn product_cloud(n: usize) -> Vec<Vector3<f64>> {
+        let s = examples::pear().unwrap();
+        (0..n)
+            .map(|k| {
+                let kf = k as f64;
+                let u = s.m() as f64 * (jitter(kf + 0.1) + 0.5);
+                let v = s.n() as f64 * (jitter(kf + 0.2) + 0.5);
+                let x = s.eval(u, v);
+                posed(x + s.normal_at(u, v) * (0.02 * jitter(kf + 0.5)))
+            })
+            .collect()
+    }
+
+    /// `n` samples of a random 12-point star with a pseudo-noise of ±0.001 along the normal.
+    pub fn contour(n: usize) -> Vec<Vector2<f64>> {
+        let obj = PlanarObject::closed(examples::random_star(12, 3)).unwrap();
+        let c = obj.piece(0);
+        let (_, hi) = c.domain();
+        (0..n)
+            .map(|k| {
+                let u = hi * k as f64 / n as f64;
+                let z = ((k as f64 * 12.9898).sin() * 43758.5453).fract() - 0.5;
+                let d = c.d1(u).normalize();
+                c.eval(u) + Vector2::new(d.y, -d.x) * (0.002 * z)
+            })
+            .collect()
+    }
+
+    /// The bounding-box diagonal of planar points.
+    pub fn diagonal(p: &[Vector2<f64>]) -> f64 {
+        let lo = p
+            .iter()
+            .fold(Vector2::repeat(f64::INFINITY), |a, q| a.inf(q));
+        let hi = p
+            .iter()
+            .fold(Vector2::repeat(f64::NEG_INFINITY), |a, q| a.sup(q));
+        (hi - lo).norm()
+    }
+}

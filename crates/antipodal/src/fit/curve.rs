@@ -12,13 +12,23 @@
 //!
 //! where `v_j` is a dense uniform sampling of the parameter and `y_j` the point of the samples'
 //! polyline closest to `p(v_j)` (the second term keeps parts of the curve that no sample's foot
-//! point reaches from drifting off as loops). For fixed `u_k`, `y_j` it is a banded linear
+//! point reaches from drifting off as loops; after the first round each `y_j` is found by
+//! walking along the samples from the last round's nearest one, the final errors by a grid
+//! query). For fixed `u_k`, `y_j` it is a banded linear
 //! least-squares problem, solved by Cholesky. The bending term is normalised so that a circle
 //! of radius `R` costs `λ R²`: `λ` is the squared residual, relative to the object's size, that
 //! the fit trades for bending. The parameters start at chord length (the `y_j` term joins from
 //! the second round) and are corrected to the foot points (`(p(u) − x) · p'(u) = 0`, Newton
 //! from the last parameter; an open curve's end samples stay at its ends), and the steps
 //! alternate until the RMS error settles.
+//!
+//! From the second round on (for up to 256 control points) each squared distance `|e|²` of
+//! both terms is replaced by the squared-distance approximation of Wang, Pottmann & Liu
+//! (2006), `(e · n)² + α (e · t)²` with the last curve's unit normal `n` and tangent `t` at the
+//! foot point (`α = 0.1`): the residual along the curve, which the parameter correction
+//! removes anyway, barely holds the control points back, and the alternation converges in a
+//! few rounds instead of creeping linearly (the point distance, `α = 1`, needs tens). The
+//! system then couples the two coordinates (`2n × 2n`, still banded).
 //!
 //! Segments are grown (×1.5) until the Hausdorff distance between the curve and the samples
 //! is within the tolerance. A fit is only returned valid: regular and, closed, simple with
@@ -50,8 +60,19 @@ const LAMBDA_FLOOR: f64 = 1e-10;
 const ESCALATIONS: usize = 9;
 /// Parameter-correction rounds per fit, at most.
 const ROUNDS: usize = 12;
-/// The rounds stop when the RMS error changes by less than this fraction.
+/// The weight `α` of the tangential part of a sample's distance in the squared-distance
+/// minimisation (`(e · n)² + α (e · t)²`, Wang, Pottmann & Liu 2006): 1 is the plain point
+/// distance (slow, linear convergence of the parameter correction), 0 the tangent distance
+/// (fast but unstable where the curve is far from the samples).
+const TANGENT_WEIGHT: f64 = 0.1;
+/// The largest number of control points whose fit uses the coupled squared-distance system
+/// (a dense `2n × 2n` Cholesky); larger fits use the point distance (`n × n`).
+const SDM_MAX_CONTROL_POINTS: usize = 256;
+/// The rounds stop when the RMS error changes by less than this fraction (point distance).
 const SETTLED: f64 = 1e-4;
+/// The same for the squared-distance rounds (their convergence is much faster: after a few
+/// rounds the RMS error creeps by well under 1 % a round).
+const SETTLED_SDM: f64 = 1e-2;
 
 /// What to fit and how closely.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -185,51 +206,106 @@ fn bending_block() -> [[f64; 4]; 4] {
     m
 }
 
-/// The control points minimising the objective of the module docs for fixed parameters.
+/// The control points minimising the objective of the module docs for fixed parameters; with
+/// `normals` (the unit normal of the last curve at each sample's foot point), the squared
+/// distance of a sample is the squared-distance approximation `(e · n)² + α (e · t)²`
+/// ([`TANGENT_WEIGHT`] `= α`) instead of `|e|²`.
 fn solve_control_points(
     x: &[Vector2<f64>],
     u: &[f64],
-    anchors: &[(f64, Vector2<f64>)],
+    normals: Option<&[Vector2<f64>]>,
+    anchors: &[Anchor],
     topo: Topo,
     lambda: f64,
 ) -> Result<Vec<Vector2<f64>>> {
     let nc = topo.ncp();
-    let mut m = DMatrix::<f64>::zeros(nc, nc);
-    let mut rhs = DMatrix::<f64>::zeros(nc, 2);
+    // the coupled (2 nc) system of the normal-weighted distance, or two nc systems sharing
+    // one matrix
+    let dim = if normals.is_some() { 2 * nc } else { nc };
+    let mut m = DMatrix::<f64>::zeros(dim, dim);
+    let mut rhs = DMatrix::<f64>::zeros(dim, if normals.is_some() { 1 } else { 2 });
     let wx = 1.0 / x.len() as f64;
     let wa = 1.0 / anchors.len().max(1) as f64;
+    let id = Matrix2::identity();
+    let weight =
+        |n: &Vector2<f64>| id * TANGENT_WEIGHT + n * n.transpose() * (1.0 - TANGENT_WEIGHT);
     let pairs = x
         .iter()
         .zip(u)
-        .map(|(p, &uk)| (uk, p, wx))
-        .chain(anchors.iter().map(|(v, y)| (*v, y, wa)));
-    for (uk, p, w) in pairs {
+        .enumerate()
+        .map(|(k, (p, &uk))| (uk, p, wx, normals.map_or(id, |nr| weight(&nr[k]))))
+        .chain(anchors.iter().map(|a| {
+            let wm = if normals.is_some() && a.normal != Vector2::zeros() {
+                weight(&a.normal)
+            } else {
+                id
+            };
+            (a.u, &a.point, wa, wm)
+        }));
+    // the normal equations gathered segment by segment (each sample touches the 4 × 4 block
+    // of its segment's control points, times the 2 × 2 weight), then scattered once
+    let mut blocks = vec![[[[0.0f64; 3]; 4]; 4]; topo.nseg];
+    let mut rhs_blocks = vec![[Vector2::zeros(); 4]; topo.nseg];
+    for (uk, p, w, wm) in pairs {
         let (i, t) = topo.locate(uk);
         let b = basis(t);
+        let wp = wm * p * w;
+        let (w00, w01, w11) = (w * wm[(0, 0)], w * wm[(0, 1)], w * wm[(1, 1)]);
+        let blk = &mut blocks[i];
+        for a in 0..4 {
+            rhs_blocks[i][a] += wp * b[a];
+            for c in a..4 {
+                let f = b[a] * b[c];
+                blk[a][c][0] += f * w00;
+                blk[a][c][1] += f * w01;
+                blk[a][c][2] += f * w11;
+            }
+        }
+    }
+    let sdm = normals.is_some();
+    for i in 0..topo.nseg {
         for a in 0..4 {
             let ia = topo.cp(i, a);
-            rhs[(ia, 0)] += w * b[a] * p.x;
-            rhs[(ia, 1)] += w * b[a] * p.y;
+            if sdm {
+                rhs[(2 * ia, 0)] += rhs_blocks[i][a].x;
+                rhs[(2 * ia + 1, 0)] += rhs_blocks[i][a].y;
+            } else {
+                rhs[(ia, 0)] += rhs_blocks[i][a].x;
+                rhs[(ia, 1)] += rhs_blocks[i][a].y;
+            }
             for c in 0..4 {
-                m[(ia, topo.cp(i, c))] += w * b[a] * b[c];
+                let ic = topo.cp(i, c);
+                let e = blocks[i][a.min(c)][a.max(c)];
+                if sdm {
+                    m[(2 * ia, 2 * ic)] += e[0];
+                    m[(2 * ia, 2 * ic + 1)] += e[1];
+                    m[(2 * ia + 1, 2 * ic)] += e[1];
+                    m[(2 * ia + 1, 2 * ic + 1)] += e[2];
+                } else {
+                    // the point distance: the weight is the identity
+                    m[(ia, ic)] += e[0];
+                }
             }
         }
     }
     let n = topo.nseg as f64;
     let bend = lambda.max(LAMBDA_FLOOR) * n.powi(3) / std::f64::consts::TAU.powi(4);
     let blk = bending_block();
+    let coords = if normals.is_some() { 2 } else { 1 };
     for i in 0..topo.nseg {
         for a in 0..4 {
             for c in 0..4 {
-                m[(topo.cp(i, a), topo.cp(i, c))] += bend * blk[a][c];
+                for r in 0..coords {
+                    m[(coords * topo.cp(i, a) + r, coords * topo.cp(i, c) + r)] += bend * blk[a][c];
+                }
             }
         }
     }
     if !topo.closed {
         // the bending term leaves an open curve free to translate and to tilt linearly; a
         // vanishing ridge pins what the samples do not
-        let tr = m.trace() / nc as f64;
-        for k in 0..nc {
+        let tr = m.trace() / dim as f64;
+        for k in 0..dim {
             m[(k, k)] += 1e-12 * tr;
         }
     }
@@ -238,8 +314,26 @@ fn solve_control_points(
     })?;
     let sol = ch.solve(&rhs);
     Ok((0..nc)
-        .map(|k| Vector2::new(sol[(k, 0)], sol[(k, 1)]))
+        .map(|k| {
+            if normals.is_some() {
+                Vector2::new(sol[(2 * k, 0)], sol[(2 * k + 1, 0)])
+            } else {
+                Vector2::new(sol[(k, 0)], sol[(k, 1)])
+            }
+        })
         .collect())
+}
+
+/// The unit normals of the curve at the parameters `u` (None where the curve is singular).
+fn foot_normals(segs: &[Segment<2>], topo: Topo, u: &[f64]) -> Option<Vec<Vector2<f64>>> {
+    u.iter()
+        .map(|&uk| {
+            let (i, t) = topo.locate(uk);
+            let d = segs[i].d1(t);
+            let l = d.norm();
+            (l > 0.0).then(|| Vector2::new(-d.y / l, d.x / l))
+        })
+        .collect()
 }
 
 /// The foot point of `x` from the start `u`: Newton on `f(u) = (p − x) · p'`.
@@ -268,12 +362,23 @@ fn foot_point(segs: &[Segment<2>], topo: Topo, x: &Vector2<f64>, mut u: f64) -> 
     (u, (segs[i].eval(t) - x).norm())
 }
 
+/// A dense curve parameter, the closest point of the samples' polyline to the curve there, and
+/// the curve's unit normal there (zero where it is singular).
+#[derive(Debug, Clone)]
+struct Anchor {
+    u: f64,
+    point: Vector2<f64>,
+    normal: Vector2<f64>,
+}
+
 /// One evaluation of a curve against its samples.
 #[derive(Debug, Clone)]
 struct Eval {
     to_curve: Vec<f64>,
     /// Dense curve parameters and the closest points of the samples' polyline to them.
-    anchors: Vec<(f64, Vector2<f64>)>,
+    anchors: Vec<Anchor>,
+    /// The nearest sample of each dense curve point.
+    near: Vec<usize>,
     to_data_max: f64,
     to_data_mean: f64,
     speed_ratio: f64,
@@ -304,10 +409,12 @@ fn evaluate(
     u: &mut [f64],
     data: &Grid<2>,
     global: bool,
+    hints: Option<&[usize]>,
 ) -> Eval {
     let per = (2 * x.len()).div_ceil(topo.nseg).max(16);
     let mut dense = Vec::with_capacity(per * topo.nseg + 1);
     let mut dense_u = Vec::with_capacity(per * topo.nseg + 1);
+    let mut dense_n = Vec::with_capacity(per * topo.nseg + 1);
     let mut speed_min = f64::INFINITY;
     let mut speed_sum = 0.0;
     for (i, s) in segs.iter().enumerate() {
@@ -317,7 +424,13 @@ fn evaluate(
             let t = k as f64 / per as f64;
             dense.push(s.eval(t));
             dense_u.push(i as f64 + t);
-            let v = s.d1(t).norm();
+            let d1 = s.d1(t);
+            let v = d1.norm();
+            dense_n.push(if v > 0.0 {
+                Vector2::new(-d1.y / v, d1.x / v)
+            } else {
+                Vector2::zeros()
+            });
             speed_min = speed_min.min(v);
             speed_sum += v;
         }
@@ -348,15 +461,34 @@ fn evaluate(
     let mut to_data_max = 0.0f64;
     let mut to_data_sum = 0.0;
     let mut anchors = Vec::with_capacity(dense.len());
-    for (c, &v) in dense.iter().zip(&dense_u) {
-        let (d, y) = polyline_closest(data, c, topo.closed);
+    let mut near = Vec::with_capacity(dense.len());
+    // the hints are the last round's nearest samples of the same dense parameters or, in the
+    // first round, the samples whose parameters are nearest theirs (the curve is still far
+    // from the samples there, where a grid query would search far)
+    let by_param;
+    let hints = match hints.filter(|h| h.len() == dense.len()) {
+        _ if global => None,
+        Some(h) => Some(h),
+        None => {
+            by_param = nearest_parameters(u, &dense_u);
+            Some(&by_param[..])
+        }
+    };
+    for (k, (c, &v)) in dense.iter().zip(&dense_u).enumerate() {
+        let (d, y, j) = polyline_closest(data, c, topo.closed, hints.map(|h| h[k]));
         to_data_max = to_data_max.max(d);
         to_data_sum += d;
-        anchors.push((v, y));
+        anchors.push(Anchor {
+            u: v,
+            point: y,
+            normal: dense_n[k],
+        });
+        near.push(j);
     }
     Eval {
         to_curve,
         anchors,
+        near,
         to_data_max,
         to_data_mean: to_data_sum / dense.len() as f64,
         speed_ratio: speed_min * dense.len() as f64 / speed_sum.max(f64::MIN_POSITIVE),
@@ -366,10 +498,23 @@ fn evaluate(
 /// The distance from `q` to the polyline through the samples, and the closest point (closed or open): to the two
 /// sample segments at the sample nearest `q` (an upper bound of the distance to the polyline,
 /// exact wherever the samples are denser than the polyline's features).
-fn polyline_closest(data: &Grid<2>, q: &Vector2<f64>, closed: bool) -> (f64, Vector2<f64>) {
+///
+/// With a `hint` (the nearest sample to a point close to `q`, such as the same curve point one
+/// round earlier) the nearest sample is found by walking along the samples from it while the
+/// distance decreases, instead of a grid query: the polyline's closest point near the hint.
+/// Returns the index of the nearest sample too.
+fn polyline_closest(
+    data: &Grid<2>,
+    q: &Vector2<f64>,
+    closed: bool,
+    hint: Option<usize>,
+) -> (f64, Vector2<f64>, usize) {
     let x = data.points();
     let n = x.len();
-    let (j, d) = data.nearest(q);
+    let (j, d) = match hint {
+        None => data.nearest(q),
+        Some(h) => walk_to_nearest(x, q, closed, h),
+    };
     let seg = |a: usize, b: usize| {
         let e = x[b] - x[a];
         let s = ((q - x[a]).dot(&e) / e.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
@@ -389,7 +534,62 @@ fn polyline_closest(data: &Grid<2>, q: &Vector2<f64>, closed: bool) -> (f64, Vec
             best = c;
         }
     }
-    best
+    (best.0, best.1, j)
+}
+
+/// For each of the increasing parameters `v`, the index of a sample whose parameter `u` is
+/// nearest it (a sweep over the samples sorted by parameter).
+fn nearest_parameters(u: &[f64], v: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..u.len()).collect();
+    order.sort_by(|&a, &b| u[a].total_cmp(&u[b]));
+    let mut k = 0;
+    v.iter()
+        .map(|&vj| {
+            while k + 1 < order.len() && u[order[k + 1]] <= vj {
+                k += 1;
+            }
+            let next = order[(k + 1).min(order.len() - 1)];
+            if (u[next] - vj).abs() < (u[order[k]] - vj).abs() {
+                next
+            } else {
+                order[k]
+            }
+        })
+        .collect()
+}
+
+/// The sample where the distance to `q` has a local minimum along the samples' order, walking
+/// from `start` (index, distance).
+fn walk_to_nearest(
+    x: &[Vector2<f64>],
+    q: &Vector2<f64>,
+    closed: bool,
+    start: usize,
+) -> (usize, f64) {
+    let n = x.len();
+    let step = |j: usize, forward: bool| -> Option<usize> {
+        match (forward, closed) {
+            (true, true) => Some((j + 1) % n),
+            (false, true) => Some((j + n - 1) % n),
+            (true, false) => (j + 1 < n).then_some(j + 1),
+            (false, false) => j.checked_sub(1),
+        }
+    };
+    let mut j = start.min(n - 1);
+    let mut d2 = (x[j] - q).norm_squared();
+    for forward in [true, false] {
+        // at most a full turn (a closed polyline has no end)
+        for _ in 0..n {
+            match step(j, forward) {
+                Some(k) if (x[k] - q).norm_squared() < d2 => {
+                    j = k;
+                    d2 = (x[k] - q).norm_squared();
+                }
+                _ => break,
+            }
+        }
+    }
+    (j, d2.sqrt())
 }
 
 /// Chord-length parameters on `[0, nseg)` (closed) or `[0, nseg]` (open).
@@ -423,13 +623,20 @@ fn fit_fixed(
     let mut u = u0.to_vec();
     let mut last = f64::INFINITY;
     let mut out: Option<(Vec<Vector2<f64>>, Eval)> = None;
+    let mut normals: Option<Vec<Vector2<f64>>> = None;
     for _ in 0..ROUNDS {
         let anchors = out.as_ref().map_or(&[][..], |(_, e)| &e.anchors[..]);
-        let cps = solve_control_points(x, &u, anchors, topo, lambda)?;
+        let cps = solve_control_points(x, &u, normals.as_deref(), anchors, topo, lambda)?;
         let segs = topo.segments(&cps);
-        let eval = evaluate(&segs, topo, x, &mut u, data, false);
+        let hints = out.as_ref().map(|(_, e)| &e.near[..]);
+        let eval = evaluate(&segs, topo, x, &mut u, data, false, hints);
+        let was_sdm = normals.is_some();
+        if topo.ncp() <= SDM_MAX_CONTROL_POINTS {
+            normals = foot_normals(&segs, topo, &u);
+        }
         let rms = eval.rms();
-        let settled = (last - rms).abs() <= SETTLED * rms.max(f64::MIN_POSITIVE);
+        let settle = if was_sdm { SETTLED_SDM } else { SETTLED };
+        let settled = (last - rms).abs() <= settle * rms.max(f64::MIN_POSITIVE);
         last = rms;
         out = Some((cps, eval));
         if settled {
@@ -437,7 +644,7 @@ fn fit_fixed(
         }
     }
     let (cps, _) = out.expect("at least one round");
-    let eval = evaluate(&topo.segments(&cps), topo, x, &mut u, data, true);
+    let eval = evaluate(&topo.segments(&cps), topo, x, &mut u, data, true, None);
     Ok(Trial { cps, eval })
 }
 

@@ -131,6 +131,26 @@ impl<const D: usize> Grid<D> {
         best.into_iter().map(|(i, d2)| (i, d2.sqrt())).collect()
     }
 
+    /// A lower bound of the distance from `q` (in cell `c`) to any point outside the cells at
+    /// Chebyshev distance `≤ r` from `c`: the distance to the nearest face of that block of cells
+    /// that has grid cells beyond it (at least `r · cell`; infinite when the block covers the
+    /// grid).
+    fn reach(&self, q: &SVector<f64, D>, c: &[usize; D], r: isize) -> f64 {
+        let mut reach = f64::INFINITY;
+        for k in 0..D {
+            let ck = c[k] as isize;
+            if ck - r > 0 {
+                let face = self.min[k] + (ck - r) as f64 * self.cell;
+                reach = reach.min(q[k] - face);
+            }
+            if ck + r + 1 < self.dims[k] as isize {
+                let face = self.min[k] + (ck + r + 1) as f64 * self.cell;
+                reach = reach.min(face - q[k]);
+            }
+        }
+        reach.max(r as f64 * self.cell)
+    }
+
     /// Visits the points shell by shell (the cells at Chebyshev distance `r` from `q`'s cell);
     /// `visit(index, squared distance)` returns the current squared search radius (None:
     /// unbounded). Stops when no unseen point can be closer than that radius.
@@ -187,7 +207,7 @@ impl<const D: usize> Grid<D> {
                 }
             }
             if let Some(b) = bound {
-                let reach = r as f64 * self.cell;
+                let reach = self.reach(q, &c, r);
                 if b <= reach * reach {
                     return;
                 }

@@ -24,6 +24,11 @@
 //! `e' = 2 − e` and radii scaled by `√2`-interpolated factors (EMS's candidates). Each is
 //! refined; the best one replacing the current fit when it lowers the cost.
 //!
+//! **Subsampling.** The EM iterations run on at most 512 points evenly spaced through the
+//! cloud; the posteriors are then computed for every point and the fit polished by
+//! Levenberg–Marquardt on all of them (the subsample's optimum is a close start, so the
+//! polish needs few iterations: a quarter of the cost of iterating on all points).
+//!
 //! The fit runs on the cloud centred on its centroid and scaled by its bounding-box diagonal;
 //! its errors (`cloud.rs`) are measured over the inliers (`z_i > ½`), in data units, and
 //! the object's size is the inliers' bounding-box diagonal.
@@ -46,6 +51,12 @@ pub const MIN_POINTS: usize = 20;
 const MAX_EM: usize = 20;
 const LM_ITERS: usize = 3;
 const MAX_SWITCH: usize = 3;
+/// Points the EM iterations run on (a larger cloud is subsampled, then polished on all).
+const SUBSAMPLE: usize = 512;
+/// Levenberg–Marquardt iterations of the final polish on all the points.
+const POLISH_ITERS: usize = 10;
+/// Largest radius, relative to the diagonal.
+const AMAX: f64 = 2.0;
 /// Smallest radius, relative to the diagonal.
 const A_MIN: f64 = 1e-3;
 /// Floor of the logs of coordinates (exact zeros would give 0 · ln 0).
@@ -90,12 +101,13 @@ pub(crate) struct SqState {
     t: Vector3<f64>,
 }
 
+/// `ln(eᵃ + eᵇ)`, as `max + ln(1 + e^{−|a − b|})` (one exponential).
 fn lse(a: f64, b: f64) -> f64 {
     let m = a.max(b);
     if m == f64::NEG_INFINITY {
         return m;
     }
-    m + ((a - m).exp() + (b - m).exp()).ln()
+    m + (-(a - b).abs()).exp().ln_1p()
 }
 
 /// The radial distance of the point `p` (superquadric frame) and, with `grad`, its gradient
@@ -300,15 +312,15 @@ fn weights(s: &SqState, x: &[Vector3<f64>], sigma2: f64, c: f64, z: &mut [f64]) 
 
 /// The EM iterations on normalised data (centroid 0, diagonal 1) from `init` and the variance
 /// `sigma2_init` (EMS: a tenth of the cube root of the object's box volume); `volume` is the
-/// outliers' box. Returns the state and the inlier posteriors.
+/// outliers' box. Returns the state, the inlier posteriors and the variance.
 fn em(
     x: &[Vector3<f64>],
     init: SqState,
     w0: f64,
     volume: f64,
     sigma2_init: f64,
-) -> (SqState, Vec<f64>) {
-    let amax = 2.0;
+) -> (SqState, Vec<f64>, f64) {
+    let amax = AMAX;
     let mut s = init;
     let mut z = vec![1.0; x.len()];
     let mut sigma2 = sigma2_init;
@@ -355,9 +367,38 @@ fn em(
         cost = cn;
         sigma2 = sigma2_n;
     }
-    // polish with the final weights
-    let p = EmProblem { x, z: &z, amax };
-    let (s, _) = lm::minimize(&p, s, 10);
+    (s, z, sigma2)
+}
+
+/// The EM iterations on a deterministic subsample of at most [`SUBSAMPLE`] points (evenly
+/// spaced in the input's order), then the weights and a Levenberg–Marquardt polish on all the
+/// points from there (same arguments as `em`).
+fn em_subsampled(
+    x: &[Vector3<f64>],
+    init: SqState,
+    w0: f64,
+    volume: f64,
+    sigma2_init: f64,
+) -> (SqState, Vec<f64>) {
+    let n = x.len();
+    let (s, mut z, sigma2) = if n > 2 * SUBSAMPLE {
+        let sub: Vec<Vector3<f64>> = (0..SUBSAMPLE).map(|k| x[k * n / SUBSAMPLE]).collect();
+        let (s, _, sigma2) = em(&sub, init, w0, volume, sigma2_init);
+        (s, vec![1.0; n], sigma2)
+    } else {
+        em(x, init, w0, volume, sigma2_init)
+    };
+    if w0 > 0.0 {
+        let c = w0 * (2.0 * std::f64::consts::PI * sigma2).powf(1.5) / ((1.0 - w0) * volume);
+        weights(&s, x, sigma2, c, &mut z);
+    }
+    // polish with the final weights, on all the points
+    let p = EmProblem {
+        x,
+        z: &z,
+        amax: AMAX,
+    };
+    let (s, _) = lm::minimize(&p, s, POLISH_ITERS);
     (s, z)
 }
 
@@ -469,7 +510,7 @@ pub fn fit_superquadric(
         r,
         t: Vector3::zeros(),
     };
-    let (s, z) = em(&x, init, w0, volume, near_volume.cbrt() / 10.0);
+    let (s, z) = em_subsampled(&x, init, w0, volume, near_volume.cbrt() / 10.0);
     let object = Superquadric::new(s.a.map(|v| v * diag), s.e)
         .map_err(|e| GraspError::FitFailed(format!("the fitted superquadric is not valid: {e}")))?;
     let pose = Pose {

@@ -404,6 +404,10 @@ impl<const D: usize> BSplineCurve<D> {
 pub fn wrap_parameter(u: f64, n: usize, closed: bool) -> f64 {
     let n = n as f64;
     if closed {
+        if (0.0..n).contains(&u) {
+            // the common case, without the division of `rem_euclid` (the same value)
+            return u;
+        }
         let w = u.rem_euclid(n);
         if w >= n {
             0.0
