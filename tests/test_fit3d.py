@@ -111,6 +111,49 @@ def test_partial_view_warns_and_reports_honestly():
     assert fit.chamfer > fit.rms
 
 
+def test_symmetry_prior_on_a_single_view():
+    # the side of the truth facing a camera on its short (z) axis (normals towards it), 0.5 % noise
+    m = ap.to_mesh(TRUE_SQ, tol=1e-3)
+    tm = m.to_trimesh()
+    pts, face = trimesh.sample.sample_surface(tm, 6000, seed=2)
+    seen = tm.face_normals[face][:, 2] > 0
+    size = float(np.linalg.norm(np.ptp(tm.vertices, axis=0)))
+    rng = np.random.default_rng(4)
+    half = pts[seen][:2000]
+    half = half + tm.face_normals[face][seen][:2000] * rng.normal(scale=0.005 * size, size=(len(half), 1))
+    half = POSE.apply(half)
+    truth = POSE.apply(ap.sample_mesh(tm, 20000, seed=3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ap.FitWarning)
+        plain = ap.fit_superquadric(half, outlier_ratio=0.0)
+        sym = ap.fit_superquadric(half, outlier_ratio=0.0, symmetry=True)
+        auto = ap.fit_superquadric(half, outlier_ratio=0.0, symmetry="auto")
+    e_plain = _chamfer(plain.object, plain.pose, truth)
+    e_sym = _chamfer(sym.object, sym.pose, truth)
+    assert e_sym < 0.5 * e_plain, (e_sym, e_plain)
+    assert e_sym < 0.015 * size, e_sym
+    assert any("symmetry prior" in w for w in sym.warnings)
+    assert np.allclose(auto.object.radii, sym.object.radii)
+    with pytest.raises(ValueError, match="symmetry"):
+        ap.fit_superquadric(half, symmetry="yes")
+
+
+def test_fit_figures_regenerate(tmp_path):
+    pytest.importorskip("matplotlib")
+    import importlib.util
+
+    path = os.path.join(os.path.dirname(__file__), "..", "scripts", "fit_figures.py")
+    spec = importlib.util.spec_from_file_location("fit_figures", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    files = mod.make_figures(tmp_path)
+    names = sorted(f.name for f in files)
+    committed = os.path.join(os.path.dirname(__file__), "..", "docs", "figures")
+    for n in names:
+        assert (tmp_path / n).stat().st_size > 10000
+        assert os.path.exists(os.path.join(committed, n)), n  # the committed set is the same
+
+
 TRUE_SP = ap.SphericalProduct.capped(
     [[0.0, 1.6], [0.6, 1.4], [0.9, 0.6], [1.3, -0.3], [1.1, -1.1], [0.0, -1.3]],
     [[1.2 * np.cos(t), 1.2 * np.sin(t)] if k % 2 == 0 else [0.9 * np.cos(t), 0.9 * np.sin(t)]

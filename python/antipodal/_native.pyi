@@ -716,9 +716,12 @@ def contour_from_mask(mask: npt.NDArray[np.float64], pixel_size: float = 1.0) ->
     (column, row) * pixel_size, and the number of closed loops the mask has."""
     ...
 
-def fit_superquadric_3d(points: npt.NDArray[np.float64], outlier_ratio: float = 0.1) -> dict[str, Any]:
+def fit_superquadric_3d(
+    points: npt.NDArray[np.float64], outlier_ratio: float = 0.1, symmetry: str = "off"
+) -> dict[str, Any]:
     """A superquadric with its pose fitted to (n, 3) points (EM with an outlier model and
-    similarity switching). Returns {object: Superquadric (own frame), rotation (3x3),
+    similarity switching; symmetry 'off', 'on' or 'auto': mirror a partial view about the plane
+    through its rim before fitting, always or when the plain fit's coverage is low). Returns {object: Superquadric (own frame), rotation (3x3),
     translation (3), hausdorff, rms, chamfer, diagonal, coverage, inliers: [bool],
     warnings: [str]}."""
     ...

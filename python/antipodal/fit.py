@@ -284,7 +284,8 @@ def _surface_fit(d: dict[str, Any], obj: Union[Superquadric, SphericalProduct], 
                    {"inliers": np.asarray(d["inliers"], dtype=bool), "coverage": float(d["coverage"]), "warnings": warns})
 
 
-def fit_superquadric(points: npt.ArrayLike, outlier_ratio: float = 0.1) -> Fit:
+def fit_superquadric(points: npt.ArrayLike, outlier_ratio: float = 0.1, *,
+                     symmetry: Union[bool, str] = False) -> Fit:
     """Fits a superquadric with its pose to a 3-D point cloud, robust to outliers.
 
     Expectation–maximisation with a Gaussian-plus-uniform outlier model (EMS, Liu et al. 2022):
@@ -298,26 +299,39 @@ def fit_superquadric(points: npt.ArrayLike, outlier_ratio: float = 0.1) -> Fit:
         Points on the object's surface (n >= 20), e.g. :func:`antipodal.read_points`.
     outlier_ratio : float
         The prior fraction of outliers, in [0, 1) (0: plain least squares).
+    symmetry : bool or 'auto'
+        A symmetry prior for partial (single-view) clouds: the plain fit tells which side has
+        no data; the cloud is mirrored about the plane through its rim facing that side (where
+        the visible surface of an object symmetric about a plane facing the camera ends) and
+        the superquadric fitted to both halves. True: always; 'auto': when the plain fit
+        covers less than 85 % of its surface; False (default): never.
 
     Returns
     -------
     Fit
         ``object`` a :class:`Superquadric` in its own frame, ``pose`` onto the data, errors over
-        the inliers (``details["inliers"]``). A partial (single-view) cloud gets a
-        :class:`FitWarning` and its uncovered side counts in ``chamfer`` and ``hausdorff``.
+        the inliers (``details["inliers"]``), always against the given points only. A partial
+        (single-view) cloud gets a :class:`FitWarning` and its uncovered side counts in
+        ``chamfer`` and ``hausdorff``; the prior, when applied, adds a warning saying so.
 
     Raises
     ------
     ValueError
-        Too few points, non-finite, coincident, collinear or coplanar points, or an
-        ``outlier_ratio`` outside [0, 1).
+        Too few points, non-finite, coincident, collinear or coplanar points, an
+        ``outlier_ratio`` outside [0, 1), or a ``symmetry`` other than True, False, 'auto'.
     """
     pts = _cloud(points)
     try:
         w = float(outlier_ratio)
     except (TypeError, ValueError, OverflowError):
         raise AntipodalError(f"outlier_ratio must be a number, got {outlier_ratio!r}") from None
-    d = _native.fit_superquadric_3d(pts, outlier_ratio=w)
+    if symmetry is True or symmetry is False or isinstance(symmetry, np.bool_):
+        mode = "on" if symmetry else "off"
+    elif symmetry == "auto":
+        mode = "auto"
+    else:
+        raise AntipodalError(f"symmetry must be True, False or 'auto', got {symmetry!r}")
+    d = _native.fit_superquadric_3d(pts, outlier_ratio=w, symmetry=mode)
     return _surface_fit(d, Superquadric._wrap(d["object"]), 0)
 
 

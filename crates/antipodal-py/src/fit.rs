@@ -3,6 +3,7 @@
 //! or mesh with its proven error bound).
 use antipodal::fit::{
     self, CurveFit, CurveFitOptions, ProductFitOptions, SuperquadricFitOptions, SurfaceFit,
+    Symmetry,
 };
 use antipodal::geometry::Tessellate;
 use antipodal::PlanarObject;
@@ -138,15 +139,30 @@ fn surface_fit_dict<'py, O>(
 
 /// A superquadric with its pose fitted to a 3-D cloud (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (points, outlier_ratio = 0.1))]
+#[pyo3(signature = (points, outlier_ratio = 0.1, symmetry = "off"))]
 pub fn fit_superquadric_3d<'py>(
     py: Python<'py>,
     points: &Bound<'py, PyAny>,
     outlier_ratio: f64,
+    symmetry: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let symmetry = match symmetry {
+        "off" => Symmetry::Off,
+        "on" => Symmetry::On,
+        "auto" => Symmetry::Auto,
+        other => {
+            return Err(to_py_err(format!(
+                "symmetry must be 'off', 'on' or 'auto', got {other:?}"
+            )))
+        }
+    };
     let pts = points_d::<3>(points, "points")?;
+    let opts = SuperquadricFitOptions {
+        outlier_ratio,
+        symmetry,
+    };
     let f = py
-        .detach(|| fit::fit_superquadric(&pts, &SuperquadricFitOptions { outlier_ratio }))
+        .detach(|| fit::fit_superquadric(&pts, &opts))
         .map_err(to_py_err)?;
     let obj = Py::new(
         py,

@@ -31,4 +31,4 @@ pub use contour::{contour_from_mask, MaskContour};
 pub use curve::{fit_closed_curve, fit_open_pieces, CurveFit, CurveFitOptions, FitErrors};
 pub use pose::Pose;
 pub use spherical_product::{fit_spherical_product, ProductFitOptions};
-pub use superquadric::{fit_superquadric, SuperquadricFitOptions, SurfaceFit};
+pub use superquadric::{fit_superquadric, SuperquadricFitOptions, SurfaceFit, Symmetry};

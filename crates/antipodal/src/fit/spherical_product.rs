@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
 use super::cloud;
 use super::curve::{basis, basis_d1};
 use super::pose::Pose;
-use super::superquadric::{fit_superquadric, SuperquadricFitOptions, SurfaceFit};
+use super::superquadric::{fit_superquadric, SuperquadricFitOptions, SurfaceFit, Symmetry};
 use crate::error::{GraspError, Result};
 use crate::geometry::SphericalProduct;
 
@@ -383,7 +383,13 @@ pub fn fit_spherical_product(
         }
     }
     let diag = cloud::check_cloud(points, 4 * (opts.m + opts.n), "a spherical-product fit")?;
-    let sq = fit_superquadric(points, &SuperquadricFitOptions { outlier_ratio: 0.0 })?;
+    let sq = fit_superquadric(
+        points,
+        &SuperquadricFitOptions {
+            outlier_ratio: 0.0,
+            symmetry: Symmetry::Off,
+        },
+    )?;
     let centre = sq.pose.translation;
     let empty = empty_directions(&points.iter().map(|p| p - centre).collect::<Vec<_>>());
     if empty > MAX_EMPTY {

@@ -29,6 +29,23 @@
 //! Levenberg–Marquardt on all of them (the subsample's optimum is a close start, so the
 //! polish needs few iterations: a quarter of the cost of iterating on all points).
 //!
+//! **Symmetry prior** ([`Symmetry`]). A single-view cloud holds only the side facing the
+//! camera; fitted alone, the hidden side is whatever the seen side extrapolates, and the
+//! centre is pulled towards the camera. With the prior (the view-plane symmetry of Bohg et
+//! al. 2011, as Vezzani et al. and EMS complete partial superquadric views) the plain fit
+//! first tells where the data is missing: `h`, the area-weighted mean direction from its
+//! centre `c` of its surface samples with no data within `τ` (as for the coverage). The seen
+//! points' reach towards it, `ρ = q₀.₉₉((x_i − c) · h)`, places the rim: for an object
+//! symmetric about a plane facing the camera, the visible surface ends on that plane. The
+//! cloud is mirrored about the plane `{x : (x − c) · h = ρ}`, `x' = x + 2 (ρ − (x − c) · h) h`,
+//! and the superquadric fitted to both halves; its errors are still measured against the
+//! original points only (the hidden side's samples have no data: the coverage stays low and
+//! says so). The mirrored fit is kept only when its RMS error over the seen points is at most
+//! 1.5 times the plain fit's (an oblique view's rim is no symmetry plane, and the mirrored
+//! cloud is then no one superquadric); otherwise the plain fit is returned with a warning
+//! saying why. `Auto` applies the prior when the plain fit's coverage is below 0.85 (where a
+//! fit warns of a partial view).
+//!
 //! The fit runs on the cloud centred on its centroid and scaled by its bounding-box diagonal;
 //! its errors (`cloud.rs`) are measured over the inliers (`z_i > ½`), in data units, and
 //! the object's size is the inliers' bounding-box diagonal.
@@ -57,10 +74,28 @@ const SUBSAMPLE: usize = 512;
 const POLISH_ITERS: usize = 10;
 /// Largest radius, relative to the diagonal.
 const AMAX: f64 = 2.0;
+/// The symmetric fit is kept only when its RMS error over the seen points is at most this
+/// multiple of the plain fit's.
+const SYMMETRY_RMS_RATIO: f64 = 1.5;
+/// The quantile of the seen points' reach towards the hidden side that places the rim (a
+/// robust maximum).
+const RIM_QUANTILE: f64 = 0.99;
 /// Smallest radius, relative to the diagonal.
 const A_MIN: f64 = 1e-3;
 /// Floor of the logs of coordinates (exact zeros would give 0 · ln 0).
 const TINY: f64 = 1e-200;
+
+/// Whether [`fit_superquadric`] completes a partial view by a symmetry prior.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Symmetry {
+    /// No prior: the hidden side is whatever the fit of the seen side extrapolates.
+    #[default]
+    Off,
+    /// Always mirror the cloud about the plane through its rim (see the module docs).
+    On,
+    /// Mirror only when the plain fit's coverage is below 0.85 (a partial view).
+    Auto,
+}
 
 /// Options of [`fit_superquadric`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,11 +103,16 @@ pub struct SuperquadricFitOptions {
     /// The prior outlier ratio `w₀ ∈ [0, 1)` (0: every point is an inlier, a plain least-squares
     /// fit of the radial distance).
     pub outlier_ratio: f64,
+    /// The symmetry prior for partial (single-view) clouds.
+    pub symmetry: Symmetry,
 }
 
 impl Default for SuperquadricFitOptions {
     fn default() -> Self {
-        Self { outlier_ratio: 0.1 }
+        Self {
+            outlier_ratio: 0.1,
+            symmetry: Symmetry::Off,
+        }
     }
 }
 
@@ -459,22 +499,12 @@ fn robust_frame(points: &[Vector3<f64>], w0: f64) -> (Pose<3>, Vec<usize>) {
     (frame, kept)
 }
 
-/// Fits a superquadric, with its pose, to a cloud of surface points (see the module docs).
-///
-/// Errors: too few points, non-finite ones, a cloud that is coincident, collinear or coplanar,
-/// an outlier ratio outside `[0, 1)`.
-pub fn fit_superquadric(
+/// The superquadric, its pose and the inlier posteriors of the EM fit of `points` (checked).
+fn fit_state(
     points: &[Vector3<f64>],
-    opts: &SuperquadricFitOptions,
-) -> Result<SurfaceFit<Superquadric>> {
-    let w0 = opts.outlier_ratio;
-    if !(w0.is_finite() && (0.0..1.0).contains(&w0)) {
-        return Err(GraspError::InvalidOption {
-            name: "outlier_ratio",
-            reason: format!("must be in [0, 1), got {w0}"),
-        });
-    }
-    let diag = cloud::check_cloud(points, MIN_POINTS, "a superquadric fit")?;
+    w0: f64,
+    diag: f64,
+) -> Result<(Superquadric, Pose<3>, Vec<f64>)> {
     let (frame, near) = robust_frame(points, w0);
     let c = frame.translation;
     let x: Vec<Vector3<f64>> = points.iter().map(|p| (p - c) / diag).collect();
@@ -517,13 +547,27 @@ pub fn fit_superquadric(
         rotation: s.r,
         translation: c + s.t * diag,
     };
+    Ok((object, pose, z))
+}
+
+/// The fit's errors, coverage and warnings against `points` with inlier posteriors `z`.
+fn assess(
+    points: &[Vector3<f64>],
+    object: Superquadric,
+    pose: Pose<3>,
+    z: &[f64],
+    w0: f64,
+) -> Result<SurfaceFit<Superquadric>> {
     let inliers: Vec<bool> = z.iter().map(|&v| v > 0.5).collect();
+    let (e, a) = (object.exponents(), object.radii());
     let (data, bound): (Vec<Vector3<f64>>, Vec<f64>) = points
         .iter()
-        .zip(&x)
         .zip(&inliers)
         .filter(|(_, &i)| i)
-        .map(|((p, xn), _)| (pose.apply_inverse(p), s.distance(xn).abs() * diag))
+        .map(|(p, _)| {
+            let q = pose.apply_inverse(p);
+            (q, radial(&e, &a, &q, false).0.abs())
+        })
         .unzip();
     if data.len() < MIN_POINTS {
         return Err(GraspError::FitFailed(format!(
@@ -561,6 +605,107 @@ pub fn fit_superquadric(
         coverage,
         warnings,
     })
+}
+
+/// The unit direction, in the data's frame, from the fit's centre towards the part of its
+/// surface that has no data near it (the area-weighted mean direction of the uncovered
+/// samples); None when the uncovered part has no clear side.
+fn hidden_direction(
+    fit: &SurfaceFit<Superquadric>,
+    points: &[Vector3<f64>],
+) -> Option<Vector3<f64>> {
+    let data: Vec<Vector3<f64>> = points
+        .iter()
+        .zip(&fit.inliers)
+        .filter(|(_, &i)| i)
+        .map(|(p, _)| fit.pose.apply_inverse(p))
+        .collect();
+    let grid = super::grid::Grid::new(&data);
+    let tau = 3.0 * (cloud::spacing(&grid) + fit.errors.rms);
+    let (mut sum, mut area) = (Vector3::zeros(), 0.0);
+    for (y, w) in superquadric_samples(&fit.object, 20) {
+        if w > 0.0 && y.norm() > 0.0 && grid.nearest(&y).1 > tau {
+            sum += y.normalize() * w;
+            area += w;
+        }
+    }
+    // a gap all round (or none) has no side to mirror
+    (area > 0.0 && sum.norm() > 0.3 * area).then(|| fit.pose.rotation * sum.normalize())
+}
+
+/// Fits a superquadric, with its pose, to a cloud of surface points (see the module docs).
+///
+/// Errors: too few points, non-finite ones, a cloud that is coincident, collinear or coplanar,
+/// an outlier ratio outside `[0, 1)`.
+pub fn fit_superquadric(
+    points: &[Vector3<f64>],
+    opts: &SuperquadricFitOptions,
+) -> Result<SurfaceFit<Superquadric>> {
+    let w0 = opts.outlier_ratio;
+    if !(w0.is_finite() && (0.0..1.0).contains(&w0)) {
+        return Err(GraspError::InvalidOption {
+            name: "outlier_ratio",
+            reason: format!("must be in [0, 1), got {w0}"),
+        });
+    }
+    let diag = cloud::check_cloud(points, MIN_POINTS, "a superquadric fit")?;
+    let (object, pose, z) = fit_state(points, w0, diag)?;
+    let plain = assess(points, object, pose, &z, w0)?;
+    let wanted = match opts.symmetry {
+        Symmetry::Off => false,
+        Symmetry::On => true,
+        Symmetry::Auto => plain.coverage < cloud::PARTIAL_COVERAGE,
+    };
+    if !wanted {
+        return Ok(plain);
+    }
+    let Some(h) = hidden_direction(&plain, points) else {
+        let mut plain = plain;
+        plain.warnings.push(
+            "symmetry prior not applied: the parts of the fit without data lie on no one side"
+                .into(),
+        );
+        return Ok(plain);
+    };
+    // the rim: the seen points' farthest reach towards the hidden side (a robust maximum)
+    let centre = plain.pose.translation;
+    let mut proj: Vec<f64> = points
+        .iter()
+        .zip(&plain.inliers)
+        .filter(|(_, &i)| i)
+        .map(|(p, _)| (p - centre).dot(&h))
+        .collect();
+    proj.sort_by(f64::total_cmp);
+    let rim = proj[((proj.len() - 1) as f64 * RIM_QUANTILE) as usize];
+    let mut both: Vec<Vector3<f64>> = points.to_vec();
+    both.extend(
+        points
+            .iter()
+            .map(|p| p + h * (2.0 * (rim - (p - centre).dot(&h)))),
+    );
+    let (object, pose, z2) = fit_state(
+        &both,
+        w0,
+        cloud::check_cloud(&both, MIN_POINTS, "a superquadric fit")?,
+    )?;
+    let mut fit = assess(points, object, pose, &z2[..points.len()], w0)?;
+    if fit.errors.rms > SYMMETRY_RMS_RATIO * plain.errors.rms {
+        // the mirrored cloud is no one superquadric: the plane was not a symmetry plane
+        let mut plain = plain;
+        plain.warnings.push(format!(
+            "symmetry prior rejected: the fit of the mirrored cloud leaves the seen points at RMS \
+             {:.3e}, against {:.3e} without it (the seen side is not half of a symmetric object \
+             facing the camera)",
+            fit.errors.rms, plain.errors.rms
+        ));
+        return Ok(plain);
+    }
+    fit.warnings.push(format!(
+        "symmetry prior: the hidden side is taken as the mirror image of the seen one about the \
+         plane through the cloud's rim normal to ({:.3}, {:.3}, {:.3})",
+        h.x, h.y, h.z
+    ));
+    Ok(fit)
 }
 
 #[cfg(test)]
@@ -666,6 +811,100 @@ mod tests {
         assert!(fit.coverage > 0.95, "{}", fit.coverage);
         let found = fit.inliers[1800..].iter().filter(|&&b| !b).count();
         assert!(found > 150, "{found} of the 200 outliers rejected");
+    }
+
+    /// The symmetric Chamfer distance between two surfaces given by weighted samples.
+    fn chamfer_between(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+        let (ga, gb) = (
+            super::super::grid::Grid::new(a),
+            super::super::grid::Grid::new(b),
+        );
+        let one = |x: &[Vector3<f64>], g: &super::super::grid::Grid<3>| {
+            x.iter().map(|p| g.nearest(p).1).sum::<f64>() / x.len() as f64
+        };
+        0.5 * (one(a, &gb) + one(b, &ga))
+    }
+
+    #[test]
+    fn a_symmetry_prior_completes_a_single_view() {
+        let sq = Superquadric::new([2.0, 1.2, 0.8], [0.5, 1.4]).unwrap();
+        let pose = Pose {
+            rotation: *Rotation3::from_euler_angles(0.4, -0.9, 2.1).matrix(),
+            translation: Vector3::new(3.0, -1.0, 0.5),
+        };
+        let size = 2.0 * (4.0f64 + 1.44 + 0.64).sqrt();
+        let sigma = 0.005 * size;
+        let s = superquadric_samples(&sq, 30);
+        let truth: Vec<Vector3<f64>> = s
+            .iter()
+            .filter(|s| s.1 > 0.0)
+            .map(|s| pose.apply(&s.0))
+            .collect();
+        let error = |fit: &SurfaceFit<Superquadric>| {
+            let surf: Vec<Vector3<f64>> = superquadric_samples(&fit.object, 30)
+                .iter()
+                .filter(|s| s.1 > 0.0)
+                .map(|s| fit.pose.apply(&s.0))
+                .collect();
+            chamfer_between(&surf, &truth)
+        };
+        let opts = |symmetry| SuperquadricFitOptions {
+            outlier_ratio: 0.0,
+            symmetry,
+        };
+        // seen from a camera (in the object's frame): the points whose normal faces it, with
+        // noise of 0.5 % of the size
+        for (cam, drops) in [
+            (Vector3::new(0.0, 0.0, 1.0), true),
+            (Vector3::new(1.0, 0.0, 0.0), false),
+            (Vector3::new(0.0, 1.0, 0.0), false),
+            (Vector3::new(1.0, 1.0, 1.0), false),
+        ] {
+            let view: Vec<WeightedSample> = s
+                .iter()
+                .filter(|(x, _)| sq.normal_at_point(x).dot(&cam) > 0.0)
+                .copied()
+                .collect();
+            let mut rng = Rng::new(21);
+            let pts: Vec<Vector3<f64>> = cloud::tests::draw(&view, 2000, &mut rng)
+                .into_iter()
+                .map(|x| {
+                    let g = cloud::tests::normal(&mut rng);
+                    pose.apply(&(x + sq.normal_at_point(&x) * (sigma * g)))
+                })
+                .collect();
+            let plain = fit_superquadric(&pts, &opts(Symmetry::Off)).unwrap();
+            let sym = fit_superquadric(&pts, &opts(Symmetry::On)).unwrap();
+            let (ep, es) = (error(&plain), error(&sym));
+            assert!(
+                plain.coverage < cloud::PARTIAL_COVERAGE,
+                "{}",
+                plain.coverage
+            );
+            assert!(sym.warnings.iter().any(|w| w.contains("symmetry prior")));
+            if drops {
+                // seen along the short axis, the plain fit misses the hidden half's depth
+                assert!(
+                    es < 0.5 * ep,
+                    "{cam:?}: Chamfer to the truth {es} with the prior, {ep} without"
+                );
+                assert!(es < 2.0 * sigma, "{es}");
+                let auto = fit_superquadric(&pts, &opts(Symmetry::Auto)).unwrap();
+                assert_eq!(auto.object, sym.object);
+            } else {
+                // never clearly worse: an oblique view's mirrored cloud is rejected
+                assert!(
+                    es < 1.1 * ep + 0.1 * sigma,
+                    "{cam:?}: {es} with the prior, {ep} without"
+                );
+            }
+        }
+        // a full cloud is left alone by Auto
+        let mut rng = Rng::new(22);
+        let full = sample(&sq, &pose, 1500, sigma, &mut rng);
+        let a = fit_superquadric(&full, &opts(Symmetry::Auto)).unwrap();
+        let o = fit_superquadric(&full, &opts(Symmetry::Off)).unwrap();
+        assert_eq!(a, o);
     }
 
     #[test]
