@@ -160,12 +160,14 @@ def trust_2d(
     seed: int = 0,
     max_tunnels: int = 200,
     mu: float = 0.3,
+    time_limit: Optional[float] = None,
 ) -> dict[str, Any]:
     """The paper's TRUST global optimiser (subenergy tunnelling, terminal repeller).
 
     The minimal grasp (maximize=False) is searched inside the force-closure region at ``mu``.
     Returns {params, points, energy, visited: list of {params, energy} local extrema met on the
-    way, evaluations: int, critical: bool (a critical point of E), elapsed_s: float}.
+    way, evaluations: int, critical: bool (a critical point of E), stopped: None or
+    "time_limit" | "cancelled" | "budget" (the sweep ended early), elapsed_s: float}.
     """
     ...
 
@@ -583,6 +585,7 @@ def trust_3d(
     max_tunnels: int = 200,
     mu: float = 0.3,
     gamma: float = 0.1,
+    time_limit: Optional[float] = None,
 ) -> dict[str, Any]:
     """TRUST on a 3-D object: the global max of E, or (maximize=False) its min inside the
     soft-finger force-closure region at ``mu`` (needs ``gamma > 0``).

@@ -842,6 +842,9 @@ class TrustResult:
     critical : bool
         Whether the point is a critical point of E (an antipodal grasp); for the minimal grasp
         TRUST may instead stop on the boundary of the force-closure region.
+    stopped : str or None
+        Why the sweep ended early: ``"time_limit"``, ``"cancelled"`` or ``"budget"`` (its
+        bounded number of flow steps); None for a full sweep.
     """
 
     params: FloatArray
@@ -851,6 +854,7 @@ class TrustResult:
     evaluations: int
     elapsed_s: float
     critical: bool = True
+    stopped: Optional[str] = None
 
     def __post_init__(self) -> None:
         _freeze_fields(self, "params", "points")
@@ -863,7 +867,7 @@ class TrustResult:
         Parameters
         ----------
         d : mapping
-            {params, points, energy, visited, evaluations, critical, elapsed_s}.
+            {params, points, energy, visited, evaluations, critical, stopped, elapsed_s}.
 
         Returns
         -------
@@ -879,4 +883,5 @@ class TrustResult:
             evaluations=int(d.get("evaluations", 0)),
             elapsed_s=float(d.get("elapsed_s", 0.0)),
             critical=bool(d.get("critical", True)),
+            stopped=d.get("stopped"),
         )

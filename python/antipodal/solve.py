@@ -258,6 +258,7 @@ def trust(
     mu: float = 0.3,
     *,
     gamma: float = 0.1,
+    time_limit: Optional[float] = None,
 ) -> TrustResult:
     """The paper's TRUST global optimiser (subenergy tunnelling): one global max or min of E.
 
@@ -279,6 +280,9 @@ def trust(
         Friction coefficient, > 0 (default 0.3).
     gamma : float, optional
         3-D: torsional friction of the soft fingers (> 0 for the minimal grasp; default 0.1).
+    time_limit : float, optional
+        Seconds; when they run out (or on Ctrl-C) the sweep ends with the best point found so
+        far and ``stopped`` set. Default: no limit.
 
     Returns
     -------
@@ -296,17 +300,26 @@ def trust(
     from .surfaces import SphericalProduct, Superquadric
 
     seed_i = _checks.seed(seed)
+    tl = None if time_limit is None else positive(time_limit, "time_limit")
     if isinstance(curve, (SphericalProduct, Superquadric)):
         g = _checks.non_negative(gamma, "gamma")
         d = _native.trust_3d(
-            curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"), gamma=g
+            curve.native,
+            positive(kappa, "kappa"),
+            bool(maximize),
+            seed_i,
+            mu=positive(mu, "mu"),
+            gamma=g,
+            time_limit=tl,
         )
         return TrustResult.from_native(d)
     if not isinstance(curve, BSplineCurve):
         raise ArgumentTypeError(f"trust: expected a BSplineCurve or a 3-D object, got {type(curve).__name__}")
     if not curve.closed:
         raise AntipodalError("trust: the curve must be closed")
-    d = _native.trust_2d(curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"))
+    d = _native.trust_2d(
+        curve.native, positive(kappa, "kappa"), bool(maximize), seed_i, mu=positive(mu, "mu"), time_limit=tl
+    )
     return TrustResult.from_native(d)
 
 

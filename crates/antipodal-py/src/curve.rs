@@ -3,7 +3,7 @@ use antipodal::geometry::{Curve2, PlanarObject};
 use antipodal::planar::{self, Excluded, FindOptions, GraspResult};
 use antipodal::planar::{multistart, MultistartOptions};
 use antipodal::planar::{region_map, Region};
-use antipodal::planar::{trust, TrustOptions};
+use antipodal::planar::{trust_controlled, TrustOptions};
 use antipodal::GraspError;
 use nalgebra::Vector2;
 use numpy::ndarray::{Array1, Array2};
@@ -372,7 +372,8 @@ pub fn find_grasps_2d<'py>(
 
 /// The paper's TRUST optimiser (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (curve, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3))]
+#[pyo3(signature = (curve, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3, time_limit = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn trust_2d<'py>(
     py: Python<'py>,
     curve: PyRef<'py, PyBSplineCurve>,
@@ -381,6 +382,7 @@ pub fn trust_2d<'py>(
     seed: u64,
     max_tunnels: usize,
     mu: f64,
+    time_limit: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let o = TrustOptions {
         kappa,
@@ -388,11 +390,12 @@ pub fn trust_2d<'py>(
         mu,
         seed,
         max_tunnels,
+        time_limit: time_limit_of(time_limit)?,
         ..Default::default()
     };
     let obj = curve.obj.clone();
     let t0 = std::time::Instant::now();
-    let r = detach(py, || trust(&obj, &o))?.map_err(to_py_err)?;
+    let r = controlled(py, None, |c| trust_controlled(&obj, &o, c))?.map_err(to_py_err)?;
     let d = to_dict(py, &r)?;
     d.set_item("elapsed_s", t0.elapsed().as_secs_f64())?;
     Ok(d)

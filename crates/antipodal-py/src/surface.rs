@@ -287,7 +287,7 @@ pub fn find_grasps_3d<'py>(
 
 /// TRUST on a 3-D object (see `_native.pyi`).
 #[pyfunction]
-#[pyo3(signature = (obj, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3, gamma = 0.1))]
+#[pyo3(signature = (obj, kappa = 1.0, maximize = true, seed = 0, max_tunnels = 200, mu = 0.3, gamma = 0.1, time_limit = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn trust_3d<'py>(
     py: Python<'py>,
@@ -298,6 +298,7 @@ pub fn trust_3d<'py>(
     max_tunnels: usize,
     mu: f64,
     gamma: f64,
+    time_limit: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let o = TrustOptions {
         kappa,
@@ -306,15 +307,16 @@ pub fn trust_3d<'py>(
         gamma,
         seed,
         max_tunnels,
+        time_limit: time_limit_of(time_limit)?,
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
     let r = if let Ok(s) = obj.cast::<PySphericalProduct>() {
         let surf = s.get().surf.clone();
-        detach(py, || spatial::trust_3d(&surf, &o))?
+        controlled(py, None, |c| spatial::trust_3d_controlled(&surf, &o, c))?
     } else if let Ok(s) = obj.cast::<PySuperquadric>() {
         let surf = s.get().surf.clone();
-        detach(py, || spatial::trust_3d(&surf, &o))?
+        controlled(py, None, |c| spatial::trust_3d_controlled(&surf, &o, c))?
     } else {
         return Err(to_py_err(GraspError::InvalidObject(
             "trust_3d needs a SphericalProduct or a Superquadric".into(),

@@ -155,3 +155,48 @@ fn cancelling_from_another_thread_ends_a_long_search() {
         assert!(r.certified);
     }
 }
+
+#[test]
+fn trust_out_of_time_or_cancelled_ends_with_its_best_point_and_says_why() {
+    use antipodal::grasp::TrustOptions;
+    use antipodal::planar::{trust, trust_controlled};
+    use antipodal::spatial::{trust_3d, trust_3d_controlled};
+    let obj = PlanarObject::closed(paper_example1()).unwrap();
+    let full = trust(&obj, &TrustOptions::default()).unwrap();
+    assert_eq!(full.stopped, None);
+    let o = TrustOptions {
+        time_limit: Some(Duration::from_nanos(1)),
+        ..TrustOptions::default()
+    };
+    let cut = trust(&obj, &o).unwrap();
+    assert_eq!(cut.stopped, Some(Stop::TimeLimit));
+    assert!(cut.evaluations < full.evaluations);
+    let c = Control::new();
+    c.cancel();
+    let r = trust_controlled(&obj, &TrustOptions::default(), &c).unwrap();
+    assert_eq!(r.stopped, Some(Stop::Cancelled));
+    // a generous limit changes nothing
+    let o = TrustOptions {
+        time_limit: Some(Duration::from_secs(3600)),
+        ..TrustOptions::default()
+    };
+    assert_eq!(trust(&obj, &o).unwrap(), full);
+
+    let sp = waist_object().unwrap();
+    let full = trust_3d(&sp, &TrustOptions::default()).unwrap();
+    assert_eq!(full.stopped, None);
+    let r = trust_3d_controlled(&sp, &TrustOptions::default(), &c).unwrap();
+    assert_eq!(r.stopped, Some(Stop::Cancelled));
+    assert!(r.evaluations < full.evaluations);
+    let bad = TrustOptions {
+        time_limit: Some(Duration::ZERO),
+        ..TrustOptions::default()
+    };
+    assert!(matches!(
+        trust_3d(&sp, &bad),
+        Err(GraspError::InvalidOption {
+            name: "time_limit",
+            ..
+        })
+    ));
+}

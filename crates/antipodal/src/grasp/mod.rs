@@ -17,4 +17,4 @@ pub use force_closure::{
     chord_cosines, cone_cosine, force_closure, min_friction, violation, GraspSense,
 };
 pub use local_index::{IndexMethod, LocalIndex};
-pub use trust::TrustOptions;
+pub use trust::{TrustOptions, MAX_FLOW_STEPS};

@@ -38,7 +38,18 @@ pub struct TrustOptions {
     pub dt: f64,
     /// Number of windings (turns) of the sweep.
     pub windings: f64,
+    /// Wall-clock limit of the call; when it runs out (or the control is cancelled) TRUST ends
+    /// with the best point found so far and `stopped` set. `None`: no limit.
+    pub time_limit: Option<std::time::Duration>,
 }
+
+/// The most steps of the tunnelling flow one call takes (about 25 times the default sweep's
+/// worst case, seconds of work): a sweep that would need more (tiny `dt` or `rho`, huge
+/// `windings`) ends there with `stopped = Some(Stop::Budget)`.
+pub const MAX_FLOW_STEPS: usize = 10_000_000;
+
+/// Flow steps between two checks of the time limit and the cancellation flag.
+pub(crate) const FLOW_CHECK: usize = 1024;
 
 impl Default for TrustOptions {
     fn default() -> Self {
@@ -53,6 +64,7 @@ impl Default for TrustOptions {
             a: 2.0,
             dt: 0.01,
             windings: 6.0,
+            time_limit: None,
         }
     }
 }
@@ -63,6 +75,7 @@ impl TrustOptions {
     pub(crate) fn validate(&self, soft_fingers: bool) -> Result<()> {
         check_kappa(self.kappa)?;
         check_mu(self.mu)?;
+        crate::util::control::check_time_limit(self.time_limit)?;
         for (name, v) in [
             ("rho", self.rho),
             ("dt", self.dt),

@@ -14,6 +14,7 @@ use crate::geometry::planar::PlanarObject;
 use crate::numeric::subdivision::{Box2, System2};
 use crate::planar::contact_space::{classify, gradient_at, hessian_at, normalize};
 use crate::planar::{Family, FindOptions};
+use crate::util::control::Run;
 
 /// A box of the contact space set aside as possibly meeting a non-isolated critical set.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,15 +142,24 @@ impl Tracer<'_> {
         (res <= self.tol && x.iter().all(|v| v.is_finite())).then_some(x)
     }
 
-    /// Traces from `x0` along `dir`; returns the points passed and whether the arc came back to `x0`.
-    fn trace(&self, x0: Vector2<f64>, dir: Vector2<f64>) -> (Vec<Vector2<f64>>, bool) {
+    /// Traces from `x0` along `dir`; returns the points passed and whether the arc came back to
+    /// `x0`, or `None` when `run` stops the search first (checked every [`STOP_CHECK`] steps).
+    fn trace(
+        &self,
+        x0: Vector2<f64>,
+        dir: Vector2<f64>,
+        run: &Run,
+    ) -> Option<(Vec<Vector2<f64>>, bool)> {
         let mut pts = Vec::new();
         let mut x = x0;
         let mut v = dir;
         let mut h = 1e-3;
         let hmax = 2e-2;
         let mut travelled = 0.0;
-        for _ in 0..200_000 {
+        for step in 0..200_000 {
+            if step % STOP_CHECK == 0 && run.should_stop() {
+                return None;
+            }
             if h < 1e-9 {
                 break;
             }
@@ -168,25 +178,40 @@ impl Tracer<'_> {
                     v = nv;
                     pts.push(x);
                     if travelled > 10.0 * hmax && (x - x0).norm() < 1.5 * h {
-                        return (pts, true);
+                        return Some((pts, true));
                     }
                     h = (h * 1.5).min(hmax);
                 }
                 None => h *= 0.5,
             }
         }
-        (pts, false)
+        Some((pts, false))
     }
 }
 
+/// Continuation steps between two checks of the search's time limit and cancellation.
+const STOP_CHECK: usize = 256;
+
 /// Traces the non-isolated sets through the singular boxes.
-pub fn trace_families(obj: &PlanarObject, boxes: &[SingularBox], opts: &FindOptions) -> Traced {
+///
+/// When `run` stops the search (time limit or cancellation), every singular box not yet explained
+/// by a traced path counts as unresolved, and the families traced so far are kept.
+pub(crate) fn trace_families(
+    obj: &PlanarObject,
+    boxes: &[SingularBox],
+    opts: &FindOptions,
+    run: &Run,
+) -> Traced {
     let mut out = Traced::default();
     let mut covered = vec![false; boxes.len()];
     let scale = obj.scale();
     for idx in 0..boxes.len() {
         if covered[idx] {
             continue;
+        }
+        if run.should_stop() {
+            out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
+            break;
         }
         let b = boxes[idx];
         let tr = Tracer {
@@ -203,11 +228,20 @@ pub fn trace_families(obj: &PlanarObject, boxes: &[SingularBox], opts: &FindOpti
             continue;
         };
         let t0 = tr.tangent(&x0);
-        let (fwd, looped) = tr.trace(x0, t0);
+        let Some((fwd, looped)) = tr.trace(x0, t0, run) else {
+            out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
+            break;
+        };
         let bwd = if looped {
             Vec::new()
         } else {
-            tr.trace(x0, -t0).0
+            match tr.trace(x0, -t0, run) {
+                Some((b, _)) => b,
+                None => {
+                    out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
+                    break;
+                }
+            }
         };
         let mut path: Vec<Vector2<f64>> = bwd.into_iter().rev().collect();
         path.push(x0);
@@ -280,4 +314,53 @@ pub fn trace_families(obj: &PlanarObject, boxes: &[SingularBox], opts: &FindOpti
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::examples::ellipse;
+    use crate::util::control::Control;
+
+    /// A box around the critical chord along the major axis of a B-spline ellipse (u = 0 and
+    /// u = n/2 by symmetry), as the subdivision would set it aside.
+    fn axis_box() -> (PlanarObject, Vec<SingularBox>) {
+        let obj = PlanarObject::closed(ellipse(12, 2.0, 1.0)).unwrap();
+        let b = SingularBox {
+            k1: 0,
+            k2: 0,
+            u1: (5.99, 6.01),
+            u2: (-0.01, 0.01),
+        };
+        (obj, vec![b])
+    }
+
+    #[test]
+    fn tracing_explains_the_box_when_not_stopped() {
+        let (obj, boxes) = axis_box();
+        let c = Control::default();
+        let run = Run::new(&c, None, 0);
+        let t = trace_families(&obj, &boxes, &FindOptions::new(0.3), &run);
+        assert_eq!(t.unresolved, 0);
+        assert_eq!(t.families.len() + t.degenerate_points.len(), 1, "{t:?}");
+        assert_eq!(run.stopped(), None);
+    }
+
+    #[test]
+    fn a_stopped_search_leaves_its_untraced_boxes_unresolved() {
+        let (obj, mut boxes) = axis_box();
+        boxes.push(SingularBox {
+            k1: 0,
+            k2: 0,
+            u1: (2.99, 3.01),
+            u2: (8.99, 9.01),
+        });
+        let c = Control::new();
+        c.cancel();
+        let run = Run::new(&c, None, 0);
+        let t = trace_families(&obj, &boxes, &FindOptions::new(0.3), &run);
+        assert_eq!(t.unresolved, 2);
+        assert!(t.families.is_empty() && t.degenerate_points.is_empty());
+        assert_eq!(run.stopped(), Some(crate::util::control::Stop::Cancelled));
+    }
 }

@@ -34,7 +34,7 @@ pub use contact_space::{energy_at, gradient_at, hessian_at};
 pub use multistart::{multistart, MultistartOptions};
 pub use regions::{region_map, Region, RegionBox};
 pub use solver::find_grasps;
-pub use trust::{trust, TrustResult};
+pub use trust::{trust, trust_controlled, TrustResult};
 
 // Tolerances of the 2-D solver. Parameters are in segment units, lengths relative to the
 // object's scale `s`, gradients to `κ s²`.

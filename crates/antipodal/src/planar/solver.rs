@@ -158,7 +158,7 @@ pub fn find_grasps(obj: &PlanarObject, opts: &FindOptions) -> Result<GraspResult
         .collect();
 
     let n_singular = singular.len();
-    let traced = trace_families(obj, &singular, opts);
+    let traced = trace_families(obj, &singular, opts, &run);
     unresolved += traced.unresolved;
     let mut seen = ConfigSet::new(obj);
     for c in &points {

@@ -25,9 +25,10 @@ use crate::error::{GraspError, Result};
 use crate::geometry::planar::PlanarObject;
 use crate::grasp::trust::{
     descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
-    PENALTY,
+    FLOW_CHECK, MAX_FLOW_STEPS, PENALTY,
 };
 use crate::planar::contact_space::{energy_at, gradient_at, hessian_at};
+use crate::util::control::{Control, Run, Stop};
 use crate::util::rng::Rng;
 
 /// The outcome of [`trust`].
@@ -51,6 +52,9 @@ pub struct TrustResult {
     /// Whether the point is a critical point of E (`|∇E| ≤ 1e-9 κ s²` after polishing): an
     /// antipodal grasp. False when TRUST stopped on the boundary of the force-closure region.
     pub critical: bool,
+    /// Why the sweep ended before its windings were done: the options' time limit, the
+    /// control's cancellation, or [`MAX_FLOW_STEPS`]; `None` for a full sweep.
+    pub stopped: Option<Stop>,
 }
 
 struct Objective<'a> {
@@ -104,7 +108,19 @@ impl Objective<'_> {
 
 /// Runs TRUST on a closed curve; see the module documentation.
 pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
+    trust_controlled(obj, o, &Control::default())
+}
+
+/// [`trust`] under a control handle: its cancellation flag and the options' `time_limit` are
+/// checked every few flow steps; when either stops the sweep, the result is the best point found
+/// so far with [`TrustResult::stopped`] set.
+pub fn trust_controlled(
+    obj: &PlanarObject,
+    o: &TrustOptions,
+    control: &Control,
+) -> Result<TrustResult> {
     o.validate(false)?;
+    let run = Run::new(control, o.time_limit, 0);
     if !obj.is_closed() {
         return Err(GraspError::InvalidObject(
             "TRUST runs on one closed curve".into(),
@@ -137,7 +153,18 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
     let mut travelled = 0.0;
     let mut x = best + dir * 1e-3;
     let mut tunnels = 0;
+    let mut steps = 0usize;
+    let mut stopped = None;
     while travelled < sweep && tunnels < o.max_tunnels {
+        if steps % FLOW_CHECK == 0 && run.should_stop() {
+            stopped = run.stopped();
+            break;
+        }
+        if steps >= MAX_FLOW_STEPS {
+            stopped = Some(Stop::Budget);
+            break;
+        }
+        steps += 1;
         let fx = ob.f(&x);
         if fx < fbest - 1e-12 {
             best = ob.local_min(x);
@@ -202,5 +229,6 @@ pub fn trust(obj: &PlanarObject, o: &TrustOptions) -> Result<TrustResult> {
             .collect(),
         evaluations: ob.evals.get(),
         critical,
+        stopped,
     })
 }

@@ -35,7 +35,7 @@ pub use certified::pole_pair::pole_pair_degree;
 pub use classify::{classify3, fc_region};
 pub use solver::{find_grasps_3d, newton3};
 pub use superquadric_pairs::{Stratum, StructuralFamily, StructuralPair, Structure};
-pub use trust::{trust_3d, TrustResult3};
+pub use trust::{trust_3d, trust_3d_controlled, TrustResult3};
 
 // Tolerances of the 3-D solver. Lengths relative to the object's scale `s`, gradients to
 // `κ s²`.

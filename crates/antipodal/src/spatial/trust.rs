@@ -36,11 +36,12 @@ use crate::error::Result;
 use crate::geometry::surface::{pair_derivatives, pair_gradient, Loc, Surface};
 use crate::grasp::trust::{
     descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
-    PENALTY,
+    FLOW_CHECK, MAX_FLOW_STEPS, PENALTY,
 };
 use crate::spatial::classify::canonical;
 use crate::spatial::solver::newton3;
 use crate::spatial::DIAGONAL;
+use crate::util::control::{Control, Run, Stop};
 use crate::util::rng::Rng;
 
 /// The outcome of [`trust_3d`].
@@ -67,6 +68,9 @@ pub struct TrustResult3 {
     pub evaluations: usize,
     /// Whether the point is a critical point of E (`|∇E| ≤ 1e-9 κ s²` after polishing).
     pub critical: bool,
+    /// Why the sweep ended before its windings were done: the options' time limit, the
+    /// control's cancellation, or [`MAX_FLOW_STEPS`]; `None` for a full sweep.
+    pub stopped: Option<Stop>,
 }
 
 type Conf = [Loc; 2];
@@ -186,7 +190,19 @@ fn chart_push(
 
 /// Runs TRUST on a sphere-like surface; see the module documentation.
 pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions) -> Result<TrustResult3> {
+    trust_3d_controlled(s, o, &Control::default())
+}
+
+/// [`trust_3d`] under a control handle: its cancellation flag and the options' `time_limit` are
+/// checked every few flow steps; when either stops the sweep, the result is the best point found
+/// so far with [`TrustResult3::stopped`] set.
+pub fn trust_3d_controlled<S: Surface + ?Sized>(
+    s: &S,
+    o: &TrustOptions,
+    control: &Control,
+) -> Result<TrustResult3> {
     o.validate(true)?;
+    let run = Run::new(control, o.time_limit, 0);
     let scale = s.scale();
     let ob = Objective {
         s,
@@ -213,7 +229,18 @@ pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions) -> Result<TrustRes
     let mut tunnels = 0;
     let mut x = best;
     let mut xb = points(&best);
+    let mut steps = 0usize;
+    let mut stopped = None;
     while th < sweep && tunnels < o.max_tunnels {
+        if steps % FLOW_CHECK == 0 && run.should_stop() {
+            stopped = run.stopped();
+            break;
+        }
+        if steps >= MAX_FLOW_STEPS {
+            stopped = Some(Stop::Budget);
+            break;
+        }
+        steps += 1;
         let fx = ob.f(&x);
         if fx < fbest - 1e-12 {
             best = ob.local_min(x);
@@ -275,5 +302,6 @@ pub fn trust_3d<S: Surface + ?Sized>(s: &S, o: &TrustOptions) -> Result<TrustRes
             .collect(),
         evaluations: ob.evals.get(),
         critical,
+        stopped,
     })
 }

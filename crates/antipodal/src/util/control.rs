@@ -122,14 +122,17 @@ pub enum Stop {
     TimeLimit,
     /// [`Control::cancel`] was called.
     Cancelled,
+    /// The search used its whole work budget (a bounded number of steps) before it finished.
+    Budget,
 }
 
 impl Stop {
-    /// "time_limit" or "cancelled".
+    /// "time_limit", "cancelled" or "budget".
     pub fn as_str(&self) -> &'static str {
         match self {
             Stop::TimeLimit => "time_limit",
             Stop::Cancelled => "cancelled",
+            Stop::Budget => "budget",
         }
     }
 
@@ -138,6 +141,7 @@ impl Stop {
         match self {
             Stop::TimeLimit => "the time limit was reached before the search finished",
             Stop::Cancelled => "the search was cancelled before it finished",
+            Stop::Budget => "the search used its whole work budget before it finished",
         }
     }
 }
