@@ -75,6 +75,19 @@ def test_bad_time_limits_are_value_errors_naming_it(bad: object) -> None:
 # --- progress ----------------------------------------------------------------------------------
 
 
+def test_trust_out_of_time_ends_with_its_best_point_and_says_why() -> None:
+    c = star(24)
+    full = ap.trust(c)
+    assert full.stopped is None
+    cut = ap.trust(c, time_limit=1e-9)
+    assert cut.stopped == "time_limit" and cut.evaluations < full.evaluations
+    sq = ap.Superquadric([1.0, 0.8, 0.6], [0.7, 1.2])
+    assert ap.trust(sq, time_limit=1e-9).stopped == "time_limit"
+    assert ap.trust(sq, time_limit=3600).stopped is None
+    with pytest.raises(ap.AntipodalError, match="time_limit"):
+        ap.trust(c, time_limit=0)
+
+
 def test_progress_is_reported_and_ends_complete() -> None:
     seen: list[tuple[int, int]] = []
     ap.find_grasps(star(48), progress=lambda d, t: seen.append((d, t)))
@@ -201,7 +214,8 @@ def test_the_local_batch_runs_on_the_native_batch(monkeypatch: pytest.MonkeyPatc
     real = _native.find_grasps_many
 
     def counting(objects: list, *args: object, **kwargs: object) -> list:
-        calls.append(len(objects))
+        if objects:  # an empty call only checks the options
+            calls.append(len(objects))
         return real(objects, *args, **kwargs)
 
     monkeypatch.setattr(_native, "find_grasps_many", counting)

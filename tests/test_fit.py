@@ -133,10 +133,11 @@ def test_drawn_image_to_certified_grasps() -> None:
     assert fit.hausdorff <= 0.01 * size
     res = ap.find_grasps(fit.object, mu=0.3, pose=fit.pose)
     assert res.certified and res.grasps
-    # every contact lies on the drawn object's boundary (within the pixel staircase)
+    # every contact lies on the drawn object's boundary, within the fit's stated (two-sided)
+    # Hausdorff error of the contour, itself within the 1 % asked for
     for c in res.grasps:
         for p in c.points:
-            assert np.min(np.linalg.norm(xy - p, axis=1)) < 0.1
+            assert np.min(np.linalg.norm(xy - p, axis=1)) <= fit.hausdorff
 
 
 def test_bundled_horse_to_certified_grasps() -> None:

@@ -71,8 +71,9 @@ const SDM_MAX_CONTROL_POINTS: usize = 256;
 /// The rounds stop when the RMS error changes by less than this fraction (point distance).
 const SETTLED: f64 = 1e-4;
 /// The same for the squared-distance rounds (their convergence is much faster: after a few
-/// rounds the RMS error creeps by well under 1 % a round).
-const SETTLED_SDM: f64 = 1e-2;
+/// rounds the RMS error creeps by well under 1 % a round; 0.1 % keeps the fit where the
+/// point-distance rounds put it).
+const SETTLED_SDM: f64 = 1e-3;
 
 /// What to fit and how closely.
 #[derive(Debug, Clone, Default, PartialEq)]
