@@ -156,8 +156,8 @@ impl Tracer<'_> {
         let mut h = 1e-3;
         let hmax = 2e-2;
         let mut travelled = 0.0;
-        for step in 0..200_000 {
-            if step % STOP_CHECK == 0 && run.should_stop() {
+        for step in 0..200_000usize {
+            if step.is_multiple_of(STOP_CHECK) && run.should_stop() {
                 return None;
             }
             if h < 1e-9 {

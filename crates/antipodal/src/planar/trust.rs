@@ -156,7 +156,7 @@ pub fn trust_controlled(
     let mut steps = 0usize;
     let mut stopped = None;
     while travelled < sweep && tunnels < o.max_tunnels {
-        if steps % FLOW_CHECK == 0 && run.should_stop() {
+        if steps.is_multiple_of(FLOW_CHECK) && run.should_stop() {
             stopped = run.stopped();
             break;
         }
