@@ -6,7 +6,7 @@
 //!
 //! Modules: [`geometry`] (cover, label/position <-> arm-frame point), [`circuit`] (components,
 //! tolerances, contact resistance, strips), [`nodal`] (exact phasor solution by modified nodal
-//! analysis), [`topology`] (the wiring trait and topology A), [`excitation`] (multisine, impulse,
+//! analysis), [`topology`] (the wiring trait and topology A), [`stub`] and [`tanks`] (topologies C and B), [`wiring`] (the decoder's model of each), [`excitation`] (multisine, impulse,
 //! chirp), [`simulation`] (exact piecewise-linear time domain, ADC, noise, EMI, lock-in),
 //! [`plan`] (frequency plans and the designer), [`calibration`], [`decoding`], [`array`](mod@array)
 //! (a built array and its readings), [`montecarlo`] (evaluation and sweeps), [`rng`], [`error`].
@@ -49,3 +49,4 @@ pub mod strips;
 pub mod stub;
 pub mod tanks;
 pub mod topology;
+pub mod wiring;
