@@ -175,7 +175,7 @@ def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
 def test_cli_on_3d_files(tmp_path: Path, result_schema: dict) -> None:
     path = tmp_path / "waist.json"
     ap.save(waist(), path)
-    out = run_cli("grasps", str(path), "--json", "--threads", "2")
+    out = run_cli("grasps", str(path), "--json", "--threads", "2", "--method", "multistart")
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
     jsonschema.validate(doc, result_schema)
@@ -223,13 +223,14 @@ def test_certified_method_is_offered_and_checked() -> None:
     # the default ('auto') runs the reduction on a superquadric
     auto = ap.find_grasps(sq, mu=0.3)
     assert auto.method == "certified" and auto.certified and auto.to_dict()["critical_points"] == res.to_dict()["critical_points"]
-    # and the multistart on a spherical product
-    assert ap.find_grasps(surf, mu=0.3).method == "multistart"
+    # and the certified subdivision on a spherical product
+    auto = ap.find_grasps(surf, mu=0.3)
+    assert auto.method == "certified" and auto.proof["method"] == "subdivision"
 
 
 def test_certified_mode_proves_the_waist_object_complete(tmp_path: Path, result_schema: dict) -> None:
     s = waist()
-    ms = ap.find_grasps(s, mu=0.3)
+    ms = ap.find_grasps(s, mu=0.3, method="multistart")
     res = ap.find_grasps(s, mu=0.3, method="certified")
     assert res.certified is True and res.morse_sum == 1 and not res.families
     assert res.morse_consistent and res.proof["method"] == "subdivision"

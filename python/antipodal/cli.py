@@ -224,7 +224,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--threads", type=_threads, default=None, help="threads per object (default 1)")
     b.add_argument("--gamma", type=_nonneg, default=0.1, help="3-D: torsional friction of the soft fingers")
     b.add_argument("--method", choices=("auto", "multistart", "certified"), default="auto",
-                   help="3-D solver (default auto: certified on superquadrics, multistart on spherical products)")
+                   help="3-D solver (default auto: the certified mode on superquadrics and spherical products)")
 
     for cmd in (g, f, e, b):
         _verbose(cmd)
@@ -259,7 +259,7 @@ def _surface_options(p: argparse.ArgumentParser) -> None:
         "--method",
         choices=("auto", "multistart", "certified"),
         default=None,
-        help="3-D: auto (default: certified on a superquadric, multistart on a spherical product), "
+        help="3-D: auto (default: the certified mode on superquadrics and spherical products), "
         "multistart (parallel, with the Morse check), or certified: proved complete (spherical "
         "products by subdivision, superquadrics by their symmetry reduction; not with the gripper "
         "options). 2-D objects are always certified by subdivision.",
@@ -406,7 +406,7 @@ def _run_plan(obj: AnyObject, args: argparse.Namespace) -> int:
     if _is_3d(obj) and args.method == "certified":
         raise UserError("--method certified cannot be combined with the gripper options (--finger-radius, "
                         "--gripper-width, --rank): grasp planning on a 3-D object uses the default search (auto: "
-                        "certified on a superquadric, multistart on a spherical product); run without them for "
+                        "the certified mode on superquadrics and spherical products); run without them for "
                         "the proved-complete list")
     r = float(args.finger_radius)
     length = 4.0 * r if args.finger_length is None else float(args.finger_length)

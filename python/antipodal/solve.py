@@ -119,8 +119,8 @@ def find_grasps(
         3-D: torsional friction of the soft fingers, >= 0 (default 0.1).
     method : {'auto', 'multistart', 'certified'}, optional
         3-D: the search (see :func:`antipodal.surfaces.find_grasps_3d`); 'multistart' is never
-        certified, 'certified' proves completeness, 'auto' (default) runs 'certified' on a
-        superquadric and 'multistart' on a spherical product. 2-D curves are always certified
+        certified, 'certified' proves completeness, 'auto' (default) runs 'certified' on
+        superquadrics and spherical products. 2-D curves are always certified
         by subdivision, whatever this says.
     pose : Pose, optional
         Where the object sits in the data's frame (e.g. ``Fit.pose``): the contacts and normals

@@ -392,8 +392,8 @@ def find_grasps_3d(
         'multistart': parallel multistart Newton with the Morse check, never ``certified``;
         ``morse_consistent`` says whether the identity holds. 'certified': ``certified`` then
         means proved complete (see Notes). 'auto' (default): 'certified' on a superquadric
-        (its reduction is faster than the multistart), 'multistart' on a spherical product;
-        the result's ``method`` names the one that ran.
+        (its reduction is faster than the multistart) and on a spherical product (within a
+        few times the multistart's time); the result's ``method`` names the one that ran.
     max_boxes : int, optional
         Certified mode: the most subdivision boxes per patch pair (None: the solver's default).
     starts_per_pair : int, optional

@@ -188,8 +188,8 @@ pub enum Method {
     /// interval enclosures for superquadrics (`crate::spatial::superquadric_certified`).
     Certified,
     /// The default: [`Method::Certified`] where it costs at most a few multistarts
-    /// ([`Searchable::auto_method`]: superquadrics), else [`Method::Multistart`]. A result
-    /// names the method that ran.
+    /// ([`Searchable::auto_method`]: superquadrics and spherical products), else
+    /// [`Method::Multistart`]. A result names the method that ran.
     Auto,
 }
 

@@ -60,6 +60,11 @@ impl Searchable for SphericalProduct {
     fn pole_pair_degree(&self, opts: &SubdivisionOptions) -> Option<i64> {
         pole_pair::pole_pair_degree(self, opts)
     }
+    /// The certified mode: on the benchmark objects it takes 1.7–2.6× the multistart's time on
+    /// the small ones and less than the multistart on the larger ones (docs/certified3d-speed.md).
+    fn auto_method(&self) -> Method {
+        Method::Certified
+    }
 }
 
 /// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` and the
