@@ -49,8 +49,8 @@ def test_ellipsoid_axis_pairs() -> None:
 def test_spherical_product_search_and_threads() -> None:
     s = waist()
     assert (s.m, s.n) == (4, 8) and s.profile.shape == (7, 2)
-    r1 = ap.find_grasps(s, mu=0.3, threads=1)
-    r2 = ap.find_grasps(s, mu=0.3, threads=2)
+    r1 = ap.find_grasps(s, mu=0.3, threads=1, method="multistart")
+    r2 = ap.find_grasps(s, mu=0.3, threads=2, method="multistart")
     assert [c.to_dict() for c in r1.critical_points] == [c.to_dict() for c in r2.critical_points]
     assert r1.morse_consistent and not r1.certified and r1.morse_sum == 1
     assert {"max", "saddle"} <= {c.kind for c in r1.critical_points}

@@ -208,7 +208,7 @@ def test_status_text_says_what_was_proved(example_result: ap.GraspResult) -> Non
 
 @pytest.fixture(scope="module")
 def waist_multistart() -> ap.GraspResult:
-    return ap.find_grasps(waist(), mu=0.3)
+    return ap.find_grasps(waist(), mu=0.3, method="multistart")
 
 
 def test_3d_figure_title_and_ticks(waist_multistart: ap.GraspResult) -> None:

@@ -110,15 +110,15 @@ def test_3d_multistart_carries_starts_and_rounds_and_takes_its_options() -> None
     t = 2 * np.pi * np.arange(8) / 8
     sp = ap.SphericalProduct.capped([(0, 1), (0.7, 0.8), (0.35, 0.0), (0.7, -0.8), (0, -1)],
                                     np.c_[np.cos(t), 0.7 * np.sin(t)])
-    a = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=2)
-    b = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=8)
+    a = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=2, method="multistart")
+    b = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=8, method="multistart")
     assert a.starts is not None and b.starts is not None and a.rounds is not None and a.rounds >= 1
     assert b.starts > a.starts  # starts_per_pair reached the native search
     assert json.loads(a.to_json())["starts"] == a.starts
     for c in a.critical_points:
         assert c.residual is not None and c.residual < 1e-6
     # seed: the same seed gives the same answer
-    again = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=2)
+    again = ap.find_grasps(sp, mu=0.3, seed=1, starts_per_pair=2, method="multistart")
     assert [c.params.tolist() for c in again.critical_points] == [c.params.tolist() for c in a.critical_points]
     # max_boxes reaches the certified search: one box cannot resolve the patch pairs
     tight = ap.find_grasps(sp, mu=0.3, method="certified", max_boxes=1)

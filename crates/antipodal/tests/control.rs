@@ -76,6 +76,7 @@ fn the_certified_3d_search_out_of_time_is_not_certified() {
 fn the_3d_multistart_out_of_time_claims_no_consistency() {
     let sp = waist_object().unwrap();
     let o = FindOptions3 {
+        method: Method::Multistart,
         time_limit: Some(Duration::from_nanos(1)),
         ..FindOptions3::new(0.5)
     };

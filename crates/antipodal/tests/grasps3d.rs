@@ -29,17 +29,16 @@ fn multistart(mu: f64) -> FindOptions3 {
 }
 
 #[test]
-fn the_default_proves_a_superquadric_and_searches_a_spherical_product() {
+fn the_default_proves_superquadrics_and_spherical_products() {
     let q = Superquadric::new([3.0, 2.0, 1.0], [0.6, 1.5]).unwrap();
     let auto = find_grasps_3d(&q, &FindOptions3::new(0.3)).unwrap();
     assert!(auto.certified && auto.method == "certified");
     let ms = find_grasps_3d(&q, &multistart(0.3)).unwrap();
     assert_eq!(auto.critical_points.len(), ms.critical_points.len());
     let sp = antipodal::geometry::examples::waist_object().unwrap();
-    assert_eq!(
-        find_grasps_3d(&sp, &FindOptions3::new(0.3)).unwrap().method,
-        "multistart"
-    );
+    let auto = find_grasps_3d(&sp, &FindOptions3::new(0.3)).unwrap();
+    assert!(auto.certified && auto.method == "certified");
+    assert_eq!(auto.proof.method.as_str(), "subdivision");
 }
 
 #[test]
@@ -133,11 +132,11 @@ fn non_convex_spherical_product() {
     let s = waist();
     let o1 = FindOptions3 {
         threads: Some(1),
-        ..FindOptions3::new(0.3)
+        ..multistart(0.3)
     };
     let o2 = FindOptions3 {
         threads: Some(2),
-        ..FindOptions3::new(0.3)
+        ..multistart(0.3)
     };
     let r1 = find_grasps_3d(&s, &o1).unwrap();
     let r2 = find_grasps_3d(&s, &o2).unwrap();
@@ -348,7 +347,7 @@ fn certified_mode_proves_the_multistart_result_complete() {
         ("lens", lens()),
         ("kidney", kidney()),
     ] {
-        let ms = find_grasps_3d(&s, &FindOptions3::new(0.3)).unwrap();
+        let ms = find_grasps_3d(&s, &multistart(0.3)).unwrap();
         let o = FindOptions3 {
             method: Method::Certified,
             ..FindOptions3::new(0.3)

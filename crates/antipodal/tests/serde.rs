@@ -103,7 +103,11 @@ fn arcs_and_plans_serialise_flat() {
 
 #[test]
 fn spatial_results_serialise_to_the_python_record() {
-    let res = find_grasps_3d(&waist_object().unwrap(), &FindOptions3::new(0.3)).unwrap();
+    let o = FindOptions3 {
+        method: antipodal::spatial::Method::Multistart,
+        ..FindOptions3::new(0.3)
+    };
+    let res = find_grasps_3d(&waist_object().unwrap(), &o).unwrap();
     let v = serde_json::to_value(&res).unwrap();
     assert_eq!(v["method"], "multistart");
     assert_eq!(v["subsets"][0]["subset"], "D21");
