@@ -121,6 +121,7 @@ fn bench_scaling(c: &mut Criterion) {
         for threads in [1usize, 2] {
             let o = FindOptions3 {
                 threads: Some(threads),
+                method: Method::Multistart,
                 ..FindOptions3::new(0.3)
             };
             let oc = FindOptions3 {
