@@ -31,7 +31,7 @@
 use crate::circuit::{BranchState, Element, Network, BOLTZMANN, C64};
 use crate::error::{in_range, Result, TactileError};
 use crate::nodal::{Component, Netlist};
-use crate::topology::{StateSpace, StateTag, Topology, Wiring};
+use crate::topology::{line_components, StateSpace, StateTag, Topology, Wiring};
 use nalgebra::{DMatrix, DVector, RowDVector};
 
 /// Topology B: lossy parallel LC tanks in series on the line, each shorted through its strip by
@@ -128,32 +128,7 @@ impl Topology for TopologyB {
         let strips = self.check(network, states)?;
         let line = &network.line;
         let n = network.len();
-        let mut comps = vec![
-            Component::Resistor {
-                a: 1,
-                b: 2,
-                r: line.source_resistance.max(1e-9),
-            },
-            Component::Resistor {
-                a: 3,
-                b: 0,
-                r: line.sense_resistance,
-            },
-        ];
-        if line.parasitic_capacitance > 0.0 {
-            comps.push(Component::Capacitor {
-                a: 2,
-                b: 3,
-                c: line.parasitic_capacitance,
-            });
-        }
-        if line.leakage_conductance > 0.0 {
-            comps.push(Component::Conductance {
-                a: 2,
-                b: 3,
-                g: line.leakage_conductance,
-            });
-        }
+        let mut comps = line_components(line);
         // Chain nodes: 2, 4, 5, ..., 3.
         let chain = |i: usize| match i {
             0 => 2,

@@ -5,7 +5,7 @@
 //! branches but lets the contact position sweep part of each coil (a stub), so that the position
 //! moves the resonance within the element's sub-band; [`Wiring`] is the decoder's model of
 //! either.
-use crate::circuit::{BranchState, Network, BOLTZMANN};
+use crate::circuit::{BranchState, Line, Network, BOLTZMANN};
 use crate::error::{Result, TactileError};
 use crate::nodal::{Component, Netlist};
 use nalgebra::{DMatrix, DVector, RowDVector};
@@ -165,31 +165,22 @@ impl Topology for TopologyA {
 /// The inductance of an active series branch: (label, switch state) -> L (H).
 pub(crate) type InductanceRule<'a> = &'a dyn Fn(usize, &BranchState) -> f64;
 
-/// The netlist of series R-L-C branches in parallel across the line (topologies A and C).
-/// Nodes: 1 source +, 2 line hot side (after R_s), 3 line return (top of R_m); per active
-/// branch 2 -R- p -L- q -C- 3, with an extra node and C_sw for an open switch; `inductance`
-/// gives each active branch's coil.
-pub(crate) fn series_branch_netlist(
-    network: &Network,
-    states: &[BranchState],
-    inductance: InductanceRule<'_>,
-) -> Result<Netlist> {
-    check_states(network, states)?;
-    let line = &network.line;
-    let mut comps = Vec::new();
-    let mut nodes = 3;
-    // R_s may be zero: then the source drives node 2 directly through a tiny resistor-free
-    // connection, modelled as a 1e-9 ohm resistor.
-    comps.push(Component::Resistor {
-        a: 1,
-        b: 2,
-        r: line.source_resistance.max(1e-9),
-    });
-    comps.push(Component::Resistor {
-        a: 3,
-        b: 0,
-        r: line.sense_resistance,
-    });
+/// The line's own components, shared by every topology: R_s from the source (node 1) to the hot
+/// side (node 2), R_m from the return (node 3) to ground, and C_p and G_leak across the line
+/// when present. R_s may be zero: the source then drives node 2 through a 1e-9 ohm resistor.
+pub(crate) fn line_components(line: &Line) -> Vec<Component> {
+    let mut comps = vec![
+        Component::Resistor {
+            a: 1,
+            b: 2,
+            r: line.source_resistance.max(1e-9),
+        },
+        Component::Resistor {
+            a: 3,
+            b: 0,
+            r: line.sense_resistance,
+        },
+    ];
     if line.parasitic_capacitance > 0.0 {
         comps.push(Component::Capacitor {
             a: 2,
@@ -204,6 +195,22 @@ pub(crate) fn series_branch_netlist(
             g: line.leakage_conductance,
         });
     }
+    comps
+}
+
+/// The netlist of series R-L-C branches in parallel across the line (topologies A and C).
+/// Nodes: 1 source +, 2 line hot side (after R_s), 3 line return (top of R_m); per active
+/// branch 2 -R- p -L- q -C- 3, with an extra node and C_sw for an open switch; `inductance`
+/// gives each active branch's coil.
+pub(crate) fn series_branch_netlist(
+    network: &Network,
+    states: &[BranchState],
+    inductance: InductanceRule<'_>,
+) -> Result<Netlist> {
+    check_states(network, states)?;
+    let line = &network.line;
+    let mut comps = line_components(line);
+    let mut nodes = 3;
     let active = active_branches(network, states);
     let mut inductor_of = Vec::new();
     for &(label, closed, r) in &active {

@@ -13,6 +13,7 @@
 use nalgebra::SVector;
 
 use crate::error::{check_gamma, check_kappa, check_mu, GraspError, Result};
+use crate::util::control::{Run, Stop};
 
 /// Options of TRUST, on a planar object or a surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +51,20 @@ pub const MAX_FLOW_STEPS: usize = 10_000_000;
 
 /// Flow steps between two checks of the time limit and the cancellation flag.
 pub(crate) const FLOW_CHECK: usize = 1024;
+
+/// Counts one step of the tunnelling flow: `Some(why)` when the sweep must end before it
+/// (the run's time limit or cancellation, checked every [`FLOW_CHECK`] steps, or
+/// [`MAX_FLOW_STEPS`] reached), else `None`.
+pub(crate) fn flow_step(steps: &mut usize, run: &Run) -> Option<Stop> {
+    if steps.is_multiple_of(FLOW_CHECK) && run.should_stop() {
+        return run.stopped();
+    }
+    if *steps >= MAX_FLOW_STEPS {
+        return Some(Stop::Budget);
+    }
+    *steps += 1;
+    None
+}
 
 impl Default for TrustOptions {
     fn default() -> Self {

@@ -24,8 +24,8 @@ use nalgebra::Vector2;
 use crate::error::{GraspError, Result};
 use crate::geometry::planar::PlanarObject;
 use crate::grasp::trust::{
-    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
-    FLOW_CHECK, MAX_FLOW_STEPS, PENALTY,
+    descend, flow_step, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions,
+    CRITICAL_GRADIENT, PENALTY,
 };
 use crate::planar::contact_space::{energy_at, gradient_at, hessian_at};
 use crate::util::control::{Control, Run, Stop};
@@ -53,7 +53,7 @@ pub struct TrustResult {
     /// antipodal grasp. False when TRUST stopped on the boundary of the force-closure region.
     pub critical: bool,
     /// Why the sweep ended before its windings were done: the options' time limit, the
-    /// control's cancellation, or [`MAX_FLOW_STEPS`]; `None` for a full sweep.
+    /// control's cancellation, or [`crate::grasp::MAX_FLOW_STEPS`]; `None` for a full sweep.
     pub stopped: Option<Stop>,
 }
 
@@ -156,15 +156,10 @@ pub fn trust_controlled(
     let mut steps = 0usize;
     let mut stopped = None;
     while travelled < sweep && tunnels < o.max_tunnels {
-        if steps.is_multiple_of(FLOW_CHECK) && run.should_stop() {
-            stopped = run.stopped();
+        if let Some(why) = flow_step(&mut steps, &run) {
+            stopped = Some(why);
             break;
         }
-        if steps >= MAX_FLOW_STEPS {
-            stopped = Some(Stop::Budget);
-            break;
-        }
-        steps += 1;
         let fx = ob.f(&x);
         if fx < fbest - 1e-12 {
             best = ob.local_min(x);

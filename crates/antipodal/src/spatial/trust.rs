@@ -35,8 +35,8 @@ use nalgebra::{Matrix3x2, Vector3, Vector4};
 use crate::error::Result;
 use crate::geometry::surface::{pair_derivatives, pair_gradient, Loc, Surface};
 use crate::grasp::trust::{
-    descend, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions, CRITICAL_GRADIENT,
-    FLOW_CHECK, MAX_FLOW_STEPS, PENALTY,
+    descend, flow_step, penalty_gradient, repeller_speed, subenergy_damping, TrustOptions,
+    CRITICAL_GRADIENT, PENALTY,
 };
 use crate::spatial::classify::canonical;
 use crate::spatial::solver::newton3;
@@ -69,7 +69,7 @@ pub struct TrustResult3 {
     /// Whether the point is a critical point of E (`|∇E| ≤ 1e-9 κ s²` after polishing).
     pub critical: bool,
     /// Why the sweep ended before its windings were done: the options' time limit, the
-    /// control's cancellation, or [`MAX_FLOW_STEPS`]; `None` for a full sweep.
+    /// control's cancellation, or [`crate::grasp::MAX_FLOW_STEPS`]; `None` for a full sweep.
     pub stopped: Option<Stop>,
 }
 
@@ -232,15 +232,10 @@ pub fn trust_3d_controlled<S: Surface + ?Sized>(
     let mut steps = 0usize;
     let mut stopped = None;
     while th < sweep && tunnels < o.max_tunnels {
-        if steps.is_multiple_of(FLOW_CHECK) && run.should_stop() {
-            stopped = run.stopped();
+        if let Some(why) = flow_step(&mut steps, &run) {
+            stopped = Some(why);
             break;
         }
-        if steps >= MAX_FLOW_STEPS {
-            stopped = Some(Stop::Budget);
-            break;
-        }
-        steps += 1;
         let fx = ob.f(&x);
         if fx < fbest - 1e-12 {
             best = ob.local_min(x);
