@@ -105,6 +105,25 @@ pub struct DetectionLevels {
     pub crosstalk: Vec<f64>,
 }
 
+impl DetectionLevels {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            thresholds: Vec::with_capacity(n),
+            weakest: Vec::with_capacity(n),
+            crosstalk: Vec::with_capacity(n),
+        }
+    }
+
+    /// Appends one tone's levels; the threshold is `sqrt(max(G_xt, 1e-6 |G_min|) G_min)`, and 0
+    /// where a weakest in-phase level is not positive (topology B's corners may be).
+    fn push(&mut self, g_min: f64, g_xt: f64) {
+        self.thresholds
+            .push((g_xt.max(1e-6 * g_min.abs()) * g_min).max(0.0).sqrt());
+        self.weakest.push(g_min);
+        self.crosstalk.push(g_xt);
+    }
+}
+
 /// Decoder settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DecoderOptions {
@@ -247,11 +266,7 @@ impl Decoder {
             .iter()
             .map(|e| self.cal.wiring.inductance_slope(e))
             .collect();
-        let mut out = DetectionLevels {
-            thresholds: Vec::with_capacity(n),
-            weakest: Vec::with_capacity(n),
-            crosstalk: Vec::with_capacity(n),
-        };
+        let mut out = DetectionLevels::with_capacity(n);
         for k in 0..n {
             let w = 2.0 * PI * tones[k];
             let g_min = if slope[k] == 0.0 {
@@ -275,9 +290,7 @@ impl Decoder {
                     g(r, x)
                 })
                 .sum();
-            out.thresholds.push((g_xt.max(1e-6 * g_min) * g_min).sqrt());
-            out.weakest.push(g_min);
-            out.crosstalk.push(g_xt);
+            out.push(g_min, g_xt);
         }
         out
     }
@@ -297,11 +310,7 @@ impl Decoder {
                 })
                 .collect()
         };
-        let mut out = DetectionLevels {
-            thresholds: Vec::with_capacity(n),
-            weakest: Vec::with_capacity(n),
-            crosstalk: Vec::with_capacity(n),
-        };
+        let mut out = DetectionLevels::with_capacity(n);
         for k in 0..n {
             let w = 2.0 * PI * tones[k];
             let g_min = corners(&els[k], w)
@@ -316,10 +325,7 @@ impl Decoder {
                         .fold(0.0, f64::max)
                 })
                 .sum();
-            out.thresholds
-                .push((g_xt.max(1e-6 * g_min.abs()) * g_min).max(0.0).sqrt());
-            out.weakest.push(g_min);
-            out.crosstalk.push(g_xt);
+            out.push(g_min, g_xt);
         }
         out
     }
