@@ -204,13 +204,14 @@ pub(crate) fn trace_families(
 ) -> Traced {
     let mut out = Traced::default();
     let mut covered = vec![false; boxes.len()];
+    let untraced = |rest: &[bool]| rest.iter().filter(|c| !**c).count();
     let scale = obj.scale();
     for idx in 0..boxes.len() {
         if covered[idx] {
             continue;
         }
         if run.should_stop() {
-            out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
+            out.unresolved += untraced(&covered[idx..]);
             break;
         }
         let b = boxes[idx];
@@ -228,20 +229,16 @@ pub(crate) fn trace_families(
             continue;
         };
         let t0 = tr.tangent(&x0);
-        let Some((fwd, looped)) = tr.trace(x0, t0, run) else {
-            out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
+        // forward, then backward unless the arc closed; `None` when the run stopped
+        let traced = tr
+            .trace(x0, t0, run)
+            .and_then(|(fwd, looped)| match looped {
+                true => Some((fwd, true, Vec::new())),
+                false => tr.trace(x0, -t0, run).map(|(bwd, _)| (fwd, false, bwd)),
+            });
+        let Some((fwd, looped, bwd)) = traced else {
+            out.unresolved += untraced(&covered[idx..]);
             break;
-        };
-        let bwd = if looped {
-            Vec::new()
-        } else {
-            match tr.trace(x0, -t0, run) {
-                Some((b, _)) => b,
-                None => {
-                    out.unresolved += covered[idx..].iter().filter(|c| !**c).count();
-                    break;
-                }
-            }
         };
         let mut path: Vec<Vector2<f64>> = bwd.into_iter().rev().collect();
         path.push(x0);
