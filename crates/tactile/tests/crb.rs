@@ -1,26 +1,15 @@
 //! The Cramér–Rao bound of one sampling period (docs/tactile-crb.md) against its closed form and
 //! against a brute-force Monte Carlo of an unbiased estimator.
+mod common;
+
+use common::{one_element, tone_noise};
 use std::f64::consts::PI;
+use std::sync::Arc;
 use tactile::array::{ArraySpec, ReadOptions, SensorArray};
 use tactile::circuit::{Touch, C64};
 use tactile::crb::cramer_rao;
 use tactile::decoding::Decoder;
-use tactile::plan::FrequencyPlan;
-use tactile::simulation::NoiseModel;
-
-/// One element at a known 10 kHz, read on its own resonance; white amplifier noise (10 uV/sqrt(Hz),
-/// no Johnson noise) dominating a 16-bit ADC; a 30 ms settle leaves no ring-up bias.
-fn one_element() -> (SensorArray, ReadOptions) {
-    let plan = FrequencyPlan::from_frequencies(&[10e3], 10e-3).unwrap();
-    let arr = SensorArray::new(&plan, ArraySpec::default()).unwrap();
-    let mut opts = ReadOptions::new(30e-3, 5e-3).with_adc(Some(16));
-    opts.noise = NoiseModel {
-        temperature: 0.0,
-        amp_voltage_density: 1e-5,
-        amp_current_density: 0.0,
-    };
-    (arr, opts)
-}
+use tactile::topology::TopologyA;
 
 /// Closed form: V = R_m U Y / (1 + R_t Y), Y = j w C_p + 1/Z, Z = R + j X, so
 /// dV/dR = -R_m U / ((1 + R_t Y)^2 Z^2); the lock-in of M samples of white noise of per-sample
@@ -35,17 +24,12 @@ fn closed_form(arr: &SensorArray, opts: &ReadOptions, x: f64) -> f64 {
     let rt = l.series_resistance();
     let one = C64::new(1.0, 0.0);
     let dvdr = (l.sense_resistance / ((one + y * rt) * (one + y * rt) * z * z)).norm();
-    let fs = 4.0 * 10e3;
-    let m = fs * opts.window;
-    let fsv = 1.05 * l.sense_resistance / rt;
-    let q = 2.0 * fsv / 2f64.powi(16);
-    let p = opts.noise.amp_voltage_density.powi(2) * fs / 2.0 + q * q / 12.0;
-    (2.0 * p / m).sqrt() / dvdr / e.rho
+    tone_noise(arr, opts).sqrt() / dvdr / e.rho
 }
 
 #[test]
 fn the_bound_equals_its_closed_form_for_one_element() {
-    let (arr, opts) = one_element();
+    let (arr, opts) = one_element(Arc::new(TopologyA));
     for x in [0.0, 0.5, 1.0] {
         let b = cramer_rao(&arr, &[Touch::new(0, x)], &opts).unwrap();
         let cf = closed_form(&arr, &opts, x);
@@ -65,7 +49,7 @@ fn the_bound_equals_its_closed_form_for_one_element() {
 /// bound within 8 % (the sample sd of 2000 draws has a relative sd of 1.6 %).
 #[test]
 fn monte_carlo_of_an_unbiased_estimator_reaches_the_bound() {
-    let (arr, opts) = one_element();
+    let (arr, opts) = one_element(Arc::new(TopologyA));
     let x = 0.4;
     let bound = cramer_rao(&arr, &[Touch::new(0, x)], &opts).unwrap();
     let dec = Decoder::new(arr.calibrate());
@@ -78,26 +62,13 @@ fn monte_carlo_of_an_unbiased_estimator_reaches_the_bound() {
             ((C64::new(1.0, 0.0) / y).re - cal.elements[0].r0) / cal.elements[0].rho
         })
         .collect();
-    let mean = est.iter().sum::<f64>() / n as f64;
-    let sd = (est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
-    let ratio = sd / bound.position_sd[0];
-    eprintln!(
-        "bound {:.4e}, Monte Carlo sd {sd:.4e} (ratio {ratio:.4}), bias {:.2e}",
-        bound.position_sd[0],
-        mean - x
-    );
-    assert!((ratio - 1.0).abs() < 0.08, "ratio {ratio}");
-    assert!(
-        (mean - x).abs() < 5.0 * sd / (n as f64).sqrt(),
-        "bias {}",
-        mean - x
-    );
+    common::reaches_the_bound("estimator", &est, x, bound.position_sd[0]);
 }
 
 /// The reference design: the bound of each contact, the detection bounds, and the errors.
 #[test]
 fn reference_design_bound_and_detection() {
-    let plan = FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap();
+    let plan = common::plan8();
     let arr = SensorArray::new(&plan, ArraySpec::example()).unwrap();
     let opts = ReadOptions::new(2e-3, 5e-3).with_adc(Some(12));
     let touches = [Touch::new(2, 0.3), Touch::new(5, 0.8)];

@@ -1,20 +1,18 @@
 //! Physics against closed forms: single-branch ring-up, and the time-domain simulation against the
 //! exact steady-state phasors.
+mod common;
+
+use common::plan8;
 use std::f64::consts::PI;
 use tactile::array::{ArraySpec, ReadOptions, SensorArray};
 use tactile::circuit::{BranchState, Element, Line, Network, Touch, C64};
 use tactile::excitation::{Excitation, Multisine, PhaseRule};
-use tactile::plan::FrequencyPlan;
 use tactile::rng::Rng;
 use tactile::simulation::{
     lock_in, lock_in_many, simulate, steady_state, Acquisition, Adc, EmiTone, NoiseModel, Schedule,
     SwitchEvent,
 };
 use tactile::topology::TopologyA;
-
-fn plan8() -> FrequencyPlan {
-    FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap()
-}
 
 fn network8(line: Line) -> Network {
     Network::new(plan8().elements(5.0, 50.0), line).unwrap()
@@ -89,31 +87,7 @@ fn time_domain_after_settling_matches_steady_state_phasors() {
             ..Line::default()
         },
     ] {
-        let net = network8(line);
-        let ms = Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder)
-            .unwrap();
-        let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
-        let states = tactile::circuit::branch_states(&net, &touches, &Default::default()).unwrap();
-        let exact = steady_state(&TopologyA, &net, &states, &ms).unwrap();
-        let acq = Acquisition::ideal(12e-3, 5e-3, 260e3);
-        let sched = Schedule::step(vec![BranchState::Open; 8], &states);
-        let rec = simulate(
-            &TopologyA,
-            &net,
-            &Excitation::Multisine(ms.clone()),
-            &sched,
-            &acq,
-            &mut Rng::new(1),
-        )
-        .unwrap();
-        let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
-        for (k, (g, e)) in got.iter().zip(&exact).enumerate() {
-            assert!(
-                (g - e).norm() <= 1e-3 * e.norm(),
-                "tone {k}: {g} vs {e} (rel {})",
-                (g - e).norm() / e.norm()
-            );
-        }
+        common::time_domain_matches_steady_state(&TopologyA, &network8(line), &plan8());
     }
 }
 

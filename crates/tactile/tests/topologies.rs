@@ -1,19 +1,17 @@
 //! Topologies other than A (docs/tactile-model.md §2.2, §2.3): each simulated by the same
 //! simulator against its closed form, decoded on random multi-contact scenarios, its Cramér–Rao
 //! bound checked by Monte Carlo, and two contacts on one strip resolved or flagged.
+mod common;
+
+use common::{one_element, plan8, tone_noise};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use tactile::array::{ArraySpec, ReadOptions, SensorArray};
 use tactile::circuit::{branch_states, BranchState, Element, Line, Network, Touch, C64};
 use tactile::crb::cramer_rao;
 use tactile::decoding::{Ambiguity, Decoder};
-use tactile::excitation::{Excitation, Multisine, PhaseRule};
 use tactile::montecarlo::{self, ScenarioSpec};
 use tactile::plan::FrequencyPlan;
-use tactile::rng::Rng;
-use tactile::simulation::{
-    lock_in_many, simulate, steady_state, Acquisition, NoiseModel, Schedule,
-};
 use tactile::stub::TopologyC;
 use tactile::tanks::TopologyB;
 use tactile::topology::{Topology, Wiring};
@@ -25,10 +23,6 @@ fn element(f: f64) -> Element {
         r0: 5.0,
         rho: 50.0,
     }
-}
-
-fn plan8() -> FrequencyPlan {
-    FrequencyPlan::geometric(8, 10e3, 1.3, 10e-3).unwrap()
 }
 
 fn array(topology: Arc<dyn Topology>, tolerance: f64) -> SensorArray {
@@ -82,28 +76,8 @@ fn topology_c_single_element_matches_its_closed_form() {
 /// The same simulator (exact piecewise-linear time domain) agrees with C's steady state.
 #[test]
 fn topology_c_time_domain_matches_its_steady_state() {
-    let c = TopologyC::default();
     let net = Network::new(plan8().elements(5.0, 50.0), Line::default()).unwrap();
-    let ms =
-        Multisine::nearest_grid(plan8().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
-    let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
-    let states = branch_states(&net, &touches, &Default::default()).unwrap();
-    let exact = steady_state(&c, &net, &states, &ms).unwrap();
-    let acq = Acquisition::ideal(12e-3, 5e-3, 260e3);
-    let sched = Schedule::step(vec![BranchState::Open; 8], &states);
-    let rec = simulate(
-        &c,
-        &net,
-        &Excitation::Multisine(ms.clone()),
-        &sched,
-        &acq,
-        &mut Rng::new(1),
-    )
-    .unwrap();
-    let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
-    for (k, (g, e)) in got.iter().zip(&exact).enumerate() {
-        assert!((g - e).norm() <= 1e-3 * e.norm(), "tone {k}: {g} vs {e}");
-    }
+    common::time_domain_matches_steady_state(&TopologyC::default(), &net, &plan8());
 }
 
 /// Topology C decodes random multi-contact time-domain scenarios (12-bit ADC, +-2 %
@@ -133,25 +107,6 @@ fn topology_c_decodes_random_multi_contact_scenarios() {
     );
 }
 
-fn one_element(topology: Arc<dyn Topology>) -> (SensorArray, ReadOptions) {
-    let plan = FrequencyPlan::from_frequencies(&[10e3], 10e-3).unwrap();
-    let arr = SensorArray::new(
-        &plan,
-        ArraySpec {
-            topology,
-            ..ArraySpec::default()
-        },
-    )
-    .unwrap();
-    let mut opts = ReadOptions::new(30e-3, 5e-3).with_adc(Some(16));
-    opts.noise = NoiseModel {
-        temperature: 0.0,
-        amp_voltage_density: 1e-5,
-        amp_current_density: 0.0,
-    };
-    (arr, opts)
-}
-
 /// Monte Carlo of the decoder's position estimate for one element against the bound (a 30 ms
 /// settle leaves no ring-up bias): 1500 readings, sample sd / bound within 8 % and the mean
 /// unbiased. `closed_form` is the bound's closed form for one tone.
@@ -172,33 +127,7 @@ fn bound_by_monte_carlo(arr: &SensorArray, opts: &ReadOptions, x: f64, closed_fo
             d.contacts[0].raw_position
         })
         .collect();
-    let mean = est.iter().sum::<f64>() / n as f64;
-    let sd = (est.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
-    let ratio = sd / bound.position_sd[0];
-    eprintln!(
-        "{}: bound {:.4e}, Monte Carlo sd {sd:.4e} (ratio {ratio:.4}), bias {:.2e}",
-        arr.topology().name(),
-        bound.position_sd[0],
-        mean - x
-    );
-    assert!((ratio - 1.0).abs() < 0.08, "ratio {ratio}");
-    assert!(
-        (mean - x).abs() < 5.0 * sd / (n as f64).sqrt(),
-        "bias {}",
-        mean - x
-    );
-}
-
-/// The per-sample white power P of `one_element` (amplifier + 16-bit quantisation over the
-/// automatic range) and the number of samples M: E|N|^2 = 4 P / M per tone.
-fn tone_noise(arr: &SensorArray, opts: &ReadOptions) -> f64 {
-    let l = &arr.truth().line;
-    let fs = 4.0 * 10e3;
-    let m = fs * opts.window;
-    let fsv = 1.05 * l.sense_resistance / l.series_resistance();
-    let q = 2.0 * fsv / 2f64.powi(16);
-    let p = opts.noise.amp_voltage_density.powi(2) * fs / 2.0 + q * q / 12.0;
-    2.0 * p / m
+    common::reaches_the_bound(arr.topology().name(), &est, x, bound.position_sd[0]);
 }
 
 /// Topology C: dV/dx = -R_m U (rho + j w s L) / ((1 + R_t Y)^2 Z^2) and sd(x) >= sqrt(2P/M)/|dV/dx|:
@@ -333,26 +262,7 @@ fn topology_b_matches_its_closed_form() {
     }
     // The same simulator's time domain agrees with B's steady state.
     let net = Network::new(plan_b().elements(5.0, 50.0), Line::default()).unwrap();
-    let ms =
-        Multisine::nearest_grid(plan_b().frequencies(), 5e-3, 1.0, PhaseRule::Schroeder).unwrap();
-    let touches = [Touch::new(1, 0.2), Touch::new(4, 0.9), Touch::new(6, 0.0)];
-    let states = branch_states(&net, &touches, &Default::default()).unwrap();
-    let exact = steady_state(&b, &net, &states, &ms).unwrap();
-    let acq = Acquisition::ideal(12e-3, 5e-3, 260e3);
-    let sched = Schedule::step(vec![BranchState::Open; 8], &states);
-    let rec = simulate(
-        &b,
-        &net,
-        &Excitation::Multisine(ms.clone()),
-        &sched,
-        &acq,
-        &mut Rng::new(1),
-    )
-    .unwrap();
-    let got = lock_in_many(&rec.samples, rec.t0, rec.sample_rate, &ms.frequencies());
-    for (k, (g, e)) in got.iter().zip(&exact).enumerate() {
-        assert!((g - e).norm() <= 1e-3 * e.norm(), "tone {k}: {g} vs {e}");
-    }
+    common::time_domain_matches_steady_state(&b, &net, &plan_b());
     // What B does not model is an error, not ignored.
     let coupled = Network::new(
         plan_b().elements(5.0, 50.0),
