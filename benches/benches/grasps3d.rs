@@ -7,14 +7,16 @@
 //! same run, on 2 threads.
 //! `certified3d_scaling`: the certified mode against the multistart on the smooth irregular
 //! spherical products `wavy_product(m, n)` of `antipodal_benches` for (m, n) = (7, 12), (11, 20)
-//! and (19, 30), on 1 and 2 threads.
+//! and (19, 30), on 1 and 2 threads. `certified3d_pruning`: the certified mode's pruning stage
+//! alone on `wavy_product` (19, 30) and (39, 60), the dual-tree traversal against testing every
+//! patch pair (its baseline, the same pairs kept).
 //! Superquadrics (the ellipsoid and a fitted one with exponents
 //! (0.98, 0.36)): the certified mode (symmetry reduction) against the multistart, on 2 threads.
 use std::hint::black_box;
 
 use antipodal::geometry::SphericalProduct;
 use antipodal::geometry::Superquadric;
-use antipodal::spatial::{find_grasps_3d, FindOptions3, Method};
+use antipodal::spatial::{find_grasps_3d, pruned_patch_pairs, FindOptions3, Method};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn waist() -> SphericalProduct {
@@ -146,11 +148,36 @@ fn bench_scaling(c: &mut Criterion) {
     g.finish();
 }
 
+/// The pruning stage of the certified mode alone (patch enclosures and the patch pairs left):
+/// the dual-tree traversal against testing every pair, which keeps the same pairs.
+fn bench_pruning(c: &mut Criterion) {
+    let mut g = c.benchmark_group("certified3d_pruning");
+    g.sample_size(10);
+    for (m, n) in [(19, 30), (39, 60)] {
+        let sp = wavy_product(m, n);
+        // both keep the same pairs (the unit tests compare the pairs themselves)
+        let (tree, all) = (
+            pruned_patch_pairs(&sp, true),
+            pruned_patch_pairs(&sp, false),
+        );
+        assert_eq!((tree.0, tree.1), (all.0, all.1));
+        for (name, tree) in [("dual_tree", true), ("all_pairs", false)] {
+            g.bench_with_input(
+                BenchmarkId::new(format!("wavy_m{m}_n{n}_{name}"), 1),
+                &tree,
+                |b, &tree| b.iter(|| black_box(pruned_patch_pairs(&sp, tree))),
+            );
+        }
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench,
     bench_fitted,
     bench_scaling,
-    bench_superquadric
+    bench_superquadric,
+    bench_pruning
 );
 criterion_main!(benches);

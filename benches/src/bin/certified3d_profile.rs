@@ -2,10 +2,12 @@
 //! `cargo run --release -p antipodal-benches --bin certified3d_profile -- [threads] [--dump DIR]
 //! [object..]` (objects: `waist`, `can`, `wavy:M:N`; default all of the benchmarks). With
 //! `--certified-only`, the multistart is skipped (for callgrind). With
+//! `--pruning`, only the pruning stage is timed (the dual-tree traversal against testing every
+//! patch pair, alternated `REPS` times, default 3: `--pruning REPS`). With
 //! `--dump`, each object's control points, times and certified force-closure pairs are written
 //! to `DIR/<object>.json` for `benches/sampler3d.py`.
 use antipodal::geometry::SphericalProduct;
-use antipodal::spatial::{find_grasps_3d, FindOptions3, GraspResult3, Method};
+use antipodal::spatial::{find_grasps_3d, pruned_patch_pairs, FindOptions3, GraspResult3, Method};
 use antipodal_benches::{fitted_can, wavy_product};
 
 fn object(name: &str) -> SphericalProduct {
@@ -37,10 +39,54 @@ fn main() {
     let only_certified = args.iter().position(|a| a == "--certified-only").map(|i| {
         args.remove(i);
     });
+    let pruning = args.iter().position(|a| a == "--pruning").map(|i| {
+        args.remove(i);
+        match args.get(i).and_then(|a| a.parse::<usize>().ok()) {
+            Some(r) => {
+                args.remove(i);
+                r
+            }
+            None => 3,
+        }
+    });
     if args.is_empty() {
         args = ["waist", "can", "wavy:7:12", "wavy:11:20", "wavy:19:30"]
             .map(String::from)
             .to_vec();
+    }
+    if let Some(reps) = pruning {
+        for name in &args {
+            let sp = object(name);
+            let mut best = [f64::INFINITY; 2];
+            let mut counts = [(0, 0, 0, 0); 2];
+            for _ in 0..reps {
+                for (k, tree) in [true, false].into_iter().enumerate() {
+                    let t = std::time::Instant::now();
+                    counts[k] = pruned_patch_pairs(&sp, tree);
+                    best[k] = best[k].min(t.elapsed().as_secs_f64());
+                }
+            }
+            assert_eq!(counts[0].0, counts[1].0, "the same pairs kept");
+            let np = sp.m() * sp.n();
+            println!(
+                "{name} (m {}, n {}): {} patches, {} pairs, {} kept, {} proved free; dual tree \
+                 {:.4} s ({} node pairs proved free, {} of them holding several patch pairs), \
+                 all pairs {:.4} s ({}), ratio {:.1}",
+                sp.m(),
+                sp.n(),
+                np,
+                np * (np + 1) / 2,
+                counts[0].0,
+                counts[0].1,
+                best[0],
+                counts[0].2,
+                counts[0].3,
+                best[1],
+                counts[1].2,
+                best[1] / best[0]
+            );
+        }
+        return;
     }
     for name in args {
         let sp = object(&name);

@@ -29,9 +29,12 @@
 //! **Traversal.** [`Bvh::pairs`] visits the unordered pairs `(i, j)`, `i ≥ j`, of leaves from the
 //! pair `(root, root)` down, dropping a node pair as soon as the caller's test proves that no
 //! leaf pair under it matters, and counts the leaf pairs so dropped. The tree is built over the
-//! pieces in the order given, by halving index ranges: along a curve consecutive segments are
-//! close in space and in direction, so a node is an arc with a narrow tangent cone; for patches
-//! on a grid the caller lists them along a space-filling order.
+//! pieces in the order given, by halving index ranges ([`Bvh::build`]: along a curve consecutive
+//! segments are close in space and in direction, so a node is an arc with a narrow tangent cone)
+//! or at the split points the caller names ([`Bvh::build_split`]: patches on a grid, listed so
+//! that each node is a rectangle of the grid). The tree and its traversal are generic over what a
+//! node knows ([`Merge`]): [`Bounds`] (a box and a cone) here, the balls and normal cones of the
+//! certified 3-D mode's patches elsewhere.
 
 use crate::geometry::bspline::{Aabb, Segment, Vector};
 
@@ -224,7 +227,15 @@ impl<const D: usize> Bounds<D> {
         }
         Self { bbox, cone }
     }
+}
 
+/// What a node of a [`Bvh`] knows of its leaves, built from its children's.
+pub trait Merge: Sized {
+    /// An enclosure holding everything that `self` and `o` hold.
+    fn merge(&self, o: &Self) -> Self;
+}
+
+impl<const D: usize> Merge for Bounds<D> {
     fn merge(&self, o: &Self) -> Self {
         let mut bbox = self.bbox;
         bbox.merge(&o.bbox);
@@ -253,9 +264,9 @@ pub fn boxes_apart<const D: usize>(a: &Aabb<D>, b: &Aabb<D>) -> bool {
 
 /// One node: the bounds of its leaves `lo..hi` and its children.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Node<const D: usize> {
+pub struct Node<B> {
     /// Bounds of every leaf under the node.
-    pub bounds: Bounds<D>,
+    pub bounds: B,
     /// First leaf.
     pub lo: usize,
     /// One past the last leaf.
@@ -263,7 +274,7 @@ pub struct Node<const D: usize> {
     kids: Option<[usize; 2]>,
 }
 
-impl<const D: usize> Node<D> {
+impl<B> Node<B> {
     /// Number of leaves under the node.
     pub fn len(&self) -> usize {
         self.hi - self.lo
@@ -275,37 +286,51 @@ impl<const D: usize> Node<D> {
     }
 }
 
-/// A bounding-volume tree over leaves given in order (see the module documentation).
+/// A bounding-volume tree over leaves given in order (see the module documentation), each node
+/// knowing a `B` of its leaves.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Bvh<const D: usize> {
-    nodes: Vec<Node<D>>,
+pub struct Bvh<B> {
+    nodes: Vec<Node<B>>,
 }
 
-impl<const D: usize> Bvh<D> {
+impl<B: Merge + Clone> Bvh<B> {
     /// Builds the tree by halving the index range; `O(n)` nodes, `O(n)` time. No leaves: an
     /// empty tree.
-    pub fn build(leaves: &[Bounds<D>]) -> Self {
+    pub fn build(leaves: &[B]) -> Self {
+        Self::build_split(leaves, |lo, hi| lo + (hi - lo) / 2)
+    }
+
+    /// Builds the tree splitting the leaves `lo..hi` of a node (`hi − lo ≥ 2`) into
+    /// `lo..mid(lo, hi)` and `mid(lo, hi)..hi`; `mid` must lie strictly between `lo` and `hi`
+    /// (it is clamped there). No leaves: an empty tree.
+    pub fn build_split(leaves: &[B], mid: impl Fn(usize, usize) -> usize) -> Self {
         let mut nodes = Vec::with_capacity(2 * leaves.len());
         if !leaves.is_empty() {
-            Self::build_range(leaves, 0, leaves.len(), &mut nodes);
+            Self::build_range(leaves, 0, leaves.len(), &mid, &mut nodes);
         }
         Self { nodes }
     }
 
     /// Builds the subtree over `lo..hi`, pushing its root last; returns the root's position.
-    fn build_range(leaves: &[Bounds<D>], lo: usize, hi: usize, nodes: &mut Vec<Node<D>>) -> usize {
+    fn build_range(
+        leaves: &[B],
+        lo: usize,
+        hi: usize,
+        split: &impl Fn(usize, usize) -> usize,
+        nodes: &mut Vec<Node<B>>,
+    ) -> usize {
         if hi - lo == 1 {
             nodes.push(Node {
-                bounds: leaves[lo],
+                bounds: leaves[lo].clone(),
                 lo,
                 hi,
                 kids: None,
             });
             return nodes.len() - 1;
         }
-        let mid = lo + (hi - lo) / 2;
-        let a = Self::build_range(leaves, lo, mid, nodes);
-        let b = Self::build_range(leaves, mid, hi, nodes);
+        let mid = split(lo, hi).clamp(lo + 1, hi - 1);
+        let a = Self::build_range(leaves, lo, mid, split, nodes);
+        let b = Self::build_range(leaves, mid, hi, split, nodes);
         nodes.push(Node {
             bounds: nodes[a].bounds.merge(&nodes[b].bounds),
             lo,
@@ -316,7 +341,7 @@ impl<const D: usize> Bvh<D> {
     }
 
     /// The root (`None` for an empty tree).
-    pub fn root(&self) -> Option<&Node<D>> {
+    pub fn root(&self) -> Option<&Node<B>> {
         self.nodes.last()
     }
 
@@ -327,7 +352,7 @@ impl<const D: usize> Bvh<D> {
     /// pruned.
     pub fn pairs(
         &self,
-        mut prune: impl FnMut(&Node<D>, &Node<D>) -> bool,
+        mut prune: impl FnMut(&Node<B>, &Node<B>) -> bool,
     ) -> (Vec<(usize, usize)>, usize) {
         let mut out = Vec::new();
         let mut pruned = 0usize;
@@ -471,6 +496,9 @@ mod tests {
                 .collect();
             assert_eq!(near, expect);
         }
-        assert_eq!(Bvh::<2>::build(&[]).pairs(|_, _| false), (vec![], 0));
+        assert_eq!(
+            Bvh::<Bounds<2>>::build(&[]).pairs(|_, _| false),
+            (vec![], 0)
+        );
     }
 }

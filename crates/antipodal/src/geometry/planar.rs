@@ -8,7 +8,7 @@ use nalgebra::Vector2;
 
 use crate::error::{GraspError, Result};
 use crate::geometry::bspline::{restrict_points, BSplineCurve, Segment};
-use crate::geometry::bvh::{boxes_apart, Bounds, Bvh, BOX_MARGIN};
+use crate::geometry::bvh::{boxes_apart, Bounds, Bvh, Node, BOX_MARGIN};
 use crate::grasp::force_closure::{self, GraspSense};
 use crate::numeric::subdivision::{Box2, SubdivisionOptions, System2};
 use crate::planar::pair_system::{chord_system, same_segment_chord_system};
@@ -358,7 +358,7 @@ pub(crate) struct SegmentPair {
 /// piece, with the margin `η` of its boxes.
 pub(crate) struct SegmentTree {
     /// The tree; leaf `g` is segment `index[g]`.
-    pub tree: Bvh<2>,
+    pub tree: Bvh<Bounds<2>>,
     /// `(piece, segment)` of each leaf.
     pub index: Vec<(usize, usize)>,
     /// The box margin: [`BOX_MARGIN`] times the largest coordinate magnitude of a control point.
@@ -392,7 +392,7 @@ impl SegmentTree {
     /// number of pairs pruned.
     pub fn pairs(
         &self,
-        prune: impl FnMut(&crate::geometry::bvh::Node<2>, &crate::geometry::bvh::Node<2>) -> bool,
+        prune: impl FnMut(&Node<Bounds<2>>, &Node<Bounds<2>>) -> bool,
     ) -> (Vec<SegmentPair>, usize) {
         let (found, pruned) = self.tree.pairs(prune);
         let mut out: Vec<SegmentPair> = found

@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::geometry::bvh::{difference_box, Cone, Node};
+use crate::geometry::bvh::{difference_box, Bounds, Cone, Node};
 use crate::geometry::planar::{PlanarObject, SegmentTree};
 use crate::grasp::critical::{chord_sense, Kind, DEGENERATE_EIGENVALUE};
 use crate::grasp::energy::{curve_gradient, curve_hessian, curve_jet, morse_index, ContactJet};
@@ -70,7 +70,7 @@ pub(crate) fn candidate_pairs(obj: &PlanarObject) -> (Vec<Pair>, usize) {
 /// tangent of `a` (or of `b`), one of the two equations has no zero on the whole node pair. Node
 /// pairs whose boxes touch (a segment with itself or its neighbour, the two sides of a thin
 /// part) are never dropped: their chords can be short in any direction.
-pub(crate) fn no_critical_pair(a: &Node<2>, b: &Node<2>, eta: f64) -> bool {
+pub(crate) fn no_critical_pair(a: &Node<Bounds<2>>, b: &Node<Bounds<2>>, eta: f64) -> bool {
     let chord = Cone::of_box(&difference_box(&a.bounds.bbox, &b.bounds.bbox, eta));
     chord.never_orthogonal(&a.bounds.cone) || chord.never_orthogonal(&b.bounds.cone)
 }

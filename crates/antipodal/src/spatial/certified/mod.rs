@@ -27,6 +27,7 @@
 
 pub(crate) mod exclusion;
 pub(crate) mod meridian;
+pub(crate) mod patch_tree;
 pub(crate) mod pole_pair;
 pub(crate) mod prune;
 
@@ -41,8 +42,9 @@ use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
 use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
+use crate::spatial::certified::patch_tree::{all_pairs, surviving_pairs, PatchPairs};
 use crate::spatial::certified::pole_pair::{pole_pair_split, pole_pair_system, to_global};
-use crate::spatial::certified::prune::{pair_free, patch_cones, PatchCones};
+use crate::spatial::certified::prune::{patch_cones, PatchCones};
 use crate::spatial::classify::{classify3, Merged};
 use crate::spatial::{
     assemble, split_families, FindOptions3, GraspResult3, Method, Searchable, Subset,
@@ -329,6 +331,9 @@ pub(crate) struct Tuning {
     pub meridian_split: bool,
     /// Drop patch pairs proved free by [`crate::spatial::certified::prune`].
     pub prune_pairs: bool,
+    /// Find them by the dual-tree traversal of [`crate::spatial::certified::patch_tree`] (the
+    /// same pairs as testing every pair).
+    pub pair_tree: bool,
 }
 
 impl Default for Tuning {
@@ -336,8 +341,43 @@ impl Default for Tuning {
         Self {
             meridian_split: true,
             prune_pairs: true,
+            pair_tree: true,
         }
     }
+}
+
+/// The patch pairs of `sp` left after the pruning stage, and its counts: the dual-tree
+/// traversal of [`crate::spatial::certified::patch_tree`] (`tree`), or every pair tested.
+/// `cones` are the patches' enclosures (empty when nothing is pruned: every pair is kept).
+fn pruning_stage(sp: &SphericalProduct, cones: &[PatchCones], tree: bool) -> PatchPairs {
+    let np = sp.n_patches();
+    if cones.is_empty() {
+        return PatchPairs {
+            pairs: (0..np).flat_map(|p| (p..np).map(move |q| (p, q))).collect(),
+            pruned: 0,
+            free_boxes: 0,
+            node_pairs_free: 0,
+        };
+    }
+    if tree {
+        surviving_pairs(cones, sp.m(), sp.n())
+    } else {
+        all_pairs(cones)
+    }
+}
+
+/// The patch enclosures of `sp` and the patch pairs left after the pruning stage of the
+/// certified mode, found by the dual-tree traversal (`tree`) or by testing every pair: for
+/// benchmarks of that stage. Returns the number of surviving pairs, of patch pairs proved free,
+/// of node pairs proved free (single patch pairs included: the boxes counted in the proof), and
+/// of those that hold more than one patch pair.
+pub fn pruned_patch_pairs(sp: &SphericalProduct, tree: bool) -> (usize, usize, usize, usize) {
+    let n = sp.n();
+    let cones: Vec<PatchCones> = (0..sp.n_patches())
+        .map(|p| patch_cones(sp, p / n, p % n))
+        .collect();
+    let r = pruning_stage(sp, &cones, tree);
+    (r.pairs.len(), r.pruned, r.free_boxes, r.node_pairs_free)
 }
 
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
@@ -358,15 +398,12 @@ pub(crate) fn find_grasps_tuned(
     } else {
         Vec::new()
     };
-    let free = |p: usize, q: usize| tuning.prune_pairs && pair_free(&cones[p], &cones[q]);
-    let pruned = (0..np)
-        .flat_map(|p| (p..np).map(move |q| (p, q)))
-        .filter(|&(p, q)| free(p, q))
-        .count();
-    let jobs: Vec<Job> = (0..np)
-        .flat_map(|p| (p..np).map(move |q| (p, q)))
-        .filter(|&(p, q)| !free(p, q))
-        .map(|(p, q)| Job::Patches(p, q))
+    let stage = pruning_stage(sp, &cones, tuning.pair_tree);
+    let pruned = stage.pruned;
+    let jobs: Vec<Job> = stage
+        .pairs
+        .iter()
+        .map(|&(p, q)| Job::Patches(p, q))
         .chain((0..2).flat_map(|base| {
             (0..n).flat_map(move |j1| (0..n).map(move |j2| Job::PolePair { base, j1, j2 }))
         }))
@@ -400,8 +437,9 @@ pub(crate) fn find_grasps_tuned(
             merged.push(sp, l);
         }
     }
-    // each pair proved free by its cones counts as one box examined
-    let (mut boxes, mut unresolved, mut singular, mut d21) = (pruned, 0, 0, 0);
+    // each node pair proved free by its cones (a patch pair, or a pair of nodes of the patch
+    // tree holding several) counts as one box examined
+    let (mut boxes, mut unresolved, mut singular, mut d21) = (stage.free_boxes, 0, 0, 0);
     let mut pole_pair_clean = true;
     let m = sp.m() as f64;
     for (out, job) in outputs.into_iter().zip(&jobs) {
@@ -441,10 +479,13 @@ pub(crate) fn find_grasps_tuned(
     let c = pole_pair_reach(sp.m());
     let how = format!(
         "certified subdivision (Bernstein, Krawczyk) of {} patch pairs ({pruned} of them proved \
-         free by their normal and chord cones) and {} blown-up end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
+         free by their normal and chord cones, {} of those in {} node pairs of the patch tree) \
+         and {} blown-up end-segment systems (u1 <= {c:.2}, u2 >= {:.2}), {boxes} boxes, {unresolved} \
          unresolved, {singular} singular, {d21} roots; near-diagonal boxes proved free by the \
          chord Jacobian, and in the pole charts u <= {:.4} and u >= {:.4}",
         np * (np + 1) / 2,
+        stage.pruned - (stage.free_boxes - stage.node_pairs_free),
+        stage.node_pairs_free,
         2 * n * n,
         m - c,
         charts.reach()[0],
@@ -478,7 +519,7 @@ mod tests {
 
     /// A capped spherical product with `m` profile and `n` section segments whose section radii
     /// vary by `jitter` (0.02: nearly circular, pairs on one meridian nearly a family).
-    fn product(seed: u64, m: usize, n: usize, jitter: f64) -> Option<SphericalProduct> {
+    pub(crate) fn product(seed: u64, m: usize, n: usize, jitter: f64) -> Option<SphericalProduct> {
         use nalgebra::Vector2;
         let mut st = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5DEE_CE66;
         let mut rnd = || {
@@ -505,10 +546,15 @@ mod tests {
 
     #[test]
     fn pruning_and_the_meridian_split_lose_nothing() {
-        // the certified sets with and without the speed-ups are the same pairs, both proved
+        // the certified sets with and without the speed-ups are the same pairs, all proved
         let plain = Tuning {
             meridian_split: false,
             prune_pairs: false,
+            pair_tree: false,
+        };
+        let all_pairs = Tuning {
+            pair_tree: false,
+            ..Tuning::default()
         };
         let o = FindOptions3 {
             method: Method::Certified,
@@ -523,25 +569,31 @@ mod tests {
         for sp in &objects {
             let a = find_grasps_tuned(sp, &o, &plain).unwrap();
             let b = find_grasps_tuned(sp, &o, &Tuning::default()).unwrap();
-            assert!(
-                a.certified && b.certified,
-                "{}\n{}",
-                a.subsets[0].how,
-                b.subsets[0].how
-            );
-            assert_eq!(a.critical_points.len(), b.critical_points.len());
-            let tol = 1e-9 * sp.scale();
-            for p in &a.critical_points {
+            let c = find_grasps_tuned(sp, &o, &all_pairs).unwrap();
+            for r in [&b, &c] {
                 assert!(
-                    b.critical_points.iter().any(|q| {
-                        (p.points[0] - q.points[0]).norm() + (p.points[1] - q.points[1]).norm()
-                            < tol
-                    }),
-                    "lost {:?}",
-                    p.params
+                    a.certified && r.certified,
+                    "{}\n{}",
+                    a.subsets[0].how,
+                    r.subsets[0].how
                 );
+                assert_eq!(a.critical_points.len(), r.critical_points.len());
+                let tol = 1e-9 * sp.scale();
+                for p in &a.critical_points {
+                    assert!(
+                        r.critical_points.iter().any(|q| {
+                            (p.points[0] - q.points[0]).norm() + (p.points[1] - q.points[1]).norm()
+                                < tol
+                        }),
+                        "lost {:?}",
+                        p.params
+                    );
+                }
+                assert_eq!(a.morse_sum, r.morse_sum);
             }
-            assert_eq!(a.morse_sum, b.morse_sum);
+            // the tree proves the same patch pairs free, in fewer boxes when it drops node pairs
+            assert_eq!(b.proof.pairs_pruned, c.proof.pairs_pruned);
+            assert!(b.proof.boxes_examined <= c.proof.boxes_examined);
             pruned_any |= b.subsets[0].how.contains(" of them proved free") && {
                 !b.subsets[0].how.contains("(0 of them")
             };

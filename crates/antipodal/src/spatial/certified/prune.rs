@@ -22,11 +22,21 @@
 //! themselves (computed as `atan2(|a × b|, a · b)`, accurate to a few ulps at any angle). A cone
 //! wider than π/2 (not convex) or with a control vector inside its own ball is not used. The
 //! bounding box of a patch is the range of each coordinate's Bernstein coefficients widened by
-//! their bound.
+//! their bound; the pruning tests use the ball round it (centre, half the diagonal).
+//!
+//! **Merged enclosures.** A node of the patch tree of [`crate::spatial::certified::patch_tree`]
+//! holds several patches: its ball is a ball holding its children's balls and its cone a cone
+//! holding their cones ([`Node`] as a [`Merge`]), each widened far beyond the rounding of its
+//! computation (radius by `1e-9` of the scale, half-angle by `1e-9` rad). The tests are
+//! monotone in the enclosures: a smaller ball gives a chord cone inside the larger one's, a
+//! smaller normal cone lies inside the larger one, and each test only asks for cones to be
+//! apart. So when the tests prove a node pair free they prove every patch pair under it free
+//! with the patches' own enclosures too, with a margin the rounding cannot close.
 
 use nalgebra::Vector3;
 
 use crate::geometry::bspline::Segment;
+use crate::geometry::bvh::{Cone as Sector, Merge};
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PolyN, PowerN};
 
@@ -80,22 +90,67 @@ impl Cone {
     }
 }
 
-/// An axis-aligned box.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
-    /// Lower corner.
-    pub lo: Vector3<f64>,
-    /// Upper corner.
-    pub hi: Vector3<f64>,
+/// A cone holding both cones (the merge of [`crate::geometry::bvh::Cone`], which widens it by
+/// `1e-9` rad), or `None` when one is missing or no cone narrower than π/2 was found.
+fn merge_cones(a: &Option<Cone>, b: &Option<Cone>) -> Option<Cone> {
+    let sector = |c: &Cone| Sector {
+        axis: c.axis,
+        half_angle: c.half,
+    };
+    let m = sector(a.as_ref()?).merge(&sector(b.as_ref()?));
+    (!m.is_full() && m.half_angle < 0.5 * std::f64::consts::PI - ANGLE_SLACK).then_some(Cone {
+        axis: m.axis,
+        half: m.half_angle,
+    })
 }
 
-impl Bounds {
-    /// The directions of `a − b` for `a` in `self`, `b` in `o`, when the boxes' bounding spheres
-    /// do not meet.
-    pub fn chord_cone(&self, o: &Bounds) -> Option<Cone> {
-        let (c1, c2) = ((self.lo + self.hi) * 0.5, (o.lo + o.hi) * 0.5);
+/// A ball `{x : |x − centre| ≤ radius}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ball {
+    /// Centre.
+    pub centre: Vector3<f64>,
+    /// Radius.
+    pub radius: f64,
+}
+
+/// Relative margin of a merged ball: far above the rounding of its centre and radius.
+const BALL_SLACK: f64 = 1e-9;
+
+impl Ball {
+    /// The ball round the box `lo..hi`: its centre and half its diagonal.
+    pub fn of_box(lo: &Vector3<f64>, hi: &Vector3<f64>) -> Self {
+        Self {
+            centre: (lo + hi) * 0.5,
+            radius: (hi - lo).norm() * 0.5,
+        }
+    }
+
+    /// A ball holding both balls: the smallest one, its radius widened by [`BALL_SLACK`] times
+    /// the size of the coordinates.
+    pub fn merge(&self, o: &Ball) -> Ball {
+        let v = o.centre - self.centre;
+        let dist = v.norm();
+        let size = self.radius + o.radius + dist + self.centre.amax().max(o.centre.amax());
+        let slack = BALL_SLACK * size;
+        let (centre, radius) = if dist + o.radius <= self.radius {
+            (self.centre, self.radius)
+        } else if dist + self.radius <= o.radius {
+            (o.centre, o.radius)
+        } else {
+            let r = 0.5 * (dist + self.radius + o.radius);
+            (self.centre + v * ((r - self.radius) / dist), r)
+        };
+        Ball {
+            centre,
+            radius: radius + slack,
+        }
+    }
+
+    /// The directions of `a − b` for `a` in `self`, `b` in `o`, when the balls do not meet.
+    pub fn chord_cone(&self, o: &Ball) -> Option<Cone> {
+        let (c1, c2) = (self.centre, o.centre);
         // radii rounded up generously (relative 1e-12) against the rounding of the norms
-        let r = ((self.hi - self.lo).norm() + (o.hi - o.lo).norm()) * 0.5 * (1.0 + 1e-12);
+        let r = (self.radius + o.radius) * (1.0 + 1e-12);
         let c = c1 - c2;
         let dist = c.norm() * (1.0 - 1e-12);
         if dist.is_nan() || r.is_nan() || dist <= r {
@@ -110,7 +165,7 @@ impl Bounds {
 }
 
 /// What the pruning tests know of one patch and of its quarters, down to [`DEPTH`] levels: a
-/// quadtree of parameter rectangles, each with its bounding box and normal cone (restricted
+/// quadtree of parameter rectangles, each with its bounding ball and normal cone (restricted
 /// from the patch's Bernstein coefficients, with their rounding bound).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PatchCones {
@@ -118,11 +173,23 @@ pub struct PatchCones {
     levels: Vec<Vec<Node>>,
 }
 
-/// One rectangle of a patch.
+/// What the pruning tests know of a set of surface points: a ball holding them and a cone
+/// holding their normals (`None`: no cone narrower than π/2 is known).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Node {
-    bounds: Bounds,
-    normal: Option<Cone>,
+pub struct Node {
+    /// Holds every point.
+    pub ball: Ball,
+    /// Holds every normal direction (`ñ`, the normal up to a positive factor).
+    pub normal: Option<Cone>,
+}
+
+impl Merge for Node {
+    fn merge(&self, o: &Self) -> Self {
+        Node {
+            ball: self.ball.merge(&o.ball),
+            normal: merge_cones(&self.normal, &o.normal),
+        }
+    }
 }
 
 /// Levels of the quadtree below a patch (a pair is tested on rectangles down to `2^-DEPTH` of a
@@ -146,7 +213,7 @@ fn node(coords: &[PolyN<2>; 3], normal: &[PolyN<2>; 3], lo: &[f64; 2], hi: &[f64
         .map(|k| Vector3::new(comps[0].c[k], comps[1].c[k], comps[2].c[k]))
         .collect();
     Node {
-        bounds: Bounds { lo, hi },
+        ball: Ball::of_box(&lo, &hi),
         normal: Cone::enclosing(&vs, err),
     }
 }
@@ -185,15 +252,35 @@ pub fn patch_cones(sp: &SphericalProduct, i: usize, j: usize) -> PatchCones {
     PatchCones { levels }
 }
 
-/// The pruning tests of the module docs on one pair of rectangles.
-fn nodes_free(a: &Node, b: &Node) -> bool {
+impl PatchCones {
+    /// Enclosures of the whole patch holding those of every node of the quadtree's deepest
+    /// level (merged four by four up the quadtree). They are tighter than the whole patch's own
+    /// (the control nets of small rectangles lie close to the surface), and a pair of sets that
+    /// holds them is proved free by [`nodes_free`] only if every pair of deepest nodes is, hence
+    /// only if [`pair_free`] proves the patch pair free (its recursion ends at the deepest
+    /// level).
+    pub fn tight(&self) -> Node {
+        fn up(pc: &PatchCones, l: usize, r: usize) -> Node {
+            if l == DEPTH {
+                return pc.levels[l][r];
+            }
+            let [a, b, c, d] = children(l, r).map(|k| up(pc, l + 1, k));
+            a.merge(&b).merge(&c.merge(&d))
+        }
+        up(self, 0, 0)
+    }
+}
+
+/// The pruning tests of the module docs on two sets of points: whether they are proved to hold
+/// no pair with `d ≠ 0` parallel to both normals.
+pub fn nodes_free(a: &Node, b: &Node) -> bool {
     let (Some(na), Some(nb)) = (&a.normal, &b.normal) else {
         return false;
     };
     if na.lines_apart(nb) {
         return true;
     }
-    match a.bounds.chord_cone(&b.bounds) {
+    match a.ball.chord_cone(&b.ball) {
         Some(c) => c.lines_apart(na) || c.lines_apart(nb),
         None => false,
     }
@@ -259,12 +346,7 @@ mod tests {
                         let d = sp.derivatives(u.min(sp.m() as f64), v);
                         let p = d.s;
                         let top = pc.levels[0][0];
-                        for c in 0..3 {
-                            assert!(
-                                top.bounds.lo[c] <= p[c] + 1e-12
-                                    && p[c] <= top.bounds.hi[c] + 1e-12
-                            );
-                        }
+                        assert!((p - top.ball.centre).norm() <= top.ball.radius + 1e-12);
                         let n = d.su.cross(&d.sv);
                         if let (Some(cone), true) = (top.normal, n.norm() > 1e-9) {
                             assert!(angle(&cone.axis, &n) <= cone.half + 1e-9, "{i} {j} {k} {l}");
