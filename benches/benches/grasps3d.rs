@@ -8,22 +8,25 @@
 //! `certified3d_scaling`: the certified mode against the multistart on the smooth irregular
 //! spherical products `wavy_product(m, n)` of `antipodal_benches` for (m, n) = (7, 12), (11, 20)
 //! and (19, 30), on 1 and 2 threads. `certified3d_pruning`: the certified mode's pruning stage
-//! alone on `wavy_product` (19, 30) and (39, 60), the dual-tree traversal against testing every
-//! patch pair (its baseline, the same pairs kept).
+//! on `wavy_product` (19, 30) and (39, 60) and `smooth_product` (40, 64), 1 thread: the patch
+//! enclosures, and the pair search by the dual-tree traversal against testing every patch pair
+//! (its baseline, the same pairs kept).
 //! Superquadrics (the ellipsoid and a fitted one with exponents
 //! (0.98, 0.36)): the certified mode (symmetry reduction) against the multistart, on 2 threads.
 use std::hint::black_box;
 
 use antipodal::geometry::SphericalProduct;
 use antipodal::geometry::Superquadric;
-use antipodal::spatial::{find_grasps_3d, pruned_patch_pairs, FindOptions3, Method};
+use antipodal::spatial::{
+    find_grasps_3d, patch_enclosures, pruned_patch_pairs, FindOptions3, Method,
+};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 fn waist() -> SphericalProduct {
     antipodal::geometry::examples::waist_object().unwrap()
 }
 
-use antipodal_benches::{fitted_can, wavy_product};
+use antipodal_benches::{fitted_can, smooth_product, wavy_product};
 
 fn bench_fitted(c: &mut Criterion) {
     let sp = fitted_can();
@@ -153,19 +156,26 @@ fn bench_scaling(c: &mut Criterion) {
 fn bench_pruning(c: &mut Criterion) {
     let mut g = c.benchmark_group("certified3d_pruning");
     g.sample_size(10);
-    for (m, n) in [(19, 30), (39, 60)] {
-        let sp = wavy_product(m, n);
+    let wavy = [(19, 30), (39, 60)].map(|(m, n)| (format!("wavy_m{m}_n{n}"), wavy_product(m, n)));
+    let smooth = [(40, 64)].map(|(m, n)| (format!("smooth_m{m}_n{n}"), smooth_product(m, n)));
+    for (name, sp) in wavy.into_iter().chain(smooth) {
+        let enc = patch_enclosures(&sp, Some(1)).unwrap();
         // both keep the same pairs (the unit tests compare the pairs themselves)
         let (tree, all) = (
-            pruned_patch_pairs(&sp, true),
-            pruned_patch_pairs(&sp, false),
+            pruned_patch_pairs(&sp, &enc, true, Some(1)).unwrap(),
+            pruned_patch_pairs(&sp, &enc, false, Some(1)).unwrap(),
         );
         assert_eq!((tree.0, tree.1), (all.0, all.1));
-        for (name, tree) in [("dual_tree", true), ("all_pairs", false)] {
+        g.bench_function(BenchmarkId::new(format!("{name}_enclosures"), 1), |b| {
+            b.iter(|| black_box(patch_enclosures(&sp, Some(1)).unwrap()))
+        });
+        for (search, tree) in [("dual_tree", true), ("all_pairs", false)] {
             g.bench_with_input(
-                BenchmarkId::new(format!("wavy_m{m}_n{n}_{name}"), 1),
+                BenchmarkId::new(format!("{name}_{search}"), 1),
                 &tree,
-                |b, &tree| b.iter(|| black_box(pruned_patch_pairs(&sp, tree))),
+                |b, &tree| {
+                    b.iter(|| black_box(pruned_patch_pairs(&sp, &enc, tree, Some(1)).unwrap()))
+                },
             );
         }
     }

@@ -26,6 +26,27 @@ pub fn wavy_product(m: usize, n: usize) -> SphericalProduct {
     SphericalProduct::capped(prof, sec).expect("a valid spherical product")
 }
 
+/// A smooth spherical product with `m` profile and `n` section segments whose normals turn
+/// slowly across a patch (unlike [`wavy_product`]'s): a pole-capped profile through `m − 1`
+/// points of the half-ellipse with semi-axes (1, 0.9) and a section through `n` points of the
+/// ellipse with semi-axes (1, 0.75) (the bulk pruning of the certified mode's pair search,
+/// `certified3d_pruning`).
+pub fn smooth_product(m: usize, n: usize) -> SphericalProduct {
+    let mut prof = vec![Vector2::new(0.0, 1.0)];
+    for k in 1..m {
+        let a = std::f64::consts::PI * k as f64 / m as f64;
+        prof.push(Vector2::new(a.sin(), 0.9 * a.cos()));
+    }
+    prof.push(Vector2::new(0.0, -1.0));
+    let sec = (0..n)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * (k as f64 + 0.3) / n as f64;
+            Vector2::new(t.cos(), 0.75 * t.sin())
+        })
+        .collect();
+    SphericalProduct::capped(prof, sec).expect("a valid spherical product")
+}
+
 /// The spherical product of a fixture file (`{"profile": [[x, z], ..], "section": [[x, y], ..]}`).
 pub fn spherical_product_from_json(text: &str) -> SphericalProduct {
     let v: serde_json::Value = serde_json::from_str(text).expect("JSON");

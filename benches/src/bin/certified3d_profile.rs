@@ -1,19 +1,29 @@
 //! The certified 3-D mode on the benchmark objects, against the multistart, with its proof data:
 //! `cargo run --release -p antipodal-benches --bin certified3d_profile -- [threads] [--dump DIR]
-//! [object..]` (objects: `waist`, `can`, `wavy:M:N`; default all of the benchmarks). With
+//! [object..]` (objects: `waist`, `can`, `wavy:M:N`, `smooth:M:N`; default all of the benchmarks). With
 //! `--certified-only`, the multistart is skipped (for callgrind). With
-//! `--pruning`, only the pruning stage is timed (the dual-tree traversal against testing every
-//! patch pair, alternated `REPS` times, default 3: `--pruning REPS`). With
+//! `--pruning`, only the pruning stage is timed: the patch enclosures, then the pair search by
+//! the dual-tree traversal and by testing every patch pair (best of `REPS` runs, default 3:
+//! `--pruning REPS`). With
 //! `--dump`, each object's control points, times and certified force-closure pairs are written
 //! to `DIR/<object>.json` for `benches/sampler3d.py`.
 use antipodal::geometry::SphericalProduct;
-use antipodal::spatial::{find_grasps_3d, pruned_patch_pairs, FindOptions3, GraspResult3, Method};
-use antipodal_benches::{fitted_can, wavy_product};
+use antipodal::spatial::{
+    find_grasps_3d, patch_enclosures, pruned_patch_pairs, FindOptions3, GraspResult3, Method,
+};
+use antipodal_benches::{fitted_can, smooth_product, wavy_product};
 
 fn object(name: &str) -> SphericalProduct {
     match name {
         "waist" => antipodal::geometry::examples::waist_object().unwrap(),
         "can" => fitted_can(),
+        s if s.starts_with("smooth:") => {
+            let p: Vec<usize> = s[7..]
+                .split(':')
+                .map(|x| x.parse().expect("smooth:M:N"))
+                .collect();
+            smooth_product(p[0], p[1])
+        }
         w => {
             let p: Vec<usize> = w
                 .trim_start_matches("wavy:")
@@ -57,27 +67,31 @@ fn main() {
     if let Some(reps) = pruning {
         for name in &args {
             let sp = object(name);
-            let mut best = [f64::INFINITY; 2];
+            let mut best = [f64::INFINITY; 3];
             let mut counts = [(0, 0, 0, 0); 2];
             for _ in 0..reps {
+                let t = std::time::Instant::now();
+                let enc = patch_enclosures(&sp, threads).unwrap();
+                best[2] = best[2].min(t.elapsed().as_secs_f64());
                 for (k, tree) in [true, false].into_iter().enumerate() {
                     let t = std::time::Instant::now();
-                    counts[k] = pruned_patch_pairs(&sp, tree);
+                    counts[k] = pruned_patch_pairs(&sp, &enc, tree, threads).unwrap();
                     best[k] = best[k].min(t.elapsed().as_secs_f64());
                 }
             }
             assert_eq!(counts[0].0, counts[1].0, "the same pairs kept");
             let np = sp.m() * sp.n();
             println!(
-                "{name} (m {}, n {}): {} patches, {} pairs, {} kept, {} proved free; dual tree \
-                 {:.4} s ({} node pairs proved free, {} of them holding several patch pairs), \
-                 all pairs {:.4} s ({}), ratio {:.1}",
+                "{name} (m {}, n {}): {} patches, {} pairs, {} kept, {} proved free; enclosures \
+                 {:.4} s; pair search: dual tree {:.4} s ({} node pairs proved free, {} of them \
+                 holding several patch pairs), all pairs {:.4} s ({}), ratio {:.1}",
                 sp.m(),
                 sp.n(),
                 np,
                 np * (np + 1) / 2,
                 counts[0].0,
                 counts[0].1,
+                best[2],
                 best[0],
                 counts[0].2,
                 counts[0].3,

@@ -32,7 +32,7 @@ pub(crate) mod trust;
 
 pub use certified::find_grasps_certified;
 pub use certified::pole_pair::pole_pair_degree;
-pub use certified::pruned_patch_pairs;
+pub use certified::{patch_enclosures, pruned_patch_pairs, PatchEnclosures};
 pub use classify::{classify3, fc_region};
 pub use solver::{find_grasps_3d, newton3};
 pub use superquadric_pairs::{Stratum, StructuralFamily, StructuralPair, Structure};

@@ -366,18 +366,47 @@ fn pruning_stage(sp: &SphericalProduct, cones: &[PatchCones], tree: bool) -> Pat
     }
 }
 
-/// The patch enclosures of `sp` and the patch pairs left after the pruning stage of the
-/// certified mode, found by the dual-tree traversal (`tree`) or by testing every pair: for
-/// benchmarks of that stage. Returns the number of surviving pairs, of patch pairs proved free,
-/// of node pairs proved free (single patch pairs included: the boxes counted in the proof), and
-/// of those that hold more than one patch pair.
-pub fn pruned_patch_pairs(sp: &SphericalProduct, tree: bool) -> (usize, usize, usize, usize) {
+/// The enclosures of every patch of a spherical product that the pruning stage of the certified
+/// mode tests (a quadtree of balls and normal cones per patch, [`crate::spatial::certified::prune`]),
+/// for benchmarks of that stage ([`pruned_patch_pairs`]).
+#[derive(Debug, Clone)]
+pub struct PatchEnclosures {
+    cones: Vec<PatchCones>,
+}
+
+/// The patch enclosures of `sp`, built on `threads` threads (`None`: all).
+pub fn patch_enclosures(sp: &SphericalProduct, threads: Option<usize>) -> Result<PatchEnclosures> {
+    Ok(PatchEnclosures {
+        cones: all_patch_cones(sp, threads)?,
+    })
+}
+
+/// Every patch's [`PatchCones`], in parallel (each is a pure function of its patch, so the
+/// result does not depend on the thread count).
+fn all_patch_cones(sp: &SphericalProduct, threads: Option<usize>) -> Result<Vec<PatchCones>> {
     let n = sp.n();
-    let cones: Vec<PatchCones> = (0..sp.n_patches())
-        .map(|p| patch_cones(sp, p / n, p % n))
-        .collect();
-    let r = pruning_stage(sp, &cones, tree);
-    (r.pairs.len(), r.pruned, r.free_boxes, r.node_pairs_free)
+    let (cones, _) = with_threads(threads, || {
+        (0..sp.n_patches())
+            .into_par_iter()
+            .map(|p| patch_cones(sp, p / n, p % n))
+            .collect()
+    })?;
+    Ok(cones)
+}
+
+/// The patch pairs of `sp` left after the pruning stage of the certified mode, found by the
+/// dual-tree traversal (`tree`) or by testing every pair (the same pairs): for benchmarks of that
+/// stage, on `threads` threads (`None`: all). Returns the number of surviving pairs, of patch
+/// pairs proved free, of node pairs proved free (single patch pairs included: the boxes counted
+/// in the proof), and of those that hold more than one patch pair.
+pub fn pruned_patch_pairs(
+    sp: &SphericalProduct,
+    enclosures: &PatchEnclosures,
+    tree: bool,
+    threads: Option<usize>,
+) -> Result<(usize, usize, usize, usize)> {
+    let (r, _) = with_threads(threads, || pruning_stage(sp, &enclosures.cones, tree))?;
+    Ok((r.pairs.len(), r.pruned, r.free_boxes, r.node_pairs_free))
 }
 
 /// Every critical pair of E on a spherical product, proved complete when `certified` is true.
@@ -394,11 +423,11 @@ pub(crate) fn find_grasps_tuned(
     let charts = PoleCharts::new(sp);
     let (np, n) = (sp.n_patches(), sp.n());
     let cones: Vec<PatchCones> = if tuning.prune_pairs {
-        (0..np).map(|p| patch_cones(sp, p / n, p % n)).collect()
+        all_patch_cones(sp, o.threads)?
     } else {
         Vec::new()
     };
-    let stage = pruning_stage(sp, &cones, tuning.pair_tree);
+    let (stage, _) = with_threads(o.threads, || pruning_stage(sp, &cones, tuning.pair_tree))?;
     let pruned = stage.pruned;
     let jobs: Vec<Job> = stage
         .pairs
