@@ -479,13 +479,22 @@ mod tests {
                 })
                 .collect();
             let t = Bvh::build(&leaves);
-            let (all, none) = t.pairs(|_, _| false);
-            assert_eq!(none, 0);
-            let mut seen = all.clone();
-            seen.sort_unstable();
-            seen.dedup();
-            assert_eq!(seen.len(), n * (n + 1) / 2);
-            assert!(seen.iter().all(|&(i, j)| i >= j && i < n));
+            // any split rule (here the most unbalanced, and one out of range, clamped) covers
+            // the same pairs
+            for tree in [
+                t.clone(),
+                Bvh::build_split(&leaves, |lo, _| lo + 1),
+                Bvh::build_split(&leaves, |_, hi| hi + 5),
+            ] {
+                let (all, none) = tree.pairs(|_, _| false);
+                assert_eq!(none, 0);
+                let mut seen = all.clone();
+                seen.sort_unstable();
+                seen.dedup();
+                assert_eq!((seen.len(), all.len()), (n * (n + 1) / 2, n * (n + 1) / 2));
+                assert!(seen.iter().all(|&(i, j)| i >= j && i < n));
+                assert_eq!(tree.root().map_or(0, |r| r.len()), n);
+            }
             // prune node pairs far apart in x: the rest are the touching ones
             let (near, pruned) = t.pairs(|a, b| boxes_apart(&a.bounds.bbox, &b.bounds.bbox));
             assert_eq!(near.len() + pruned, n * (n + 1) / 2);

@@ -367,8 +367,8 @@ fn pruning_stage(sp: &SphericalProduct, cones: &[PatchCones], tree: bool) -> Pat
 }
 
 /// The enclosures of every patch of a spherical product that the pruning stage of the certified
-/// mode tests (a quadtree of balls and normal cones per patch, [`crate::spatial::certified::prune`]),
-/// for benchmarks of that stage ([`pruned_patch_pairs`]).
+/// mode tests (a quadtree of balls and normal cones per patch; docs/certified3d-speed.md,
+/// section 2), for benchmarks of that stage ([`pruned_patch_pairs`]).
 #[derive(Debug, Clone)]
 pub struct PatchEnclosures {
     cones: Vec<PatchCones>,
