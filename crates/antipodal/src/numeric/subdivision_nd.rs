@@ -14,11 +14,31 @@
 //! carries from its parent, with their own bound (which grows with every restriction, by
 //! `8.02 n u` times the box's coefficient size per restricted variable).
 //!
+//! **Split direction.** A box neither excluded nor resolved is halved along the variable of
+//! largest relative smear (after Kearfott's maximal smear, `max_r |J_rk| w_k`): in the box's own
+//! coordinates `∂f_r/∂t_k = w_k ∂f_r/∂x_k`, bounded by `deg_k max |c_{i+1} − c_i|` along `t_k`
+//! over the box's control net, and divided by the spread `max c − min c` of `f_r`'s
+//! coefficients, so that the function whose enclosure the halving narrows most, relative to its
+//! own size, decides. Only sides at least half the widest are candidates ([`SMEAR_STARVE`]), so
+//! the widest side is never more than twice the one split: every split halves a side of at
+//! least half the box's largest, and boxes still shrink to `min_width`. The choice only orders
+//! the search; what is proved is unchanged.
+//!
+//! **Chunks.** The boxes are taken from the top of the depth-first stack [`CHUNK`] at a time
+//! (a constant, not the thread count) and examined in parallel: each box's outcome (excluded, a
+//! root, singular, unresolved, clipped again, or two halves) is a function of the box and its
+//! coefficients only. The outcomes are applied in stack order (the children take the chunk's
+//! place on the stack, the top box's on top), so the boxes examined are those of the
+//! depth-first search, and the output (roots and their order, singular and unresolved boxes,
+//! the box count, where `max_boxes` cuts off) is the same on any number of threads. The stack
+//! grows by at most one chunk's children per step, as bounded as the depth-first stack.
+//!
 //! The 2-variable solver is not an instance of this one: its fixed-size arrays are about twice as
 //! fast as the heap-allocated coefficient vectors here, and the 2-D pipeline keeps its own hooks
 //! (singular boxes for the continuation of families).
 
 use nalgebra::{SMatrix, SVector};
+use rayon::prelude::*;
 
 use crate::numeric::bernstein_nd::{PolyN, PowerN};
 use crate::numeric::interval::Interval;
@@ -323,18 +343,30 @@ impl<const K: usize> SystemN<K> {
     pub fn solve(
         &self,
         opts: &SubdivisionOptions,
-        exclude: impl Fn(&BoxN<K>) -> bool,
+        exclude: impl Fn(&BoxN<K>) -> bool + Sync,
     ) -> SubdivisionN<K> {
         self.solve_until(opts, || false, exclude)
     }
 
-    /// As [`SystemN::solve`], asking `stop()` before each box: once it says so, the box and
-    /// every box still queued are reported unresolved (the answer stays honest, incomplete).
+    /// As [`SystemN::solve`], asking `stop()` before each chunk of boxes (module docs): once it
+    /// says so, the chunk and every box still queued are reported unresolved (the answer stays
+    /// honest, incomplete).
     pub fn solve_until(
         &self,
         opts: &SubdivisionOptions,
         stop: impl Fn() -> bool,
-        exclude: impl Fn(&BoxN<K>) -> bool,
+        exclude: impl Fn(&BoxN<K>) -> bool + Sync,
+    ) -> SubdivisionN<K> {
+        self.solve_with(opts, &Strategy::default(), stop, exclude)
+    }
+
+    /// The subdivision with the split rule and chunk size of `how`.
+    fn solve_with(
+        &self,
+        opts: &SubdivisionOptions,
+        how: &Strategy,
+        stop: impl Fn() -> bool,
+        exclude: impl Fn(&BoxN<K>) -> bool + Sync,
     ) -> SubdivisionN<K> {
         let mut out = SubdivisionN {
             roots: Vec::new(),
@@ -345,112 +377,251 @@ impl<const K: usize> SystemN<K> {
         // each box carries the Bernstein coefficients of the functions on it, so a split or a
         // clip restricts only along the variables that changed
         let mut stack = vec![(BoxN::<K>::unit(), self.bern.clone())];
-        while let Some((b, polys)) = stack.pop() {
-            out.boxes += 1;
-            if out.boxes > opts.max_boxes || stop() {
-                out.unresolved.push(b);
+        let chunk = how.chunk.max(1);
+        while !stack.is_empty() {
+            let room = opts.max_boxes.saturating_sub(out.boxes);
+            if room == 0 || stop() {
+                // the box that would be examined next, then every box still queued
+                out.boxes += 1;
+                if let Some((b, _)) = stack.pop() {
+                    out.unresolved.push(b);
+                }
                 out.unresolved.extend(stack.drain(..).map(|e| e.0));
                 break;
             }
-            if exclude(&b) {
-                continue;
-            }
-            let mut clip = [(0.0f64, 1.0f64); K];
-            let mut pruned = false;
-            for r in 0..K {
-                let f = &polys[r];
-                let (lo, hi) = f.range();
-                if lo > 0.0 || hi < 0.0 {
-                    pruned = true;
-                    break;
-                }
-                if f.scale() > CLIP_NOISE * self.scale[r] {
-                    let clips = f.clip_all(f.err);
-                    for (k, ck) in clip.iter_mut().enumerate() {
-                        match clips[k] {
-                            Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
-                            None => {
-                                pruned = true;
-                                break;
-                            }
-                        }
-                    }
-                    if pruned {
-                        break;
-                    }
-                }
-            }
-            if pruned {
-                continue;
-            }
-            let pad = CLIP_PAD;
-            for c in clip.iter_mut() {
-                *c = ((c.0 - pad).max(0.0), (c.1 + pad).min(1.0));
-            }
-            if clip.iter().any(|c| c.0 > c.1) {
-                continue;
-            }
-            let nb = b.sub(&clip);
-            let clo: [f64; K] = std::array::from_fn(|k| clip[k].0);
-            let chi: [f64; K] = std::array::from_fn(|k| clip[k].1);
-            let np: Vec<PolyN<K>> = if clip.iter().all(|c| c.0 == 0.0 && c.1 == 1.0) {
-                polys
+            // the top of the stack, in stack order (the last one is the one a depth-first
+            // search pops first); never more than the boxes left before `max_boxes`
+            let take = stack.len().min(chunk).min(room);
+            let batch = stack.split_off(stack.len() - take);
+            out.boxes += take;
+            let step =
+                |(b, polys): (BoxN<K>, Vec<PolyN<K>>)| self.step(opts, how, &exclude, b, polys);
+            let steps: Vec<Step<K>> = if take == 1 {
+                batch.into_iter().map(step).collect()
             } else {
-                polys.iter().map(|p| p.restrict(&clo, &chi)).collect()
+                batch.into_par_iter().map(step).collect()
             };
-            let shrink = clip.iter().map(|c| c.1 - c.0).fold(1.0, f64::min);
-            let w = nb.max_width();
-            let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);
-            if w < KRAWCZYK_WIDTH {
-                // the region's coefficients are restricted from the system's own (never
-                // extrapolated from the box's), so their rounding bound does not grow with depth
-                match self.krawczyk(&region) {
-                    KrawczykN::Unique(k) => {
-                        let (x, residual) = self.newton(k.center(), &region);
-                        out.roots.push(RootN {
-                            x,
-                            region,
-                            residual,
-                        });
-                        continue;
-                    }
-                    KrawczykN::Empty => continue,
-                    KrawczykN::Unknown => {}
+            // leaves in the order a depth-first search meets them (the top box first); children
+            // back on the stack in the chunk's place, the top box's on top
+            for s in steps.iter().rev() {
+                match s {
+                    Step::Root(r) => out.roots.push(*r),
+                    Step::Singular(b) => out.singular.push(*b),
+                    Step::Unresolved(b) => out.unresolved.push(*b),
+                    Step::Excluded | Step::Again(..) | Step::Split(..) => {}
                 }
             }
-            if shrink < CLIP_AGAIN && w > opts.min_width {
-                stack.push((nb, np));
-                continue;
+            for s in steps {
+                match s {
+                    Step::Again(b, p) => stack.push((b, p)),
+                    Step::Split(r, l) => {
+                        stack.push(r);
+                        stack.push(l);
+                    }
+                    _ => {}
+                }
             }
-            // a possibly singular Jacobian on a small box is a degenerate or non-isolated root
-            // only when no regular root is there: an isolated root of condition κ needs boxes
-            // about 1/κ of the size at which a well-conditioned one is proved, so the
-            // subdivision goes on while Newton from the box finds a regular root in its region
-            if w < opts.singular_width
-                && self.maybe_singular(&nb)
-                && (w < SINGULAR_FLOOR * opts.min_width || !self.regular_root_near(&nb))
-            {
-                out.singular.push(nb);
-                continue;
-            }
-            if w < opts.min_width {
-                out.unresolved.push(nb);
-                continue;
-            }
-            let k = (0..K)
-                .max_by(|&a, &c| (nb.hi[a] - nb.lo[a]).total_cmp(&(nb.hi[c] - nb.lo[c])))
-                .unwrap_or(0);
-            let m = 0.5 * (nb.lo[k] + nb.hi[k]);
-            let (mut l, mut r) = (nb, nb);
-            l.hi[k] = m;
-            r.lo[k] = m;
-            // both halves from one de Casteljau split per fibre
-            let (lp, rp): (Vec<PolyN<K>>, Vec<PolyN<K>>) = np.iter().map(|p| p.bisect(k)).unzip();
-            stack.push((r, rp));
-            stack.push((l, lp));
         }
         out
     }
+
+    /// What the subdivision does with box `b` (the functions' coefficients on it `polys`): a
+    /// pure function of the box, so that a chunk of boxes can be examined in parallel.
+    fn step(
+        &self,
+        opts: &SubdivisionOptions,
+        how: &Strategy,
+        exclude: &(impl Fn(&BoxN<K>) -> bool + Sync),
+        b: BoxN<K>,
+        polys: Vec<PolyN<K>>,
+    ) -> Step<K> {
+        if exclude(&b) {
+            return Step::Excluded;
+        }
+        let mut clip = [(0.0f64, 1.0f64); K];
+        for r in 0..K {
+            let f = &polys[r];
+            let (lo, hi) = f.range();
+            if lo > 0.0 || hi < 0.0 {
+                return Step::Excluded;
+            }
+            if f.scale() > CLIP_NOISE * self.scale[r] {
+                let clips = f.clip_all(f.err);
+                for (k, ck) in clip.iter_mut().enumerate() {
+                    match clips[k] {
+                        Some(a) => *ck = (ck.0.max(a.0), ck.1.min(a.1)),
+                        None => return Step::Excluded,
+                    }
+                }
+            }
+        }
+        let pad = CLIP_PAD;
+        for c in clip.iter_mut() {
+            *c = ((c.0 - pad).max(0.0), (c.1 + pad).min(1.0));
+        }
+        if clip.iter().any(|c| c.0 > c.1) {
+            return Step::Excluded;
+        }
+        let nb = b.sub(&clip);
+        let clo: [f64; K] = std::array::from_fn(|k| clip[k].0);
+        let chi: [f64; K] = std::array::from_fn(|k| clip[k].1);
+        let np: Vec<PolyN<K>> = if clip.iter().all(|c| c.0 == 0.0 && c.1 == 1.0) {
+            polys
+        } else {
+            polys.iter().map(|p| p.restrict(&clo, &chi)).collect()
+        };
+        let shrink = clip.iter().map(|c| c.1 - c.0).fold(1.0, f64::min);
+        let w = nb.max_width();
+        let region = nb.inflate(KRAWCZYK_GROW, KRAWCZYK_GROW_ABS);
+        if w < KRAWCZYK_WIDTH {
+            // the region's coefficients are restricted from the system's own (never
+            // extrapolated from the box's), so their rounding bound does not grow with depth
+            match self.krawczyk(&region) {
+                KrawczykN::Unique(k) => {
+                    let (x, residual) = self.newton(k.center(), &region);
+                    return Step::Root(RootN {
+                        x,
+                        region,
+                        residual,
+                    });
+                }
+                KrawczykN::Empty => return Step::Excluded,
+                KrawczykN::Unknown => {}
+            }
+        }
+        if shrink < CLIP_AGAIN && w > opts.min_width {
+            return Step::Again(nb, np);
+        }
+        // a possibly singular Jacobian on a small box is a degenerate or non-isolated root
+        // only when no regular root is there: an isolated root of condition κ needs boxes
+        // about 1/κ of the size at which a well-conditioned one is proved, so the
+        // subdivision goes on while Newton from the box finds a regular root in its region
+        if w < opts.singular_width
+            && self.maybe_singular(&nb)
+            && (w < SINGULAR_FLOOR * opts.min_width || !self.regular_root_near(&nb))
+        {
+            return Step::Singular(nb);
+        }
+        if w < opts.min_width {
+            return Step::Unresolved(nb);
+        }
+        let k = how.split.direction(&nb, &np);
+        let m = 0.5 * (nb.lo[k] + nb.hi[k]);
+        let (mut l, mut r) = (nb, nb);
+        l.hi[k] = m;
+        r.lo[k] = m;
+        // both halves from one de Casteljau split per fibre
+        let (lp, rp): (Vec<PolyN<K>>, Vec<PolyN<K>>) = np.iter().map(|p| p.bisect(k)).unzip();
+        Step::Split((r, rp), (l, lp))
+    }
+}
+
+/// Boxes examined together, in parallel, from the top of the depth-first stack (a constant, not
+/// the thread count, so that the order of the output never depends on the threads).
+const CHUNK: usize = 8;
+
+/// A side is split by [`SplitRule::Smear`] only while no side is more than this factor wider
+/// (so that every box shrinks to `min_width`).
+const SMEAR_STARVE: f64 = 2.0;
+
+/// How a box is split.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Strategy {
+    /// The variable a box is halved along.
+    split: SplitRule,
+    /// Boxes examined together ([`CHUNK`]; 1 examines them one by one).
+    chunk: usize,
+}
+
+impl Default for Strategy {
+    fn default() -> Self {
+        Self {
+            split: SplitRule::Smear,
+            chunk: CHUNK,
+        }
+    }
+}
+
+/// The variable a box is halved along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SplitRule {
+    /// The widest side (the rule before the smear; kept for the tests that compare the two).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Widest,
+    /// The largest relative smear among the sides at least `1 /` [`SMEAR_STARVE`] of the widest
+    /// (module docs).
+    Smear,
+}
+
+impl SplitRule {
+    /// The variable to halve box `b` along, from the functions' coefficients on it `polys`.
+    fn direction<const K: usize>(self, b: &BoxN<K>, polys: &[PolyN<K>]) -> usize {
+        let side = |k: usize| b.hi[k] - b.lo[k];
+        let widest = (0..K)
+            .max_by(|&a, &c| side(a).total_cmp(&side(c)))
+            .unwrap_or(0);
+        if self == SplitRule::Widest {
+            return widest;
+        }
+        // in the box's own coordinates ∂f/∂t_k = w_k ∂f/∂x_k: the smear of f_r in x_k is the
+        // slope of its control net, relative to the spread of its coefficients
+        let spread: Vec<f64> = polys
+            .iter()
+            .map(|p| {
+                let (lo, hi) = p.bounds();
+                (hi - lo).max(f64::MIN_POSITIVE)
+            })
+            .collect();
+        let smear = |k: usize| {
+            polys
+                .iter()
+                .zip(&spread)
+                .map(|(p, &s)| slope(p, k) / s)
+                .fold(0.0, f64::max)
+        };
+        let limit = side(widest) / SMEAR_STARVE;
+        let best = (0..K)
+            .filter(|&k| side(k) >= limit)
+            .map(|k| (k, smear(k)))
+            .max_by(|a, c| a.1.total_cmp(&c.1));
+        match best {
+            Some((k, s)) if s.is_finite() && s > 0.0 => k,
+            _ => widest,
+        }
+    }
+}
+
+/// `max |∂p/∂x_k|` over the control net of `p`: `deg_k · max |c_{i+1} − c_i|` along `x_k` (the
+/// magnitude of [`PolyN::diff_bounds`], one pass over the differences of adjacent rows).
+fn slope<const K: usize>(p: &PolyN<K>, k: usize) -> f64 {
+    let n = p.deg[k] + 1;
+    if n == 1 {
+        return 0.0;
+    }
+    let inner: usize = p.deg[k + 1..].iter().map(|d| d + 1).product();
+    let mut m = 0.0f64;
+    for blk in p.c.chunks_exact(n * inner) {
+        for (a, b) in blk[..(n - 1) * inner].iter().zip(&blk[inner..]) {
+            m = m.max((b - a).abs());
+        }
+    }
+    p.deg[k] as f64 * m
+}
+
+/// What the subdivision does with one box.
+enum Step<const K: usize> {
+    /// Proved to hold no root (or excluded by the caller).
+    Excluded,
+    /// A root proved unique in its Krawczyk region.
+    Root(RootN<K>),
+    /// A small box whose Jacobian may be singular.
+    Singular(BoxN<K>),
+    /// A box at `min_width`, not resolved.
+    Unresolved(BoxN<K>),
+    /// The box clipped well: examined again.
+    Again(BoxN<K>, Vec<PolyN<K>>),
+    /// The two halves (pushed in this order: the second is examined first).
+    Split((BoxN<K>, Vec<PolyN<K>>), (BoxN<K>, Vec<PolyN<K>>)),
 }
 
 #[cfg(test)]
@@ -626,5 +797,165 @@ mod tests {
                 .any(|x| (x[0] - a).abs() < 1e-12 && (x[1] - b).abs() < 1e-12),
             "{xs:?}"
         );
+    }
+
+    /// `f_r = (x_r − 0.2)(x_r − 0.5)(x_r − 0.8) + c x_{r+1}`: a grid of roots, hundreds of boxes.
+    fn cubic_grid<const K: usize>(c: f64) -> SystemN<K> {
+        let f = (0..K)
+            .map(|r| {
+                let x = |a: f64| PowerN::<K>::univariate(r, &[-a, 1.0]);
+                x(0.2)
+                    .mul(&x(0.5))
+                    .mul(&x(0.8))
+                    .add_scaled(c, &PowerN::univariate((r + 1) % K, &[0.0, 1.0]))
+            })
+            .collect();
+        SystemN::new(f)
+    }
+
+    fn on_threads<T: Send>(t: usize, f: impl FnOnce() -> T + Send) -> T {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .unwrap()
+            .install(f)
+    }
+
+    fn root_set<const K: usize>(out: &SubdivisionN<K>) -> Vec<[f64; K]> {
+        let mut xs: Vec<[f64; K]> = Vec::new();
+        for r in &out.roots {
+            if !xs
+                .iter()
+                .any(|y| (0..K).all(|k| (y[k] - r.x[k]).abs() < 1e-9))
+            {
+                xs.push(r.x);
+            }
+        }
+        xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        xs
+    }
+
+    fn same_roots<const K: usize>(a: &[[f64; K]], b: &[[f64; K]]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (0..K).all(|k| (x[k] - y[k]).abs() < 1e-9))
+    }
+
+    #[test]
+    fn chunks_give_the_same_output_on_any_thread_count() {
+        let sys = cubic_grid::<3>(0.01);
+        let how = Strategy::default();
+        assert!(how.chunk > 1);
+        let exclude = |b: &BoxN<3>| b.hi[0] <= 0.1 && b.hi[1] <= 0.1;
+        // the whole search, and one cut off by `max_boxes` in the middle of a chunk
+        for max_boxes in [200_000, 61] {
+            let opts = SubdivisionOptions {
+                max_boxes,
+                ..SubdivisionOptions::default()
+            };
+            let run = |t: usize| on_threads(t, || sys.solve_with(&opts, &how, || false, exclude));
+            let one = run(1);
+            assert!(one.boxes > 60, "{}", one.boxes);
+            if max_boxes == 61 {
+                assert_eq!(one.boxes, 62);
+                assert!(!one.unresolved.is_empty());
+            } else {
+                assert_eq!(root_set(&one).len(), 27);
+                assert!(one.unresolved.is_empty() && one.singular.is_empty());
+            }
+            for t in [2, 4] {
+                assert_eq!(run(t), one, "{t} threads, max_boxes {max_boxes}");
+            }
+        }
+    }
+
+    #[test]
+    fn chunks_examine_the_boxes_of_the_depth_first_search() {
+        let sys = cubic_grid::<3>(0.01);
+        let opts = SubdivisionOptions::default();
+        let seq = Strategy {
+            chunk: 1,
+            ..Strategy::default()
+        };
+        let a = sys.solve_with(&opts, &seq, || false, |_| false);
+        let b = sys.solve_with(&opts, &Strategy::default(), || false, |_| false);
+        assert_eq!(a.boxes, b.boxes);
+        assert_eq!(root_set(&a), root_set(&b));
+        // the root boxes are the same, met in another order
+        let key = |r: &RootN<3>| r.region.lo.map(f64::to_bits);
+        let (mut ka, mut kb): (Vec<_>, Vec<_>) = (
+            a.roots.iter().map(key).collect(),
+            b.roots.iter().map(key).collect(),
+        );
+        ka.sort_unstable();
+        kb.sort_unstable();
+        assert_eq!(ka, kb);
+    }
+
+    #[test]
+    fn a_stop_reports_every_queued_box_unresolved() {
+        let sys = cubic_grid::<3>(0.01);
+        let asked = std::cell::Cell::new(0);
+        let stop = || {
+            asked.set(asked.get() + 1);
+            asked.get() > 3
+        };
+        let out = sys.solve_with(
+            &SubdivisionOptions::default(),
+            &Strategy::default(),
+            stop,
+            |_| false,
+        );
+        assert_eq!(asked.get(), 4);
+        assert!(!out.unresolved.is_empty());
+        assert!(out.boxes < 30, "{}", out.boxes);
+    }
+
+    #[test]
+    fn both_split_rules_find_the_same_roots() {
+        let opts = SubdivisionOptions::default();
+        let rules = |split: SplitRule| Strategy {
+            split,
+            ..Strategy::default()
+        };
+        let sphere = sphere_lines();
+        let grid = cubic_grid::<3>(0.01);
+        let skew = cubic_grid::<4>(0.2);
+        for (name, sys) in [("sphere", &sphere), ("grid", &grid)] {
+            let a = sys.solve_with(&opts, &rules(SplitRule::Widest), || false, |_| false);
+            let b = sys.solve_with(&opts, &rules(SplitRule::Smear), || false, |_| false);
+            assert!(same_roots(&root_set(&a), &root_set(&b)), "{name}");
+            assert!(b.unresolved.is_empty() && b.singular.is_empty(), "{name}");
+        }
+        let a = skew.solve_with(&opts, &rules(SplitRule::Widest), || false, |_| false);
+        let b = skew.solve_with(&opts, &rules(SplitRule::Smear), || false, |_| false);
+        assert!(!root_set(&a).is_empty());
+        assert!(same_roots(&root_set(&a), &root_set(&b)));
+        assert!(b.unresolved.is_empty() && b.singular.is_empty());
+    }
+
+    #[test]
+    fn the_smear_splits_where_the_functions_vary_and_starves_no_side() {
+        // f = 10 x0 + x1 − 5, g = x0 − x2, h = x0 + 0.2 x1 − 0.6 (x0 varies most, relative to
+        // each function's scale: the widest-side rule takes x2)
+        let f = lin(0, -5.0, 10.0).add_scaled(1.0, &lin(1, 0.0, 1.0));
+        let g = lin(0, 0.0, 1.0).add_scaled(-1.0, &lin(2, 0.0, 1.0));
+        let h = lin(0, -0.6, 1.0).add_scaled(0.2, &lin(1, 0.0, 1.0));
+        let sys = SystemN::new(vec![f, g, h]);
+        let unit = BoxN::<3>::unit();
+        assert_eq!(SplitRule::Widest.direction(&unit, &sys.bern), 2);
+        assert_eq!(SplitRule::Smear.direction(&unit, &sys.bern), 0);
+        // x0 already five times narrower than the other sides: it is not split again
+        let thin = BoxN {
+            lo: [0.4, 0.0, 0.0],
+            hi: [0.6, 1.0, 1.0],
+        };
+        let polys: Vec<PolyN<3>> = sys
+            .bern
+            .iter()
+            .map(|p| p.restrict(&thin.lo, &thin.hi))
+            .collect();
+        assert_ne!(SplitRule::Smear.direction(&thin, &polys), 0);
     }
 }

@@ -223,7 +223,7 @@ impl Split {
         self,
         opts: &SubdivisionOptions,
         run: &Run,
-        exclude: impl Fn(&BoxN<4>) -> bool,
+        exclude: impl Fn(&BoxN<4>) -> bool + Sync,
     ) -> (JobOutput, Vec<[f64; 4]>) {
         let stop = || run.should_stop();
         match self {
