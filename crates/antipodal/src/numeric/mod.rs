@@ -11,6 +11,7 @@ pub(crate) mod bernstein;
 pub(crate) mod bernstein_nd;
 pub(crate) mod interval;
 pub(crate) mod interval_fn;
+pub(crate) mod lazy_system;
 pub(crate) mod rounding;
 pub(crate) mod subdivision;
 pub(crate) mod subdivision_nd;

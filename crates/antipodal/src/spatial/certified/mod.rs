@@ -39,7 +39,8 @@ use crate::geometry::surface::{pair_derivatives, Loc, Surface};
 use crate::grasp::critical::{Proof, ProofMethod};
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
-use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
+use crate::numeric::lazy_system::LazySystem;
+use crate::numeric::subdivision_nd::{BoxN, SubdivisionN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
 use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
 use crate::spatial::certified::patch_tree::{all_pairs, surviving_pairs, PatchPairs};
@@ -69,85 +70,126 @@ impl Searchable for SphericalProduct {
     }
 }
 
-/// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` and the
-/// horizontal chord `d_xy`, in a `K`-variable system whose variables `vars = [s1, t1, s2, t2]`
-/// name the local parameters (`t1` and `t2` may be one variable: the diagonal of
-/// [`crate::spatial::certified::meridian`]).
-fn patch_pair_parts<const K: usize>(
-    sp: &SphericalProduct,
-    (i1, j1): (usize, usize),
-    (i2, j2): (usize, usize),
-    vars: [usize; 4],
-) -> ([PowerN<K>; 4], [PowerN<K>; 2]) {
-    let lift = |var: usize, a: &[f64]| PowerN::<K>::univariate(vars[var], a);
-    let (f, g) = (sp.profile(), sp.section());
-    let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
-    // finger k: variables (2k, 2k + 1)
-    let parts = |fs: &crate::geometry::bspline::Segment<2>,
-                 gs: &crate::geometry::bspline::Segment<2>,
-                 k: usize| {
-        let (f1, f2) = (fs.power_component(0), fs.power_component(1));
-        let (g1, g2) = (gs.power_component(0), gs.power_component(1));
-        let (u, v) = (2 * k, 2 * k + 1);
-        let x = lift(u, &f1).mul(&lift(v, &g1));
-        let y = lift(u, &f1).mul(&lift(v, &g2));
-        let z = lift(u, &f2);
-        let su = [
-            lift(u, &dcoef(&f1)).mul(&lift(v, &g1)),
-            lift(u, &dcoef(&f1)).mul(&lift(v, &g2)),
-            lift(u, &dcoef(&f2)),
-        ];
-        let gd = [lift(v, &dcoef(&g1)), lift(v, &dcoef(&g2))];
-        ([x, y, z], su, gd)
-    };
-    let (p1, su1, gd1) = parts(fa, ga, 0);
-    let (p2, su2, gd2) = parts(fb, gb, 1);
-    let d: [PowerN<K>; 3] = [0, 1, 2].map(|c| p1[c].add_scaled(-1.0, &p2[c]));
-    let dot3 = |w: &[PowerN<K>; 3], sign: f64| {
-        let mut acc = PowerN::<K>::constant(0.0);
-        for c in 0..3 {
-            acc = acc.add_scaled(sign, &d[c].mul(&w[c]));
-        }
-        acc
-    };
-    let dxy = [d[0].clone(), d[1].clone()];
-    let sys = [
-        dot3(&su1, 1.0),
-        dot2(&dxy, &gd1),
-        dot3(&su2, -1.0),
-        PowerN::<K>::constant(0.0).add_scaled(-1.0, &dot2(&dxy, &gd2)),
-    ];
-    (sys, dxy)
+/// The pieces of the reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)`
+/// in a `K`-variable system whose variables `vars = [s1, t1, s2, t2]` name the local parameters
+/// (`t1` and `t2` may be one variable: the diagonal of [`crate::spatial::certified::meridian`]):
+/// the chord `d = (d_xy, d_z)`, each finger's `s_u` and section derivative `g'`. Its functions
+/// are built one at a time by [`PatchPairParts::function`].
+struct PatchPairParts<const K: usize> {
+    /// The horizontal chord `d_xy`.
+    dxy: [PowerN<K>; 2],
+    /// The vertical chord `d_z`.
+    dz: PowerN<K>,
+    /// `s_u` of finger 1 and finger 2.
+    su: [[PowerN<K>; 3]; 2],
+    /// `g'` of finger 1 and finger 2.
+    gd: [[PowerN<K>; 2]; 2],
 }
 
+impl<const K: usize> PatchPairParts<K> {
+    fn new(
+        sp: &SphericalProduct,
+        (i1, j1): (usize, usize),
+        (i2, j2): (usize, usize),
+        vars: [usize; 4],
+    ) -> Self {
+        let lift = |var: usize, a: &[f64]| PowerN::<K>::univariate(vars[var], a);
+        let (f, g) = (sp.profile(), sp.section());
+        let (fa, ga, fb, gb) = (f.segment(i1), g.segment(j1), f.segment(i2), g.segment(j2));
+        // finger k: variables (2k, 2k + 1)
+        let parts = |fs: &crate::geometry::bspline::Segment<2>,
+                     gs: &crate::geometry::bspline::Segment<2>,
+                     k: usize| {
+            let (f1, f2) = (fs.power_component(0), fs.power_component(1));
+            let (g1, g2) = (gs.power_component(0), gs.power_component(1));
+            let (u, v) = (2 * k, 2 * k + 1);
+            let x = lift(u, &f1).mul(&lift(v, &g1));
+            let y = lift(u, &f1).mul(&lift(v, &g2));
+            let z = lift(u, &f2);
+            let su = [
+                lift(u, &dcoef(&f1)).mul(&lift(v, &g1)),
+                lift(u, &dcoef(&f1)).mul(&lift(v, &g2)),
+                lift(u, &dcoef(&f2)),
+            ];
+            let gd = [lift(v, &dcoef(&g1)), lift(v, &dcoef(&g2))];
+            ([x, y, z], su, gd)
+        };
+        let (p1, su1, gd1) = parts(fa, ga, 0);
+        let (p2, su2, gd2) = parts(fb, gb, 1);
+        let [dx, dy, dz] = [0, 1, 2].map(|c| p1[c].add_scaled(-1.0, &p2[c]));
+        Self {
+            dxy: [dx, dy],
+            dz,
+            su: [su1, su2],
+            gd: [gd1, gd2],
+        }
+    }
+
+    /// Function `i` of `F`: `d · s_u(1)`, `d_xy · g'(v1)`, `−d · s_u(2)`, `−d_xy · g'(v2)`.
+    fn function(&self, i: usize) -> PowerN<K> {
+        let d = [&self.dxy[0], &self.dxy[1], &self.dz];
+        let dot3 = |w: &[PowerN<K>; 3], sign: f64| {
+            let mut acc = PowerN::<K>::constant(0.0);
+            for c in 0..3 {
+                acc = acc.add_scaled(sign, &d[c].mul(&w[c]));
+            }
+            acc
+        };
+        match i {
+            0 => dot3(&self.su[0], 1.0),
+            1 => dot2(&self.dxy, &self.gd[0]),
+            2 => dot3(&self.su[1], -1.0),
+            3 => PowerN::<K>::constant(0.0).add_scaled(-1.0, &dot2(&self.dxy, &self.gd[1])),
+            _ => panic!("F has four functions"),
+        }
+    }
+}
+
+/// The order in which the functions of a patch-pair or end-segment system are built and tested:
+/// the `v` equations (of lower degree: `(3, 5, 3, 3)` against `(5, 6, 3, 3)` for a patch pair)
+/// first.
+const CHEAPEST_FIRST: [usize; 4] = [1, 3, 0, 2];
+
+/// The same for the diagonal system of [`crate::spatial::certified::meridian`] (its `v` equation
+/// is function 1).
+const CHEAPEST_FIRST_DIAGONAL: [usize; 3] = [1, 0, 2];
+
 /// The reduced gradient system `F` of patch `(i1, j1)` against patch `(i2, j2)` in the local
-/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`.
+/// parameters `(s1, t1, s2, t2) ∈ [0, 1]⁴`, its functions built on demand.
 pub fn patch_pair_system(
     sp: &SphericalProduct,
     a: (usize, usize),
     b: (usize, usize),
-) -> [PowerN<4>; 4] {
-    patch_pair_parts(sp, a, b, [0, 1, 2, 3]).0
+) -> LazySystem<'static, 4> {
+    let parts = PatchPairParts::<4>::new(sp, a, b, [0, 1, 2, 3]);
+    LazySystem::new(CHEAPEST_FIRST, move |i| parts.function(i))
 }
 
 /// The same-meridian split of `F` when both patches lie on section segment `j`
 /// ([`crate::spatial::certified::meridian`]): the diagonal system in `(s1, t, s2)` and the
-/// off-diagonal one in `(s1, t1, s2, t2)` (`F_2 + F_4 = (t1 − t2) d_xy · h`).
+/// off-diagonal one in `(s1, t1, s2, t2)` (`F_2 + F_4 = (t1 − t2) d_xy · h`), their functions
+/// built on demand.
 pub fn patch_pair_split(
     sp: &SphericalProduct,
     i1: usize,
     i2: usize,
     j: usize,
-) -> ([PowerN<3>; 3], [PowerN<4>; 4]) {
-    let ([f1, f2, f3, _], _) = patch_pair_parts::<3>(sp, (i1, j), (i2, j), [0, 1, 2, 1]);
-    let ([e1, e2, e3, _], dxy) = patch_pair_parts::<4>(sp, (i1, j), (i2, j), [0, 1, 2, 3]);
+) -> (LazySystem<'static, 3>, LazySystem<'static, 4>) {
+    let diag = PatchPairParts::<3>::new(sp, (i1, j), (i2, j), [0, 1, 2, 1]);
+    let off = PatchPairParts::<4>::new(sp, (i1, j), (i2, j), [0, 1, 2, 3]);
     let seg = sp.section().segment(j);
     let h = divided_difference::<4>(&[seg.power_component(0), seg.power_component(1)], 1, 3);
-    ([f1, f2, f3], [e1, e2, e3, dot2(&dxy, &h)])
+    (
+        LazySystem::new(CHEAPEST_FIRST_DIAGONAL, move |i| diag.function(i)),
+        LazySystem::new(CHEAPEST_FIRST, move |i| match i {
+            3 => dot2(&off.dxy, &h),
+            _ => off.function(i),
+        }),
+    )
 }
 
 /// What one patch pair or end-segment system produced.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, PartialEq)]
 struct JobOutput {
     /// Candidate roots in global `(u1, v1, u2, v2)`.
     roots: Vec<[f64; 4]>,
@@ -202,11 +244,12 @@ fn unit_roots<const K: usize>(sub: &SubdivisionN<K>) -> impl Iterator<Item = [f6
 /// Roots of the system `sys` in the unit box outside `exclude`, both given in the 4 variables
 /// of a patch pair or pole chart; for the diagonal system of
 /// [`crate::spatial::certified::meridian`] in 3 variables, lifted to 4.
+/// Each system's functions are built one at a time ([`LazySystem`]).
 enum Split {
     /// The whole system.
-    Whole([PowerN<4>; 4]),
+    Whole(LazySystem<'static, 4>),
     /// The diagonal and off-diagonal systems of one section segment.
-    Meridian([PowerN<3>; 3], [PowerN<4>; 4]),
+    Meridian(LazySystem<'static, 3>, LazySystem<'static, 4>),
 }
 
 /// The box of the 4-variable system holding the diagonal system's box `b` (`t2 = t1`).
@@ -228,13 +271,12 @@ impl Split {
         let stop = || run.should_stop();
         match self {
             Split::Whole(f) => {
-                let sub = SystemN::new(f.to_vec()).solve_until(opts, stop, &exclude);
+                let sub = f.solve_until(opts, stop, &exclude);
                 (JobOutput::of(&sub), unit_roots(&sub).collect())
             }
             Split::Meridian(diag, off) => {
-                let s3 =
-                    SystemN::new(diag.to_vec()).solve_until(opts, stop, |b| exclude(&lift_box(b)));
-                let s4 = SystemN::new(off.to_vec()).solve_until(opts, stop, &exclude);
+                let s3 = diag.solve_until(opts, stop, |b| exclude(&lift_box(b)));
+                let s4 = off.solve_until(opts, stop, &exclude);
                 let (a, b) = (JobOutput::of(&s3), JobOutput::of(&s4));
                 let out = JobOutput {
                     roots: Vec::new(),
@@ -634,7 +676,7 @@ mod tests {
     fn the_reduced_system_is_the_gradient_divided_by_f1() {
         let sp = waist();
         for (a, b) in [((0, 0), (3, 5)), ((1, 7), (1, 0)), ((2, 3), (2, 3))] {
-            let f = patch_pair_system(&sp, a, b);
+            let f = patch_pair_system(&sp, a, b).functions();
             for x in [[0.1, 0.2, 0.7, 0.9], [0.5, 0.5, 0.25, 0.75]] {
                 let (u1, v1) = (a.0 as f64 + x[0], a.1 as f64 + x[1]);
                 let (u2, v2) = (b.0 as f64 + x[2], b.1 as f64 + x[3]);

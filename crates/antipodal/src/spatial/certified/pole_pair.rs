@@ -50,6 +50,7 @@ use crate::geometry::bspline::Segment;
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
 use crate::numeric::subdivision::SubdivisionOptions;
+use crate::numeric::lazy_system::LazySystem;
 use crate::numeric::subdivision_nd::SystemN;
 use crate::spatial::certified::meridian::{divided_difference, dot2};
 
@@ -76,104 +77,128 @@ fn compose<const K: usize>(p: &[f64], x: &PowerN<K>) -> PowerN<K> {
     })
 }
 
-/// The divided system `G` and the horizontal chord factor `D` in a `K`-variable system whose
-/// variables `vars = [σ, t1, λ, t2]` name the chart's (`t1` and `t2` may be one variable: the
-/// diagonal of [`crate::spatial::certified::meridian`]).
-fn pole_pair_parts<const K: usize>(
-    sp: &SphericalProduct,
-    c: f64,
-    base: usize,
-    [j1, j2]: [usize; 2],
-    vars: [usize; 4],
-) -> ([PowerN<K>; 4], [PowerN<K>; 2]) {
-    let sigma = PowerN::<K>::univariate(vars[0], &[0.0, c]);
-    let lambda = PowerN::<K>::univariate(vars[2], &[0.0, 1.0]);
-    let one = PowerN::<K>::constant(1.0);
-    let g = sp.section();
-    struct Finger<const K: usize> {
-        b: PowerN<K>,
-        a: PowerN<K>,
-        f1p: PowerN<K>,
-        f2: PowerN<K>,
-        r: PowerN<K>,
-        g: [PowerN<K>; 2],
-        gp: [PowerN<K>; 2],
-    }
-    let finger = |k: usize, j: usize| {
-        let (f1, f2) = end_segment(sp, k);
-        let (u, r) = if k == base {
-            (sigma.clone(), one.clone())
-        } else {
-            (sigma.mul(&lambda), lambda.clone())
+/// One finger's pieces of the divided system `G`: `f1 = U b(U)`, `f2' = U a(U)`, `f1'(U)`,
+/// `f2(U)` with `U` that finger's distance from its pole in the chart, its ratio `r` (1 for the
+/// base finger, `λ` for the other), and `g`, `g'` of its section segment.
+struct Finger<const K: usize> {
+    b: PowerN<K>,
+    a: PowerN<K>,
+    f1p: PowerN<K>,
+    f2: PowerN<K>,
+    r: PowerN<K>,
+    g: [PowerN<K>; 2],
+    gp: [PowerN<K>; 2],
+}
+
+/// The pieces of the divided system `G` in a `K`-variable system whose variables
+/// `vars = [σ, t1, λ, t2]` name the chart's (`t1` and `t2` may be one variable: the diagonal of
+/// [`crate::spatial::certified::meridian`]): the horizontal chord factor `D`, `d_z` and both
+/// fingers. Its functions are built one at a time by [`PolePairParts::function`].
+struct PolePairParts<const K: usize> {
+    d: [PowerN<K>; 2],
+    dz: PowerN<K>,
+    fs: [Finger<K>; 2],
+}
+
+impl<const K: usize> PolePairParts<K> {
+    fn new(
+        sp: &SphericalProduct,
+        c: f64,
+        base: usize,
+        [j1, j2]: [usize; 2],
+        vars: [usize; 4],
+    ) -> Self {
+        let sigma = PowerN::<K>::univariate(vars[0], &[0.0, c]);
+        let lambda = PowerN::<K>::univariate(vars[2], &[0.0, 1.0]);
+        let one = PowerN::<K>::constant(1.0);
+        let g = sp.section();
+        let finger = |k: usize, j: usize| {
+            let (f1, f2) = end_segment(sp, k);
+            let (u, r) = if k == base {
+                (sigma.clone(), one.clone())
+            } else {
+                (sigma.mul(&lambda), lambda.clone())
+            };
+            let f2p = dcoef(&f2);
+            let seg = g.segment(j);
+            let var = vars[2 * k + 1];
+            let gc = |c: usize| seg.power_component(c);
+            Finger {
+                b: compose(&f1[1..], &u),
+                a: compose(&f2p[1..], &u),
+                f1p: compose(&dcoef(&f1), &u),
+                f2: compose(&f2, &u),
+                r,
+                g: [
+                    PowerN::univariate(var, &gc(0)),
+                    PowerN::univariate(var, &gc(1)),
+                ],
+                gp: [
+                    PowerN::univariate(var, &dcoef(&gc(0))),
+                    PowerN::univariate(var, &dcoef(&gc(1))),
+                ],
+            }
         };
-        let f2p = dcoef(&f2);
-        let seg = g.segment(j);
-        let var = vars[2 * k + 1];
-        let gc = |c: usize| seg.power_component(c);
-        Finger {
-            b: compose(&f1[1..], &u),
-            a: compose(&f2p[1..], &u),
-            f1p: compose(&dcoef(&f1), &u),
-            f2: compose(&f2, &u),
-            r,
-            g: [
-                PowerN::univariate(var, &gc(0)),
-                PowerN::univariate(var, &gc(1)),
-            ],
-            gp: [
-                PowerN::univariate(var, &dcoef(&gc(0))),
-                PowerN::univariate(var, &dcoef(&gc(1))),
-            ],
+        let fs = [finger(0, j1), finger(1, j2)];
+        let d: [PowerN<K>; 2] = [0, 1].map(|c| {
+            let w0 = fs[0].r.mul(&fs[0].b).mul(&fs[0].g[c]);
+            let w1 = fs[1].r.mul(&fs[1].b).mul(&fs[1].g[c]);
+            w0.add_scaled(-1.0, &w1)
+        });
+        let dz = fs[0].f2.add_scaled(-1.0, &fs[1].f2);
+        Self { d, dz, fs }
+    }
+
+    /// Function `i` of `G`: `D · f1'(U_k) g(v_k) + r_k d_z a_k` (`i = 2k`) and `D · g'(v_k)`
+    /// (`i = 2k + 1`) for finger `k`.
+    fn function(&self, i: usize) -> PowerN<K> {
+        let f = match i {
+            0..=3 => &self.fs[i / 2],
+            _ => panic!("G has four functions"),
+        };
+        if i % 2 == 1 {
+            return dot2(&self.d, &f.gp);
         }
-    };
-    let fs = [finger(0, j1), finger(1, j2)];
-    let d: [PowerN<K>; 2] = [0, 1].map(|c| {
-        let w0 = fs[0].r.mul(&fs[0].b).mul(&fs[0].g[c]);
-        let w1 = fs[1].r.mul(&fs[1].b).mul(&fs[1].g[c]);
-        w0.add_scaled(-1.0, &w1)
-    });
-    let dz = fs[0].f2.add_scaled(-1.0, &fs[1].f2);
-    let gu = |f: &Finger<K>| {
         let w = [f.f1p.mul(&f.g[0]), f.f1p.mul(&f.g[1])];
-        dot2(&d, &w).add_scaled(1.0, &dz.mul(&f.r).mul(&f.a))
-    };
-    let sys = [
-        gu(&fs[0]),
-        dot2(&d, &fs[0].gp),
-        gu(&fs[1]),
-        dot2(&d, &fs[1].gp),
-    ];
-    (sys, d)
+        dot2(&self.d, &w).add_scaled(1.0, &self.dz.mul(&f.r).mul(&f.a))
+    }
 }
 
 /// The divided system `G` in `(σ, t1, λ, t2) ∈ [0, 1]⁴` for section segments `j1`, `j2`, in the
-/// chart where finger `base` (0 or 1) has `U = c σ` and the other `U = λ c σ`.
+/// chart where finger `base` (0 or 1) has `U = c σ` and the other `U = λ c σ`; its functions
+/// built on demand, the `v` equations (`D · g'`) first.
 pub fn pole_pair_system(
     sp: &SphericalProduct,
     c: f64,
     base: usize,
     j1: usize,
     j2: usize,
-) -> [PowerN<4>; 4] {
-    pole_pair_parts(sp, c, base, [j1, j2], [0, 1, 2, 3]).0
+) -> LazySystem<'static, 4> {
+    let parts = PolePairParts::<4>::new(sp, c, base, [j1, j2], [0, 1, 2, 3]);
+    LazySystem::new([1, 3, 0, 2], move |i| parts.function(i))
 }
 
 /// The same-meridian split of `G` when both fingers use section segment `j`
 /// ([`crate::spatial::certified::meridian`]): the diagonal system in `(σ, t, λ)` and the
-/// off-diagonal one in `(σ, t1, λ, t2)` (`G_2 − G_4 = (t1 − t2) D · h`).
+/// off-diagonal one in `(σ, t1, λ, t2)` (`G_2 − G_4 = (t1 − t2) D · h`), their functions built on
+/// demand.
 pub fn pole_pair_split(
     sp: &SphericalProduct,
     c: f64,
     base: usize,
     j: usize,
-) -> ([PowerN<3>; 3], [PowerN<4>; 4]) {
-    let (diag, _) = pole_pair_parts::<3>(sp, c, base, [j, j], [0, 1, 2, 1]);
-    let [g1, g2, g3, _] = diag;
-    let (full, d) = pole_pair_parts::<4>(sp, c, base, [j, j], [0, 1, 2, 3]);
+) -> (LazySystem<'static, 3>, LazySystem<'static, 4>) {
+    let diag = PolePairParts::<3>::new(sp, c, base, [j, j], [0, 1, 2, 1]);
+    let full = PolePairParts::<4>::new(sp, c, base, [j, j], [0, 1, 2, 3]);
     let seg = sp.section().segment(j);
     let h = divided_difference::<4>(&[seg.power_component(0), seg.power_component(1)], 1, 3);
-    let [f1, f2, f3, _] = full;
-    ([g1, g2, g3], [f1, f2, f3, dot2(&d, &h)])
+    (
+        LazySystem::new([1, 0, 2], move |i| diag.function(i)),
+        LazySystem::new([1, 3, 0, 2], move |i| match i {
+            3 => dot2(&full.d, &h),
+            _ => full.function(i),
+        }),
+    )
 }
 
 /// The global `(u1, v1, u2, v2)` of the point `x = (σ, t1, λ, t2)` of the chart `base`.
@@ -411,7 +436,7 @@ mod tests {
         let m = sp.m() as f64;
         for (base, j1, j2) in [(0, 0, 3), (1, 5, 5), (0, 7, 2)] {
             let c = 0.8;
-            let gsys = pole_pair_system(&sp, c, base, j1, j2);
+            let gsys = pole_pair_system(&sp, c, base, j1, j2).functions();
             for x in [[0.3, 0.2, 0.7, 0.9], [0.9, 0.5, 0.25, 0.75]] {
                 let p = to_global(&sp, c, base, [j1, j2], &x);
                 let (d1, d2) = (sp.derivatives(p[0], p[1]), sp.derivatives(p[2], p[3]));
