@@ -36,21 +36,22 @@
 //!
 //! The parameters `a / b` (or `(b − a) / (1 − a)`) of the second split are rounded once: the
 //! coefficients then describe the polynomial on an interval whose end is off by that rounding,
-//! which the callers' margins absorb here (clips are padded by `1e-9` of the box, Krawczyk
-//! regions by 5 %); the 2-variable polynomials add the change of the coefficients it can cause
-//! to their bound instead (`2 n δ A^{n−1} max|c|`, [`crate::numeric::rounding`], where the
-//! conversion, split, evaluation and difference bounds shared by both live). Every bound is
+//! and [`PolyN::restrict`] adds the change of the coefficients it can cause to the bound
+//! (`2 n δ A^{n−1} max|c|`, [`crate::numeric::rounding::restrict_bound`], the bound of the
+//! 2-variable restriction too; the conversion, split, evaluation and difference bounds shared by
+//! both live there), so the coefficients enclose those of the exact sub-box without the callers'
+//! margins (the `1e-9` clip pad, the 5 % Krawczyk growth). Every bound is
 //! multiplied by `1 + 1e-6` against the rounding of its own evaluation.
 
 use crate::numeric::bernstein::{binomial, hull_zero_crossing};
 #[cfg(test)]
 use crate::numeric::bernstein::{restrict1, split1};
-#[cfg(test)]
-use crate::numeric::rounding::NO_ROUNDING_BOUNDS;
 use crate::numeric::rounding::{
-    bound, diff_bound, eval_bound, gamma, max_abs, restrict_bound_splits, split_bound,
-    to_bernstein_bound, U,
+    bound, diff_bound, eval_bound, gamma, max_abs, restrict_bound, split_bound, to_bernstein_bound,
+    U,
 };
+#[cfg(test)]
+use crate::numeric::rounding::{without_shift_bound, NO_ROUNDING_BOUNDS};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -519,7 +520,9 @@ impl<const K: usize> PolyN<K> {
         collapse(&self.deg, &self.c, x, de_casteljau)
     }
 
-    /// The polynomial restricted to the box `[lo_k, hi_k]`, re-parameterised to the unit box.
+    /// The polynomial restricted to the box `[lo_k, hi_k]`, re-parameterised to the unit box; its
+    /// bound encloses the coefficients of the exact sub-box, the rounded second split parameter
+    /// of each variable included (module docs).
     pub fn restrict(&self, lo: &[f64; K], hi: &[f64; K]) -> PolyN<K> {
         let mut c = self.c.clone();
         let (mut err, mut mag) = (self.err, max_abs(&self.c));
@@ -532,7 +535,7 @@ impl<const K: usize> PolyN<K> {
             if n == 1 {
                 continue;
             }
-            (err, mag) = restrict_bound_splits(err, mag, lo[k], hi[k], n - 1);
+            (err, mag) = restrict_bound(err, mag, lo[k], hi[k], n - 1);
             let (a, b) = (lo[k], hi[k]);
             let one_cut = (a == 0.0 && b > 0.0) || (b == 1.0 && (0.0..1.0).contains(&a));
             // the two splits of restrict1 (the bound above is theirs)
@@ -854,6 +857,17 @@ mod tests {
         fn neg(self) -> Dd {
             Dd(-self.0, -self.1)
         }
+        fn sub(self, o: Dd) -> Dd {
+            self.add(o.neg())
+        }
+        /// `self / o` (three quotient terms, about 106 bits).
+        fn div(self, o: Dd) -> Dd {
+            let q1 = self.0 / o.0;
+            let r = self.sub(o.mul(Dd::of(q1)));
+            let q2 = r.0 / o.0;
+            let q3 = r.sub(o.mul(Dd::of(q2))).0 / o.0;
+            Dd::of(q1).add(Dd::of(q2)).add(Dd::of(q3))
+        }
         /// `|self − x|` for an f64 `x`, as f64 (rounded up a little).
         fn dist(self, x: f64) -> f64 {
             let d = self.add(Dd::of(-x));
@@ -946,18 +960,17 @@ mod tests {
         q
     }
 
-    /// The restriction to `[0, b]` (`a = 0`) or `[a, 1]` (`b = 1`) along `k`: one split, as
-    /// [`crate::numeric::bernstein::restrict1`] does it for those (exactly parameterised) intervals.
-    fn dd_restrict<const K: usize>(p: &mut DdPoly<K>, k: usize, a: f64, b: f64) {
-        let (t, left) = if a == 0.0 { (b, true) } else { (a, false) };
+    /// A de Casteljau split at `t` along every fibre of `k`, keeping the part on `[0, t]` or on
+    /// `[t, 1]`.
+    fn dd_split<const K: usize>(p: &mut DdPoly<K>, k: usize, t: Dd, left: bool) {
         dd_fibres(p, k, |c| {
             let n = c.len();
             let mut w = c.to_vec();
             let (mut l, mut r) = (vec![w[0]; n], vec![w[n - 1]; n]);
-            let (tt, one_t) = (Dd::of(t), Dd::of(1.0).add(Dd::of(-t)));
+            let one_t = Dd::of(1.0).sub(t);
             for lev in 1..n {
                 for i in 0..n - lev {
-                    w[i] = one_t.mul(w[i]).add(tt.mul(w[i + 1]));
+                    w[i] = one_t.mul(w[i]).add(t.mul(w[i + 1]));
                 }
                 l[lev] = w[0];
                 r[n - 1 - lev] = w[n - 1 - lev];
@@ -970,6 +983,45 @@ mod tests {
         });
     }
 
+    /// The second split parameter of a restriction with two cuts: the exact one, or the one
+    /// [`crate::numeric::bernstein::restrict1`] rounds.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Second {
+        Exact,
+        Rounded,
+    }
+
+    /// The restriction to `[a, b]` along `k` by the splits of
+    /// [`crate::numeric::bernstein::restrict1`] (one when an end is 0 or 1), in double-double:
+    /// with the second parameter `a / b` or `(b − a) / (1 − a)` exact, the polynomial on `[a, b]`
+    /// itself; rounded as `restrict1` rounds it, the polynomial on the interval that describes.
+    fn dd_restrict<const K: usize>(p: &mut DdPoly<K>, k: usize, a: f64, b: f64, second: Second) {
+        if a == 0.0 && b > 0.0 {
+            return dd_split(p, k, Dd::of(b), true);
+        }
+        if b == 1.0 && (0.0..1.0).contains(&a) {
+            return dd_split(p, k, Dd::of(a), false);
+        }
+        let exact = second == Second::Exact;
+        if a >= 0.0 && b.abs() > 1e-300 {
+            dd_split(p, k, Dd::of(b), true);
+            let t2 = if exact {
+                Dd::of(a).div(Dd::of(b))
+            } else {
+                Dd::of(a / b)
+            };
+            dd_split(p, k, t2, false);
+        } else {
+            dd_split(p, k, Dd::of(a), false);
+            let t2 = if exact {
+                Dd::of(b).sub(Dd::of(a)).div(Dd::of(1.0).sub(Dd::of(a)))
+            } else {
+                Dd::of((b - a) / (1.0 - a))
+            };
+            dd_split(p, k, t2, true);
+        }
+    }
+
     fn lcg(st: &mut u64) -> f64 {
         *st = st
             .wrapping_mul(6364136223846793005)
@@ -978,12 +1030,9 @@ mod tests {
     }
 
     /// Random factors (irrational-looking coefficients of mixed sizes) multiplied and summed
-    /// into a system-like polynomial of degree up to (6, 6, 6), converted to Bernstein form, then
-    /// restricted step by step 60 times; at every stage each f64 coefficient must lie within
-    /// `err` of the double-double one. Returns the number of coefficients outside and the
-    /// largest ratio of error to bound seen.
-    fn enclosure_check(seed: u64) -> (usize, f64) {
-        let mut st = seed;
+    /// into a system-like polynomial of degree up to (6, 6, 6), in f64 with its bound and in
+    /// double-double.
+    fn random_poly(st: &mut u64) -> (PowerN<3>, DdPoly<3>) {
         let rnd = |st: &mut u64| (lcg(st) - 0.5) * 10f64.powf(3.0 * lcg(st) - 1.5);
         let factor = |st: &mut u64| {
             let var = (lcg(st) * 3.0) as usize;
@@ -996,14 +1045,40 @@ mod tests {
             };
             (pp, dd)
         };
-        let (mut p, mut q) = factor(&mut st);
+        let (mut p, mut q) = factor(st);
         for _ in 0..3 {
-            let (a, da) = factor(&mut st);
-            let (b, db) = factor(&mut st);
-            let c = rnd(&mut st);
+            let (a, da) = factor(st);
+            let (b, db) = factor(st);
+            let c = rnd(st);
             p = p.mul(&a).add_scaled(c, &b);
             q = dd_add_scaled(&dd_mul(&q, &da), c, &db);
         }
+        (p, q)
+    }
+
+    /// A random interval of `[0, 1]` as the solver restricts to: one cut at an end (a split or
+    /// a clip), two cuts inside (a clip on both sides: the second split parameter is then not
+    /// representable, in general), or two cuts reaching a little beyond `[0, 1]` (a Krawczyk
+    /// region, grown by 5 %).
+    fn random_interval(st: &mut u64) -> (f64, f64) {
+        let t = 0.3 + 0.4 * lcg(st);
+        match (lcg(st) * 4.0) as usize {
+            0 => (0.0, t),
+            1 => (t, 1.0),
+            2 => (0.05 + 0.4 * lcg(st), 0.55 + 0.4 * lcg(st)),
+            _ if lcg(st) < 0.5 => (-0.05 * lcg(st), t),
+            _ => (t, 1.0 + 0.05 * lcg(st)),
+        }
+    }
+
+    /// The polynomial of [`random_poly`] converted to Bernstein form, then restricted step by
+    /// step 60 times to intervals of [`random_interval`] along random variables; at every
+    /// stage each f64 coefficient must lie within `err` of the double-double one of the exact
+    /// sub-box. Returns the number of coefficients outside and the largest ratio of error to
+    /// bound seen.
+    fn enclosure_check(seed: u64) -> (usize, f64) {
+        let mut st = seed;
+        let (p, q) = random_poly(&mut st);
         let mut b = p.to_bernstein();
         let mut db = dd_to_bernstein(&q);
         let mut bad = 0;
@@ -1022,16 +1097,11 @@ mod tests {
         check(&b, &db);
         for _ in 0..60 {
             let k = (lcg(&mut st) * 3.0) as usize;
-            let t = 0.3 + 0.4 * lcg(&mut st);
-            let (lo, hi) = if lcg(&mut st) < 0.5 {
-                (0.0, t)
-            } else {
-                (t, 1.0)
-            };
+            let (lo, hi) = random_interval(&mut st);
             let (mut l, mut h) = ([0.0; 3], [1.0; 3]);
             (l[k], h[k]) = (lo, hi);
             b = b.restrict(&l, &h);
-            dd_restrict(&mut db, k, lo, hi);
+            dd_restrict(&mut db, k, lo, hi, Second::Exact);
             check(&b, &db);
         }
         (bad, worst)
@@ -1055,6 +1125,68 @@ mod tests {
         let bad: usize = (0..40).map(|seed| enclosure_check(seed).0).sum();
         NO_ROUNDING_BOUNDS.with(|c| c.set(false));
         assert!(bad > 0);
+    }
+
+    /// Restrictions with two cuts (both ways of [`crate::numeric::bernstein::restrict1`]: inside
+    /// `[0, 1]`, and reaching below 0) along a random variable of the polynomial of
+    /// [`random_poly`]: the exact coefficients of the sub-box against those of the interval the
+    /// rounded second parameter describes (both in double-double, from the exact Bernstein
+    /// coefficients), and their largest difference against the rounded-parameter term of the
+    /// bound (the bound of [`PolyN::restrict`] less the same without the term). Returns the
+    /// number of restrictions whose coefficients moved, and of those that moved by more than
+    /// the term.
+    fn shift_check(seed: u64) -> (usize, usize) {
+        let mut st = seed;
+        let (p, q) = random_poly(&mut st);
+        let b = p.to_bernstein();
+        let db = dd_to_bernstein(&q);
+        let (mut moved, mut above) = (0, 0);
+        for _ in 0..40 {
+            let k = (lcg(&mut st) * 3.0) as usize;
+            let (lo, hi) = if lcg(&mut st) < 0.5 {
+                (0.05 + 0.4 * lcg(&mut st), 0.55 + 0.4 * lcg(&mut st))
+            } else {
+                (-0.05 * lcg(&mut st) - 1e-3, 0.3 + 0.6 * lcg(&mut st))
+            };
+            let (mut exact, mut rounded) = (db.clone(), db.clone());
+            dd_restrict(&mut exact, k, lo, hi, Second::Exact);
+            dd_restrict(&mut rounded, k, lo, hi, Second::Rounded);
+            let diff = exact
+                .c
+                .iter()
+                .zip(&rounded.c)
+                .map(|(x, y)| x.sub(*y).0.abs())
+                .fold(0.0, f64::max);
+            let (mut l, mut h) = ([0.0; 3], [1.0; 3]);
+            (l[k], h[k]) = (lo, hi);
+            let with = b.restrict(&l, &h).err;
+            let splits = without_shift_bound(|| b.restrict(&l, &h).err);
+            moved += (diff > 0.0) as usize;
+            above += (diff > with - splits) as usize;
+        }
+        (moved, above)
+    }
+
+    #[test]
+    fn the_rounded_second_parameter_is_within_its_term() {
+        let (mut moved, mut above) = (0, 0);
+        for seed in 0..20 {
+            let (m, a) = shift_check(seed);
+            moved += m;
+            above += a;
+        }
+        // the rounding of the parameter moves the coefficients (the term is not idle) and
+        // never by more than the term
+        assert!(moved > 400, "{moved}");
+        assert_eq!(above, 0);
+    }
+
+    #[test]
+    fn without_the_rounded_parameter_term_the_restriction_escapes() {
+        let above: usize = (0..20)
+            .map(|seed| without_shift_bound(|| shift_check(seed)).1)
+            .sum();
+        assert!(above > 400, "{above}");
     }
 
     /// The fibre-by-fibre reference of the row kernels: `op` on every fibre along `k`.

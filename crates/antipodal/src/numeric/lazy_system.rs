@@ -19,7 +19,13 @@
 //! each one's range as soon as its Bernstein form exists, returns that outcome at the first
 //! strict sign, and only otherwise assembles the [`SystemN`] and calls its solver. Its functions
 //! are the same polynomials to the bit as an eager build's, so the outcome is identical system by
-//! system.
+//! system. The other discards of the first box (`exclude`, a clip missing zero, clips of
+//! several functions that do not meet) are left to the solver: on the benchmark objects
+//! testing them before assembly cost more instructions (a second `exclude` and clip per
+//! assembled system) than the few systems they discard saved.
+//!
+//! The Bernstein form of a function tested and then assembled is computed twice
+//! ([`SystemN::new`] converts its power forms itself).
 
 use crate::numeric::bernstein_nd::PowerN;
 use crate::numeric::subdivision::SubdivisionOptions;
@@ -80,7 +86,8 @@ impl<'a, const K: usize> LazySystem<'a, K> {
     }
 
     /// The outcome of `SystemN::new(self.functions()).solve_until(opts, stop, exclude)` (module
-    /// docs), building no function after the first whose range has one strict sign on the unit box.
+    /// docs), building no function after the first whose range has one strict sign on the unit
+    /// box.
     pub fn solve_until(
         &self,
         opts: &SubdivisionOptions,
@@ -95,10 +102,12 @@ impl<'a, const K: usize> LazySystem<'a, K> {
         for &i in &self.order {
             let p = (self.build)(i);
             let (lo, hi) = p.to_bernstein().range();
-            // the solver's test on its first box
+            // the solver's test of a function on its first box
             if lo > 0.0 || hi < 0.0 {
                 #[cfg(test)]
                 SHORTCUTS.with(|c| c.set(c.get() + 1));
+                // the solver's first box: counted, then the stop test (asked only when
+                // max_boxes ≥ 1); discarded unless stopped, whatever `exclude` says
                 let stopped = 1 > opts.max_boxes || stop();
                 return SubdivisionN {
                     roots: Vec::new(),
@@ -127,11 +136,21 @@ mod tests {
     }
 
     /// `x0 − 0.3 = 0`, `x1 − 0.6 + shift = 0`, the second built first: no root in the unit box
-    /// once `shift > 0.6` or `shift < −0.4`, a root on its edge at those two.
+    /// once `shift > 0.6` or `shift < −0.4` (one strict sign), a root on its edge at those two.
     fn system(shift: f64) -> LazySystem<'static, 2> {
         LazySystem::new([1, 0], move |i| match i {
             0 => lin(0, -0.3, 1.0),
             _ => lin(1, -0.6 + shift, 1.0),
+        })
+    }
+
+    /// `x0 − 0.3 = 0`, `x0 + 0.1 x1 − 0.7 = 0`: each range holds zero, but their clips in `x0`
+    /// (about `[0.3, 0.3]` and `[0.6, 0.7]`) do not meet: the solver discards the unit box, the
+    /// lazy build leaves that to it.
+    fn disjoint_clips() -> LazySystem<'static, 2> {
+        LazySystem::new([0, 1], |i| match i {
+            0 => lin(0, -0.3, 1.0),
+            _ => lin(0, -0.7, 1.0).add_scaled(0.1, &lin(1, 0.0, 1.0)),
         })
     }
 
@@ -143,31 +162,36 @@ mod tests {
             ..SubdivisionOptions::default()
         };
         let before = shortcuts_taken();
+        let mut systems: Vec<LazySystem<'static, 2>> =
+            [0.0, 0.2, 0.7, -0.5, 0.6, -0.4].map(system).into();
+        systems.push(disjoint_clips());
         let mut outcomes = 0;
-        for shift in [0.0, 0.2, 0.7, -0.5, 0.6, -0.4] {
-            let s = system(shift);
+        for s in &systems {
             for opts in [&plain, &none] {
                 for stop in [false, true] {
                     for ex in [false, true] {
                         let lazy = s.solve_until(opts, || stop, |_| ex);
                         let eager = eagerly(|| s.solve_until(opts, || stop, |_| ex));
-                        let direct =
-                            SystemN::new(s.functions()).solve_until(opts, || stop, |_| ex);
-                        assert_eq!(lazy, direct, "{shift} {stop} {ex}");
+                        let direct = SystemN::new(s.functions()).solve_until(opts, || stop, |_| ex);
+                        assert_eq!(lazy, direct, "{stop} {ex}");
                         assert_eq!(eager, direct);
                         outcomes += 1;
                     }
                 }
             }
         }
-        assert_eq!(outcomes, 48);
-        // the shifts 0.7 and −0.5 take the shortcut in all 8 settings; a root on the edge
+        assert_eq!(outcomes, 56);
+        // the shifts 0.7 and −0.5 (one strict sign) in all 8 settings; a root on the edge
         // (0.6, −0.4) is no strict sign
         assert_eq!(shortcuts_taken() - before, 16);
+        let clips = disjoint_clips().solve_until(&plain, || false, |_| false);
+        assert_eq!((clips.boxes, clips.roots.len()), (1, 0));
         let root = system(0.2).solve_until(&plain, || false, |_| false);
         assert_eq!(root.roots.len(), 1);
+        // the root on the edge: the unit box is not discarded, the solver clips to it and proves it
         let edge = system(-0.4).solve_until(&plain, || false, |_| false);
-        assert!(edge.boxes > 1 && !edge.roots.is_empty());
+        assert_eq!(edge.roots.len(), 1, "{edge:?}");
+        assert_eq!(edge.roots[0].x, [0.3, 1.0]);
     }
 
     #[test]

@@ -43,6 +43,23 @@ thread_local! {
     pub(crate) static NO_ROUNDING_BOUNDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Test-only switch: when set, the restriction bound leaves out the shift of its rounded
+    /// second split parameter ([`shift_bound`]), keeping the splits' own rounding.
+    static NO_SHIFT_BOUND: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with the rounded-parameter term of [`restrict_bound`] left out (test-only: shows
+/// what that term protects).
+#[cfg(test)]
+pub(crate) fn without_shift_bound<R>(f: impl FnOnce() -> R) -> R {
+    let was = NO_SHIFT_BOUND.with(|c| c.replace(true));
+    let r = f();
+    NO_SHIFT_BOUND.with(|c| c.set(was));
+    r
+}
+
 /// Runs `f` with every rounding bound set to zero (test-only: shows what the bounds protect).
 #[cfg(test)]
 pub(crate) fn without_rounding_bounds<R>(f: impl FnOnce() -> R) -> R {
@@ -95,24 +112,18 @@ pub(crate) fn split_bound(e: f64, m: f64, t: f64, n: usize) -> (f64, f64) {
 /// split fibre's coordinates): `2 n δ A^{n−1} max|c|`.
 #[inline]
 fn shift_bound(m: f64, t: f64, delta: f64, n: usize) -> f64 {
+    #[cfg(test)]
+    if NO_SHIFT_BOUND.with(|c| c.get()) {
+        return 0.0;
+    }
     let a = ((1.0 - t).abs() + t.abs()).max(1.0) + delta;
     2.0 * n as f64 * delta * a.powi(n as i32 - 1) * (1.0 + 1e-12) * m
 }
 
 /// `(err, max|c|)` after [`crate::numeric::bernstein::restrict1`] to `[a, b]` of fibres of
-/// degree `n` (both splits, the rounded parameter of the second included).
+/// degree `n` (both splits, the rounded parameter of the second included): the bound of the
+/// 2-variable and of the `K`-variable restrictions.
 pub(crate) fn restrict_bound(e: f64, m: f64, a: f64, b: f64, n: usize) -> (f64, f64) {
-    restrict_bound_with(e, m, a, b, n, true)
-}
-
-/// [`restrict_bound`] without the shift of the rounded second parameter: the `K`-variable
-/// solver's bound, whose callers absorb that shift in their margins (clips padded by `1e-9` of
-/// the box, Krawczyk regions grown by 5 %) rather than in the coefficients.
-pub(crate) fn restrict_bound_splits(e: f64, m: f64, a: f64, b: f64, n: usize) -> (f64, f64) {
-    restrict_bound_with(e, m, a, b, n, false)
-}
-
-fn restrict_bound_with(e: f64, m: f64, a: f64, b: f64, n: usize, shifted: bool) -> (f64, f64) {
     if n == 0 || (a == 0.0 && b == 1.0) {
         return (e, m);
     }
@@ -137,11 +148,7 @@ fn restrict_bound_with(e: f64, m: f64, a: f64, b: f64, n: usize, shifted: bool) 
         )
     };
     let (e, m) = split_bound(e, m, t1, n);
-    let shift = if shifted {
-        shift_bound(m, t2, delta, n)
-    } else {
-        0.0
-    };
+    let shift = shift_bound(m, t2, delta, n);
     let (e, m) = split_bound(e, m, t2, n);
     (bound(e + shift), m)
 }
@@ -172,5 +179,12 @@ mod tests {
         assert!(r > one && one > 0.0);
         assert_eq!(restrict_bound(0.1, 1.0, 0.0, 1.0, 5), (0.1, 1.0));
         assert!(without_rounding_bounds(|| restrict_bound(0.0, 1.0, 0.2, 0.7, 5).0) == 0.0);
+        // the rounded second parameter adds to the two splits' bound; one cut has none
+        let (splits, _) = without_shift_bound(|| restrict_bound(0.0, 1.0, 0.2, 0.7, 5));
+        assert!(r > splits && splits > one);
+        assert_eq!(
+            without_shift_bound(|| restrict_bound(0.0, 1.0, 0.0, 0.7, 5)).0,
+            one
+        );
     }
 }

@@ -38,8 +38,8 @@ use crate::geometry::spherical_product::SphericalProduct;
 use crate::geometry::surface::{pair_derivatives, Loc, Surface};
 use crate::grasp::critical::{Proof, ProofMethod};
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
-use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::lazy_system::LazySystem;
+use crate::numeric::subdivision::{SubdivisionOptions, EDGE_ROOT};
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN};
 use crate::spatial::certified::exclusion::{chord_regular, PoleCharts};
 use crate::spatial::certified::meridian::{divided_difference, dot2, lift_diagonal};
@@ -670,6 +670,82 @@ mod tests {
             };
         }
         assert!(pruned_any);
+    }
+
+    /// The fitted can of the regression tests (m = 6, n = 8, a nearly circular section).
+    fn fitted_can() -> SphericalProduct {
+        let text =
+            include_str!("../../../tests/fixtures/regressions/fitted_can_spherical_product.json");
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        let pts = |key: &str| -> Vec<nalgebra::Vector2<f64>> {
+            v[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| nalgebra::Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+                .collect()
+        };
+        SphericalProduct::new(pts("profile"), pts("section")).unwrap()
+    }
+
+    /// Every patch pair (pruned or not) and every end-segment system of `sp`, solved with its
+    /// systems built lazily and in full first: the outputs (roots, singular, unresolved, boxes)
+    /// must be identical job by job. Returns the number of jobs and of the systems discarded
+    /// before being assembled.
+    fn lazy_and_eager_agree(sp: &SphericalProduct) -> (usize, usize) {
+        let o = FindOptions3::new(0.3);
+        let charts = PoleCharts::new(sp);
+        let (np, n) = (sp.n_patches(), sp.n());
+        let run = Run::new(&o.control, None, 1);
+        let tuning = Tuning::default();
+        let opts = &o.subdivision;
+        let before = crate::numeric::lazy_system::shortcuts_taken();
+        let mut jobs = 0;
+        let mut check = |job: &str, lazy: JobOutput, eager: JobOutput| {
+            assert_eq!(lazy, eager, "{job}");
+            jobs += 1;
+        };
+        use crate::numeric::lazy_system::eagerly;
+        for p in 0..np {
+            for q in p..np {
+                let solve = || solve_patches(sp, &charts, (p, q), opts, &tuning, &run);
+                check(&format!("patches {p} {q}"), solve(), eagerly(solve));
+            }
+        }
+        for base in 0..2 {
+            for j1 in 0..n {
+                for j2 in 0..n {
+                    let solve = || solve_pole_pair(sp, base, [j1, j2], opts, &tuning, &run);
+                    check(
+                        &format!("pole pair {base} {j1} {j2}"),
+                        solve(),
+                        eagerly(solve),
+                    );
+                }
+            }
+        }
+        (
+            jobs,
+            crate::numeric::lazy_system::shortcuts_taken() - before,
+        )
+    }
+
+    #[test]
+    fn building_systems_lazily_changes_no_outcome() {
+        let objects = [
+            ("waist", waist()),
+            ("fitted can", fitted_can()),
+            ("generated", product(3, 3, 5, 0.05).unwrap()),
+        ];
+        for (name, sp) in &objects {
+            let (jobs, shortcuts) = lazy_and_eager_agree(sp);
+            println!("{name}: {jobs} jobs, {shortcuts} systems discarded unassembled");
+            // both ways are taken: systems discarded unassembled, and systems solved
+            assert!(
+                shortcuts > 0 && shortcuts < jobs,
+                "{name}: {shortcuts} of {jobs}"
+            );
+        }
     }
 
     #[test]

@@ -49,8 +49,8 @@ use rayon::prelude::*;
 use crate::geometry::bspline::Segment;
 use crate::geometry::spherical_product::SphericalProduct;
 use crate::numeric::bernstein_nd::{derivative_coeffs as dcoef, PowerN};
-use crate::numeric::subdivision::SubdivisionOptions;
 use crate::numeric::lazy_system::LazySystem;
+use crate::numeric::subdivision::SubdivisionOptions;
 use crate::numeric::subdivision_nd::SystemN;
 use crate::spatial::certified::meridian::{divided_difference, dot2};
 
