@@ -24,10 +24,10 @@
 //! testing them before assembly cost more instructions (a second `exclude` and clip per
 //! assembled system) than the few systems they discard saved.
 //!
-//! The Bernstein form of a function tested and then assembled is computed twice
-//! ([`SystemN::new`] converts its power forms itself).
+//! An assembled system takes the Bernstein forms the tests computed
+//! ([`SystemN::from_forms`]): each function is converted once.
 
-use crate::numeric::bernstein_nd::PowerN;
+use crate::numeric::bernstein_nd::{PolyN, PowerN};
 use crate::numeric::subdivision::SubdivisionOptions;
 use crate::numeric::subdivision_nd::{BoxN, SubdivisionN, SystemN};
 
@@ -92,16 +92,17 @@ impl<'a, const K: usize> LazySystem<'a, K> {
         &self,
         opts: &SubdivisionOptions,
         stop: impl Fn() -> bool,
-        exclude: impl Fn(&BoxN<K>) -> bool,
+        exclude: impl Fn(&BoxN<K>) -> bool + Sync,
     ) -> SubdivisionN<K> {
         #[cfg(test)]
         if EAGER.with(|c| c.get()) {
             return SystemN::new(self.functions()).solve_until(opts, stop, exclude);
         }
-        let mut power: [Option<PowerN<K>>; K] = std::array::from_fn(|_| None);
+        let mut forms: [Option<(PowerN<K>, PolyN<K>)>; K] = std::array::from_fn(|_| None);
         for &i in &self.order {
             let p = (self.build)(i);
-            let (lo, hi) = p.to_bernstein().range();
+            let b = p.to_bernstein();
+            let (lo, hi) = b.range();
             // the solver's test of a function on its first box
             if lo > 0.0 || hi < 0.0 {
                 #[cfg(test)]
@@ -120,10 +121,10 @@ impl<'a, const K: usize> LazySystem<'a, K> {
                     boxes: 1,
                 };
             }
-            power[i] = Some(p);
+            forms[i] = Some((p, b));
         }
-        let power: Vec<PowerN<K>> = power.into_iter().flatten().collect();
-        SystemN::new(power).solve_until(opts, stop, exclude)
+        let (power, bern): (Vec<PowerN<K>>, Vec<PolyN<K>>) = forms.into_iter().flatten().unzip();
+        SystemN::from_forms(power, bern).solve_until(opts, stop, exclude)
     }
 }
 

@@ -153,8 +153,18 @@ pub struct SystemN<const K: usize> {
 impl<const K: usize> SystemN<K> {
     /// The system `f = 0` from its power form.
     pub fn new(power: Vec<PowerN<K>>) -> Self {
-        assert_eq!(power.len(), K, "a square system needs K functions");
         let bern: Vec<PolyN<K>> = power.iter().map(|p| p.to_bernstein()).collect();
+        Self::from_forms(power, bern)
+    }
+
+    /// The system `f = 0` from both forms of its functions, `bern[i]` being
+    /// `power[i].to_bernstein()` (what [`SystemN::new`] computes; a caller that already holds
+    /// the Bernstein forms, such as [`crate::numeric::lazy_system::LazySystem`], passes them
+    /// instead of converting twice).
+    pub(crate) fn from_forms(power: Vec<PowerN<K>>, bern: Vec<PolyN<K>>) -> Self {
+        assert_eq!(power.len(), K, "a square system needs K functions");
+        assert_eq!(bern.len(), K, "a square system needs K functions");
+        debug_assert!(power.iter().zip(&bern).all(|(p, b)| p.deg == b.deg));
         let scale = bern
             .iter()
             .map(|b| b.scale().max(f64::MIN_POSITIVE))
@@ -278,13 +288,30 @@ impl<const K: usize> SystemN<K> {
         })
     }
 
-    /// Whether Newton's method from the centre of `x`, kept inside `x` grown by its width on
-    /// every side, converges to a root whose Jacobian is regular to working precision (condition
-    /// number below `1 / REGULAR_CONDITION`): evidence (not a proof: it only decides whether to subdivide further)
-    /// that the box's possibly singular Jacobian enclosure comes from an ill-conditioned but
-    /// isolated root in or next to it.
+    /// Whether Newton's method from the centre of `x`, or failing that from the two quarter
+    /// points of one of its sides (a box holding two close roots often has the singular point
+    /// between them at its centre, where the Jacobian is singular), kept inside `x` grown by its
+    /// width on every side, converges to a root whose Jacobian is regular to working precision
+    /// (condition number below `1 / REGULAR_CONDITION`): evidence (not a proof: it only decides
+    /// whether to subdivide further) that the box's possibly singular Jacobian enclosure comes
+    /// from an ill-conditioned but isolated root in or next to it.
     pub fn regular_root_near(&self, x: &BoxN<K>) -> bool {
-        let (r, residual) = self.newton(x.center(), &x.inflate(1.0, 0.0));
+        let c = x.center();
+        let quarter = |k: usize, t: f64| {
+            let mut y = c;
+            y[k] = x.lo[k] + t * (x.hi[k] - x.lo[k]);
+            y
+        };
+        self.regular_root_from(c, x)
+            || (0..K).any(|k| {
+                self.regular_root_from(quarter(k, 0.25), x)
+                    || self.regular_root_from(quarter(k, 0.75), x)
+            })
+    }
+
+    /// [`SystemN::regular_root_near`] from one starting point.
+    fn regular_root_from(&self, start: [f64; K], x: &BoxN<K>) -> bool {
+        let (r, residual) = self.newton(start, &x.inflate(1.0, 0.0));
         if residual.is_nan() || residual > REGULAR_RESIDUAL {
             return false;
         }
@@ -748,6 +775,44 @@ mod tests {
         for k in 0..3 {
             assert!((xs[0][k] - r[k]).abs() < 1e-15, "{xs:?}");
         }
+    }
+
+    #[test]
+    fn a_box_with_two_close_roots_around_its_centre_is_not_called_singular() {
+        // x0 = 0.5 ± 1e-5: the Jacobian is singular at the box's centre x0 = 0.5, so Newton from
+        // the centre finds nothing; from the quarter points of the side along x0 it reaches a
+        // regular root, and the box is subdivided instead of being reported singular
+        let d = 1e-5;
+        let x0 = lin(0, -0.5, 1.0);
+        let f1 = x0.mul(&x0).add_scaled(-d * d, &PowerN::constant(1.0));
+        let f2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
+        let f3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
+        let sys = SystemN::new(vec![f1, f2, f3]);
+        let b = BoxN {
+            lo: [0.5 - 2.0 * d, 0.3 - 2.0 * d, 0.63 - 2.0 * d],
+            hi: [0.5 + 2.0 * d, 0.3 + 2.0 * d, 0.63 + 2.0 * d],
+        };
+        assert!(!sys.regular_root_from(b.center(), &b));
+        assert!(sys.regular_root_near(&b));
+        // a true double root (d = 0) looks regular from a start off its centre too (the rows
+        // are scaled to unit norm), so its box is subdivided down to SINGULAR_FLOOR * min_width,
+        // and then reported singular: never proved a root, never lost
+        let g1 = x0.mul(&x0);
+        let g2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
+        let g3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
+        let out = SystemN::new(vec![g1, g2, g3]).solve(&SubdivisionOptions::default(), |_| false);
+        assert!(out.roots.is_empty(), "{out:?}");
+        assert!(
+            !out.singular.is_empty() || !out.unresolved.is_empty(),
+            "{out:?}"
+        );
+        let hold = |x: &BoxN<3>| {
+            (0..3).all(|k| x.lo[k] <= [0.5, 0.3, 0.63][k] && [0.5, 0.3, 0.63][k] <= x.hi[k])
+        };
+        assert!(
+            out.singular.iter().chain(&out.unresolved).any(hold),
+            "{out:?}"
+        );
     }
 
     #[test]
