@@ -777,17 +777,23 @@ mod tests {
         }
     }
 
+    /// `(x0 − 0.5)² = d²`, `x1 = 0.3 − 0.2 (x0 − 0.5)`, `x2 = 0.6 + 0.1 x1`: two roots at
+    /// `x0 = 0.5 ± d` (a double root at `d = 0`).
+    fn close_pair(d: f64) -> SystemN<3> {
+        let x0 = lin(0, -0.5, 1.0);
+        let f1 = x0.mul(&x0).add_scaled(-d * d, &PowerN::constant(1.0));
+        let f2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
+        let f3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
+        SystemN::new(vec![f1, f2, f3])
+    }
+
     #[test]
     fn a_box_with_two_close_roots_around_its_centre_is_not_called_singular() {
         // x0 = 0.5 ± 1e-5: the Jacobian is singular at the box's centre x0 = 0.5, so Newton from
         // the centre finds nothing; from the quarter points of the side along x0 it reaches a
         // regular root, and the box is subdivided instead of being reported singular
         let d = 1e-5;
-        let x0 = lin(0, -0.5, 1.0);
-        let f1 = x0.mul(&x0).add_scaled(-d * d, &PowerN::constant(1.0));
-        let f2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
-        let f3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
-        let sys = SystemN::new(vec![f1, f2, f3]);
+        let sys = close_pair(d);
         let b = BoxN {
             lo: [0.5 - 2.0 * d, 0.3 - 2.0 * d, 0.63 - 2.0 * d],
             hi: [0.5 + 2.0 * d, 0.3 + 2.0 * d, 0.63 + 2.0 * d],
@@ -797,10 +803,7 @@ mod tests {
         // a true double root (d = 0) looks regular from a start off its centre too (the rows
         // are scaled to unit norm), so its box is subdivided down to SINGULAR_FLOOR * min_width,
         // and then reported singular: never proved a root, never lost
-        let g1 = x0.mul(&x0);
-        let g2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
-        let g3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
-        let out = SystemN::new(vec![g1, g2, g3]).solve(&SubdivisionOptions::default(), |_| false);
+        let out = close_pair(0.0).solve(&SubdivisionOptions::default(), |_| false);
         assert!(out.roots.is_empty(), "{out:?}");
         assert!(
             !out.singular.is_empty() || !out.unresolved.is_empty(),
@@ -820,11 +823,7 @@ mod tests {
         // x0 = 0.5 ± 1e-5 on the split plane's either side (a pair about to merge into a double
         // root; closer pairs meet the rounding floor, |f| ≈ d² against coefficients of size 1)
         let d = 1e-5;
-        let x0 = lin(0, -0.5, 1.0);
-        let f1 = x0.mul(&x0).add_scaled(-d * d, &PowerN::constant(1.0));
-        let f2 = lin(1, -0.3, 1.0).add_scaled(0.2, &x0);
-        let f3 = lin(2, -0.6, 1.0).add_scaled(-0.1, &lin(1, 0.0, 1.0));
-        let sys = SystemN::new(vec![f1, f2, f3]);
+        let sys = close_pair(d);
         let out = sys.solve(&SubdivisionOptions::default(), |_| false);
         assert!(
             out.unresolved.is_empty() && out.singular.is_empty(),
