@@ -361,12 +361,28 @@ impl<const K: usize> PowerN<K> {
         for k in 0..K {
             deg[k] = self.deg[k].max(o.deg[k]);
         }
-        let mut out = Self::zero(deg);
-        for (&i, &v) in self.offsets(&deg).iter().zip(&self.a) {
-            out.a[i] += v;
-        }
-        for (&i, &v) in o.offsets(&deg).iter().zip(&o.a) {
-            out.a[i] += c * v;
+        // a term of the larger multidegree keeps its flat index: no offsets to compute
+        let mut out = if self.deg == deg {
+            Self {
+                deg,
+                a: self.a.clone(),
+                err: 0.0,
+            }
+        } else {
+            let mut out = Self::zero(deg);
+            for (&i, &v) in self.offsets(&deg).iter().zip(&self.a) {
+                out.a[i] += v;
+            }
+            out
+        };
+        if o.deg == deg {
+            for (x, &v) in out.a.iter_mut().zip(&o.a) {
+                *x += c * v;
+            }
+        } else {
+            for (&i, &v) in o.offsets(&deg).iter().zip(&o.a) {
+                out.a[i] += c * v;
+            }
         }
         out.err = bound(
             self.err + c.abs() * o.err + 2.01 * U * (max_abs(&self.a) + c.abs() * max_abs(&o.a)),
@@ -757,6 +773,30 @@ mod tests {
             assert!((d.eval(&x) - dd).abs() < 1e-13);
         }
         assert_eq!(ab.deg, [1, 0, 2]);
+    }
+
+    #[test]
+    fn sums_of_every_degree_arrangement() {
+        let p = sample();
+        let q =
+            PowerN::<3>::univariate(1, &[0.5, -1.0, 0.25]).mul(&PowerN::univariate(0, &[2.0, 1.0]));
+        let r = PowerN::<3>::univariate(2, &[1.0, 0.0, 0.0, 4.0]);
+        // equal degrees (no offsets), the first larger, the second larger, neither
+        for (a, b) in [(&p, &p), (&p, &q), (&q, &p), (&q, &r)] {
+            let s = a.add_scaled(-0.75, b);
+            for k in 0..3 {
+                assert_eq!(s.deg[k], a.deg[k].max(b.deg[k]));
+            }
+            for x in PTS {
+                let want = a.eval(&x) - 0.75 * b.eval(&x);
+                assert!((s.eval(&x) - want).abs() < 1e-13, "{x:?}");
+            }
+        }
+        let s = p.add_scaled(2.0, &p);
+        for (i, &v) in s.a.iter().enumerate() {
+            assert_eq!(v, p.a[i] + 2.0 * p.a[i]);
+        }
+        assert!(s.err > 0.0);
     }
 
     #[test]
