@@ -14,23 +14,24 @@ use antipodal::spatial::{
 use antipodal_benches::{fitted_can, smooth_product, wavy_product};
 
 fn object(name: &str) -> SphericalProduct {
+    // `KIND:M:N`: the grid sizes of a generated product
+    let sizes = |rest: &str, kind: &str| -> (usize, usize) {
+        let p: Vec<usize> = rest
+            .split(':')
+            .map(|x| x.parse().unwrap_or_else(|_| panic!("{kind}:M:N")))
+            .collect();
+        (p[0], p[1])
+    };
     match name {
         "waist" => antipodal::geometry::examples::waist_object().unwrap(),
         "can" => fitted_can(),
         s if s.starts_with("smooth:") => {
-            let p: Vec<usize> = s[7..]
-                .split(':')
-                .map(|x| x.parse().expect("smooth:M:N"))
-                .collect();
-            smooth_product(p[0], p[1])
+            let (m, n) = sizes(&s[7..], "smooth");
+            smooth_product(m, n)
         }
         w => {
-            let p: Vec<usize> = w
-                .trim_start_matches("wavy:")
-                .split(':')
-                .map(|x| x.parse().expect("wavy:M:N"))
-                .collect();
-            wavy_product(p[0], p[1])
+            let (m, n) = sizes(w.trim_start_matches("wavy:"), "wavy");
+            wavy_product(m, n)
         }
     }
 }

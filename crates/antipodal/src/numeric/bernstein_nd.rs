@@ -51,7 +51,7 @@ use crate::numeric::rounding::{
     U,
 };
 #[cfg(test)]
-use crate::numeric::rounding::{without_shift_bound, NO_ROUNDING_BOUNDS};
+use crate::numeric::rounding::{without_rounding_bounds, without_shift_bound};
 
 /// Largest degree per variable.
 pub const MAX_DEG_N: usize = 15;
@@ -710,6 +710,24 @@ impl<const K: usize> PolyN<K> {
         (lo, hi)
     }
 
+    /// `max |∂f/∂x_k|` over the control net: `deg_k · max |c_{i+1} − c_i|` along `x_k`, the
+    /// magnitude of [`PolyN::diff_bounds`] (the same value: `|deg_k d| = deg_k |d|` exactly) in
+    /// one pass of absolute differences; used to choose a split direction, not as a bound.
+    pub fn slope(&self, k: usize) -> f64 {
+        let p = self.deg[k];
+        if p == 0 {
+            return 0.0;
+        }
+        let (n, inner) = rows(&self.deg, k);
+        let mut m = 0.0f64;
+        for blk in self.c.chunks_exact(n * inner) {
+            for (a, b) in blk[..p * inner].iter().zip(&blk[inner..]) {
+                m = m.max((b - a).abs());
+            }
+        }
+        p as f64 * m
+    }
+
     /// Projected-polyhedron clip in `x_k`: the interval of `x_k ∈ [0, 1]` where the convex hull
     /// of the control points `(i_k / p_k, c_I ± tol)` meets zero, or `None` (no root in the box).
     #[cfg(test)]
@@ -773,6 +791,16 @@ mod tests {
             assert!((d.eval(&x) - dd).abs() < 1e-13);
         }
         assert_eq!(ab.deg, [1, 0, 2]);
+    }
+
+    #[test]
+    fn the_slope_is_the_magnitude_of_the_derivative_bounds() {
+        let b = sample().to_bernstein();
+        for k in 0..3 {
+            let (lo, hi) = b.diff_bounds(k);
+            assert_eq!(b.slope(k), lo.abs().max(hi.abs()), "{k}");
+        }
+        assert_eq!(PowerN::<3>::constant(2.0).to_bernstein().slope(1), 0.0);
     }
 
     #[test]
@@ -1161,9 +1189,8 @@ mod tests {
 
     #[test]
     fn without_the_rounding_bounds_the_enclosures_fail() {
-        NO_ROUNDING_BOUNDS.with(|c| c.set(true));
-        let bad: usize = (0..40).map(|seed| enclosure_check(seed).0).sum();
-        NO_ROUNDING_BOUNDS.with(|c| c.set(false));
+        let bad: usize =
+            without_rounding_bounds(|| (0..40).map(|seed| enclosure_check(seed).0).sum());
         assert!(bad > 0);
     }
 

@@ -52,10 +52,7 @@ thread_local! {
 /// Runs `f` with every system assembled in full before it is solved (test-only).
 #[cfg(test)]
 pub(crate) fn eagerly<R>(f: impl FnOnce() -> R) -> R {
-    EAGER.with(|c| c.set(true));
-    let r = f();
-    EAGER.with(|c| c.set(false));
-    r
+    crate::util::with_flag_set(&EAGER, f)
 }
 
 /// How many systems this thread has discarded before assembling them (test-only).

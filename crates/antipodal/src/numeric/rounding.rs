@@ -40,7 +40,7 @@ pub(crate) const U: f64 = f64::EPSILON * 0.5;
 thread_local! {
     /// Test-only switch: when set, every rounding bound is zero (the tests show that the
     /// enclosures and the proofs built on them then fail).
-    pub(crate) static NO_ROUNDING_BOUNDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static NO_ROUNDING_BOUNDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 #[cfg(test)]
@@ -54,19 +54,13 @@ thread_local! {
 /// what that term protects).
 #[cfg(test)]
 pub(crate) fn without_shift_bound<R>(f: impl FnOnce() -> R) -> R {
-    let was = NO_SHIFT_BOUND.with(|c| c.replace(true));
-    let r = f();
-    NO_SHIFT_BOUND.with(|c| c.set(was));
-    r
+    crate::util::with_flag_set(&NO_SHIFT_BOUND, f)
 }
 
 /// Runs `f` with every rounding bound set to zero (test-only: shows what the bounds protect).
 #[cfg(test)]
 pub(crate) fn without_rounding_bounds<R>(f: impl FnOnce() -> R) -> R {
-    NO_ROUNDING_BOUNDS.with(|c| c.set(true));
-    let r = f();
-    NO_ROUNDING_BOUNDS.with(|c| c.set(false));
-    r
+    crate::util::with_flag_set(&NO_ROUNDING_BOUNDS, f)
 }
 
 /// A computed rounding bound, made safe against the rounding of its own evaluation.

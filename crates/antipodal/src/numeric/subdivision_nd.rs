@@ -603,7 +603,7 @@ impl SplitRule {
             polys
                 .iter()
                 .zip(&spread)
-                .map(|(p, &s)| slope(p, k) / s)
+                .map(|(p, &s)| p.slope(k) / s)
                 .fold(0.0, f64::max)
         };
         let limit = side(widest) / SMEAR_STARVE;
@@ -616,23 +616,6 @@ impl SplitRule {
             _ => widest,
         }
     }
-}
-
-/// `max |∂p/∂x_k|` over the control net of `p`: `deg_k · max |c_{i+1} − c_i|` along `x_k` (the
-/// magnitude of [`PolyN::diff_bounds`], one pass over the differences of adjacent rows).
-fn slope<const K: usize>(p: &PolyN<K>, k: usize) -> f64 {
-    let n = p.deg[k] + 1;
-    if n == 1 {
-        return 0.0;
-    }
-    let inner: usize = p.deg[k + 1..].iter().map(|d| d + 1).product();
-    let mut m = 0.0f64;
-    for blk in p.c.chunks_exact(n * inner) {
-        for (a, b) in blk[..(n - 1) * inner].iter().zip(&blk[inner..]) {
-            m = m.max((b - a).abs());
-        }
-    }
-    p.deg[k] as f64 * m
 }
 
 /// What the subdivision does with one box.
@@ -740,12 +723,13 @@ mod tests {
         y
     }
 
-    fn roots_of(out: &SubdivisionN<3>) -> Vec<[f64; 3]> {
-        let mut xs: Vec<[f64; 3]> = Vec::new();
+    /// The roots found, those within 1e-9 of one found before dropped, in the order found.
+    fn roots_of<const K: usize>(out: &SubdivisionN<K>) -> Vec<[f64; K]> {
+        let mut xs: Vec<[f64; K]> = Vec::new();
         for r in &out.roots {
             if !xs
                 .iter()
-                .any(|y| (0..3).all(|k| (y[k] - r.x[k]).abs() < 1e-9))
+                .any(|y| (0..K).all(|k| (y[k] - r.x[k]).abs() < 1e-9))
             {
                 xs.push(r.x);
             }
@@ -885,16 +869,9 @@ mod tests {
             .install(f)
     }
 
+    /// [`roots_of`], sorted.
     fn root_set<const K: usize>(out: &SubdivisionN<K>) -> Vec<[f64; K]> {
-        let mut xs: Vec<[f64; K]> = Vec::new();
-        for r in &out.roots {
-            if !xs
-                .iter()
-                .any(|y| (0..K).all(|k| (y[k] - r.x[k]).abs() < 1e-9))
-            {
-                xs.push(r.x);
-            }
-        }
+        let mut xs = roots_of(out);
         xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
         xs
     }

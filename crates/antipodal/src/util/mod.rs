@@ -7,6 +7,19 @@ pub(crate) mod threads;
 #[cfg(feature = "serde")]
 pub(crate) mod wire;
 
+/// Runs `f` with the test-only switch `flag` set, then restores it (the switches that turn one
+/// safeguard off to show what it protects, or pick a reference path).
+#[cfg(test)]
+pub(crate) fn with_flag_set<R>(
+    flag: &'static std::thread::LocalKey<std::cell::Cell<bool>>,
+    f: impl FnOnce() -> R,
+) -> R {
+    let was = flag.with(|c| c.replace(true));
+    let r = f();
+    flag.with(|c| c.set(was));
+    r
+}
+
 /// The most multistart starts per segment or patch pair: far more than any object needs (the
 /// defaults are 36 in 2-D and 4 in 3-D), and few enough that a run stays bounded; a request
 /// beyond it is an error naming the option rather than a run of hours.

@@ -673,7 +673,7 @@ mod tests {
     }
 
     /// The fitted can of the regression tests (m = 6, n = 8, a nearly circular section).
-    fn fitted_can() -> SphericalProduct {
+    pub(crate) fn fitted_can() -> SphericalProduct {
         let text =
             include_str!("../../../tests/fixtures/regressions/fitted_can_spherical_product.json");
         let v: serde_json::Value = serde_json::from_str(text).unwrap();

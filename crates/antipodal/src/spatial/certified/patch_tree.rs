@@ -131,13 +131,9 @@ pub fn all_pairs(cones: &[PatchCones]) -> PatchPairs {
 mod tests {
     use super::*;
     use crate::geometry::spherical_product::SphericalProduct;
-    use crate::spatial::certified::prune::patch_cones;
 
     fn cones(sp: &SphericalProduct) -> Vec<PatchCones> {
-        let n = sp.n();
-        (0..sp.m() * n)
-            .map(|p| patch_cones(sp, p / n, p % n))
-            .collect()
+        crate::spatial::certified::all_patch_cones(sp, Some(1)).unwrap()
     }
 
     #[test]
@@ -163,20 +159,10 @@ mod tests {
     /// the same number of patch pairs, on the waist, the fitted can and generated objects.
     #[test]
     fn the_traversal_keeps_exactly_the_all_pairs_filter() {
-        let mut objects = vec![crate::geometry::examples::waist_object().unwrap()];
-        let can: serde_json::Value = serde_json::from_str(include_str!(
-            "../../../tests/fixtures/regressions/fitted_can_spherical_product.json"
-        ))
-        .unwrap();
-        let pts = |key: &str| -> Vec<nalgebra::Vector2<f64>> {
-            can[key]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|p| nalgebra::Vector2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-                .collect()
-        };
-        objects.push(SphericalProduct::new(pts("profile"), pts("section")).unwrap());
+        let mut objects = vec![
+            crate::geometry::examples::waist_object().unwrap(),
+            crate::spatial::certified::tests::fitted_can(),
+        ];
         for (seed, m, n, jitter) in [(1, 3, 5, 0.6), (2, 5, 9, 0.05), (3, 9, 14, 0.3)] {
             objects.extend(crate::spatial::certified::tests::product(
                 seed, m, n, jitter,
