@@ -241,7 +241,7 @@ def compare(name: str, profile: list[tuple[float, float]], section: np.ndarray, 
     union = _dedup(ms + cert + base)
     n_u = max(len(union), 1)
     print(
-        f"    {name}: multistart Morse check {'holds' if res_ms.certified else 'FAILS'}, "
+        f"    {name}: multistart Morse check {'holds' if res_ms.morse_consistent else 'FAILS'}, "
         f"certified proof {'complete' if res_c.certified else 'INCOMPLETE'}",
         file=sys.stderr,
     )
